@@ -1,0 +1,93 @@
+cmake_minimum_required(VERSION 3.16)
+project(msd VERSION 0.1.0 LANGUAGES C)
+
+set(MSD_MAX_LINKS 16 CACHE STRING "Largest number of links of a model (compile-time capacity)")
+option(MSD_BUILD_TESTS "Build the test suites" ON)
+option(MSD_BUILD_EXAMPLES "Build the examples" ON)
+option(MSD_BUILD_BENCH "Build the benchmarks (never run by ctest)" ON)
+option(MSD_WERROR "Treat warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+
+include(GNUInstallDirs)
+
+# Warnings used for every target of the project (zero warnings under gcc and clang).
+set(MSD_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wshadow)
+if(MSD_WERROR)
+  list(APPEND MSD_WARNINGS -Werror)
+endif()
+# Reproducible floating point: no fused multiply-add contraction, so results do not depend
+# on the optimisation level or the compiler's choice of contraction.
+set(MSD_FP_FLAGS -ffp-contract=off)
+
+set(MSD_SOURCES
+  src/status.c
+  src/rotation.c
+  src/model.c
+  src/mass_properties.c
+  src/mass_matrix.c
+  src/rates.c
+  src/loads.c
+  src/derivatives.c
+  src/integrate.c
+  src/diagnostics.c)
+
+function(msd_add_library name type)
+  add_library(${name} ${type} ${MSD_SOURCES})
+  target_include_directories(${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PUBLIC MSD_MAX_LINKS=${MSD_MAX_LINKS})
+  target_compile_options(${name} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+  find_library(MSD_LIBM m)
+  if(MSD_LIBM)
+    target_link_libraries(${name} PUBLIC ${MSD_LIBM})
+  endif()
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME msd POSITION_INDEPENDENT_CODE ON
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+    PUBLIC_HEADER include/msd.h)
+endfunction()
+
+msd_add_library(msd_static STATIC)
+msd_add_library(msd_shared SHARED)
+add_library(msd::msd ALIAS msd_static)
+add_library(msd::msd_shared ALIAS msd_shared)
+set_target_properties(msd_static PROPERTIES EXPORT_NAME msd)
+set_target_properties(msd_shared PROPERTIES EXPORT_NAME msd_shared)
+
+# ---- install: targets, CMake package, pkg-config ----
+install(TARGETS msd_static msd_shared EXPORT msdTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT msdTargets NAMESPACE msd:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msd)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/msdConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/msdConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msd)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/msdConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/msdConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/msdConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msd)
+configure_file(cmake/msd.pc.in ${CMAKE_CURRENT_BINARY_DIR}/msd.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/msd.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(MSD_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(MSD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MSD_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

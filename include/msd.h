@@ -1,0 +1,301 @@
+/*
+ * msd.h - momentum-state dynamics of a free-flying spacecraft carrying a serial chain of
+ * revolute links (Hughes; Queen, London and Gonzalez, NASA GSFC).
+ *
+ * This header is the manual. Read it top to bottom.
+ *
+ * CONVENTIONS (one place for all of them)
+ *  - Units: SI throughout: m, kg, s, rad, N, N m, kg m^2.
+ *  - Bodies: body 0 is the free-flying base; links 1..N follow in chain order (the parent of
+ *    link k is body k-1). In C arrays that hold one entry per link, link k is at index k-1
+ *    (theta[0] is joint 1). Arrays that hold one entry per body use index k (0 = base).
+ *  - Frames: every body has a frame fixed in it. The frame of link k has its origin O_k at
+ *    joint k. Vectors "in body k" are components in that frame; positions "from O_k".
+ *  - Quaternions: scalar first, (w, x, y, z), Hamilton product, unit norm. A quaternion
+ *    "a <- b" maps components in frame b to components in frame a: x_a = R(q) x_b.
+ *  - Link k at joint angle theta maps link-k components to parent components by
+ *    A_k = R(q_k) Rot(axis_k, theta_k); Rot is a right-handed rotation about the axis.
+ *  - Generalised velocity V = [v_0; w_0; thetadot_1..N] where v_0 is the inertial velocity
+ *    of O_0 and w_0 the inertial angular velocity of the base, both in base-frame components.
+ *  - Momentum states p = [P_0; H_0; Ha_1..N] = M(theta) V: total linear momentum and total
+ *    angular momentum about O_0 (base frame), and for every joint k the angular momentum of
+ *    bodies k..N about O_k projected on axis_k. Their time derivatives are derivatives of
+ *    these components in the moving frames.
+ *
+ * THE LIBRARY: C11, libc and libm only; no heap, no global mutable state, no recursion.
+ * All storage is in the structs below, sized by MSD_MAX_LINKS at compile time; users may put
+ * every struct in static storage. Functions are re-entrant: distinct models/states/workspaces
+ * may be used from distinct threads at once. Every function returns an msd_status; on any
+ * error, outputs and the caller's model and state are left untouched.
+ */
+#ifndef MSD_H
+#define MSD_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Capacity: the largest number of links a model may have. Override at build time with
+ * -DMSD_MAX_LINKS=n (CMake option MSD_MAX_LINKS). The library and every user of the header
+ * must agree on it: the CMake target and the pkg-config file pass the library's value on, and
+ * msd_capacity() returns it so a program can check (MSD_CAPACITY_OK). */
+#ifndef MSD_MAX_LINKS
+#define MSD_MAX_LINKS 16
+#endif
+#if MSD_MAX_LINKS < 1
+#error "MSD_MAX_LINKS must be at least 1"
+#endif
+/* Largest number of degrees of freedom: 6 for the base plus one per link. */
+#define MSD_MAX_DOF (6 + MSD_MAX_LINKS)
+/* Default and largest sub-step cap of the adaptive RK45 step. */
+#define MSD_DEFAULT_MAX_SUBSTEPS 16
+#define MSD_MAX_SUBSTEPS_LIMIT 1000
+
+/* Status codes. MSD_OK is 0; every other value is a specific failure. */
+typedef enum msd_status {
+    MSD_OK = 0,
+    MSD_ERR_NULL,            /* a required pointer argument is NULL */
+    MSD_ERR_LINK_COUNT,      /* number of links < 0 or > MSD_MAX_LINKS, or index out of range */
+    MSD_ERR_MASS,            /* a body mass is not positive */
+    MSD_ERR_INERTIA,         /* an inertia is not symmetric, not positive definite, or breaks
+                                the triangle inequality of its principal moments */
+    MSD_ERR_AXIS,            /* a joint axis is zero or far from unit length */
+    MSD_ERR_QUATERNION,      /* a quaternion is far from unit norm (|1 - |q|| > 1e-6) */
+    MSD_ERR_NONFINITE,       /* NaN or Inf in an input, or produced by the evaluation */
+    MSD_ERR_SINGULAR,        /* the generalised mass matrix is not numerically positive definite */
+    MSD_ERR_DT,              /* a time step that is not finite and positive */
+    MSD_ERR_OPTION,          /* an integrator option out of range (method, tolerance, cap) */
+    MSD_ERR_MODEL,           /* the model was not built by msd_model_build (or is corrupted) */
+    MSD_ERR_CALLBACK,        /* the user load callback returned a non-zero status */
+    MSD_STATUS_COUNT         /* number of codes (not a status) */
+} msd_status;
+
+/* MSD_MAX_LINKS as the library was compiled. */
+int msd_capacity(void);
+/* True when this translation unit and the library agree on MSD_MAX_LINKS. */
+#define MSD_CAPACITY_OK() (msd_capacity() == MSD_MAX_LINKS)
+
+/* A short fixed English name of a status, e.g. "MSD_ERR_MASS: body mass is not positive".
+ * Never NULL; unknown values give "unknown msd_status". */
+const char *msd_status_str(msd_status s);
+
+/* A 3x3 matrix, row-major: m[row][col]. */
+typedef struct msd_mat3 {
+    double m[3][3];
+} msd_mat3;
+
+/* Mass properties of one rigid body, in its own frame. */
+typedef struct msd_body {
+    double mass;           /* kg, > 0 */
+    double com[3];         /* centre of mass from the body-frame origin, m */
+    double inertia[3][3];  /* inertia about the centre of mass, body axes, kg m^2; symmetric,
+                              positive definite, principal moments obey the triangle inequality */
+} msd_body;
+
+/* One link: its body and the joint that connects it to its parent. */
+typedef struct msd_link {
+    msd_body body;         /* mass properties, link frame (origin at the joint) */
+    double b[3];           /* joint location O_k from the parent origin O_{k-1}, parent frame, m */
+    double q[4];           /* fixed rotation parent <- link at theta = 0, scalar first */
+    double axis[3];        /* joint axis in the link frame (normalised by msd_model_build) */
+    double spring_k;       /* joint spring stiffness, N m/rad (0 = none); torque -k (theta - theta0) */
+    double spring_theta0;  /* spring neutral angle, rad */
+    double damper_c;       /* joint viscous damping, N m s/rad (0 = none); torque -c thetadot */
+} msd_link;
+
+/* Axis classification, decided once by msd_model_build so kernels skip multiplications by
+ * zero: a joint axis exactly along +-x, +-y or +-z, or general. */
+typedef enum msd_axis_kind {
+    MSD_AXIS_GENERAL = 0,
+    MSD_AXIS_X = 1,
+    MSD_AXIS_Y = 2,
+    MSD_AXIS_Z = 3
+} msd_axis_kind;
+
+/* A validated model. Fill it only with msd_model_build; treat the fields as read-only.
+ * Indices of the per-body arrays: 0 = base, k = link k. */
+typedef struct msd_model {
+    int n;                                   /* number of links, 0..MSD_MAX_LINKS */
+    msd_body base;                           /* the base body, as given */
+    msd_link link[MSD_MAX_LINKS];            /* links 1..n at indices 0..n-1, as given
+                                                (axis and q normalised) */
+    /* Precomputed constants (paper Eqs. 36-38 inputs). */
+    double mass_composite[MSD_MAX_LINKS + 1];   /* M_k = m_k + ... + m_N, kg */
+    double c_body[MSD_MAX_LINKS + 1][3];        /* first moment m_k r_k, body frame, kg m */
+    msd_mat3 j_body[MSD_MAX_LINKS + 1];          /* second moment about O_k: I - m r^ r^, kg m^2 */
+    msd_mat3 R_fixed[MSD_MAX_LINKS + 1];         /* R(q_k), parent <- link at theta 0 (index 0 unused) */
+    double axis[MSD_MAX_LINKS + 1][3];          /* unit joint axes, link frame (index 0 unused) */
+    int axis_kind[MSD_MAX_LINKS + 1];           /* msd_axis_kind per joint (index 0 unused) */
+    double axis_sign[MSD_MAX_LINKS + 1];        /* +1 or -1 for coordinate axes (index 0 unused) */
+    unsigned int magic;                         /* set by msd_model_build */
+} msd_model;
+
+/* The state of the system at one time. Also used to hold a state derivative (each field then
+ * holds the time derivative of that field; t holds 1). */
+typedef struct msd_state {
+    double t;                        /* time, s */
+    double P0[3];                    /* total linear momentum, base frame, N s */
+    double H0[3];                    /* total angular momentum about O_0, base frame, N m s */
+    double Ha[MSD_MAX_LINKS];        /* Ha_k: angular momentum of bodies k..N about O_k,
+                                        on axis_k, N m s (index k-1) */
+    double r_inertial[3];            /* position of O_0, inertial frame, m */
+    double q_base[4];                /* attitude, inertial <- base, scalar first */
+    double theta[MSD_MAX_LINKS];     /* joint angles, rad (index k-1) */
+} msd_state;
+
+/* Generalised velocity V. */
+typedef struct msd_rates {
+    double v_base[3];                /* inertial velocity of O_0, base frame, m/s */
+    double w_base[3];                /* inertial angular velocity of the base, base frame, rad/s */
+    double thetadot[MSD_MAX_LINKS];  /* joint rates, rad/s (index k-1) */
+} msd_rates;
+
+struct msd_loads;
+struct msd_work;
+
+/* A user load callback, called at every derivative evaluation (every RK stage) with the
+ * stage's state and the rates recovered from it. It ADDS loads into *loads, which holds a copy
+ * of the constant loads given to the step. Return 0 for success; any other value aborts the
+ * evaluation with MSD_ERR_CALLBACK. It must not modify the model or the state. */
+typedef int (*msd_load_fn)(const msd_model *model, const msd_state *state,
+                           const msd_rates *rates, struct msd_loads *loads, void *user);
+
+/* Loads on the system. Zero them with msd_loads_zero, then add to them. All external loads
+ * are kept per body as a force and a moment about the body origin (paper G_k^ext), so any
+ * number of forces at any points may be accumulated with msd_loads_add_force. */
+typedef struct msd_loads {
+    double force[MSD_MAX_LINKS + 1][3];  /* external force on body k, body-k frame, N */
+    double moment[MSD_MAX_LINKS + 1][3]; /* external moment on body k about O_k, body-k frame, N m */
+    double u[MSD_MAX_LINKS];             /* joint motor torque on link k about axis_k, applied
+                                            by body k-1 (which feels the reaction), N m (index k-1) */
+    msd_load_fn callback;                /* optional, may be NULL */
+    void *user;                          /* passed to callback */
+} msd_loads;
+
+/* Workspace of one derivative evaluation; results of the last evaluation stay readable
+ * (diagnostics, controllers). One per thread. No need to initialise it. */
+typedef struct msd_work {
+    int dof;                                       /* 6 + n of the last evaluation */
+    msd_mat3 A[MSD_MAX_LINKS + 1];                 /* A_k: link k -> parent k-1 (index 0 unused) */
+    double C[MSD_MAX_LINKS + 1][3];                /* composite first moment about O_k, frame k */
+    msd_mat3 J[MSD_MAX_LINKS + 1];                 /* composite second moment about O_k, frame k */
+    double M[MSD_MAX_DOF][MSD_MAX_DOF];            /* generalised mass matrix (full, symmetric) */
+    double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* its Cholesky factor, lower triangle */
+    double Ja[MSD_MAX_LINKS];                      /* composite axial inertia J^a_k = M(k,k), kg m^2 */
+    msd_rates rates;                               /* rates recovered from the state */
+    double w[MSD_MAX_LINKS + 1][3];                /* inertial angular velocity of body k, frame k */
+    double v[MSD_MAX_LINKS + 1][3];                /* inertial velocity of O_k, frame k */
+    double Q[MSD_MAX_LINKS + 1][3];                /* relative linear momentum P_k - M_k v_k, frame k */
+    double H[MSD_MAX_LINKS + 1][3];                /* composite angular momentum about O_k, frame k */
+    double F[MSD_MAX_LINKS + 1][3];                /* composite external force, frame k */
+    double G[MSD_MAX_LINKS + 1][3];                /* composite external moment about O_k, frame k */
+    double u_joint[MSD_MAX_LINKS];                 /* total joint torque used (motor+spring+damper) */
+    msd_loads loads;                               /* loads of the last evaluation (with callback's) */
+} msd_work;
+
+/* Integrators of msd_step. */
+typedef enum msd_method {
+    MSD_RK4 = 0,     /* classic 4th-order Runge-Kutta, 4 evaluations per step */
+    MSD_RK45 = 1     /* Dormand-Prince 5(4) pair, 7 evaluations per (sub-)step, error estimate */
+} msd_method;
+
+/* Options of msd_step. Zero-initialise, then set; msd_step_options_default gives RK4. */
+typedef struct msd_step_options {
+    msd_method method;
+    int adaptive;        /* RK45 only: 0 = one step of exactly dt; 1 = sub-step inside dt to
+                            meet tol */
+    double tol;          /* RK45 adaptive: error tolerance, relative and absolute, per
+                            component: |err_i| <= tol (1 + |y_i|) in RMS; (0, 1) */
+    int max_substeps;    /* RK45 adaptive: cap on sub-step attempts per call, 1..MSD_MAX_SUBSTEPS_LIMIT
+                            (0 means MSD_DEFAULT_MAX_SUBSTEPS). The last allowed attempt covers the
+                            rest of dt and is accepted whatever its error: cost is bounded. */
+} msd_step_options;
+
+/* What one msd_step did. */
+typedef struct msd_step_info {
+    int evaluations;     /* derivative evaluations made */
+    int substeps;        /* sub-steps accepted (1 for RK4 and non-adaptive RK45) */
+    int rejected;        /* sub-steps rejected (adaptive RK45) */
+    int cap_hit;         /* 1 if the sub-step cap forced acceptance of a step above tolerance */
+    double err_norm;     /* RK45: largest scaled RMS error norm of the accepted sub-steps
+                            (<= 1 means within tol); RK4: 0 */
+    double err_max;      /* RK45: largest absolute component of the error estimate; RK4: 0 */
+} msd_step_info;
+
+/* ---- model ---- */
+
+/* Validate and build a model from a base body and n links (links[0] is link 1; links may be
+ * NULL when n = 0). Each axis may have any finite length above 1e-9 and is normalised; each q
+ * must be within 1e-6 of unit norm and is normalised. Precomputes the constants.
+ * On error *model is untouched. */
+msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_link *links, int n);
+
+/* Total mass of the system, kg. */
+double msd_model_mass(const msd_model *model);
+
+/* ---- state and rates ---- */
+
+/* Set a state from positions and rates: position of O_0 (inertial), attitude (inertial <-
+ * base, normalised), joint angles (n entries, may be NULL for all zero), rates (may be NULL
+ * for rest), time. Computes the momenta p = M V. */
+msd_status msd_state_set(const msd_model *model, const double r_inertial[3],
+                         const double q_base[4], const double *theta, const msd_rates *rates,
+                         double t, msd_state *state);
+
+/* Recover the rates from a state: V = M^{-1} p by Cholesky. work may be NULL (a local
+ * workspace is used, on the stack). */
+msd_status msd_rates_get(const msd_model *model, const msd_state *state, msd_work *work,
+                         msd_rates *rates);
+
+/* ---- loads ---- */
+
+/* Zero all loads and clear the callback. */
+msd_status msd_loads_zero(msd_loads *loads);
+/* Add a force on body k (0 = base) applied at a point of it; both in body-k frame, the
+ * point from O_k. */
+msd_status msd_loads_add_force(msd_loads *loads, const msd_model *model, int body,
+                               const double point[3], const double force[3]);
+/* Add a couple (free moment) on body k, body-k frame. */
+msd_status msd_loads_add_couple(msd_loads *loads, const msd_model *model, int body,
+                                const double couple[3]);
+
+/* ---- dynamics ---- */
+
+/* State derivative (equations.md): rotations, composite mass properties, mass matrix,
+ * Cholesky rate recovery, outward velocities, inward momenta and loads, momentum and
+ * kinematic derivatives. loads may be NULL (no loads). Results of the stages stay in *work. */
+msd_status msd_derivatives(const msd_model *model, const msd_state *state,
+                           const msd_loads *loads, msd_work *work, msd_state *deriv);
+
+/* Default options: RK4. */
+msd_step_options msd_step_options_default(void);
+
+/* Advance *state by exactly dt with the chosen integrator and renormalise the attitude
+ * quaternion. loads may be NULL; opts may be NULL (RK4); info may be NULL. The constant loads
+ * are held over the step; the callback is evaluated at every stage. On error *state is
+ * untouched. */
+msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *loads, double dt,
+                    const msd_step_options *opts, msd_work *work, msd_step_info *info);
+
+/* ---- diagnostics ---- */
+
+/* Kinetic energy 1/2 V^T M V, J. */
+msd_status msd_kinetic_energy(const msd_model *model, const msd_state *state, msd_work *work,
+                              double *energy);
+/* Total linear momentum (N s) and angular momentum about the inertial origin (N m s), both in
+ * inertial components. Either output may be NULL. */
+msd_status msd_momentum_inertial(const msd_model *model, const msd_state *state,
+                                 double p_inertial[3], double h_inertial[3]);
+/* System centre of mass from O_0 in base frame (m) and its inertial velocity in base frame
+ * (m/s) (paper Eq. 43). Either output may be NULL. */
+msd_status msd_center_of_mass(const msd_model *model, const msd_state *state, msd_work *work,
+                              double r_cm_base[3], double v_cm_base[3]);
+/* The generalised mass matrix at the state's joint angles, row-major into m (dof*dof doubles,
+ * dof = 6 + n, ld = dof). */
+msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_work *work,
+                           double *m);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* MSD_H */

@@ -1,0 +1,139 @@
+/* derivatives.c - one evaluation of the state derivative (equations.md "State derivatives"):
+ * rotations -> composites -> mass matrix -> Cholesky -> rates -> outward velocities ->
+ * user loads -> inward momenta and loads -> momentum and kinematic derivatives. */
+#include "msd_internal.h"
+
+#include <string.h>
+
+/* a . x for a joint axis, a single signed component for a coordinate axis */
+static double axis_dot(const msd_model *m, int k, const double x[3])
+{
+    const int kind = m->axis_kind[k];
+    if (kind != MSD_AXIS_GENERAL) {
+        return m->axis_sign[k] > 0.0 ? x[kind - 1] : -x[kind - 1];
+    }
+    return v3_dot(m->axis[k], x);
+}
+
+/* The constant loads plus what the user callback adds, in the workspace. */
+static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_loads *loads,
+                             msd_work *w)
+{
+    const size_t bodies = (size_t)(m->n + 1);
+    memcpy(w->loads.force, loads->force, bodies * sizeof(loads->force[0]));
+    memcpy(w->loads.moment, loads->moment, bodies * sizeof(loads->moment[0]));
+    memcpy(w->loads.u, loads->u, (size_t)m->n * sizeof(loads->u[0]));
+    w->loads.callback = loads->callback;
+    w->loads.user = loads->user;
+    if (loads->callback(m, s, &w->rates, &w->loads, loads->user) != 0) {
+        return MSD_ERR_CALLBACK;
+    }
+    return MSD_OK;
+}
+
+/* Kinematic derivatives: dR_0/dt = R(q_0) v_0 (inertial), dq_0/dt = 1/2 q_0 (x) [0; w_0],
+ * dtheta/dt = thetadot. R uses q_0 normalised (stages of a step leave it slightly off). */
+static void kinematic_derivatives(const msd_model *m, const msd_state *s, const msd_work *w,
+                                  msd_state *d)
+{
+    const double *q = s->q_base, *wb = w->rates.w_base;
+    const double inv = DIV(1.0, SQRT(ADD(ADD(MUL(q[0], q[0]), MUL(q[1], q[1])),
+                                         ADD(MUL(q[2], q[2]), MUL(q[3], q[3])))));
+    const double qu[4] = {MUL(q[0], inv), MUL(q[1], inv), MUL(q[2], inv), MUL(q[3], inv)};
+    msd_mat3 R;
+    msd_quat_to_matrix(qu, &R);
+    m3_mul_v(d->r_inertial, &R, w->rates.v_base);
+    d->q_base[0] = MUL(-0.5, ADD(ADD(MUL(q[1], wb[0]), MUL(q[2], wb[1])), MUL(q[3], wb[2])));
+    d->q_base[1] = MUL(0.5, ADD(MUL(q[0], wb[0]), SUB(MUL(q[2], wb[2]), MUL(q[3], wb[1]))));
+    d->q_base[2] = MUL(0.5, ADD(MUL(q[0], wb[1]), SUB(MUL(q[3], wb[0]), MUL(q[1], wb[2]))));
+    d->q_base[3] = MUL(0.5, ADD(MUL(q[0], wb[2]), SUB(MUL(q[1], wb[1]), MUL(q[2], wb[0]))));
+    for (int k = 0; k < m->n; ++k) {
+        d->theta[k] = w->rates.thetadot[k];
+    }
+    d->t = 1.0;
+}
+
+/* Momentum derivatives:
+ *   dP_0/dt  = F_0 - w_0 x P_0
+ *   dH_0/dt  = G_0 - w_0 x H_0 - v_0 x Q_0
+ *   dHa_k/dt = a_k . (G_k - w_k x H_k - v_k x Q_k) + u_k */
+static void momentum_derivatives(const msd_model *m, const msd_state *s, const msd_work *w,
+                                 msd_state *d)
+{
+    v3_copy(d->P0, w->F[0]);
+    v3_sub_cross(d->P0, w->w[0], s->P0);
+    v3_copy(d->H0, w->G[0]);
+    v3_sub_cross(d->H0, w->w[0], s->H0);
+    v3_sub_cross(d->H0, w->v[0], w->Q[0]);
+    for (int k = 1; k <= m->n; ++k) {
+        double t[3];
+        v3_copy(t, w->G[k]);
+        v3_sub_cross(t, w->w[k], w->H[k]);
+        v3_sub_cross(t, w->v[k], w->Q[k]);
+        d->Ha[k - 1] = ADD(axis_dot(m, k, t), w->u_joint[k - 1]);
+    }
+}
+
+static int derivative_finite(const msd_model *m, const msd_state *d)
+{
+    double acc = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        acc += d->P0[i] + d->H0[i] + d->r_inertial[i];
+    }
+    for (int i = 0; i < 4; ++i) {
+        acc += d->q_base[i];
+    }
+    for (int k = 0; k < m->n; ++k) {
+        acc += d->Ha[k] + d->theta[k];
+    }
+    /* a sum of finite numbers can overflow to Inf only if some term is huge: still reject */
+    return isfinite(acc);
+}
+
+/* The derivative without argument checks (the integrator's stages). */
+msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loads, msd_work *w,
+                    msd_state *d)
+{
+    msd_status st = msd_recover_rates(m, s, w);
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_stage_velocities(m, w);
+    const msd_loads *ld = loads;
+    if (loads != NULL && loads->callback != NULL) {
+        st = user_loads(m, s, loads, w);
+        if (st != MSD_OK) {
+            return st;
+        }
+        ld = &w->loads;
+    }
+    msd_stage_momenta(m, w);
+    msd_stage_loads(m, ld, s->theta, w);
+    momentum_derivatives(m, s, w, d);
+    kinematic_derivatives(m, s, w, d);
+    return derivative_finite(m, d) ? MSD_OK : MSD_ERR_NONFINITE;
+}
+
+msd_status msd_derivatives(const msd_model *model, const msd_state *state,
+                           const msd_loads *loads, msd_work *work, msd_state *deriv)
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (work == NULL || deriv == NULL) {
+        return MSD_ERR_NULL;
+    }
+    st = msd_check_state(model, state);
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_state d;
+    memset(&d, 0, sizeof(d));
+    st = msd_eval(model, state, loads, work, &d);
+    if (st != MSD_OK) {
+        return st;
+    }
+    *deriv = d;
+    return MSD_OK;
+}

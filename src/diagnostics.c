@@ -1,0 +1,115 @@
+/* diagnostics.c - kinetic energy, inertial momenta, system centre of mass (paper Eq. 43),
+ * the mass matrix itself (equations.md "Diagnostics"). */
+#include "msd_internal.h"
+
+static msd_status check_args(const msd_model *m, const msd_state *s)
+{
+    msd_status st = msd_check_model(m);
+    if (st != MSD_OK) {
+        return st;
+    }
+    return msd_check_state(m, s);
+}
+
+/* T = 1/2 V^T M V = 1/2 V . p: the momenta are the states, so no matrix product is needed. */
+msd_status msd_kinetic_energy(const msd_model *model, const msd_state *state, msd_work *work,
+                              double *energy)
+{
+    msd_status st = check_args(model, state);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (energy == NULL) {
+        return MSD_ERR_NULL;
+    }
+    msd_rates r;
+    st = msd_rates_get(model, state, work, &r);
+    if (st != MSD_OK) {
+        return st;
+    }
+    double e = v3_dot(r.v_base, state->P0) + v3_dot(r.w_base, state->H0);
+    for (int k = 0; k < model->n; ++k) {
+        e += r.thetadot[k] * state->Ha[k];
+    }
+    *energy = 0.5 * e;
+    return MSD_OK;
+}
+
+/* Inertial linear momentum R(q_0) P_0; angular momentum about the inertial origin
+ * R(q_0) H_0 + R_0 x R(q_0) P_0. */
+msd_status msd_momentum_inertial(const msd_model *model, const msd_state *state,
+                                 double p_inertial[3], double h_inertial[3])
+{
+    msd_status st = check_args(model, state);
+    if (st != MSD_OK) {
+        return st;
+    }
+    double q[4], p[3], h[3];
+    msd_mat3 R;
+    const double nrm = sqrt(state->q_base[0] * state->q_base[0] +
+                            state->q_base[1] * state->q_base[1] +
+                            state->q_base[2] * state->q_base[2] +
+                            state->q_base[3] * state->q_base[3]);
+    for (int i = 0; i < 4; ++i) {
+        q[i] = state->q_base[i] / nrm;
+    }
+    msd_quat_to_matrix(q, &R);
+    m3_mul_v(p, &R, state->P0);
+    m3_mul_v(h, &R, state->H0);
+    v3_add_cross(h, state->r_inertial, p);
+    if (p_inertial != NULL) {
+        v3_copy(p_inertial, p);
+    }
+    if (h_inertial != NULL) {
+        v3_copy(h_inertial, h);
+    }
+    return MSD_OK;
+}
+
+/* r_cm = C_0 / M_0 (base frame, from O_0); v_cm = P_0 / M_0 (base-frame components). */
+msd_status msd_center_of_mass(const msd_model *model, const msd_state *state, msd_work *work,
+                              double r_cm_base[3], double v_cm_base[3])
+{
+    msd_status st = check_args(model, state);
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_work local;
+    msd_work *w = work != NULL ? work : &local;
+    msd_stage_rotations(model, state->theta, w);
+    msd_stage_composites(model, w);
+    const double M0 = model->mass_composite[0];
+    for (int i = 0; i < 3; ++i) {
+        if (r_cm_base != NULL) {
+            r_cm_base[i] = w->C[0][i] / M0;
+        }
+        if (v_cm_base != NULL) {
+            v_cm_base[i] = state->P0[i] / M0;
+        }
+    }
+    return MSD_OK;
+}
+
+msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_work *work,
+                           double *m)
+{
+    msd_status st = check_args(model, state);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (m == NULL) {
+        return MSD_ERR_NULL;
+    }
+    msd_work local;
+    msd_work *w = work != NULL ? work : &local;
+    msd_stage_rotations(model, state->theta, w);
+    msd_stage_composites(model, w);
+    msd_stage_mass_matrix(model, w);
+    const int dof = w->dof;
+    for (int i = 0; i < dof; ++i) {
+        for (int j = 0; j < dof; ++j) {
+            m[i * dof + j] = w->M[i][j];
+        }
+    }
+    return MSD_OK;
+}

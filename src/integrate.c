@@ -1,0 +1,291 @@
+/* integrate.c - msd_step: classic RK4 and the Dormand-Prince RK5(4) pair with an optional
+ * adaptive sub-stepping inside dt under a hard cap (bounded cost per call). */
+#include "msd_internal.h"
+
+#include <stddef.h>
+#include <string.h>
+
+/* The integrated fields of msd_state; Ha and theta have n entries each. */
+typedef struct field {
+    size_t offset;
+    int fixed_len; /* > 0: fixed length; 0: n entries */
+} field;
+
+static const field FIELDS[] = {
+    {offsetof(msd_state, t), 1},          {offsetof(msd_state, P0), 3},
+    {offsetof(msd_state, H0), 3},         {offsetof(msd_state, Ha), 0},
+    {offsetof(msd_state, r_inertial), 3}, {offsetof(msd_state, q_base), 4},
+    {offsetof(msd_state, theta), 0},
+};
+#define FIELD_COUNT ((int)(sizeof(FIELDS) / sizeof(FIELDS[0])))
+
+static double *field_ptr(msd_state *s, int f)
+{
+    return (double *)(void *)((char *)s + FIELDS[f].offset);
+}
+
+static const double *field_cptr(const msd_state *s, int f)
+{
+    return (const double *)(const void *)((const char *)s + FIELDS[f].offset);
+}
+
+static int field_len(int f, int n)
+{
+    return FIELDS[f].fixed_len > 0 ? FIELDS[f].fixed_len : n;
+}
+
+/* out = y + h sum_j c[j] k[j] over every integrated field (out may alias y). */
+static void state_combine(int n, msd_state *out, const msd_state *y, double h, const double *c,
+                          const msd_state *k, int count)
+{
+    for (int f = 0; f < FIELD_COUNT; ++f) {
+        const int len = field_len(f, n);
+        const double *yf = field_cptr(y, f);
+        double *of = field_ptr(out, f);
+        for (int i = 0; i < len; ++i) {
+            double acc = 0.0;
+            for (int j = 0; j < count; ++j) {
+                if (c[j] != 0.0) {
+                    acc = ADD(acc, MUL(c[j], field_cptr(&k[j], f)[i]));
+                }
+            }
+            of[i] = ADD(yf[i], MUL(h, acc));
+        }
+    }
+}
+
+static void normalise_quaternion(double q[4])
+{
+    const double nrm = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int i = 0; i < 4; ++i) {
+        q[i] /= nrm;
+    }
+}
+
+/* ---- RK4 ---- */
+
+static msd_status step_rk4(const msd_model *m, const msd_state *y, const msd_loads *loads,
+                           double h, msd_work *w, msd_state *out)
+{
+    static const double HALF[1] = {0.5}, ONE[1] = {1.0};
+    static const double FINAL[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+    msd_state k[4], ys = *y; /* entries past n stay as in y */
+    msd_status st = msd_eval(m, y, loads, w, &k[0]);
+    if (st == MSD_OK) {
+        state_combine(m->n, &ys, y, h, HALF, &k[0], 1);
+        st = msd_eval(m, &ys, loads, w, &k[1]);
+    }
+    if (st == MSD_OK) {
+        state_combine(m->n, &ys, y, h, HALF, &k[1], 1);
+        st = msd_eval(m, &ys, loads, w, &k[2]);
+    }
+    if (st == MSD_OK) {
+        state_combine(m->n, &ys, y, h, ONE, &k[2], 1);
+        st = msd_eval(m, &ys, loads, w, &k[3]);
+    }
+    if (st == MSD_OK) {
+        *out = *y;
+        state_combine(m->n, out, y, h, FINAL, k, 4);
+    }
+    return st;
+}
+
+/* ---- Dormand-Prince 5(4) (Dormand & Prince 1980; Hairer, Norsett, Wanner, table 5.2) ---- */
+
+static const double DP_A[7][6] = {
+    {0.0},
+    {1.0 / 5.0},
+    {3.0 / 40.0, 9.0 / 40.0},
+    {44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0},
+    {19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0},
+    {9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0},
+    {35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0},
+};
+/* error weights b5 - b4 (b5 is the last row of A: first same as last) */
+static const double DP_E[7] = {71.0 / 57600.0,      0.0,         -71.0 / 16695.0, 71.0 / 1920.0,
+                               -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0};
+
+/* One DP step of size h from y with k[0] = f(y) given. Fills k[1..6] (k[6] = f(y_new)),
+ * *out = y_new (5th order) and *err = local error estimate (4th vs 5th order). */
+static msd_status step_dp(const msd_model *m, const msd_state *y, const msd_loads *loads,
+                          double h, msd_work *w, msd_state k[7], msd_state *out, msd_state *err)
+{
+    msd_state ys = *y; /* entries past n stay as in y */
+    msd_status st = MSD_OK;
+    for (int s = 1; s < 7 && st == MSD_OK; ++s) {
+        state_combine(m->n, &ys, y, h, DP_A[s], k, s);
+        st = msd_eval(m, &ys, loads, w, &k[s]);
+        if (s == 6) {
+            *out = ys;
+        }
+    }
+    if (st == MSD_OK) {
+        /* err = h sum e_j k_j: the combination with a zero base state */
+        msd_state zero;
+        memset(&zero, 0, sizeof(zero));
+        *err = zero;
+        state_combine(m->n, err, &zero, h, DP_E, k, 7);
+    }
+    return st;
+}
+
+/* RMS norm of err scaled by tol (1 + max(|y|, |y_new|)), and the largest |err| component.
+ * The time field is not part of it. */
+static double error_norm(int n, const msd_state *y, const msd_state *yn, const msd_state *err,
+                         double tol, double *err_max)
+{
+    double sum = 0.0, emax = 0.0;
+    int count = 0;
+    for (int f = 1; f < FIELD_COUNT; ++f) {
+        const int len = field_len(f, n);
+        for (int i = 0; i < len; ++i) {
+            const double e = fabs(field_cptr(err, f)[i]);
+            const double scale = tol * (1.0 + fmax(fabs(field_cptr(y, f)[i]),
+                                                   fabs(field_cptr(yn, f)[i])));
+            sum += (e / scale) * (e / scale);
+            emax = fmax(emax, e);
+            ++count;
+        }
+    }
+    *err_max = emax;
+    return sqrt(sum / count);
+}
+
+/* Step-size factor from a scaled error norm (order 5 error of the 4th-order estimate). */
+static double step_factor(double e)
+{
+    if (e <= 0.0) {
+        return 5.0;
+    }
+    const double fac = 0.9 * pow(e, -0.2);
+    return fmin(5.0, fmax(0.2, fac));
+}
+
+static msd_status step_rk45(const msd_model *m, const msd_state *y0, const msd_loads *loads,
+                            double dt, const msd_step_options *o, msd_work *w, msd_state *out,
+                            msd_step_info *info)
+{
+    msd_state k[7], y = *y0, yn, err;
+    const double tol = o->tol > 0.0 ? o->tol : 1.0;
+    const int cap = o->adaptive ? (o->max_substeps > 0 ? o->max_substeps
+                                                        : MSD_DEFAULT_MAX_SUBSTEPS)
+                                : 1;
+    msd_status st = msd_eval(m, &y, loads, w, &k[0]);
+    info->evaluations = 1;
+    double done = 0.0, h = dt;
+    for (int attempt = 0; attempt < cap && st == MSD_OK; ++attempt) {
+        const double remaining = dt - done;
+        const int last = attempt == cap - 1;
+        /* the last allowed attempt, or a step that nearly reaches the end, ends exactly at dt */
+        if (last || h >= remaining * (1.0 - 1e-12)) {
+            h = remaining;
+        }
+        st = step_dp(m, &y, loads, h, w, k, &yn, &err);
+        info->evaluations += 6;
+        if (st != MSD_OK) {
+            break;
+        }
+        double emax;
+        const double e = error_norm(m->n, &y, &yn, &err, tol, &emax);
+        if (!isfinite(e)) {
+            st = MSD_ERR_NONFINITE;
+            break;
+        }
+        if (e <= 1.0 || last || !o->adaptive) {
+            info->cap_hit = o->adaptive && e > 1.0;
+            info->err_norm = fmax(info->err_norm, e);
+            info->err_max = fmax(info->err_max, emax);
+            info->substeps += 1;
+            y = yn;
+            k[0] = k[6]; /* first same as last */
+            done += h;
+            if (h == remaining) {
+                break;
+            }
+        } else {
+            info->rejected += 1;
+        }
+        h *= step_factor(e);
+    }
+    *out = y;
+    return st;
+}
+
+msd_step_options msd_step_options_default(void)
+{
+    msd_step_options o;
+    memset(&o, 0, sizeof(o));
+    o.method = MSD_RK4;
+    o.adaptive = 0;
+    o.tol = 1e-9;
+    o.max_substeps = MSD_DEFAULT_MAX_SUBSTEPS;
+    return o;
+}
+
+static msd_status check_options(const msd_step_options *o)
+{
+    if (o->method != MSD_RK4 && o->method != MSD_RK45) {
+        return MSD_ERR_OPTION;
+    }
+    if (o->adaptive != 0 && o->adaptive != 1) {
+        return MSD_ERR_OPTION;
+    }
+    if (!isfinite(o->tol) || o->tol < 0.0 || o->tol >= 1.0) {
+        return MSD_ERR_OPTION;
+    }
+    if (o->method == MSD_RK45 && o->adaptive && !(o->tol > 0.0)) {
+        return MSD_ERR_OPTION;
+    }
+    if (o->max_substeps < 0 || o->max_substeps > MSD_MAX_SUBSTEPS_LIMIT) {
+        return MSD_ERR_OPTION;
+    }
+    return MSD_OK;
+}
+
+msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *loads, double dt,
+                    const msd_step_options *opts, msd_work *work, msd_step_info *info)
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (work == NULL) {
+        return MSD_ERR_NULL;
+    }
+    st = msd_check_state(model, state);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (!isfinite(dt) || !(dt > 0.0)) {
+        return MSD_ERR_DT;
+    }
+    const msd_step_options o = opts != NULL ? *opts : msd_step_options_default();
+    st = check_options(&o);
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_step_info inf;
+    memset(&inf, 0, sizeof(inf));
+    msd_state out;
+    if (o.method == MSD_RK4) {
+        st = step_rk4(model, state, loads, dt, work, &out);
+        inf.evaluations = 4;
+        inf.substeps = 1;
+    } else {
+        st = step_rk45(model, state, loads, dt, &o, work, &out, &inf);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    normalise_quaternion(out.q_base);
+    out.t = state->t + dt; /* exactly, whatever the sub-steps summed to */
+    st = msd_check_state(model, &out);
+    if (st != MSD_OK) {
+        return st;
+    }
+    *state = out;
+    if (info != NULL) {
+        *info = inf;
+    }
+    return MSD_OK;
+}

@@ -1,0 +1,114 @@
+/* loads.c - external loads, joint torques, and the inward pass of composite loads
+ * (equations.md "Loads"). */
+#include "msd_internal.h"
+
+#include <string.h>
+
+msd_status msd_loads_zero(msd_loads *loads)
+{
+    if (loads == NULL) {
+        return MSD_ERR_NULL;
+    }
+    memset(loads, 0, sizeof(*loads));
+    loads->callback = NULL;
+    loads->user = NULL;
+    return MSD_OK;
+}
+
+static msd_status check_body_index(const msd_loads *loads, const msd_model *model, int body)
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (loads == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (body < 0 || body > model->n) {
+        return MSD_ERR_LINK_COUNT;
+    }
+    return MSD_OK;
+}
+
+/* The force's moment about O_k is rho x f (paper: g = tau + rho x f). */
+msd_status msd_loads_add_force(msd_loads *loads, const msd_model *model, int body,
+                               const double point[3], const double force[3])
+{
+    msd_status st = check_body_index(loads, model, body);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (point == NULL || force == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (!v3_finite(point) || !v3_finite(force)) {
+        return MSD_ERR_NONFINITE;
+    }
+    double mo[3];
+    v3_cross(mo, point, force);
+    for (int i = 0; i < 3; ++i) {
+        loads->force[body][i] += force[i];
+        loads->moment[body][i] += mo[i];
+    }
+    return MSD_OK;
+}
+
+msd_status msd_loads_add_couple(msd_loads *loads, const msd_model *model, int body,
+                                const double couple[3])
+{
+    msd_status st = check_body_index(loads, model, body);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (couple == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (!v3_finite(couple)) {
+        return MSD_ERR_NONFINITE;
+    }
+    for (int i = 0; i < 3; ++i) {
+        loads->moment[body][i] += couple[i];
+    }
+    return MSD_OK;
+}
+
+/* Inward pass, k = N..0, with A = A_{k+1}, b = b_{k+1}:
+ *   F_k = f_k + A F_{k+1}
+ *   G_k = g_k + A G_{k+1} + b x (A F_{k+1})
+ * and the joint torques u_k = motor - k (theta - theta0) - c thetadot. A NULL ld means no
+ * external loads and no motors. */
+void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *theta, msd_work *w)
+{
+    for (int k = m->n; k >= 0; --k) {
+        double *F = w->F[k], *G = w->G[k];
+        if (ld != NULL) {
+            v3_copy(F, ld->force[k]);
+            v3_copy(G, ld->moment[k]);
+        } else {
+            v3_zero(F);
+            v3_zero(G);
+        }
+        if (k < m->n) {
+            const msd_mat3 *A = &w->A[k + 1];
+            double AF[3], AG[3];
+            m3_mul_v(AF, A, w->F[k + 1]);
+            m3_mul_v(AG, A, w->G[k + 1]);
+            for (int i = 0; i < 3; ++i) {
+                F[i] = ADD(F[i], AF[i]);
+                G[i] = ADD(G[i], AG[i]);
+            }
+            v3_add_cross(G, m->link[k].b, AF);
+        }
+    }
+    for (int k = 0; k < m->n; ++k) {
+        const msd_link *l = &m->link[k];
+        double u = ld != NULL ? ld->u[k] : 0.0;
+        if (l->spring_k != 0.0) {
+            u = SUB(u, MUL(l->spring_k, SUB(theta[k], l->spring_theta0)));
+        }
+        if (l->damper_c != 0.0) {
+            u = SUB(u, MUL(l->damper_c, w->rates.thetadot[k]));
+        }
+        w->u_joint[k] = u;
+    }
+}

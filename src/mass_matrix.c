@@ -1,0 +1,118 @@
+/* mass_matrix.c - the generalised mass matrix from the composites (paper Eqs. 39, 46-47;
+ * equations.md "Generalised mass matrix") and its in-house Cholesky factorisation. */
+#include "msd_internal.h"
+
+/* Smallest pivot accepted, relative to the diagonal entry it came from: below it the mass
+ * matrix is singular to working precision (rates would lose more than 12 digits). */
+#define PIVOT_REL_TOL 1e-12
+
+/* dof index of joint k (k = 1..N): after v_0 (0..2) and w_0 (3..5) */
+#define JOINT_DOF(k) (5 + (k))
+
+void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
+{
+    const int n = m->n;
+    double(*M)[MSD_MAX_DOF] = w->M;
+    const double M0 = m->mass_composite[0];
+    const double *C0 = w->C[0];
+    w->dof = 6 + n;
+
+    /* base block: M_vv = M_0 1, M_vw = -C_0^, M_wv = C_0^, M_ww = J_0 */
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            M[i][j] = i == j ? M0 : 0.0;
+            M[3 + i][3 + j] = w->J[0].m[i][j];
+        }
+    }
+    const double Cx[3][3] = {{0.0, -C0[2], C0[1]}, {C0[2], 0.0, -C0[0]}, {-C0[1], C0[0], 0.0}};
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            M[3 + i][j] = Cx[i][j];
+            M[j][3 + i] = Cx[i][j];
+        }
+    }
+
+    /* joint columns: f and n are the linear momentum and the angular momentum about the
+     * current origin of bodies m..N per unit rate of joint m, carried inward with 3-vectors */
+    for (int col = 1; col <= n; ++col) {
+        const double *a = m->axis[col];
+        double f[3], h[3], t[3];
+        v3_cross(f, a, w->C[col]);
+        m3_mul_v(h, &w->J[col], a);
+        const double diag = v3_dot(a, h);
+        M[JOINT_DOF(col)][JOINT_DOF(col)] = diag;
+        w->Ja[col - 1] = diag;
+        for (int k = col - 1; k >= 0; --k) {
+            const msd_mat3 *A = &w->A[k + 1];
+            m3_mul_v(t, A, f);
+            v3_copy(f, t);
+            m3_mul_v(t, A, h);
+            v3_copy(h, t);
+            v3_add_cross(h, m->link[k].b, f); /* b_{k+1} x f, with f already rotated */
+            if (k >= 1) {
+                const double e = v3_dot(m->axis[k], h);
+                M[JOINT_DOF(k)][JOINT_DOF(col)] = e;
+                M[JOINT_DOF(col)][JOINT_DOF(k)] = e;
+            }
+        }
+        for (int i = 0; i < 3; ++i) {
+            M[i][JOINT_DOF(col)] = f[i];
+            M[JOINT_DOF(col)][i] = f[i];
+            M[3 + i][JOINT_DOF(col)] = h[i];
+            M[JOINT_DOF(col)][3 + i] = h[i];
+        }
+    }
+}
+
+/* M = L L^T, lower triangle of L; column-oriented (Cholesky-Banachiewicz by rows). */
+msd_status msd_stage_cholesky(msd_work *w)
+{
+    const int dof = w->dof;
+    double(*L)[MSD_MAX_DOF] = w->L;
+    for (int i = 0; i < dof; ++i) {
+        for (int j = 0; j <= i; ++j) {
+            double s = w->M[i][j];
+            for (int k = 0; k < j; ++k) {
+                s = SUB(s, MUL(L[i][k], L[j][k]));
+            }
+            if (i == j) {
+                if (!(s > PIVOT_REL_TOL * w->M[i][i])) {
+                    return MSD_ERR_SINGULAR; /* also catches NaN */
+                }
+                L[i][i] = SQRT(s);
+            } else {
+                L[i][j] = DIV(s, L[j][j]);
+            }
+        }
+    }
+    return MSD_OK;
+}
+
+/* x = (L L^T)^{-1} b: forward then back substitution. x may alias b. */
+void msd_stage_solve(const msd_work *w, const double *b, double *x)
+{
+    const int dof = w->dof;
+    double y[MSD_MAX_DOF];
+    for (int i = 0; i < dof; ++i) {
+        double s = b[i];
+        for (int k = 0; k < i; ++k) {
+            s = SUB(s, MUL(w->L[i][k], y[k]));
+        }
+        y[i] = DIV(s, w->L[i][i]);
+    }
+    for (int i = dof - 1; i >= 0; --i) {
+        double s = y[i];
+        for (int k = i + 1; k < dof; ++k) {
+            s = SUB(s, MUL(w->L[k][i], x[k]));
+        }
+        x[i] = DIV(s, w->L[i][i]);
+    }
+}
+
+msd_status msd_factor_mass_matrix(const msd_model *m, const double *theta, msd_work *w)
+{
+    msd_stage_rotations(m, theta, w);
+    msd_stage_composites(m, w);
+    msd_stage_mass_matrix(m, w);
+    return msd_stage_cholesky(w);
+}

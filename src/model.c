@@ -1,0 +1,236 @@
+/* model.c - model validation and the constants precomputed once per model. */
+#include "msd_internal.h"
+
+#include <string.h>
+
+/* Tolerances of validation. */
+#define QUAT_NORM_TOL 1e-6     /* |1 - |q|| above this is an error, below it q is normalised */
+#define AXIS_MIN_NORM 1e-9     /* shorter axes are treated as zero */
+#define INERTIA_SYM_TOL 1e-9   /* relative asymmetry allowed in an inertia matrix */
+#define TRIANGLE_TOL 1e-9      /* relative slack in I_a + I_b >= I_c (a lamina has equality) */
+
+static int all_finite(const double *x, int count)
+{
+    for (int i = 0; i < count; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Eigenvalues of a symmetric 3x3 matrix, ascending (closed form, trigonometric). */
+static void sym3_eigenvalues(const double S[3][3], double ev[3])
+{
+    const double p1 = S[0][1] * S[0][1] + S[0][2] * S[0][2] + S[1][2] * S[1][2];
+    const double q = (S[0][0] + S[1][1] + S[2][2]) / 3.0;
+    if (p1 == 0.0) {
+        double a = S[0][0], b = S[1][1], c = S[2][2], t;
+        if (a > b) { t = a; a = b; b = t; }
+        if (b > c) { t = b; b = c; c = t; }
+        if (a > b) { t = a; a = b; b = t; }
+        ev[0] = a;
+        ev[1] = b;
+        ev[2] = c;
+        return;
+    }
+    const double d0 = S[0][0] - q, d1 = S[1][1] - q, d2 = S[2][2] - q;
+    const double p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1;
+    const double p = sqrt(p2 / 6.0);
+    /* B = (S - q I) / p; r = det(B) / 2 */
+    const double b00 = d0 / p, b11 = d1 / p, b22 = d2 / p;
+    const double b01 = S[0][1] / p, b02 = S[0][2] / p, b12 = S[1][2] / p;
+    const double det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02) +
+                       b02 * (b01 * b12 - b11 * b02);
+    double r = det / 2.0;
+    r = r < -1.0 ? -1.0 : (r > 1.0 ? 1.0 : r);
+    const double phi = acos(r) / 3.0;
+    const double two_pi_3 = 2.0943951023931954923;
+    ev[2] = q + 2.0 * p * cos(phi);
+    ev[0] = q + 2.0 * p * cos(phi + two_pi_3);
+    ev[1] = 3.0 * q - ev[0] - ev[2];
+}
+
+static msd_status check_body(const msd_body *b)
+{
+    if (!isfinite(b->mass) || !all_finite(b->com, 3) || !all_finite(&b->inertia[0][0], 9)) {
+        return MSD_ERR_NONFINITE;
+    }
+    if (!(b->mass > 0.0)) {
+        return MSD_ERR_MASS;
+    }
+    double scale = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            scale = fmax(scale, fabs(b->inertia[i][j]));
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        for (int j = i + 1; j < 3; ++j) {
+            if (fabs(b->inertia[i][j] - b->inertia[j][i]) > INERTIA_SYM_TOL * scale) {
+                return MSD_ERR_INERTIA;
+            }
+        }
+    }
+    double ev[3];
+    sym3_eigenvalues(b->inertia, ev);
+    if (!(ev[0] > 0.0)) {
+        return MSD_ERR_INERTIA; /* not positive definite */
+    }
+    if (ev[0] + ev[1] < ev[2] * (1.0 - TRIANGLE_TOL)) {
+        return MSD_ERR_INERTIA; /* no mass distribution has these principal moments */
+    }
+    return MSD_OK;
+}
+
+static msd_status check_link(const msd_link *l)
+{
+    msd_status s = check_body(&l->body);
+    if (s != MSD_OK) {
+        return s;
+    }
+    if (!all_finite(l->b, 3) || !all_finite(l->q, 4) || !all_finite(l->axis, 3) ||
+        !isfinite(l->spring_k) || !isfinite(l->spring_theta0) || !isfinite(l->damper_c)) {
+        return MSD_ERR_NONFINITE;
+    }
+    const double qn = sqrt(l->q[0] * l->q[0] + l->q[1] * l->q[1] + l->q[2] * l->q[2] +
+                           l->q[3] * l->q[3]);
+    if (fabs(qn - 1.0) > QUAT_NORM_TOL) {
+        return MSD_ERR_QUATERNION;
+    }
+    const double an = sqrt(l->axis[0] * l->axis[0] + l->axis[1] * l->axis[1] +
+                           l->axis[2] * l->axis[2]);
+    if (!(an > AXIS_MIN_NORM)) {
+        return MSD_ERR_AXIS;
+    }
+    return MSD_OK;
+}
+
+/* Constants of body k: first moment c = m r, second moment about the origin
+ * j = I - m r^ r^ = I + m ((r.r) 1 - r r^T) (parallel axis theorem). */
+static void body_moments(const msd_body *b, double c[3], msd_mat3 *j)
+{
+    const double *r = b->com;
+    const double rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    for (int i = 0; i < 3; ++i) {
+        c[i] = b->mass * r[i];
+        for (int k = 0; k < 3; ++k) {
+            j->m[i][k] = b->inertia[i][k] + b->mass * ((i == k ? rr : 0.0) - r[i] * r[k]);
+        }
+    }
+    /* exact symmetry, whatever the input's last-bit asymmetry */
+    for (int i = 0; i < 3; ++i) {
+        for (int k = i + 1; k < 3; ++k) {
+            const double avg = 0.5 * (j->m[i][k] + j->m[k][i]);
+            j->m[i][k] = avg;
+            j->m[k][i] = avg;
+        }
+    }
+}
+
+/* Which coordinate axis (with sign) a unit axis is exactly, or general. */
+static int classify_axis(const double a[3], double *sign)
+{
+    for (int i = 0; i < 3; ++i) {
+        const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+        if (a[i1] == 0.0 && a[i2] == 0.0) {
+            *sign = a[i] > 0.0 ? 1.0 : -1.0;
+            return MSD_AXIS_X + i;
+        }
+    }
+    *sign = 1.0;
+    return MSD_AXIS_GENERAL;
+}
+
+msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_link *links, int n)
+{
+    if (model == NULL || base == NULL || (n > 0 && links == NULL)) {
+        return MSD_ERR_NULL;
+    }
+    if (n < 0 || n > MSD_MAX_LINKS) {
+        return MSD_ERR_LINK_COUNT;
+    }
+    /* validate everything before writing anything */
+    msd_status s = check_body(base);
+    for (int i = 0; i < n && s == MSD_OK; ++i) {
+        s = check_link(&links[i]);
+    }
+    if (s != MSD_OK) {
+        return s;
+    }
+
+    memset(model, 0, sizeof(*model));
+    model->n = n;
+    model->base = *base;
+    body_moments(base, model->c_body[0], &model->j_body[0]);
+    for (int k = 1; k <= n; ++k) {
+        msd_link *l = &model->link[k - 1];
+        *l = links[k - 1];
+        const double qn = sqrt(l->q[0] * l->q[0] + l->q[1] * l->q[1] + l->q[2] * l->q[2] +
+                               l->q[3] * l->q[3]);
+        const double an = sqrt(l->axis[0] * l->axis[0] + l->axis[1] * l->axis[1] +
+                               l->axis[2] * l->axis[2]);
+        for (int i = 0; i < 4; ++i) {
+            l->q[i] /= qn;
+        }
+        for (int i = 0; i < 3; ++i) {
+            l->axis[i] /= an;
+            model->axis[k][i] = l->axis[i];
+        }
+        msd_quat_to_matrix(l->q, &model->R_fixed[k]);
+        model->axis_kind[k] = classify_axis(l->axis, &model->axis_sign[k]);
+        if (model->axis_kind[k] != MSD_AXIS_GENERAL) {
+            /* make the stored axis exactly the coordinate axis */
+            v3_zero(model->axis[k]);
+            model->axis[k][model->axis_kind[k] - 1] = model->axis_sign[k];
+            v3_copy(l->axis, model->axis[k]);
+        }
+        body_moments(&l->body, model->c_body[k], &model->j_body[k]);
+    }
+    /* composite masses M_k = m_k + M_{k+1}, inward (Eq. 36): constant for fixed-mass systems */
+    double mass = 0.0;
+    for (int k = n; k >= 0; --k) {
+        mass += k == 0 ? base->mass : model->link[k - 1].body.mass;
+        model->mass_composite[k] = mass;
+    }
+    model->magic = MSD_MODEL_MAGIC;
+    return MSD_OK;
+}
+
+double msd_model_mass(const msd_model *model)
+{
+    if (msd_check_model(model) != MSD_OK) {
+        return 0.0;
+    }
+    return model->mass_composite[0];
+}
+
+msd_status msd_check_model(const msd_model *m)
+{
+    if (m == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (m->magic != MSD_MODEL_MAGIC || m->n < 0 || m->n > MSD_MAX_LINKS) {
+        return MSD_ERR_MODEL;
+    }
+    return MSD_OK;
+}
+
+/* A state is usable when it is finite and its attitude quaternion is near unit norm. */
+msd_status msd_check_state(const msd_model *m, const msd_state *s)
+{
+    if (s == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (!isfinite(s->t) || !all_finite(s->P0, 3) || !all_finite(s->H0, 3) ||
+        !all_finite(s->r_inertial, 3) || !all_finite(s->q_base, 4) ||
+        !all_finite(s->Ha, m->n) || !all_finite(s->theta, m->n)) {
+        return MSD_ERR_NONFINITE;
+    }
+    const double *q = s->q_base;
+    const double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (fabs(qn - 1.0) > QUAT_NORM_TOL) {
+        return MSD_ERR_QUATERNION;
+    }
+    return MSD_OK;
+}

@@ -1,0 +1,198 @@
+/* rates.c - from momenta to rates and back: Cholesky rate recovery, the outward velocity
+ * pass and the inward momentum pass (equations.md "Rates from momenta", "Composite momenta"). */
+#include "msd_internal.h"
+
+#include <string.h>
+
+/* Outward pass, k = 1..N:
+ *   w_k = A_k^T w_{k-1} + a_k thetadot_k
+ *   v_k = A_k^T (v_{k-1} + w_{k-1} x b_k) */
+void msd_stage_velocities(const msd_model *m, msd_work *w)
+{
+    v3_copy(w->v[0], w->rates.v_base);
+    v3_copy(w->w[0], w->rates.w_base);
+    for (int k = 1; k <= m->n; ++k) {
+        const msd_mat3 *A = &w->A[k];
+        double t[3];
+        m3t_mul_v(w->w[k], A, w->w[k - 1]);
+        v3_add_scaled(w->w[k], w->rates.thetadot[k - 1], m->axis[k]);
+        v3_copy(t, w->v[k - 1]);
+        v3_add_cross(t, w->w[k - 1], m->link[k - 1].b);
+        m3t_mul_v(w->v[k], A, t);
+    }
+}
+
+/* Inward pass, k = N..0, with A = A_{k+1}, b = b_{k+1}:
+ *   Q_k = w_k x c_k + A Q_{k+1} + M_{k+1} (w_k x b)            (Q_k = P_k - M_k v_k)
+ *   H_k = c_k x v_k + j_k w_k + A H_{k+1} + b x (A P_{k+1}),
+ *   A P_{k+1} = A Q_{k+1} + M_{k+1} (v_k + w_k x b).
+ * Q holds no v at all, so v_k x Q_k (= v_k x P_k) has no cancellation at orbital speed. */
+void msd_stage_momenta(const msd_model *m, msd_work *w)
+{
+    for (int k = m->n; k >= 0; --k) {
+        const double *wk = w->w[k], *vk = w->v[k], *c = m->c_body[k];
+        double *Q = w->Q[k], *H = w->H[k];
+        v3_cross(Q, wk, c);
+        v3_cross(H, c, vk);
+        double jw[3];
+        m3_mul_v(jw, &m->j_body[k], wk);
+        for (int i = 0; i < 3; ++i) {
+            H[i] = ADD(H[i], jw[i]);
+        }
+        if (k < m->n) {
+            const msd_mat3 *A = &w->A[k + 1];
+            const double *b = m->link[k].b;
+            const double Mo = m->mass_composite[k + 1];
+            double AQ[3], AH[3], wb[3], AP[3];
+            m3_mul_v(AQ, A, w->Q[k + 1]);
+            m3_mul_v(AH, A, w->H[k + 1]);
+            v3_cross(wb, wk, b);
+            for (int i = 0; i < 3; ++i) {
+                Q[i] = ADD(ADD(Q[i], AQ[i]), MUL(Mo, wb[i]));
+                AP[i] = ADD(AQ[i], MUL(Mo, ADD(vk[i], wb[i])));
+                H[i] = ADD(H[i], AH[i]);
+            }
+            v3_add_cross(H, b, AP);
+        }
+    }
+}
+
+/* Rates V = M^{-1} p, with M factored in w. */
+static void solve_rates(const msd_model *m, const msd_state *s, msd_work *w)
+{
+    double p[MSD_MAX_DOF], V[MSD_MAX_DOF];
+    v3_copy(&p[0], s->P0);
+    v3_copy(&p[3], s->H0);
+    for (int k = 0; k < m->n; ++k) {
+        p[6 + k] = s->Ha[k];
+    }
+    msd_stage_solve(w, p, V);
+    v3_copy(w->rates.v_base, &V[0]);
+    v3_copy(w->rates.w_base, &V[3]);
+    for (int k = 0; k < m->n; ++k) {
+        w->rates.thetadot[k] = V[6 + k];
+    }
+}
+
+/* Rotations, composites, mass matrix, Cholesky and the rates: the part of an evaluation that
+ * rate recovery and the derivative share (computed once per evaluation). */
+msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w)
+{
+    msd_status st = msd_factor_mass_matrix(m, s->theta, w);
+    if (st != MSD_OK) {
+        return st;
+    }
+    solve_rates(m, s, w);
+    return MSD_OK;
+}
+
+static int rates_finite(const msd_rates *r, int n)
+{
+    if (!v3_finite(r->v_base) || !v3_finite(r->w_base)) {
+        return 0;
+    }
+    for (int k = 0; k < n; ++k) {
+        if (!isfinite(r->thetadot[k])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+msd_status msd_rates_get(const msd_model *model, const msd_state *state, msd_work *work,
+                         msd_rates *rates)
+{
+    msd_work local;
+    msd_status st = msd_check_model(model);
+    if (st == MSD_OK) {
+        st = msd_check_state(model, state);
+    }
+    if (st == MSD_OK && rates == NULL) {
+        st = MSD_ERR_NULL;
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_work *w = work != NULL ? work : &local;
+    st = msd_recover_rates(model, state, w);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (!rates_finite(&w->rates, model->n)) {
+        return MSD_ERR_NONFINITE;
+    }
+    *rates = w->rates;
+    return MSD_OK;
+}
+
+msd_status msd_state_set(const msd_model *model, const double r_inertial[3],
+                         const double q_base[4], const double *theta, const msd_rates *rates,
+                         double t, msd_state *state)
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (r_inertial == NULL || q_base == NULL || state == NULL) {
+        return MSD_ERR_NULL;
+    }
+    msd_state s;
+    memset(&s, 0, sizeof(s));
+    s.t = t;
+    v3_copy(s.r_inertial, r_inertial);
+    for (int i = 0; i < 4; ++i) {
+        s.q_base[i] = q_base[i];
+    }
+    for (int k = 0; k < model->n; ++k) {
+        s.theta[k] = theta != NULL ? theta[k] : 0.0;
+    }
+    st = msd_check_state(model, &s);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (rates != NULL && !rates_finite(rates, model->n)) {
+        return MSD_ERR_NONFINITE;
+    }
+    const double *q = s.q_base;
+    const double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int i = 0; i < 4; ++i) {
+        s.q_base[i] /= qn;
+    }
+
+    /* p = M V, with M checked positive definite so the state can be integrated */
+    msd_work w;
+    st = msd_factor_mass_matrix(model, s.theta, &w);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (rates != NULL) {
+        double V[MSD_MAX_DOF];
+        const int dof = w.dof;
+        v3_copy(&V[0], rates->v_base);
+        v3_copy(&V[3], rates->w_base);
+        for (int k = 0; k < model->n; ++k) {
+            V[6 + k] = rates->thetadot[k];
+        }
+        double p[MSD_MAX_DOF];
+        for (int i = 0; i < dof; ++i) {
+            double acc = 0.0;
+            for (int j = 0; j < dof; ++j) {
+                acc += w.M[i][j] * V[j];
+            }
+            p[i] = acc;
+        }
+        v3_copy(s.P0, &p[0]);
+        v3_copy(s.H0, &p[3]);
+        for (int k = 0; k < model->n; ++k) {
+            s.Ha[k] = p[6 + k];
+        }
+    }
+    for (int i = 0; i < w.dof; ++i) {
+        const double pi = i < 3 ? s.P0[i] : (i < 6 ? s.H0[i - 3] : s.Ha[i - 6]);
+        if (!isfinite(pi)) {
+            return MSD_ERR_NONFINITE;
+        }
+    }
+    *state = s;
+    return MSD_OK;
+}

@@ -1,0 +1,28 @@
+/* status.c - names of the status codes. */
+#include "msd.h"
+
+const char *msd_status_str(msd_status s)
+{
+    switch (s) {
+    case MSD_OK: return "MSD_OK: success";
+    case MSD_ERR_NULL: return "MSD_ERR_NULL: a required pointer is NULL";
+    case MSD_ERR_LINK_COUNT: return "MSD_ERR_LINK_COUNT: link count or body index out of range";
+    case MSD_ERR_MASS: return "MSD_ERR_MASS: a body mass is not positive";
+    case MSD_ERR_INERTIA: return "MSD_ERR_INERTIA: an inertia is not symmetric positive definite or breaks the triangle inequality";
+    case MSD_ERR_AXIS: return "MSD_ERR_AXIS: a joint axis is zero";
+    case MSD_ERR_QUATERNION: return "MSD_ERR_QUATERNION: a quaternion is far from unit norm";
+    case MSD_ERR_NONFINITE: return "MSD_ERR_NONFINITE: NaN or Inf in an input or a result";
+    case MSD_ERR_SINGULAR: return "MSD_ERR_SINGULAR: the mass matrix is not numerically positive definite";
+    case MSD_ERR_DT: return "MSD_ERR_DT: the time step is not finite and positive";
+    case MSD_ERR_OPTION: return "MSD_ERR_OPTION: an integrator option is out of range";
+    case MSD_ERR_MODEL: return "MSD_ERR_MODEL: the model was not built by msd_model_build";
+    case MSD_ERR_CALLBACK: return "MSD_ERR_CALLBACK: the load callback reported failure";
+    case MSD_STATUS_COUNT: break;
+    }
+    return "unknown msd_status";
+}
+
+int msd_capacity(void)
+{
+    return MSD_MAX_LINKS;
+}
