@@ -1,1 +1,44 @@
+# Tests: every tests/test_*.c is one ctest executable linked with the static library and,
+# when present, the independent oracle (tests/oracle/, which shares no code with src/).
+find_package(Threads REQUIRED)
 
+set(MSD_TEST_FLAGS ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/oracle.c)
+  add_library(msd_oracle STATIC oracle/oracle.c)
+  target_include_directories(msd_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/oracle)
+  target_compile_options(msd_oracle PRIVATE ${MSD_TEST_FLAGS})
+  target_link_libraries(msd_oracle PUBLIC m)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/oracle_selfcheck.c)
+    add_executable(oracle_selfcheck oracle/oracle_selfcheck.c)
+    target_link_libraries(oracle_selfcheck PRIVATE msd_oracle)
+    target_compile_options(oracle_selfcheck PRIVATE ${MSD_TEST_FLAGS})
+    add_test(NAME oracle_selfcheck COMMAND oracle_selfcheck)
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regress/gen_four_body.c)
+    # regenerates tests/regress/four_body_ref.csv (not run by ctest)
+    add_executable(gen_four_body regress/gen_four_body.c)
+    target_link_libraries(gen_four_body PRIVATE msd_oracle)
+    target_compile_options(gen_four_body PRIVATE ${MSD_TEST_FLAGS})
+  endif()
+endif()
+
+file(GLOB MSD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${MSD_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${MSD_TEST_FLAGS})
+  target_compile_definitions(${name} PRIVATE
+    MSD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE msd_static Threads::Threads m)
+  if(TARGET msd_oracle)
+    target_link_libraries(${name} PRIVATE msd_oracle)
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+
+# The static library holds no heap calls and no mutable data (nm).
+add_test(NAME library_has_no_heap_and_no_mutable_data
+  COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:msd_static> -DNM=${CMAKE_NM}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_nm.cmake)

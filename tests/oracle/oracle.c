@@ -17,6 +17,8 @@
 #define NY (3 + 4 + ORC_MAX + ORC_MAX_DOF + 1)
 
 typedef double _Complex cplx;
+typedef struct { double e[3][3]; } mat3;
+typedef struct { cplx e[3][3]; } cmat3;
 
 /* ---- real vector and matrix helpers ---- */
 
@@ -45,29 +47,38 @@ static void v_sub(const double a[3], const double b[3], double c[3])
 }
 
 /* y = A x */
-static void m_vec(const double A[3][3], const double x[3], double y[3])
+static void m_vec(const mat3 *A, const double x[3], double y[3])
 {
     double t[3];
-    for (int i = 0; i < 3; i++) t[i] = A[i][0] * x[0] + A[i][1] * x[1] + A[i][2] * x[2];
+    for (int i = 0; i < 3; i++) t[i] = A->e[i][0] * x[0] + A->e[i][1] * x[1] + A->e[i][2] * x[2];
     memcpy(y, t, sizeof t);
 }
 
-/* C = A B */
-static void m_mul(const double A[3][3], const double B[3][3], double C[3][3])
+/* A B */
+static mat3 m_mul(const mat3 *A, const mat3 *B)
 {
-    double t[3][3];
+    mat3 t;
     for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) t[i][j] = A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j];
-    memcpy(C, t, sizeof t);
+        for (int j = 0; j < 3; j++)
+            t.e[i][j] = A->e[i][0] * B->e[0][j] + A->e[i][1] * B->e[1][j] + A->e[i][2] * B->e[2][j];
+    return t;
 }
 
 /* Inertia rotated into another frame: C J C^T. */
-static void m_congruence(const double C[3][3], const double J[3][3], double out[3][3])
+static mat3 m_congruence(const mat3 *C, const mat3 *J)
 {
-    double CJ[3][3];
-    m_mul(C, J, CJ);
+    mat3 CJ = m_mul(C, J), out;
     for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) out[i][j] = CJ[i][0] * C[j][0] + CJ[i][1] * C[j][1] + CJ[i][2] * C[j][2];
+        for (int j = 0; j < 3; j++)
+            out.e[i][j] = CJ.e[i][0] * C->e[j][0] + CJ.e[i][1] * C->e[j][1] + CJ.e[i][2] * C->e[j][2];
+    return out;
+}
+
+static mat3 m_from(const double A[3][3])
+{
+    mat3 t;
+    memcpy(t.e, A, sizeof t.e);
+    return t;
 }
 
 static void unit_axis(const double a[3], double u[3])
@@ -76,19 +87,28 @@ static void unit_axis(const double a[3], double u[3])
     for (int i = 0; i < 3; i++) u[i] = a[i] / s;
 }
 
-void orc_quat_to_matrix(const double q[4], double R[3][3])
+/* Rotation of the normalised quaternion (w, x, y, z), Hamilton convention. */
+static mat3 quat_mat(const double q[4])
 {
     double s = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     double w = q[0] / s, x = q[1] / s, y = q[2] / s, z = q[3] / s;
-    R[0][0] = 1.0 - 2.0 * (y * y + z * z);
-    R[0][1] = 2.0 * (x * y - w * z);
-    R[0][2] = 2.0 * (x * z + w * y);
-    R[1][0] = 2.0 * (x * y + w * z);
-    R[1][1] = 1.0 - 2.0 * (x * x + z * z);
-    R[1][2] = 2.0 * (y * z - w * x);
-    R[2][0] = 2.0 * (x * z - w * y);
-    R[2][1] = 2.0 * (y * z + w * x);
-    R[2][2] = 1.0 - 2.0 * (x * x + y * y);
+    mat3 R;
+    R.e[0][0] = 1.0 - 2.0 * (y * y + z * z);
+    R.e[0][1] = 2.0 * (x * y - w * z);
+    R.e[0][2] = 2.0 * (x * z + w * y);
+    R.e[1][0] = 2.0 * (x * y + w * z);
+    R.e[1][1] = 1.0 - 2.0 * (x * x + z * z);
+    R.e[1][2] = 2.0 * (y * z - w * x);
+    R.e[2][0] = 2.0 * (x * z - w * y);
+    R.e[2][1] = 2.0 * (y * z + w * x);
+    R.e[2][2] = 1.0 - 2.0 * (x * x + y * y);
+    return R;
+}
+
+void orc_quat_to_matrix(const double q[4], double R[3][3])
+{
+    mat3 t = quat_mat(q);
+    memcpy(R, t.e, sizeof t.e);
 }
 
 int orc_dof(const orc_model *model)
@@ -99,9 +119,11 @@ int orc_dof(const orc_model *model)
 /* ---- complex kinematics and mass matrix (real use: zero imaginary parts) ---- */
 
 /* Rodrigues: Rot(a, th) = cos th 1 + sin th [a x] + (1 - cos th) a a^T, a unit. */
-static void c_rodrigues(const double a[3], cplx th, cplx R[3][3])
+static cmat3 c_rodrigues(const double a[3], cplx th)
 {
     cplx c = ccos(th), s = csin(th), v = 1.0 - c;
+    cmat3 t;
+    cplx(*R)[3] = t.e;
     R[0][0] = c + v * a[0] * a[0];
     R[0][1] = v * a[0] * a[1] - s * a[2];
     R[0][2] = v * a[0] * a[2] + s * a[1];
@@ -111,14 +133,16 @@ static void c_rodrigues(const double a[3], cplx th, cplx R[3][3])
     R[2][0] = v * a[2] * a[0] - s * a[1];
     R[2][1] = v * a[2] * a[1] + s * a[0];
     R[2][2] = c + v * a[2] * a[2];
+    return t;
 }
 
-static void c_mul(const cplx A[3][3], const cplx B[3][3], cplx C[3][3])
+static cmat3 c_mul(const cmat3 *A, const cmat3 *B)
 {
-    cplx t[3][3];
+    cmat3 t;
     for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) t[i][j] = A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j];
-    memcpy(C, t, sizeof t);
+        for (int j = 0; j < 3; j++)
+            t.e[i][j] = A->e[i][0] * B->e[0][j] + A->e[i][1] * B->e[1][j] + A->e[i][2] * B->e[2][j];
+    return t;
 }
 
 static void c_cross(const cplx a[3], const cplx b[3], cplx c[3])
@@ -133,7 +157,7 @@ static void c_cross(const cplx a[3], const cplx b[3], cplx c[3])
 /* Base-frame kinematics: C[k] base <- k, p[k] = O_k from O_0, c[k] = centre of mass from
  * O_0, n[k] = joint axis k in base components. */
 typedef struct {
-    cplx C[NB][3][3];
+    cmat3 C[NB];
     cplx p[NB][3];
     cplx c[NB][3];
     cplx n[NB][3];
@@ -142,27 +166,27 @@ typedef struct {
 static void c_kinematics(const orc_model *m, const cplx *theta, ckin *K)
 {
     memset(K, 0, sizeof *K);
-    for (int i = 0; i < 3; i++) K->C[0][i][i] = 1.0;
+    for (int i = 0; i < 3; i++) K->C[0].e[i][i] = 1.0;
     for (int k = 0; k <= m->n; k++) {
         if (k > 0) {
-            double Rq[3][3], a[3];
-            cplx Rc[3][3], Rot[3][3], A[3][3];
-            orc_quat_to_matrix(m->q[k], Rq);
+            mat3 Rq = quat_mat(m->q[k]);
+            double a[3];
+            cmat3 Rc, Rot, A;
             unit_axis(m->axis[k], a);
             for (int i = 0; i < 3; i++)
-                for (int j = 0; j < 3; j++) Rc[i][j] = Rq[i][j];
-            c_rodrigues(a, theta[k - 1], Rot);
-            c_mul(Rc, Rot, A);
-            c_mul(K->C[k - 1], A, K->C[k]);
+                for (int j = 0; j < 3; j++) Rc.e[i][j] = Rq.e[i][j];
+            Rot = c_rodrigues(a, theta[k - 1]);
+            A = c_mul(&Rc, &Rot);
+            K->C[k] = c_mul(&K->C[k - 1], &A);
             for (int i = 0; i < 3; i++) {
                 K->p[k][i] = K->p[k - 1][i];
-                for (int j = 0; j < 3; j++) K->p[k][i] += K->C[k - 1][i][j] * m->b[k][j];
-                K->n[k][i] = K->C[k][i][0] * a[0] + K->C[k][i][1] * a[1] + K->C[k][i][2] * a[2];
+                for (int j = 0; j < 3; j++) K->p[k][i] += K->C[k - 1].e[i][j] * m->b[k][j];
+                K->n[k][i] = K->C[k].e[i][0] * a[0] + K->C[k].e[i][1] * a[1] + K->C[k].e[i][2] * a[2];
             }
         }
         for (int i = 0; i < 3; i++) {
             K->c[k][i] = K->p[k][i];
-            for (int j = 0; j < 3; j++) K->c[k][i] += K->C[k][i][j] * m->com[k][j];
+            for (int j = 0; j < 3; j++) K->c[k][i] += K->C[k].e[i][j] * m->com[k][j];
         }
     }
 }
@@ -207,7 +231,7 @@ static void c_mass_matrix(const orc_model *m, const cplx *theta, cplx *M)
         c_jacobian(m, &K, k, Jv, Jw);
         for (int r = 0; r < 3; r++)
             for (int j = 0; j < dof; j++)
-                G[r][j] = K.C[k][0][r] * Jw[0][j] + K.C[k][1][r] * Jw[1][j] + K.C[k][2][r] * Jw[2][j];
+                G[r][j] = K.C[k].e[0][r] * Jw[0][j] + K.C[k].e[1][r] * Jw[1][j] + K.C[k].e[2][r] * Jw[2][j];
         for (int r = 0; r < 3; r++)
             for (int j = 0; j < dof; j++)
                 IG[r][j] = m->inertia[k][r][0] * G[0][j] + m->inertia[k][r][1] * G[1][j] +
@@ -224,7 +248,7 @@ static void c_mass_matrix(const orc_model *m, const cplx *theta, cplx *M)
 void orc_mass_matrix(const orc_model *model, const double *theta, double *M)
 {
     int dof = orc_dof(model);
-    cplx th[ORC_MAX], Mc[ORC_MAX_DOF * ORC_MAX_DOF];
+    cplx th[ORC_MAX] = {0.0}, Mc[ORC_MAX_DOF * ORC_MAX_DOF];
     for (int k = 0; k < model->n; k++) th[k] = theta[k];
     c_mass_matrix(model, th, Mc);
     for (int i = 0; i < dof * dof; i++) M[i] = creal(Mc[i]);
@@ -236,7 +260,7 @@ void orc_mass_matrix_rate(const orc_model *model, const double *theta, const dou
 {
     const double h = 1e-20;
     int dof = orc_dof(model);
-    cplx th[ORC_MAX], Mc[ORC_MAX_DOF * ORC_MAX_DOF];
+    cplx th[ORC_MAX] = {0.0}, Mc[ORC_MAX_DOF * ORC_MAX_DOF];
     for (int k = 0; k < model->n; k++) th[k] = theta[k] + h * thetadot[k] * _Complex_I;
     c_mass_matrix(model, th, Mc);
     for (int i = 0; i < dof * dof; i++) Mdot[i] = cimag(Mc[i]) / h;
@@ -245,36 +269,37 @@ void orc_mass_matrix_rate(const orc_model *model, const double *theta, const dou
 /* ---- real kinematics (same definitions as ckin, plus inertias in base components) ---- */
 
 typedef struct {
-    double C[NB][3][3];
+    mat3 C[NB];
     double p[NB][3];
     double s[NB][3];   /* C_k r_k: centre of mass from O_k */
     double c[NB][3];
     double n[NB][3];
-    double Ib[NB][3][3];
+    mat3 Ib[NB];
 } kin;
 
 static void kinematics(const orc_model *m, const double *theta, kin *K)
 {
     memset(K, 0, sizeof *K);
-    for (int i = 0; i < 3; i++) K->C[0][i][i] = 1.0;
+    for (int i = 0; i < 3; i++) K->C[0].e[i][i] = 1.0;
     for (int k = 0; k <= m->n; k++) {
+        mat3 Jk = m_from(m->inertia[k]);
         if (k > 0) {
-            double Rq[3][3], a[3], Rot[3][3], A[3][3], d[3];
-            cplx Rc[3][3];
-            orc_quat_to_matrix(m->q[k], Rq);
+            mat3 Rq = quat_mat(m->q[k]), Rot, A;
+            double a[3], d[3];
+            cmat3 Rc;
             unit_axis(m->axis[k], a);
-            c_rodrigues(a, theta[k - 1], Rc);
+            Rc = c_rodrigues(a, theta[k - 1]);
             for (int i = 0; i < 3; i++)
-                for (int j = 0; j < 3; j++) Rot[i][j] = creal(Rc[i][j]);
-            m_mul(Rq, Rot, A);
-            m_mul(K->C[k - 1], A, K->C[k]);
-            m_vec(K->C[k - 1], m->b[k], d);
+                for (int j = 0; j < 3; j++) Rot.e[i][j] = creal(Rc.e[i][j]);
+            A = m_mul(&Rq, &Rot);
+            K->C[k] = m_mul(&K->C[k - 1], &A);
+            m_vec(&K->C[k - 1], m->b[k], d);
             v_add(K->p[k - 1], d, K->p[k]);
-            m_vec(K->C[k], a, K->n[k]);
+            m_vec(&K->C[k], a, K->n[k]);
         }
-        m_vec(K->C[k], m->com[k], K->s[k]);
+        m_vec(&K->C[k], m->com[k], K->s[k]);
         v_add(K->p[k], K->s[k], K->c[k]);
-        m_congruence(K->C[k], m->inertia[k], K->Ib[k]);
+        K->Ib[k] = m_congruence(&K->C[k], &Jk);
     }
 }
 
@@ -323,24 +348,29 @@ void orc_body_velocities(const orc_model *model, const double *theta, const doub
 void orc_forward_kinematics(const orc_model *model, const double R0[3], const double q0[4],
                             const double *theta, double pos[][3], double rot[][3][3])
 {
-    double Rb[3][3];
+    mat3 Rb = quat_mat(q0);
     kin K;
-    orc_quat_to_matrix(q0, Rb);
     kinematics(model, theta, &K);
     for (int k = 0; k <= model->n; k++) {
         double x[3];
-        m_vec(Rb, K.p[k], x);
+        mat3 Ck = m_mul(&Rb, &K.C[k]);
+        m_vec(&Rb, K.p[k], x);
         v_add(R0, x, pos[k]);
-        m_mul(Rb, K.C[k], rot[k]);
+        memcpy(rot[k], Ck.e, sizeof Ck.e);
     }
 }
 
 /* Transpose-Jacobian projection of per-body wrenches (force F_k through the centre of mass,
  * moment T_k; base components) onto the generalised speeds:
  * Q_v0 = sum F_k, Q_w0 = sum (c_k x F_k + T_k), Q_j = n_j . sum_{k>=j} ((c_k - p_j) x F_k + T_k). */
-static void project(const orc_model *m, const kin *K, const double F[][3], const double T[][3],
-                    double *Q)
+typedef struct {
+    double F[NB][3];
+    double T[NB][3];
+} wrenches;
+
+static void project(const orc_model *m, const kin *K, const wrenches *X, double *Q)
 {
+    const double(*F)[3] = X->F, (*T)[3] = X->T;
     for (int i = 0; i < 6 + m->n; i++) Q[i] = 0.0;
     for (int k = 0; k <= m->n; k++) {
         double mo[3];
@@ -366,21 +396,22 @@ static void project(const orc_model *m, const kin *K, const double F[][3], const
  * joint torques act only on their own generalised speed (equal and opposite on k-1, k). */
 static void applied_force(const orc_model *m, const kin *K, const orc_loads *L, double *Q)
 {
-    double F[NB][3], T[NB][3];
+    wrenches X = {{{0.0}}, {{0.0}}};
+    double(*F)[3] = X.F, (*T)[3] = X.T;
     if (!L) {
         for (int i = 0; i < 6 + m->n; i++) Q[i] = 0.0;
         return;
     }
     for (int k = 0; k <= m->n; k++) {
         double x[3], arm[3], mo[3];
-        m_vec(K->C[k], L->f[k], F[k]);
-        m_vec(K->C[k], L->tau[k], T[k]);
-        m_vec(K->C[k], L->rho[k], x);
+        m_vec(&K->C[k], L->f[k], F[k]);
+        m_vec(&K->C[k], L->tau[k], T[k]);
+        m_vec(&K->C[k], L->rho[k], x);
         v_sub(x, K->s[k], arm);
         v_cross(arm, F[k], mo);
         v_add(T[k], mo, T[k]);
     }
-    project(m, K, F, T, Q);
+    project(m, K, &X, Q);
     for (int k = 1; k <= m->n; k++) Q[5 + k] += L->u[k];
 }
 
@@ -399,7 +430,9 @@ void orc_generalized_force(const orc_model *model, const double *theta, const or
  * a_cm = a(O_k) + alpha_k x s_k + w_k x (w_k x s_k). */
 static void bias_force(const orc_model *m, const kin *K, const vel *W, double *b)
 {
-    double al[NB][3], ao[NB][3], F[NB][3], T[NB][3];
+    double al[NB][3], ao[NB][3];
+    wrenches X = {{{0.0}}, {{0.0}}};
+    double(*F)[3] = X.F, (*T)[3] = X.T;
     v_cross(W->w[0], W->vo[0], ao[0]);
     for (int i = 0; i < 3; i++) al[0][i] = 0.0;
     for (int k = 1; k <= m->n; k++) {
@@ -418,12 +451,12 @@ static void bias_force(const orc_model *m, const kin *K, const vel *W, double *b
         v_cross(W->w[k], K->s[k], t2);
         v_cross(W->w[k], t2, t2);
         for (int i = 0; i < 3; i++) F[k][i] = m->mass[k] * (ao[k][i] + t1[i] + t2[i]);
-        m_vec(K->Ib[k], W->w[k], Iw);
-        m_vec(K->Ib[k], al[k], Ia);
+        m_vec(&K->Ib[k], W->w[k], Iw);
+        m_vec(&K->Ib[k], al[k], Ia);
         v_cross(W->w[k], Iw, gyro);
         v_add(Ia, gyro, T[k]);
     }
-    project(m, K, F, T, b);
+    project(m, K, &X, b);
 }
 
 /* Cholesky solve of M x = r in place (M destroyed); 1 if not positive definite. */
@@ -520,15 +553,15 @@ static void fd_joint_partials(const orc_model *m, const double *theta, const kin
         for (int k = 0; k <= m->n; k++)
             for (int i = 0; i < 3; i++) {
                 dv[k][i] += wt[s] * K.c[k][i] / (12.0 * h);
-                for (int l = 0; l < 3; l++) dC[k][i][l] += wt[s] * K.C[k][i][l] / (12.0 * h);
+                for (int l = 0; l < 3; l++) dC[k][i][l] += wt[s] * K.C[k].e[i][l] / (12.0 * h);
             }
     }
     for (int k = 0; k <= m->n; k++) {
         double Wm[3][3];
         for (int i = 0; i < 3; i++)
             for (int l = 0; l < 3; l++)
-                Wm[i][l] = dC[k][i][0] * K0->C[k][l][0] + dC[k][i][1] * K0->C[k][l][1] +
-                           dC[k][i][2] * K0->C[k][l][2];
+                Wm[i][l] = dC[k][i][0] * K0->C[k].e[l][0] + dC[k][i][1] * K0->C[k].e[l][1] +
+                           dC[k][i][2] * K0->C[k].e[l][2];
         dw[k][0] = 0.5 * (Wm[2][1] - Wm[1][2]);
         dw[k][1] = 0.5 * (Wm[0][2] - Wm[2][0]);
         dw[k][2] = 0.5 * (Wm[1][0] - Wm[0][1]);
@@ -568,7 +601,7 @@ void orc_mass_matrix_fd(const orc_model *model, const double *theta, double *M)
                 double s = 0.0;
                 for (int r = 0; r < 3; r++) {
                     s += model->mass[k] * Jv[k][r][i] * Jv[k][r][j];
-                    for (int l = 0; l < 3; l++) s += Jw[k][r][i] * K.Ib[k][r][l] * Jw[k][l][j];
+                    for (int l = 0; l < 3; l++) s += Jw[k][r][i] * K.Ib[k].e[r][l] * Jw[k][l][j];
                 }
                 M[i * dof + j] += s;
             }
@@ -586,7 +619,7 @@ static void angular_momentum(const orc_model *m, const kin *K, const vel *W, int
         v_sub(K->c[k], o, d);
         for (int i = 0; i < 3; i++) mv[i] = m->mass[k] * W->vc[k][i];
         v_cross(d, mv, t);
-        m_vec(K->Ib[k], W->w[k], Iw);
+        m_vec(&K->Ib[k], W->w[k], Iw);
         for (int i = 0; i < 3; i++) H[i] += t[i] + Iw[i];
     }
 }
@@ -618,7 +651,7 @@ double orc_kinetic_energy(const orc_model *model, const double *theta, const dou
     velocities(model, &K, V, &W);
     for (int k = 0; k <= model->n; k++) {
         double Iw[3];
-        m_vec(K.Ib[k], W.w[k], Iw);
+        m_vec(&K.Ib[k], W.w[k], Iw);
         T += 0.5 * model->mass[k] * v_dot(W.vc[k], W.vc[k]) + 0.5 * v_dot(W.w[k], Iw);
     }
     return T;
@@ -629,21 +662,20 @@ void orc_inertial_momentum(const orc_model *model, const double R0[3], const dou
                            const double *theta, const double *V, double P_inertial[3],
                            double H_inertial[3])
 {
-    double Rb[3][3];
+    mat3 Rb = quat_mat(q0);
     kin K;
     vel W;
-    orc_quat_to_matrix(q0, Rb);
     kinematics(model, theta, &K);
     velocities(model, &K, V, &W);
     for (int i = 0; i < 3; i++) P_inertial[i] = H_inertial[i] = 0.0;
     for (int k = 0; k <= model->n; k++) {
-        double x[3], v[3], w[3], Ib[3][3], Iw[3], mv[3], t[3];
-        m_vec(Rb, K.c[k], x);
+        double x[3], v[3], w[3], Iw[3], mv[3], t[3];
+        mat3 Ib = m_congruence(&Rb, &K.Ib[k]);
+        m_vec(&Rb, K.c[k], x);
         v_add(R0, x, x);
-        m_vec(Rb, W.vc[k], v);
-        m_vec(Rb, W.w[k], w);
-        m_congruence(Rb, K.Ib[k], Ib);
-        m_vec(Ib, w, Iw);
+        m_vec(&Rb, W.vc[k], v);
+        m_vec(&Rb, W.w[k], w);
+        m_vec(&Ib, w, Iw);
         for (int i = 0; i < 3; i++) mv[i] = model->mass[k] * v[i];
         v_cross(x, mv, t);
         for (int i = 0; i < 3; i++) {
@@ -696,7 +728,8 @@ static int ode_rhs(const ode *o, double t, const double *y, double *dy)
     const orc_model *m = o->m;
     int n = m->n, dof = 6 + n;
     const double *q = y + 3, *th = y + 7, *V = y + 7 + n;
-    double Rb[3][3], Q[ORC_MAX_DOF];
+    double Q[ORC_MAX_DOF];
+    mat3 Rb = quat_mat(q);
     orc_loads L;
     if (o->loads)
         L = *o->loads;
@@ -707,8 +740,7 @@ static int ode_rhs(const ode *o, double t, const double *y, double *dy)
         o->torque(t, th, V + 6, u, o->user);
         for (int k = 1; k <= n; k++) L.u[k] += u[k - 1];
     }
-    orc_quat_to_matrix(q, Rb);
-    m_vec(Rb, V, dy);
+    m_vec(&Rb, V, dy);
     dy[3] = 0.5 * (-q[1] * V[3] - q[2] * V[4] - q[3] * V[5]);
     dy[4] = 0.5 * (q[0] * V[3] + q[2] * V[5] - q[3] * V[4]);
     dy[5] = 0.5 * (q[0] * V[4] + q[3] * V[3] - q[1] * V[5]);
