@@ -64,48 +64,81 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
     }
 }
 
-/* M = L L^T, lower triangle of L; column-oriented (Cholesky-Banachiewicz by rows). */
+/* M = L L^T, lower triangle of L, by columns (Cholesky-Crout).
+ * Why by columns: every entry of column j depends only on columns < j, so the entries of one
+ * column are independent and the dependency chain through the divisions and square roots is
+ * O(dof) long, not O(dof^2) as in the row-by-row (Banachiewicz) order.
+ * Why reciprocals: each column needs one division, not one per entry (w->L_inv_diag keeps
+ * 1 / L_jj for the solve as well).
+ * Base block (M_vv = M_0 1): the first three columns are known in closed form,
+ * L_jj = sqrt(M_0) and L_ij = M_ij / sqrt(M_0), with L_ij = 0 for i, j < 3, i != j. */
 msd_status msd_stage_cholesky(msd_work *w)
 {
     const int dof = w->dof;
     double(*L)[MSD_MAX_DOF] = w->L;
-    for (int i = 0; i < dof; ++i) {
-        for (int j = 0; j <= i; ++j) {
-            double s = w->M[i][j];
+    const double(*M)[MSD_MAX_DOF] = (const double(*)[MSD_MAX_DOF])w->M;
+    double *inv = w->L_inv_diag;
+    const double M0 = M[0][0];
+    if (!(M0 > 0.0)) {
+        return MSD_ERR_SINGULAR; /* also catches NaN */
+    }
+    const double s0 = SQRT(M0), inv0 = DIV(1.0, s0);
+    for (int j = 0; j < 3; ++j) {
+        for (int i = 0; i < 3; ++i) {
+            L[i][j] = i == j ? s0 : 0.0;
+        }
+        inv[j] = inv0;
+        for (int i = 3; i < dof; ++i) {
+            L[i][j] = MUL(M[i][j], inv0);
+        }
+    }
+    for (int j = 3; j < dof; ++j) {
+        double d = M[j][j];
+        for (int k = 0; k < j; ++k) {
+            d = SUB(d, MUL(L[j][k], L[j][k]));
+        }
+        if (!(d > PIVOT_REL_TOL * M[j][j])) {
+            return MSD_ERR_SINGULAR; /* also catches NaN */
+        }
+        L[j][j] = SQRT(d);
+        inv[j] = DIV(1.0, L[j][j]);
+        for (int i = j + 1; i < dof; ++i) {
+            double e = M[i][j];
             for (int k = 0; k < j; ++k) {
-                s = SUB(s, MUL(L[i][k], L[j][k]));
+                e = SUB(e, MUL(L[i][k], L[j][k]));
             }
-            if (i == j) {
-                if (!(s > PIVOT_REL_TOL * w->M[i][i])) {
-                    return MSD_ERR_SINGULAR; /* also catches NaN */
-                }
-                L[i][i] = SQRT(s);
-            } else {
-                L[i][j] = DIV(s, L[j][j]);
-            }
+            L[i][j] = MUL(e, inv[j]);
         }
     }
     return MSD_OK;
 }
 
-/* x = (L L^T)^{-1} b: forward then back substitution. x may alias b. */
+/* x = (L L^T)^{-1} b: forward substitution L y = b, then back substitution L^T x = y, both in
+ * the column (axpy) order so that the updates after each solved entry are independent. The
+ * first three columns of L are diagonal within the base block (see above): their forward
+ * updates start at row 3. x may alias b. */
 void msd_stage_solve(const msd_work *w, const double *b, double *x)
 {
     const int dof = w->dof;
+    const double *inv = w->L_inv_diag;
     double y[MSD_MAX_DOF];
     for (int i = 0; i < dof; ++i) {
-        double s = b[i];
-        for (int k = 0; k < i; ++k) {
-            s = SUB(s, MUL(w->L[i][k], y[k]));
-        }
-        y[i] = DIV(s, w->L[i][i]);
+        y[i] = b[i];
     }
-    for (int i = dof - 1; i >= 0; --i) {
-        double s = y[i];
-        for (int k = i + 1; k < dof; ++k) {
-            s = SUB(s, MUL(w->L[k][i], x[k]));
+    for (int k = 0; k < dof; ++k) {
+        y[k] = MUL(y[k], inv[k]);
+        for (int i = k < 3 ? 3 : k + 1; i < dof; ++i) {
+            y[i] = SUB(y[i], MUL(w->L[i][k], y[k]));
         }
-        x[i] = DIV(s, w->L[i][i]);
+    }
+    for (int k = dof - 1; k >= 0; --k) {
+        y[k] = MUL(y[k], inv[k]);
+        for (int i = (k < 3 ? k : 0); i < k; ++i) {
+            y[i] = SUB(y[i], MUL(w->L[k][i], y[k]));
+        }
+    }
+    for (int i = 0; i < dof; ++i) {
+        x[i] = y[i];
     }
 }
 

@@ -24,65 +24,68 @@
 #define FOUR_BODY_T_END 1000.0
 #define FOUR_BODY_T_SAMPLE 10.0
 
-/* Base: box-like body, 2.0 x 1.6 x 1.2 m about O_0, centre of mass slightly off O_0. */
-static const double four_body_base_mass = 500.0;
-static const double four_body_base_com[3] = {0.05, -0.03, 0.02};
-static const double four_body_base_inertia[3][3] = {
-    {400.0, -12.0, 8.0},
-    {-12.0, 350.0, -5.0},
-    {8.0, -5.0, 300.0},
+/* All data in one constant, so that every user references it (through four_body_servo) and
+ * no compiler flags an unused part. */
+struct four_body_data {
+    double base_mass;              /* kg */
+    double base_com[3];            /* m, base frame, from O_0 */
+    double base_inertia[3][3];     /* kg m^2, about the centre of mass, base frame */
+    double link_mass[3];           /* kg */
+    double link_com[3][3];         /* m, link frame, from O_k */
+    double link_inertia[3][3][3];  /* kg m^2, about the centre of mass, link frame */
+    double link_b[3][3];           /* O_k from O_{k-1}, frame k-1, m */
+    double link_q[3][4];           /* parent <- link at theta 0, (w, x, y, z) */
+    double link_axis[3][3];        /* joint axis, link frame, unit */
+    double R0[3];                  /* initial inertial position of O_0, m */
+    double q0[4];                  /* initial attitude, inertial <- base */
+    double theta0[3];              /* initial joint angles, rad */
+    double v0[3];                  /* initial velocity of O_0, base frame, m/s */
+    double w0[3];                  /* initial base angular velocity, base frame, rad/s */
+    double thetadot0[3];           /* initial joint rates, rad/s */
+    double kp[3];                  /* servo stiffness, N m/rad */
+    double kd[3];                  /* servo damping, N m s/rad */
+    double amp[3];                 /* servo target amplitude, rad */
+    double omega[3];               /* servo target frequency, rad/s */
 };
 
-/* Links: slender bodies along their own x axis. */
-static const double four_body_link_mass[3] = {20.0, 15.0, 10.0};
-static const double four_body_link_com[3][3] = {
-    {1.0, 0.02, -0.01},
-    {1.0, -0.015, 0.02},
-    {0.9, 0.01, 0.01},
+static const struct four_body_data four_body = {
+    /* Base: box-like body, 2.0 x 1.6 x 1.2 m about O_0, centre of mass slightly off O_0. */
+    .base_mass = 500.0,
+    .base_com = {0.05, -0.03, 0.02},
+    .base_inertia = {{400.0, -12.0, 8.0}, {-12.0, 350.0, -5.0}, {8.0, -5.0, 300.0}},
+    /* Links: slender bodies along their own x axis. */
+    .link_mass = {20.0, 15.0, 10.0},
+    .link_com = {{1.0, 0.02, -0.01}, {1.0, -0.015, 0.02}, {0.9, 0.01, 0.01}},
+    .link_inertia = {{{0.25, 0.03, -0.02}, {0.03, 6.8, 0.04}, {-0.02, 0.04, 6.75}},
+                     {{0.2, -0.02, 0.01}, {-0.02, 5.1, 0.03}, {0.01, 0.03, 5.05}},
+                     {{0.12, 0.01, 0.0}, {0.01, 2.8, -0.02}, {0.0, -0.02, 2.75}}},
+    /* Joint 1 at the base corner (1.0, 0.8, 0.6); joints 2 and 3 at the far ends of links 1, 2. */
+    .link_b = {{1.0, 0.8, 0.6}, {2.0, 0.0, 0.0}, {2.0, 0.0, 0.0}},
+    /* 73.74 deg about y; 32.52 deg about x; 120 deg about (1,1,1). */
+    .link_q = {{0.8, 0.0, 0.6, 0.0}, {0.96, 0.28, 0.0, 0.0}, {0.5, 0.5, 0.5, 0.5}},
+    .link_axis = {{0.0, 0.0, 1.0}, {0.0, 1.0, 0.0}, {0.48, -0.6, 0.64}},
+    /* Initial state at t = 0. */
+    .R0 = {0.0, 0.0, 0.0},
+    .q0 = {0.9, 0.3, -0.3, 0.1},
+    .theta0 = {0.3, -0.5, 0.8},
+    .v0 = {0.01, -0.005, 0.008},
+    .w0 = {0.01, -0.008, 0.012},
+    .thetadot0 = {0.02, -0.015, 0.018},
+    /* Servo law u_k = -Kp_k (theta_k - A_k sin(omega_k t)) - Kd_k thetadot_k: damping ratios
+     * about 0.9..1.0 on the effective joint inertias at t = 0; torques stay below 5 N m. */
+    .kp = {10.0, 8.0, 5.0},
+    .kd = {60.0, 35.0, 10.0},
+    .amp = {0.4, -0.3, 0.5},
+    .omega = {0.05, 0.1, 0.2},
 };
-static const double four_body_link_inertia[3][3][3] = {
-    {{0.25, 0.03, -0.02}, {0.03, 6.8, 0.04}, {-0.02, 0.04, 6.75}},
-    {{0.2, -0.02, 0.01}, {-0.02, 5.1, 0.03}, {0.01, 0.03, 5.05}},
-    {{0.12, 0.01, 0.0}, {0.01, 2.8, -0.02}, {0.0, -0.02, 2.75}},
-};
-/* Joint 1 at the base corner (1.0, 0.8, 0.6); joints 2 and 3 at the far ends of links 1, 2. */
-static const double four_body_link_b[3][3] = {
-    {1.0, 0.8, 0.6},
-    {2.0, 0.0, 0.0},
-    {2.0, 0.0, 0.0},
-};
-static const double four_body_link_q[3][4] = {
-    {0.8, 0.0, 0.6, 0.0},   /* 73.74 deg about y */
-    {0.96, 0.28, 0.0, 0.0}, /* 32.52 deg about x */
-    {0.5, 0.5, 0.5, 0.5},   /* 120 deg about (1,1,1) */
-};
-static const double four_body_link_axis[3][3] = {
-    {0.0, 0.0, 1.0},
-    {0.0, 1.0, 0.0},
-    {0.48, -0.6, 0.64},
-};
-
-/* Initial state at t = 0. */
-static const double four_body_R0[3] = {0.0, 0.0, 0.0};
-static const double four_body_q0[4] = {0.9, 0.3, -0.3, 0.1};
-static const double four_body_theta0[3] = {0.3, -0.5, 0.8};
-static const double four_body_v0[3] = {0.01, -0.005, 0.008};
-static const double four_body_w0[3] = {0.01, -0.008, 0.012};
-static const double four_body_thetadot0[3] = {0.02, -0.015, 0.018};
-
-/* Servo law u_k = -Kp_k (theta_k - A_k sin(omega_k t)) - Kd_k thetadot_k, N m. */
-static const double four_body_kp[3] = {10.0, 8.0, 5.0};        /* N m/rad */
-static const double four_body_kd[3] = {60.0, 35.0, 10.0};      /* N m s/rad */
-static const double four_body_amp[3] = {0.4, -0.3, 0.5};       /* rad */
-static const double four_body_omega[3] = {0.05, 0.1, 0.2};     /* rad/s */
 
 /* Joint torques of the servo at time t (sets u, 3 entries). */
 static inline void four_body_servo(double t, const double theta[3], const double thetadot[3],
                                    double u[3])
 {
     for (int k = 0; k < FOUR_BODY_LINKS; k++)
-        u[k] = -four_body_kp[k] * (theta[k] - four_body_amp[k] * sin(four_body_omega[k] * t)) -
-               four_body_kd[k] * thetadot[k];
+        u[k] = -four_body.kp[k] * (theta[k] - four_body.amp[k] * sin(four_body.omega[k] * t)) -
+               four_body.kd[k] * thetadot[k];
 }
 
 #endif /* FOUR_BODY_CASE_H */

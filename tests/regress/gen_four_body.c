@@ -2,16 +2,20 @@
  * gen_four_body.c - writes the reference trajectory of the four-body regression case
  * (four_body_case.h) with the independent test oracle.
  *
- * Integrator: classical RK4 (orc_integrate), fixed step h = GEN_STEP s, quaternion
- * renormalised after every step; the servo torques are evaluated at every RK stage.
- * The case is run twice, with h and h/2, for 1000 s; the rows written are those of the h/2
- * run. Self-convergence measured (max over the 101 rows of |run(h) - run(h/2)|), h = 0.01 s:
- *   rates (v0, w0, thetadot): 4.1e-16 (m/s, rad/s)
- *   angles theta:             1.2e-14 rad
- *   attitude q0:              5.6e-15
- *   position R0:              2.4e-14 m
- * so the error of the h/2 run, about 1/16 of these, is far below the required 1e-11 rad/s.
- * The program fails (exit 1) if the rate self-convergence exceeds 1e-11.
+ * Integrator: classical RK4 (orc_integrate), fixed step; quaternion renormalised after every
+ * step; the servo torques are evaluated at every RK stage. The case is run twice, with
+ * h = GEN_STEP = 0.0025 s and h/2 = 0.00125 s, for 1000 s; the rows written are those of the
+ * h/2 run (800000 steps, about 30 s of CPU for both runs).
+ * Measured self-convergence (max over the 101 rows of |run(h) - run(h/2)|):
+ *   rates (v0, w0, thetadot): 1.2e-13 (m/s, rad/s)   <- required below 1e-11 rad/s
+ *   angles theta:             5.5e-14 rad
+ *   attitude q0:              4.3e-12
+ *   position R0:              1.1e-11 m
+ * RK4 error scales as h^4 (h = 0.005 vs 0.00125 differ by 2.0e-12 in the rates), so the error of
+ * the h/2 run is about 1/15 of these figures. Physics residuals of the h/2 run over 1000 s
+ * (the servo torques are internal): inertial momentum drift 3.7e-12 N s (|P| = 8.6 N s),
+ * angular momentum about the origin 3.7e-11 N m s (|H| = 20.5 N m s), |dE - work| 4.8e-13 J
+ * (E0 = 0.32 J). The program fails (exit 1) if the rate self-convergence exceeds 1e-11.
  *
  * Usage: gen_four_body [output.csv]   (default four_body_ref.csv)
  * Output: header line, then one row every 10 s (t = 0..1000, 101 rows): t, v0 (3), w0 (3),
@@ -33,28 +37,28 @@ static void build_model(orc_model *m)
 {
     memset(m, 0, sizeof *m);
     m->n = FOUR_BODY_LINKS;
-    m->mass[0] = four_body_base_mass;
-    memcpy(m->com[0], four_body_base_com, sizeof four_body_base_com);
-    memcpy(m->inertia[0], four_body_base_inertia, sizeof four_body_base_inertia);
+    m->mass[0] = four_body.base_mass;
+    memcpy(m->com[0], four_body.base_com, sizeof four_body.base_com);
+    memcpy(m->inertia[0], four_body.base_inertia, sizeof four_body.base_inertia);
     for (int k = 1; k <= FOUR_BODY_LINKS; k++) {
-        m->mass[k] = four_body_link_mass[k - 1];
-        memcpy(m->com[k], four_body_link_com[k - 1], sizeof four_body_link_com[0]);
-        memcpy(m->inertia[k], four_body_link_inertia[k - 1], sizeof four_body_link_inertia[0]);
-        memcpy(m->b[k], four_body_link_b[k - 1], sizeof four_body_link_b[0]);
-        memcpy(m->q[k], four_body_link_q[k - 1], sizeof four_body_link_q[0]);
-        memcpy(m->axis[k], four_body_link_axis[k - 1], sizeof four_body_link_axis[0]);
+        m->mass[k] = four_body.link_mass[k - 1];
+        memcpy(m->com[k], four_body.link_com[k - 1], sizeof four_body.link_com[0]);
+        memcpy(m->inertia[k], four_body.link_inertia[k - 1], sizeof four_body.link_inertia[0]);
+        memcpy(m->b[k], four_body.link_b[k - 1], sizeof four_body.link_b[0]);
+        memcpy(m->q[k], four_body.link_q[k - 1], sizeof four_body.link_q[0]);
+        memcpy(m->axis[k], four_body.link_axis[k - 1], sizeof four_body.link_axis[0]);
     }
 }
 
 static void initial_state(orc_state *s)
 {
     memset(s, 0, sizeof *s);
-    memcpy(s->R0, four_body_R0, sizeof four_body_R0);
-    memcpy(s->q0, four_body_q0, sizeof four_body_q0);
-    memcpy(s->theta, four_body_theta0, sizeof four_body_theta0);
-    memcpy(s->V, four_body_v0, sizeof four_body_v0);
-    memcpy(s->V + 3, four_body_w0, sizeof four_body_w0);
-    memcpy(s->V + 6, four_body_thetadot0, sizeof four_body_thetadot0);
+    memcpy(s->R0, four_body.R0, sizeof four_body.R0);
+    memcpy(s->q0, four_body.q0, sizeof four_body.q0);
+    memcpy(s->theta, four_body.theta0, sizeof four_body.theta0);
+    memcpy(s->V, four_body.v0, sizeof four_body.v0);
+    memcpy(s->V + 3, four_body.w0, sizeof four_body.w0);
+    memcpy(s->V + 6, four_body.thetadot0, sizeof four_body.thetadot0);
 }
 
 /* Principal moments of a symmetric 3x3 matrix by cyclic Jacobi rotations, ascending. */
@@ -131,13 +135,39 @@ static void servo_diagnostics(const orc_model *m, const double *theta)
         double J = 1.0 / X[(6 + k) * dof + 6 + k];
         printf("joint %d: effective inertia %.4g kg m^2, natural frequency %.3g rad/s, damping "
                "ratio %.2f\n",
-               k + 1, J, sqrt(four_body_kp[k] / J), four_body_kd[k] / (2.0 * sqrt(four_body_kp[k] * J)));
+               k + 1, J, sqrt(four_body.kp[k] / J), four_body.kd[k] / (2.0 * sqrt(four_body.kp[k] * J)));
     }
 }
 
 typedef struct {
     double umax[FOUR_BODY_LINKS];
 } servo_log;
+
+/* Physics residuals along a run: the servo torques are internal, so the inertial momentum and
+ * the angular momentum about the inertial origin are conserved, and the kinetic energy
+ * changes by the work of the joint torques. */
+typedef struct {
+    double P0[3], H0[3], E0;
+    double dP, dH, dE;
+} invariants;
+
+static void track(const orc_model *m, const orc_state *s, invariants *iv, int first)
+{
+    double P[3], H[3], E = orc_kinetic_energy(m, s->theta, s->V);
+    orc_inertial_momentum(m, s->R0, s->q0, s->theta, s->V, P, H);
+    if (first) {
+        memcpy(iv->P0, P, sizeof P);
+        memcpy(iv->H0, H, sizeof H);
+        iv->E0 = E;
+        iv->dP = iv->dH = iv->dE = 0.0;
+        return;
+    }
+    for (int i = 0; i < 3; i++) {
+        iv->dP = fmax(iv->dP, fabs(P[i] - iv->P0[i]));
+        iv->dH = fmax(iv->dH, fabs(H[i] - iv->H0[i]));
+    }
+    iv->dE = fmax(iv->dE, fabs(E - iv->E0 - s->work));
+}
 
 /* Oracle callback: add the servo torques, record their largest magnitude. */
 static void servo_cb(double t, const double *theta, const double *thetadot, double *u, void *user)
@@ -161,15 +191,18 @@ static void store_row(const orc_state *s, double *row)
 }
 
 /* Integrate the case with step h, sampling every 10 s. */
-static int run(const orc_model *m, double h, double rows[ROWS][COLS], servo_log *log)
+static int run(const orc_model *m, double h, double rows[ROWS][COLS], servo_log *log,
+               invariants *iv)
 {
     orc_state s;
     initial_state(&s);
     memset(log, 0, sizeof *log);
     store_row(&s, rows[0]);
+    track(m, &s, iv, 1);
     for (int i = 1; i < ROWS; i++) {
         if (orc_integrate(m, &s, NULL, servo_cb, log, FOUR_BODY_T_SAMPLE * (double)i, h)) return 1;
         store_row(&s, rows[i]);
+        track(m, &s, iv, 0);
     }
     return 0;
 }
@@ -201,18 +234,24 @@ int main(int argc, char **argv)
     const char *path = argc > 1 ? argv[1] : "four_body_ref.csv";
     orc_model m;
     servo_log log;
+    invariants iv;
     double drate, dang, dq, dpos;
     build_model(&m);
     if (check_inertias(&m)) {
         fprintf(stderr, "gen_four_body: non-physical inertia\n");
         return 1;
     }
-    servo_diagnostics(&m, four_body_theta0);
-    if (run(&m, GEN_STEP, coarse, &log) || run(&m, 0.5 * GEN_STEP, fine, &log)) {
+    servo_diagnostics(&m, four_body.theta0);
+    if (run(&m, GEN_STEP, coarse, &log, &iv) || run(&m, 0.5 * GEN_STEP, fine, &log, &iv)) {
         fprintf(stderr, "gen_four_body: integration failed\n");
         return 1;
     }
     printf("largest servo torques %.3g %.3g %.3g N m\n", log.umax[0], log.umax[1], log.umax[2]);
+    printf("h/2 run: |P| %.3g N s, |H| %.3g N m s, E0 %.3g J; drift of P %.2e N s, of H %.2e "
+           "N m s, |dE - work| %.2e J\n",
+           sqrt(iv.P0[0] * iv.P0[0] + iv.P0[1] * iv.P0[1] + iv.P0[2] * iv.P0[2]),
+           sqrt(iv.H0[0] * iv.H0[0] + iv.H0[1] * iv.H0[1] + iv.H0[2] * iv.H0[2]), iv.E0, iv.dP, iv.dH,
+           iv.dE);
     drate = column_diff(coarse, fine, 1, 10);
     dang = column_diff(coarse, fine, 10, 13);
     dq = column_diff(coarse, fine, 13, 17);
