@@ -4,3 +4,26 @@ add_executable(msd_bench bench.c)
 target_include_directories(msd_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(msd_bench PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd_bench PRIVATE msd_static m)
+
+# Peer comparison, only when MuJoCo is installed (Debian: libmujoco-dev).
+# (Debian's mujocoConfig.cmake names a missing include directory, so find the files directly.)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  add_executable(msd_vs_mujoco mujoco_peer.c)
+  target_include_directories(msd_vs_mujoco PRIVATE ${PROJECT_SOURCE_DIR}/tests ${MUJOCO_INCLUDE_DIR})
+  target_compile_options(msd_vs_mujoco PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+  target_link_libraries(msd_vs_mujoco PRIVATE msd_static ${MUJOCO_LIBRARY} m)
+  message(STATUS "MuJoCo found: building msd_vs_mujoco")
+else()
+  message(STATUS "MuJoCo not found: msd_vs_mujoco is not built (optional)")
+endif()
+
+# Instrumented build of the same sources: counts operations (bench/ops_count.c).
+list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE MSD_SOURCES_ABS)
+add_executable(msd_ops ops_count.c ${MSD_SOURCES_ABS})
+target_include_directories(msd_ops PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
+                                           ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(msd_ops PRIVATE MSD_COUNT_OPS MSD_MAX_LINKS=${MSD_MAX_LINKS})
+target_compile_options(msd_ops PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+target_link_libraries(msd_ops PRIVATE m)

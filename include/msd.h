@@ -127,6 +127,11 @@ typedef struct msd_model {
     double axis[MSD_MAX_LINKS + 1][3];          /* unit joint axes, link frame (index 0 unused) */
     int axis_kind[MSD_MAX_LINKS + 1];           /* msd_axis_kind per joint (index 0 unused) */
     double axis_sign[MSD_MAX_LINKS + 1];        /* +1 or -1 for coordinate axes (index 0 unused) */
+    /* General axes: A_k = P + cos(theta) (R - P) + sin(theta) K with the constants
+     * P = (R a) a^T, R - P and K = R a^ (R = R_fixed[k], a = axis[k]). */
+    msd_mat3 rot_P[MSD_MAX_LINKS + 1];
+    msd_mat3 rot_RmP[MSD_MAX_LINKS + 1];
+    msd_mat3 rot_K[MSD_MAX_LINKS + 1];
     unsigned int magic;                         /* set by msd_model_build */
 } msd_model;
 

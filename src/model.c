@@ -51,6 +51,17 @@ static void sym3_eigenvalues(const double S[3][3], double ev[3])
     ev[1] = 3.0 * q - ev[0] - ev[2];
 }
 
+/* |a| without overflow or underflow for any finite a (scaled by the largest component). */
+static double norm3(const double a[3])
+{
+    const double s = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
+    if (s == 0.0) {
+        return 0.0;
+    }
+    const double x = a[0] / s, y = a[1] / s, z = a[2] / s;
+    return s * sqrt(x * x + y * y + z * z);
+}
+
 static msd_status check_body(const msd_body *b)
 {
     if (!isfinite(b->mass) || !all_finite(b->com, 3) || !all_finite(&b->inertia[0][0], 9)) {
@@ -98,9 +109,7 @@ static msd_status check_link(const msd_link *l)
     if (fabs(qn - 1.0) > QUAT_NORM_TOL) {
         return MSD_ERR_QUATERNION;
     }
-    const double an = sqrt(l->axis[0] * l->axis[0] + l->axis[1] * l->axis[1] +
-                           l->axis[2] * l->axis[2]);
-    if (!(an > AXIS_MIN_NORM)) {
+    if (!(norm3(l->axis) > AXIS_MIN_NORM)) {
         return MSD_ERR_AXIS;
     }
     return MSD_OK;
@@ -168,11 +177,15 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
         *l = links[k - 1];
         const double qn = sqrt(l->q[0] * l->q[0] + l->q[1] * l->q[1] + l->q[2] * l->q[2] +
                                l->q[3] * l->q[3]);
-        const double an = sqrt(l->axis[0] * l->axis[0] + l->axis[1] * l->axis[1] +
-                               l->axis[2] * l->axis[2]);
         for (int i = 0; i < 4; ++i) {
             l->q[i] /= qn;
         }
+        /* divide by the largest component first, so that huge axes do not overflow */
+        const double big = fmax(fabs(l->axis[0]), fmax(fabs(l->axis[1]), fabs(l->axis[2])));
+        for (int i = 0; i < 3; ++i) {
+            l->axis[i] /= big;
+        }
+        const double an = norm3(l->axis);
         for (int i = 0; i < 3; ++i) {
             l->axis[i] /= an;
             model->axis[k][i] = l->axis[i];
@@ -185,6 +198,7 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
             model->axis[k][model->axis_kind[k] - 1] = model->axis_sign[k];
             v3_copy(l->axis, model->axis[k]);
         }
+        msd_rotation_constants(model, k);
         body_moments(&l->body, model->c_body[k], &model->j_body[k]);
     }
     /* composite masses M_k = m_k + M_{k+1}, inward (Eq. 36): constant for fixed-mass systems */

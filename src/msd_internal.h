@@ -93,6 +93,8 @@ static inline void m3t_mul_v(double out[3], const msd_mat3 *M, const double x[3]
 
 /* Rotation matrix of a unit quaternion q = (w, x, y, z): frame b -> frame a for q "a <- b". */
 void msd_quat_to_matrix(const double q[4], msd_mat3 *R);
+/* Constants of the joint-k rotation for a general axis (model build). */
+void msd_rotation_constants(msd_model *m, int k);
 
 /* ---- stages of one derivative evaluation (equations.md order) ---- */
 

@@ -32,28 +32,34 @@ static void rotate_coordinate(const msd_mat3 *R, int axis, double c, double s, m
     }
 }
 
-/* A = R Rot(a, theta), Rodrigues: Rot = c I + s a^ + (1 - c) a a^T. */
-static void rotate_general(const msd_mat3 *R, const double a[3], double c, double s,
-                           msd_mat3 *A)
+/* A = R Rot(a, theta) with Rodrigues' Rot = c 1 + s a^ + (1 - c) a a^T, so
+ * A = P + c (R - P) + s K with the model constants P = (R a) a^T and K = R a^
+ * (18 multiplications per joint instead of 27 for the product plus 15 for Rot). */
+static void rotate_general(const msd_model *m, int k, double c, double s, msd_mat3 *A)
 {
-    const double t = 1.0 - c;
-    double rot[3][3];
+    const msd_mat3 *P = &m->rot_P[k], *B = &m->rot_RmP[k], *K = &m->rot_K[k];
     for (int r = 0; r < 3; ++r) {
         for (int col = 0; col < 3; ++col) {
-            rot[r][col] = MUL(MUL(t, a[r]), a[col]);
+            A->m[r][col] = ADD(P->m[r][col], ADD(MUL(c, B->m[r][col]), MUL(s, K->m[r][col])));
         }
-        rot[r][r] = ADD(rot[r][r], c);
     }
-    rot[0][1] = SUB(rot[0][1], MUL(s, a[2]));
-    rot[1][0] = ADD(rot[1][0], MUL(s, a[2]));
-    rot[0][2] = ADD(rot[0][2], MUL(s, a[1]));
-    rot[2][0] = SUB(rot[2][0], MUL(s, a[1]));
-    rot[1][2] = SUB(rot[1][2], MUL(s, a[0]));
-    rot[2][1] = ADD(rot[2][1], MUL(s, a[0]));
+}
+
+/* The constants of rotate_general for joint k (at model build). */
+void msd_rotation_constants(msd_model *m, int k)
+{
+    const msd_mat3 *R = &m->R_fixed[k];
+    const double *a = m->axis[k];
+    double Ra[3];
+    m3_mul_v(Ra, R, a);
     for (int r = 0; r < 3; ++r) {
+        /* (R a^)_rc = sum_j R_rj (a^)_jc, a^ = [0 -a2 a1; a2 0 -a0; -a1 a0 0] */
+        m->rot_K[k].m[r][0] = R->m[r][1] * a[2] - R->m[r][2] * a[1];
+        m->rot_K[k].m[r][1] = R->m[r][2] * a[0] - R->m[r][0] * a[2];
+        m->rot_K[k].m[r][2] = R->m[r][0] * a[1] - R->m[r][1] * a[0];
         for (int col = 0; col < 3; ++col) {
-            A->m[r][col] = ADD(ADD(MUL(R->m[r][0], rot[0][col]), MUL(R->m[r][1], rot[1][col])),
-                            MUL(R->m[r][2], rot[2][col]));
+            m->rot_P[k].m[r][col] = Ra[r] * a[col];
+            m->rot_RmP[k].m[r][col] = R->m[r][col] - m->rot_P[k].m[r][col];
         }
     }
 }
@@ -66,7 +72,7 @@ void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w)
         if (m->axis_kind[k] != MSD_AXIS_GENERAL) {
             rotate_coordinate(&m->R_fixed[k], m->axis_kind[k], c, m->axis_sign[k] * s, &w->A[k]);
         } else {
-            rotate_general(&m->R_fixed[k], m->axis[k], c, s, &w->A[k]);
+            rotate_general(m, k, c, s, &w->A[k]);
         }
     }
 }

@@ -261,7 +261,7 @@ void orc_mass_matrix_rate(const orc_model *model, const double *theta, const dou
     const double h = 1e-20;
     int dof = orc_dof(model);
     cplx th[ORC_MAX] = {0.0}, Mc[ORC_MAX_DOF * ORC_MAX_DOF];
-    for (int k = 0; k < model->n; k++) th[k] = theta[k] + h * thetadot[k] * _Complex_I;
+    for (int k = 0; k < model->n; k++) th[k] = theta[k] + h * thetadot[k] * (cplx)_Complex_I;
     c_mass_matrix(model, th, Mc);
     for (int i = 0; i < dof * dof; i++) Mdot[i] = cimag(Mc[i]) / h;
 }
@@ -777,7 +777,7 @@ int orc_integrate(const orc_model *model, orc_state *state, const orc_loads *loa
     double y[NY], t0 = state->t, span = t_end - state->t, hh;
     long steps;
     if (model->n < 0 || model->n > ORC_MAX || !(h > 0.0) || !(span >= 0.0)) return 1;
-    if (span == 0.0) return 0;
+    if (!(span > 0.0)) return 0;
     o.m = model;
     o.loads = loads;
     o.torque = torque;

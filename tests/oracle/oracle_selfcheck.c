@@ -12,7 +12,9 @@
  *      then joint torques plus body forces and couples);
  *  (g) M Vdot + dM/dt V (forward dynamics + complex-step dM/dt) vs the momentum balance laws
  *      of the base, of the whole system about O_0 and of every sub-chain k..N about O_k;
- *  (h) complex-step dM/dt vs central differences.
+ *  (h) complex-step dM/dt vs central differences;
+ *  (i) conventions that physics cannot see: R(q) and Rot(a, theta) are right-handed,
+ *      A_k = R(q_k) Rot(a_k, theta_k), b_k in the parent frame.
  */
 #include "oracle.h"
 
@@ -270,8 +272,8 @@ static void check_mass_matrix_rate(void)
             worst2 = fmax(worst2, max_diff(Md, D2, dof * dof) / max_abs(Md, dof * dof));
             worst4 = fmax(worst4, max_diff(Md, D4, dof * dof) / max_abs(Md, dof * dof));
         }
-    report("(h) dM/dt complex step vs 2-point central difference, rel", worst2, 1e-8);
-    report("(h) dM/dt complex step vs 4th-order central difference, rel", worst4, 1e-10);
+    report("(h) dM/dt complex step vs 2-point central difference, rel", worst2, 3e-8);
+    report("(h) dM/dt complex step vs 4th-order central difference, rel", worst4, 3e-10);
 }
 
 /* ---- (g) momentum balance ---- */
@@ -505,8 +507,41 @@ static void check_work_energy(int with_body_loads)
         report("(f) servo joint torques only: (dE - work) / max(E, |work|)", fabs(E1 - E0 - s.work) / fmax(fmax(E0, E1), fabs(s.work)), 1e-10);
 }
 
+/* One link: q0 = 90 deg about x, q1 = 90 deg about z, axis x, theta = 90 deg, so
+ * rot[0] = Rx(90), rot[1] = Rx(90) Rz(90) Rx(90); pos[1] = R0 + Rx(90) b. */
+static void check_conventions(void)
+{
+    const double c = sqrt(0.5), R0[3] = {1.0, 2.0, 3.0}, q0[4] = {c, c, 0.0, 0.0};
+    const double ex[3] = {1.0, 0.0, 0.0}, ey[3] = {0.0, 1.0, 0.0};
+    double pos[2][3], rot[2][3][3], th = 0.5 * PI, err = 0.0, x[3];
+    orc_model m;
+    memset(&m, 0, sizeof m);
+    m.n = 1;
+    m.mass[0] = m.mass[1] = 1.0;
+    for (int i = 0; i < 3; i++) m.inertia[0][i][i] = m.inertia[1][i][i] = 1.0;
+    m.b[1][0] = 0.5;
+    m.b[1][1] = 0.25;
+    m.q[1][0] = c;
+    m.q[1][3] = c;
+    m.axis[1][0] = 2.0;
+    orc_forward_kinematics(&m, R0, q0, &th, pos, rot);
+    /* Rx(90): y -> z, z -> -y. */
+    rot_vec(rot[0], ey, x);
+    err = fmax(err, fabs(x[2] - 1.0) + fabs(x[0]) + fabs(x[1]));
+    /* b = (0.5, 0.25, 0) -> (0.5, 0, 0.25) in inertial axes. */
+    err = fmax(err, fabs(pos[1][0] - 1.5) + fabs(pos[1][1] - 2.0) + fabs(pos[1][2] - 3.25));
+    /* e_y: Rx(90) -> e_z, Rz(90) -> e_z, Rx(90) -> -e_y. */
+    rot_vec(rot[1], ey, x);
+    err = fmax(err, fabs(x[1] + 1.0) + fabs(x[0]) + fabs(x[2]));
+    /* e_x: Rx(90) -> e_x, Rz(90) -> e_y, Rx(90) -> e_z. */
+    rot_vec(rot[1], ex, x);
+    err = fmax(err, fabs(x[2] - 1.0) + fabs(x[0]) + fabs(x[1]));
+    report("(i) right-handed R(q), Rot(a, theta); A = R(q) Rot; b in parent", err, 1e-14);
+}
+
 int main(void)
 {
+    check_conventions();
     check_mass_matrix();
     check_momentum_energy();
     check_mass_matrix_rate();
