@@ -19,6 +19,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/oracle.c)
     # regenerates tests/regress/four_body_ref.csv (not run by ctest)
     add_executable(gen_four_body regress/gen_four_body.c)
     target_link_libraries(gen_four_body PRIVATE msd_oracle)
+    target_include_directories(gen_four_body PRIVATE ${PROJECT_SOURCE_DIR}/examples)
     target_compile_options(gen_four_body PRIVATE ${MSD_TEST_FLAGS})
   endif()
 endif()
@@ -27,7 +28,8 @@ file(GLOB MSD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 foreach(src ${MSD_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                             ${PROJECT_SOURCE_DIR}/examples)
   target_compile_options(${name} PRIVATE ${MSD_TEST_FLAGS})
   target_compile_definitions(${name} PRIVATE
     MSD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
