@@ -5,16 +5,6 @@
 
 #include <string.h>
 
-/* a . x for a joint axis, a single signed component for a coordinate axis */
-static double axis_dot(const msd_model *m, int k, const double x[3])
-{
-    const int kind = m->axis_kind[k];
-    if (kind != MSD_AXIS_GENERAL) {
-        return m->axis_sign[k] > 0.0 ? x[kind - 1] : -x[kind - 1];
-    }
-    return v3_dot(m->axis[k], x);
-}
-
 /* The constant loads plus what the user callback adds, in the workspace. */
 static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_loads *loads,
                              msd_work *w)
@@ -108,6 +98,7 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
         ld = &w->loads;
     }
     msd_stage_momenta(m, w);
+    v3_copy(w->H[0], s->H0);
     msd_stage_loads(m, ld, s->theta, w);
     momentum_derivatives(m, s, w, d);
     kinematic_derivatives(m, s, w, d);

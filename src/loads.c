@@ -72,23 +72,40 @@ msd_status msd_loads_add_couple(msd_loads *loads, const msd_model *model, int bo
     return MSD_OK;
 }
 
+/* The outermost body that carries an external load (-1 if none). */
+static int outermost_loaded(const msd_model *m, const msd_loads *ld)
+{
+    if (ld == NULL) {
+        return -1;
+    }
+    for (int k = m->n; k >= 0; --k) {
+        const double *f = ld->force[k], *g = ld->moment[k];
+        if (f[0] != 0.0 || f[1] != 0.0 || f[2] != 0.0 || g[0] != 0.0 || g[1] != 0.0 ||
+            g[2] != 0.0) {
+            return k;
+        }
+    }
+    return -1;
+}
+
 /* Inward pass, k = N..0, with A = A_{k+1}, b = b_{k+1}:
  *   F_k = f_k + A F_{k+1}
  *   G_k = g_k + A G_{k+1} + b x (A F_{k+1})
  * and the joint torques u_k = motor - k (theta - theta0) - c thetadot. A NULL ld means no
- * external loads and no motors. */
+ * external loads and no motors. Composites outboard of the outermost loaded body are zero:
+ * the pass starts there (no work at all for a system without external loads). */
 void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *theta, msd_work *w)
 {
-    for (int k = m->n; k >= 0; --k) {
+    const int outer = outermost_loaded(m, ld);
+    for (int k = m->n; k > outer; --k) {
+        v3_zero(w->F[k]);
+        v3_zero(w->G[k]);
+    }
+    for (int k = outer; k >= 0; --k) {
         double *F = w->F[k], *G = w->G[k];
-        if (ld != NULL) {
-            v3_copy(F, ld->force[k]);
-            v3_copy(G, ld->moment[k]);
-        } else {
-            v3_zero(F);
-            v3_zero(G);
-        }
-        if (k < m->n) {
+        v3_copy(F, ld->force[k]);
+        v3_copy(G, ld->moment[k]);
+        if (k < outer) {
             const msd_mat3 *A = &w->A[k + 1];
             double AF[3], AG[3];
             m3_mul_v(AF, A, w->F[k + 1]);

@@ -35,11 +35,10 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
     /* joint columns: f and n are the linear momentum and the angular momentum about the
      * current origin of bodies m..N per unit rate of joint m, carried inward with 3-vectors */
     for (int col = 1; col <= n; ++col) {
-        const double *a = m->axis[col];
         double f[3], h[3], t[3];
-        v3_cross(f, a, w->C[col]);
-        m3_mul_v(h, &w->J[col], a);
-        const double diag = v3_dot(a, h);
+        axis_cross(m, col, w->C[col], f);
+        axis_image(m, col, &w->J[col], h);
+        const double diag = axis_dot(m, col, h);
         M[JOINT_DOF(col)][JOINT_DOF(col)] = diag;
         w->Ja[col - 1] = diag;
         for (int k = col - 1; k >= 0; --k) {
@@ -50,7 +49,7 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
             v3_copy(h, t);
             v3_add_cross(h, m->link[k].b, f); /* b_{k+1} x f, with f already rotated */
             if (k >= 1) {
-                const double e = v3_dot(m->axis[k], h);
+                const double e = axis_dot(m, k, h);
                 M[JOINT_DOF(k)][JOINT_DOF(col)] = e;
                 M[JOINT_DOF(col)][JOINT_DOF(k)] = e;
             }

@@ -24,7 +24,9 @@ static void rotate_symmetric(const msd_mat3 *A, const msd_mat3 *J, double S[3][3
 /* Inward pass k = N-1 .. 0, with A = A_{k+1}, b = b_{k+1}, y = A C_{k+1}:
  *   C_k = c_k + y + M_{k+1} b
  *   J_k = j_k + A J_{k+1} A^T - M_{k+1} b^ b^ - b^ y^ - y^ b^
- * using -b^ b^ = (b.b) 1 - b b^T and b^ y^ + y^ b^ = y b^T + b y^T - 2 (b.y) 1. */
+ * Using -b^ b^ = (b.b) 1 - b b^T and b^ y^ + y^ b^ = y b^T + b y^T - 2 (b.y) 1, and with
+ * z = M_{k+1} b + y (so C_k = c_k + z), the shift is
+ *   (b.z + b.y) 1 - (z b^T + b y^T)        (symmetric; 18 multiplications). */
 void msd_stage_composites(const msd_model *m, msd_work *w)
 {
     const int n = m->n;
@@ -34,19 +36,18 @@ void msd_stage_composites(const msd_model *m, msd_work *w)
         const msd_mat3 *A = &w->A[k + 1];
         const double *b = m->link[k].b; /* b_{k+1}: link k+1 is at index k */
         const double Mo = m->mass_composite[k + 1];
-        double y[3], S[3][3];
+        double y[3], z[3], zy[3], S[3][3];
         m3_mul_v(y, A, w->C[k + 1]);
         for (int i = 0; i < 3; ++i) {
-            w->C[k][i] = ADD(ADD(m->c_body[k][i], y[i]), MUL(Mo, b[i]));
+            z[i] = ADD(MUL(Mo, b[i]), y[i]);
+            zy[i] = ADD(z[i], y[i]);
+            w->C[k][i] = ADD(m->c_body[k][i], z[i]);
         }
         rotate_symmetric(A, &w->J[k + 1], S);
-        const double bb = v3_dot(b, b);
-        const double by = v3_dot(b, y);
-        const double diag = ADD(MUL(Mo, bb), MUL(2.0, by));
+        const double diag = v3_dot(b, zy);
         for (int i = 0; i < 3; ++i) {
             for (int j = i; j < 3; ++j) {
-                /* M b_i b_j + y_i b_j + b_i y_j */
-                const double off = ADD(MUL(b[i], ADD(MUL(Mo, b[j]), y[j])), MUL(y[i], b[j]));
+                const double off = ADD(MUL(z[i], b[j]), MUL(b[i], y[j]));
                 double v = SUB(ADD(m->j_body[k].m[i][j], S[i][j]), off);
                 if (i == j) {
                     v = ADD(v, diag);

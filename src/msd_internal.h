@@ -96,6 +96,61 @@ void msd_quat_to_matrix(const double q[4], msd_mat3 *R);
 /* Constants of the joint-k rotation for a general axis (model build). */
 void msd_rotation_constants(msd_model *m, int k);
 
+/* ---- joint axes: coordinate axes (decided once, at model build) cost no multiplications ---- */
+
+/* a_k . x */
+static inline double axis_dot(const msd_model *m, int k, const double x[3])
+{
+    const int kind = m->axis_kind[k];
+    if (kind != MSD_AXIS_GENERAL) {
+        return m->axis_sign[k] > 0.0 ? x[kind - 1] : -x[kind - 1];
+    }
+    return v3_dot(m->axis[k], x);
+}
+
+/* out = a_k x x (out may not alias x) */
+static inline void axis_cross(const msd_model *m, int k, const double x[3], double out[3])
+{
+    const int kind = m->axis_kind[k];
+    if (kind == MSD_AXIS_GENERAL) {
+        v3_cross(out, m->axis[k], x);
+        return;
+    }
+    /* e_i x x has components (i1, i2) = (-x_i2, x_i1) ... with e_i1 x e_i2 = e_i */
+    const int i = kind - 1, i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    const double sg = m->axis_sign[k];
+    out[i] = 0.0;
+    out[i1] = sg > 0.0 ? -x[i2] : x[i2];
+    out[i2] = sg > 0.0 ? x[i1] : -x[i1];
+}
+
+/* out = J a_k */
+static inline void axis_image(const msd_model *m, int k, const msd_mat3 *J, double out[3])
+{
+    const int kind = m->axis_kind[k];
+    if (kind == MSD_AXIS_GENERAL) {
+        m3_mul_v(out, J, m->axis[k]);
+        return;
+    }
+    const int i = kind - 1;
+    const int pos = m->axis_sign[k] > 0.0;
+    for (int r = 0; r < 3; ++r) {
+        out[r] = pos ? J->m[r][i] : -J->m[r][i];
+    }
+}
+
+/* out += s a_k */
+static inline void axis_add_scaled(const msd_model *m, int k, double s, double out[3])
+{
+    const int kind = m->axis_kind[k];
+    if (kind == MSD_AXIS_GENERAL) {
+        v3_add_scaled(out, s, m->axis[k]);
+        return;
+    }
+    const int i = kind - 1;
+    out[i] = m->axis_sign[k] > 0.0 ? ADD(out[i], s) : SUB(out[i], s);
+}
+
 /* ---- stages of one derivative evaluation (equations.md order) ---- */
 
 /* rotations: A_k = R(q_k) Rot(a_k, theta_k) for k = 1..n */

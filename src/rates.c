@@ -15,7 +15,7 @@ void msd_stage_velocities(const msd_model *m, msd_work *w)
         const msd_mat3 *A = &w->A[k];
         double t[3];
         m3t_mul_v(w->w[k], A, w->w[k - 1]);
-        v3_add_scaled(w->w[k], w->rates.thetadot[k - 1], m->axis[k]);
+        axis_add_scaled(m, k, w->rates.thetadot[k - 1], w->w[k]);
         v3_copy(t, w->v[k - 1]);
         v3_add_cross(t, w->w[k - 1], m->link[k - 1].b);
         m3t_mul_v(w->v[k], A, t);
@@ -26,13 +26,25 @@ void msd_stage_velocities(const msd_model *m, msd_work *w)
  *   Q_k = w_k x c_k + A Q_{k+1} + M_{k+1} (w_k x b)            (Q_k = P_k - M_k v_k)
  *   H_k = c_k x v_k + j_k w_k + A H_{k+1} + b x (A P_{k+1}),
  *   A P_{k+1} = A Q_{k+1} + M_{k+1} (v_k + w_k x b).
- * Q holds no v at all, so v_k x Q_k (= v_k x P_k) has no cancellation at orbital speed. */
+ * Q holds no v at all, so v_k x Q_k (= v_k x P_k) has no cancellation at orbital speed.
+ * H_0 is a state: it is not recomputed here (the caller copies it into w->H[0]). */
 void msd_stage_momenta(const msd_model *m, msd_work *w)
 {
     for (int k = m->n; k >= 0; --k) {
         const double *wk = w->w[k], *vk = w->v[k], *c = m->c_body[k];
         double *Q = w->Q[k], *H = w->H[k];
         v3_cross(Q, wk, c);
+        if (k == 0) {
+            if (m->n > 0) {
+                double AQ[3], wb[3];
+                m3_mul_v(AQ, &w->A[1], w->Q[1]);
+                v3_cross(wb, wk, m->link[0].b);
+                for (int i = 0; i < 3; ++i) {
+                    Q[i] = ADD(ADD(Q[i], AQ[i]), MUL(m->mass_composite[1], wb[i]));
+                }
+            }
+            break;
+        }
         v3_cross(H, c, vk);
         double jw[3];
         m3_mul_v(jw, &m->j_body[k], wk);

@@ -44,3 +44,9 @@ endforeach()
 add_test(NAME library_has_no_heap_and_no_mutable_data
   COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:msd_static> -DNM=${CMAKE_NM}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_nm.cmake)
+
+# Installed library usable by find_package(msd) and pkg-config.
+add_test(NAME library_installs_and_is_found_by_cmake_and_pkg_config
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_check -DCC=${CMAKE_C_COMPILER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
