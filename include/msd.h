@@ -67,6 +67,12 @@ typedef enum msd_status {
     MSD_ERR_OPTION,          /* an integrator option out of range (method, tolerance, cap) */
     MSD_ERR_MODEL,           /* the model was not built by msd_model_build (or is corrupted) */
     MSD_ERR_CALLBACK,        /* the user load callback returned a non-zero status */
+    MSD_ERR_IO,              /* a file could not be opened, read or written */
+    MSD_ERR_PARSE,           /* malformed input text (XML, scenario): see the error's line */
+    MSD_ERR_UNSUPPORTED,     /* a valid construct msd does not support (e.g. prismatic joint) */
+    MSD_ERR_TOPOLOGY,        /* not a serial chain: branching, cycle, dangling or missing parent */
+    MSD_ERR_MISSING,         /* a required element or attribute is missing */
+    MSD_ERR_CAPACITY,        /* input larger than a documented fixed capacity (file size, names) */
     MSD_STATUS_COUNT         /* number of codes (not a status) */
 } msd_status;
 
@@ -84,12 +90,16 @@ typedef struct msd_mat3 {
     double m[3][3];
 } msd_mat3;
 
+/* Longest body or joint name kept, including the terminating NUL. */
+#define MSD_NAME_MAX 48
+
 /* Mass properties of one rigid body, in its own frame. */
 typedef struct msd_body {
     double mass;           /* kg, > 0 */
     double com[3];         /* centre of mass from the body-frame origin, m */
     double inertia[3][3];  /* inertia about the centre of mass, body axes, kg m^2; symmetric,
                               positive definite, principal moments obey the triangle inequality */
+    char name[MSD_NAME_MAX]; /* optional name (URDF link name), NUL-terminated; "" if none */
 } msd_body;
 
 /* One link: its body and the joint that connects it to its parent. */
@@ -101,6 +111,7 @@ typedef struct msd_link {
     double spring_k;       /* joint spring stiffness, N m/rad (0 = none); torque -k (theta - theta0) */
     double spring_theta0;  /* spring neutral angle, rad */
     double damper_c;       /* joint viscous damping, N m s/rad (0 = none); torque -c thetadot */
+    char joint_name[MSD_NAME_MAX]; /* optional joint name (URDF), NUL-terminated; "" if none */
 } msd_link;
 
 /* Axis classification, decided once by msd_model_build so kernels skip multiplications by

@@ -171,10 +171,13 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
     memset(model, 0, sizeof(*model));
     model->n = n;
     model->base = *base;
+    model->base.name[MSD_NAME_MAX - 1] = '\0'; /* names are always terminated */
     body_moments(base, model->c_body[0], &model->j_body[0]);
     for (int k = 1; k <= n; ++k) {
         msd_link *l = &model->link[k - 1];
         *l = links[k - 1];
+        l->body.name[MSD_NAME_MAX - 1] = '\0';
+        l->joint_name[MSD_NAME_MAX - 1] = '\0';
         const double qn = sqrt(l->q[0] * l->q[0] + l->q[1] * l->q[1] + l->q[2] * l->q[2] +
                                l->q[3] * l->q[3]);
         for (int i = 0; i < 4; ++i) {

@@ -17,6 +17,12 @@ const char *msd_status_str(msd_status s)
     case MSD_ERR_OPTION: return "MSD_ERR_OPTION: an integrator option is out of range";
     case MSD_ERR_MODEL: return "MSD_ERR_MODEL: the model was not built by msd_model_build";
     case MSD_ERR_CALLBACK: return "MSD_ERR_CALLBACK: the load callback reported failure";
+    case MSD_ERR_IO: return "MSD_ERR_IO: a file could not be opened, read or written";
+    case MSD_ERR_PARSE: return "MSD_ERR_PARSE: malformed input text";
+    case MSD_ERR_UNSUPPORTED: return "MSD_ERR_UNSUPPORTED: a construct msd does not support";
+    case MSD_ERR_TOPOLOGY: return "MSD_ERR_TOPOLOGY: not a serial chain";
+    case MSD_ERR_MISSING: return "MSD_ERR_MISSING: a required element or attribute is missing";
+    case MSD_ERR_CAPACITY: return "MSD_ERR_CAPACITY: input exceeds a fixed capacity";
     case MSD_STATUS_COUNT: break;
     }
     return "unknown msd_status";
