@@ -29,6 +29,7 @@ set(MSD_FP_FLAGS -ffp-contract=off)
 set(MSD_SOURCES
   src/status.c
   src/rotation.c
+  src/frames.c
   src/model.c
   src/mass_properties.c
   src/mass_matrix.c

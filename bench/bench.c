@@ -193,14 +193,14 @@ int main(int argc, char **argv)
     static sys x;
     for (int n = nmin; n <= nmax; ++n) {
         for (int axes = 0; axes < 2; ++axes) {
-            make_system(n, axes == 0 ? TU_AXES_RANDOM : TU_AXES_COORDINATE, &x);
+            make_system(n, axes == 0 ? TU_AXES_RANDOM : TU_AXES_ALIGNED, &x);
             time_derivatives(&x, samples / 4); /* warm up */
             const stats d = time_derivatives(&x, samples);
             const stats s4 = time_step(&x, samples / 2, NULL);
             const stats s5 = time_step(&x, samples / 2, &rk45);
             double st[ST_COUNT];
             time_stages(&x, samples / 2, st);
-            const char *kind = axes == 0 ? "random" : "coord";
+            const char *kind = axes == 0 ? "random" : "aligned";
             if (csv) {
                 printf("%d,%s,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.3f", n, kind, d.median, d.p99,
                        s4.median, s4.p99, s5.median, s5.p99, s4.median / d.median);

@@ -171,7 +171,7 @@ int main(int argc, char **argv)
     for (int n = 1; n <= MSD_MAX_LINKS; ++n) {
         for (int axes = 0; axes < 2; ++axes) {
             tu_rng r = {(uint64_t)(1000 + 37 * n + axes)};
-            const int kind = axes == 0 ? TU_AXES_RANDOM : TU_AXES_COORDINATE;
+            const int kind = axes == 0 ? TU_AXES_RANDOM : TU_AXES_ALIGNED;
             if (!tu_random_system(&r, n, kind, 0.3, &m, &s) || !write_mjcf(&m, path)) {
                 fprintf(stderr, "msd_vs_mujoco: cannot build model n = %d\n", n);
                 return 1;
@@ -210,7 +210,7 @@ int main(int argc, char **argv)
             const double dM = compare_mass_matrix(&m, &s, mm, d);
             time_pair(&m, &s, &ld, &w, mm, d, blocks / 4 + 1); /* warm up */
             const pair p = time_pair(&m, &s, &ld, &w, mm, d, blocks);
-            const char *name = axes == 0 ? "random" : "coord";
+            const char *name = axes == 0 ? "random" : "aligned";
             if (csv) {
                 printf("%d,%s,%.1f,%.1f,%.3f,%.2e\n", n, name, p.msd, p.mj, p.ratio, dM);
             } else {

@@ -62,7 +62,7 @@ int main(int argc, char **argv)
             static msd_model m;
             static msd_state s, d;
             static msd_work w;
-            const int kind = axes == 0 ? TU_AXES_RANDOM : TU_AXES_COORDINATE;
+            const int kind = axes == 0 ? TU_AXES_RANDOM : TU_AXES_ALIGNED;
             if (!tu_random_system(&r, n, kind, 0.3, &m, &s)) {
                 fprintf(stderr, "ops_count: cannot build n = %d\n", n);
                 return 1;
@@ -83,11 +83,11 @@ int main(int argc, char **argv)
                 paper = "(Walker-Orin M3, fixed base, 6: 1627 mul, 1255 add)";
             }
             if (csv) {
-                printf("%d,%s,%llu,%llu,%llu,%llu,%d\n", n, axes ? "coord" : "random",
+                printf("%d,%s,%llu,%llu,%llu,%llu,%d\n", n, axes ? "aligned" : "random",
                        msd_count_mul, msd_count_add, msd_count_div, msd_count_sqrt, n);
             } else {
                 printf("%3d  %-6s %6llu %6llu %5llu %5llu %6d  | %s\n", n,
-                       axes ? "coord" : "random", msd_count_mul, msd_count_add, msd_count_div,
+                       axes ? "aligned" : "random", msd_count_mul, msd_count_add, msd_count_div,
                        msd_count_sqrt, n, paper);
                 if (n == 6 || n == 13) {
                     stage_split(&m, &s, &ld, &w);

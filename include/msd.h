@@ -123,26 +123,54 @@ typedef enum msd_axis_kind {
     MSD_AXIS_Z = 3
 } msd_axis_kind;
 
+/* Kinds of msd_turn: angles of 0, +90, -90 and 180 deg are exact signed permutations and cost
+ * no multiplications. */
+typedef enum msd_turn_kind {
+    MSD_TURN_0 = 0,
+    MSD_TURN_90 = 1,
+    MSD_TURN_M90 = 2,
+    MSD_TURN_180 = 3,
+    MSD_TURN_GENERAL = 4
+} msd_turn_kind;
+
+/* A turn by a fixed angle about a coordinate axis (the axis is implied by its use), one factor
+ * of an internal joint rotation (see msd_model). */
+typedef struct msd_turn {
+    int kind;          /* msd_turn_kind */
+    double c, s;       /* cosine and sine of the angle */
+    double c2, s2;     /* cosine and sine of twice the angle (symmetric-tensor turns) */
+} msd_turn;
+
 /* A validated model. Fill it only with msd_model_build; treat the fields as read-only.
- * Indices of the per-body arrays: 0 = base, k = link k. */
+ * Indices of the per-body arrays: 0 = base, k = link k.
+ *
+ * Internal joint frames: the kernels work in a frame k' fixed in link k, with origin O_k,
+ * turned (x_link = U_k x_internal) so that joint k's axis is z' and the joint rotation is
+ *     A'_k = Rz(gamma_k) Rx(alpha_k) Rz(theta_k + theta_offset_k)
+ * (a Denavit-Hartenberg-like normal form, gamma_k = 0 for k >= 2). A joint axis then costs
+ * no multiplications, a joint rotation 8 (4 when alpha_k is a multiple of 90 deg) instead of 9,
+ * and a rotated inertia 20 instead of 45. The base frame is not changed (U_0 = 1), so P0, H0
+ * and the base rates are in the user's base frame; Ha and the joint angles are invariant. */
 typedef struct msd_model {
     int n;                                   /* number of links, 0..MSD_MAX_LINKS */
     msd_body base;                           /* the base body, as given */
     msd_link link[MSD_MAX_LINKS];            /* links 1..n at indices 0..n-1, as given
                                                 (axis and q normalised) */
-    /* Precomputed constants (paper Eqs. 36-38 inputs). */
-    double mass_composite[MSD_MAX_LINKS + 1];   /* M_k = m_k + ... + m_N, kg */
-    double c_body[MSD_MAX_LINKS + 1][3];        /* first moment m_k r_k, body frame, kg m */
-    msd_mat3 j_body[MSD_MAX_LINKS + 1];          /* second moment about O_k: I - m r^ r^, kg m^2 */
-    msd_mat3 R_fixed[MSD_MAX_LINKS + 1];         /* R(q_k), parent <- link at theta 0 (index 0 unused) */
+    double mass_composite[MSD_MAX_LINKS + 1];   /* M_k = m_k + ... + m_N, kg (Eq. 36) */
+    msd_mat3 R_fixed[MSD_MAX_LINKS + 1];        /* R(q_k), parent <- link at theta 0, user frames */
     double axis[MSD_MAX_LINKS + 1][3];          /* unit joint axes, link frame (index 0 unused) */
-    int axis_kind[MSD_MAX_LINKS + 1];           /* msd_axis_kind per joint (index 0 unused) */
+    int axis_kind[MSD_MAX_LINKS + 1];           /* msd_axis_kind of the user's axis (index 0 unused) */
     double axis_sign[MSD_MAX_LINKS + 1];        /* +1 or -1 for coordinate axes (index 0 unused) */
-    /* General axes: A_k = P + cos(theta) (R - P) + sin(theta) K with the constants
-     * P = (R a) a^T, R - P and K = R a^ (R = R_fixed[k], a = axis[k]). */
-    msd_mat3 rot_P[MSD_MAX_LINKS + 1];
-    msd_mat3 rot_RmP[MSD_MAX_LINKS + 1];
-    msd_mat3 rot_K[MSD_MAX_LINKS + 1];
+    /* internal joint frames (see above) */
+    msd_mat3 U[MSD_MAX_LINKS + 1];              /* link frame <- internal frame (U_0 = 1) */
+    int U_identity[MSD_MAX_LINKS + 1];          /* 1 when U_k is exactly the identity */
+    msd_turn turn_gamma[MSD_MAX_LINKS + 1];     /* Rz(gamma_k) (identity for k >= 2) */
+    msd_turn turn_alpha[MSD_MAX_LINKS + 1];     /* Rx(alpha_k) */
+    double theta_offset[MSD_MAX_LINKS + 1];     /* internal angle = theta_k + theta_offset_k, rad */
+    double b_int[MSD_MAX_LINKS + 1][3];         /* b_k in internal frame (k-1)', m */
+    double c_int[MSD_MAX_LINKS + 1][3];         /* first moment m_k r_k, internal frame, kg m */
+    msd_mat3 j_int[MSD_MAX_LINKS + 1];          /* second moment about O_k, I - m r^ r^,
+                                                   internal frame, kg m^2 */
     unsigned int magic;                         /* set by msd_model_build */
 } msd_model;
 
@@ -191,21 +219,26 @@ typedef struct msd_loads {
 /* Workspace of one derivative evaluation; results of the last evaluation stay readable
  * (diagnostics, controllers). One per thread. No need to initialise it. */
 typedef struct msd_work {
+    /* Vectors of body k are in its internal frame k' (msd_model; msd_link_vector converts). */
     int dof;                                       /* 6 + n of the last evaluation */
-    msd_mat3 A[MSD_MAX_LINKS + 1];                 /* A_k: link k -> parent k-1 (index 0 unused) */
-    double C[MSD_MAX_LINKS + 1][3];                /* composite first moment about O_k, frame k */
-    msd_mat3 J[MSD_MAX_LINKS + 1];                 /* composite second moment about O_k, frame k */
+    double cos_theta[MSD_MAX_LINKS + 1];           /* cos, sin of the internal joint angles and */
+    double sin_theta[MSD_MAX_LINKS + 1];           /* of twice them (index 0 unused) */
+    double cos_2theta[MSD_MAX_LINKS + 1];
+    double sin_2theta[MSD_MAX_LINKS + 1];
+    double C[MSD_MAX_LINKS + 1][3];                /* composite first moment about O_k */
+    msd_mat3 J[MSD_MAX_LINKS + 1];                 /* composite second moment about O_k */
     double M[MSD_MAX_DOF][MSD_MAX_DOF];            /* generalised mass matrix (full, symmetric) */
     double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* its Cholesky factor, lower triangle */
     double L_inv_diag[MSD_MAX_DOF];                /* 1 / L_jj */
     double Ja[MSD_MAX_LINKS];                      /* composite axial inertia J^a_k = M(k,k), kg m^2 */
     msd_rates rates;                               /* rates recovered from the state */
-    double w[MSD_MAX_LINKS + 1][3];                /* inertial angular velocity of body k, frame k */
-    double v[MSD_MAX_LINKS + 1][3];                /* inertial velocity of O_k, frame k */
-    double Q[MSD_MAX_LINKS + 1][3];                /* relative linear momentum P_k - M_k v_k, frame k */
-    double H[MSD_MAX_LINKS + 1][3];                /* composite angular momentum about O_k, frame k */
-    double F[MSD_MAX_LINKS + 1][3];                /* composite external force, frame k */
-    double G[MSD_MAX_LINKS + 1][3];                /* composite external moment about O_k, frame k */
+    double w[MSD_MAX_LINKS + 1][3];                /* inertial angular velocity of body k */
+    double v[MSD_MAX_LINKS + 1][3];                /* inertial velocity of O_k */
+    double Q[MSD_MAX_LINKS + 1][3];                /* relative linear momentum P_k - M_k v_k */
+    double H[MSD_MAX_LINKS + 1][3];                /* composite angular momentum about O_k
+                                                      (H[0] = the state's H0) */
+    double F[MSD_MAX_LINKS + 1][3];                /* composite external force */
+    double G[MSD_MAX_LINKS + 1][3];                /* composite external moment about O_k */
     double u_joint[MSD_MAX_LINKS];                 /* total joint torque used (motor+spring+damper) */
     msd_loads loads;                               /* loads of the last evaluation (with callback's) */
 } msd_work;
@@ -249,6 +282,13 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
 
 /* Total mass of the system, kg. */
 double msd_model_mass(const msd_model *model);
+
+/* A_k = R(q_k) Rot(axis_k, theta) in the user's frames (link k -> parent), k = 1..n. */
+msd_status msd_joint_rotation(const msd_model *model, int k, double theta, double A[3][3]);
+
+/* A vector of body k (0..n) from its internal frame (msd_work fields) to the link frame. */
+msd_status msd_link_vector(const msd_model *model, int body, const double x_internal[3],
+                           double x_link[3]);
 
 /* ---- state and rates ---- */
 
@@ -295,6 +335,9 @@ msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *l
                     const msd_step_options *opts, msd_work *work, msd_step_info *info);
 
 /* ---- diagnostics ---- */
+
+/* In the diagnostics below, work may be NULL (a local workspace is used, on the stack).
+ * Results that overflow give MSD_ERR_NONFINITE. */
 
 /* Kinetic energy 1/2 V^T M V, J. */
 msd_status msd_kinetic_energy(const msd_model *model, const msd_state *state, msd_work *work,

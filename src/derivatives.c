@@ -22,21 +22,30 @@ static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_l
 }
 
 /* Kinematic derivatives: dR_0/dt = R(q_0) v_0 (inertial), dq_0/dt = 1/2 q_0 (x) [0; w_0],
- * dtheta/dt = thetadot. R uses q_0 normalised (stages of a step leave it slightly off). */
+ * dtheta/dt = thetadot. The stages of a step leave q_0 slightly off unit norm, so R is the
+ * rotation of q_0 / |q_0|: the homogeneous form q v q* divided by |q|^2. */
 static void kinematic_derivatives(const msd_model *m, const msd_state *s, const msd_work *w,
                                   msd_state *d)
 {
     const double *q = s->q_base, *wb = w->rates.w_base;
-    const double inv = DIV(1.0, SQRT(ADD(ADD(MUL(q[0], q[0]), MUL(q[1], q[1])),
-                                         ADD(MUL(q[2], q[2]), MUL(q[3], q[3])))));
-    const double qu[4] = {MUL(q[0], inv), MUL(q[1], inv), MUL(q[2], inv), MUL(q[3], inv)};
-    msd_mat3 R;
-    msd_quat_to_matrix(qu, &R);
-    m3_mul_v(d->r_inertial, &R, w->rates.v_base);
-    d->q_base[0] = MUL(-0.5, ADD(ADD(MUL(q[1], wb[0]), MUL(q[2], wb[1])), MUL(q[3], wb[2])));
-    d->q_base[1] = MUL(0.5, ADD(MUL(q[0], wb[0]), SUB(MUL(q[2], wb[2]), MUL(q[3], wb[1]))));
-    d->q_base[2] = MUL(0.5, ADD(MUL(q[0], wb[1]), SUB(MUL(q[3], wb[0]), MUL(q[1], wb[2]))));
-    d->q_base[3] = MUL(0.5, ADD(MUL(q[0], wb[2]), SUB(MUL(q[1], wb[1]), MUL(q[2], wb[0]))));
+    const double ww = MUL(q[0], q[0]), xx = MUL(q[1], q[1]), yy = MUL(q[2], q[2]),
+                 zz = MUL(q[3], q[3]);
+    const double inv = DIV(1.0, ADD(ADD(ww, xx), ADD(yy, zz)));
+    const double xy = MUL(q[1], q[2]), xz = MUL(q[1], q[3]), yz = MUL(q[2], q[3]);
+    const double wx = MUL(q[0], q[1]), wy = MUL(q[0], q[2]), wz = MUL(q[0], q[3]);
+    const msd_mat3 R = {{{SUB(ADD(ww, xx), ADD(yy, zz)), MUL(2.0, SUB(xy, wz)), MUL(2.0, ADD(xz, wy))},
+                         {MUL(2.0, ADD(xy, wz)), SUB(ADD(ww, yy), ADD(xx, zz)), MUL(2.0, SUB(yz, wx))},
+                         {MUL(2.0, SUB(xz, wy)), MUL(2.0, ADD(yz, wx)), SUB(ADD(ww, zz), ADD(xx, yy))}}};
+    double Rv[3];
+    m3_mul_v(Rv, &R, w->rates.v_base);
+    for (int i = 0; i < 3; ++i) {
+        d->r_inertial[i] = MUL(Rv[i], inv);
+    }
+    const double hw[3] = {MUL(0.5, wb[0]), MUL(0.5, wb[1]), MUL(0.5, wb[2])};
+    d->q_base[0] = -ADD(ADD(MUL(q[1], hw[0]), MUL(q[2], hw[1])), MUL(q[3], hw[2]));
+    d->q_base[1] = ADD(MUL(q[0], hw[0]), SUB(MUL(q[2], hw[2]), MUL(q[3], hw[1])));
+    d->q_base[2] = ADD(MUL(q[0], hw[1]), SUB(MUL(q[3], hw[0]), MUL(q[1], hw[2])));
+    d->q_base[3] = ADD(MUL(q[0], hw[2]), SUB(MUL(q[1], hw[1]), MUL(q[2], hw[0])));
     for (int k = 0; k < m->n; ++k) {
         d->theta[k] = w->rates.thetadot[k];
     }
@@ -55,12 +64,12 @@ static void momentum_derivatives(const msd_model *m, const msd_state *s, const m
     v3_copy(d->H0, w->G[0]);
     v3_sub_cross(d->H0, w->w[0], s->H0);
     v3_sub_cross(d->H0, w->v[0], w->Q[0]);
+    /* the internal joint axis is z: only the z components of the cross products are needed */
     for (int k = 1; k <= m->n; ++k) {
-        double t[3];
-        v3_copy(t, w->G[k]);
-        v3_sub_cross(t, w->w[k], w->H[k]);
-        v3_sub_cross(t, w->v[k], w->Q[k]);
-        d->Ha[k - 1] = ADD(axis_dot(m, k, t), w->u_joint[k - 1]);
+        const double *wk = w->w[k], *vk = w->v[k], *H = w->H[k], *Q = w->Q[k];
+        const double wxH = SUB(MUL(wk[0], H[1]), MUL(wk[1], H[0]));
+        const double vxQ = SUB(MUL(vk[0], Q[1]), MUL(vk[1], Q[0]));
+        d->Ha[k - 1] = ADD(SUB(SUB(w->G[k][2], wxH), vxQ), w->u_joint[k - 1]);
     }
 }
 

@@ -31,6 +31,9 @@ msd_status msd_kinetic_energy(const msd_model *model, const msd_state *state, ms
     for (int k = 0; k < model->n; ++k) {
         e += r.thetadot[k] * state->Ha[k];
     }
+    if (!isfinite(e)) {
+        return MSD_ERR_NONFINITE;
+    }
     *energy = 0.5 * e;
     return MSD_OK;
 }
@@ -57,6 +60,9 @@ msd_status msd_momentum_inertial(const msd_model *model, const msd_state *state,
     m3_mul_v(p, &R, state->P0);
     m3_mul_v(h, &R, state->H0);
     v3_add_cross(h, state->r_inertial, p);
+    if (!v3_finite(p) || !v3_finite(h)) {
+        return MSD_ERR_NONFINITE;
+    }
     if (p_inertial != NULL) {
         v3_copy(p_inertial, p);
     }
@@ -79,13 +85,19 @@ msd_status msd_center_of_mass(const msd_model *model, const msd_state *state, ms
     msd_stage_rotations(model, state->theta, w);
     msd_stage_composites(model, w);
     const double M0 = model->mass_composite[0];
+    double r[3], v[3];
     for (int i = 0; i < 3; ++i) {
-        if (r_cm_base != NULL) {
-            r_cm_base[i] = w->C[0][i] / M0;
-        }
-        if (v_cm_base != NULL) {
-            v_cm_base[i] = state->P0[i] / M0;
-        }
+        r[i] = w->C[0][i] / M0;
+        v[i] = state->P0[i] / M0;
+    }
+    if (!v3_finite(r) || !v3_finite(v)) {
+        return MSD_ERR_NONFINITE;
+    }
+    if (r_cm_base != NULL) {
+        v3_copy(r_cm_base, r);
+    }
+    if (v_cm_base != NULL) {
+        v3_copy(v_cm_base, v);
     }
     return MSD_OK;
 }

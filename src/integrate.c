@@ -142,7 +142,9 @@ static double error_norm(int n, const msd_state *y, const msd_state *yn, const m
             const double e = fabs(field_cptr(err, f)[i]);
             const double scale = tol * (1.0 + fmax(fabs(field_cptr(y, f)[i]),
                                                    fabs(field_cptr(yn, f)[i])));
-            sum += (e / scale) * (e / scale);
+            /* capped so that a tiny tol cannot overflow the sum: the norm is just "huge" */
+            const double ratio = fmin(e / scale, 1e100);
+            sum += ratio * ratio;
             emax = fmax(emax, e);
             ++count;
         }

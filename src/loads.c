@@ -44,12 +44,17 @@ msd_status msd_loads_add_force(msd_loads *loads, const msd_model *model, int bod
     if (!v3_finite(point) || !v3_finite(force)) {
         return MSD_ERR_NONFINITE;
     }
-    double mo[3];
+    double mo[3], f_new[3], g_new[3];
     v3_cross(mo, point, force);
     for (int i = 0; i < 3; ++i) {
-        loads->force[body][i] += force[i];
-        loads->moment[body][i] += mo[i];
+        f_new[i] = loads->force[body][i] + force[i];
+        g_new[i] = loads->moment[body][i] + mo[i];
     }
+    if (!v3_finite(f_new) || !v3_finite(g_new)) {
+        return MSD_ERR_NONFINITE; /* the moment or a running sum overflowed */
+    }
+    v3_copy(loads->force[body], f_new);
+    v3_copy(loads->moment[body], g_new);
     return MSD_OK;
 }
 
@@ -66,9 +71,14 @@ msd_status msd_loads_add_couple(msd_loads *loads, const msd_model *model, int bo
     if (!v3_finite(couple)) {
         return MSD_ERR_NONFINITE;
     }
+    double g_new[3];
     for (int i = 0; i < 3; ++i) {
-        loads->moment[body][i] += couple[i];
+        g_new[i] = loads->moment[body][i] + couple[i];
     }
+    if (!v3_finite(g_new)) {
+        return MSD_ERR_NONFINITE;
+    }
+    v3_copy(loads->moment[body], g_new);
     return MSD_OK;
 }
 
@@ -103,18 +113,22 @@ void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *thet
     }
     for (int k = outer; k >= 0; --k) {
         double *F = w->F[k], *G = w->G[k];
-        v3_copy(F, ld->force[k]);
-        v3_copy(G, ld->moment[k]);
+        if (m->U_identity[k]) {
+            v3_copy(F, ld->force[k]);
+            v3_copy(G, ld->moment[k]);
+        } else { /* the user's link frame to the internal frame */
+            m3t_mul_v(F, &m->U[k], ld->force[k]);
+            m3t_mul_v(G, &m->U[k], ld->moment[k]);
+        }
         if (k < outer) {
-            const msd_mat3 *A = &w->A[k + 1];
             double AF[3], AG[3];
-            m3_mul_v(AF, A, w->F[k + 1]);
-            m3_mul_v(AG, A, w->G[k + 1]);
+            joint_apply(m, w, k + 1, w->F[k + 1], AF);
+            joint_apply(m, w, k + 1, w->G[k + 1], AG);
             for (int i = 0; i < 3; ++i) {
                 F[i] = ADD(F[i], AF[i]);
                 G[i] = ADD(G[i], AG[i]);
             }
-            v3_add_cross(G, m->link[k].b, AF);
+            v3_add_cross(G, m->b_int[k + 1], AF);
         }
     }
     for (int k = 0; k < m->n; ++k) {

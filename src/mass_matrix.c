@@ -33,23 +33,26 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
     }
 
     /* joint columns: f and n are the linear momentum and the angular momentum about the
-     * current origin of bodies m..N per unit rate of joint m, carried inward with 3-vectors */
+     * current origin of bodies m..N per unit rate of joint m, carried inward with 3-vectors.
+     * In the internal frames every joint axis is z: f = z x C_m, n = J_m z (a column of J_m)
+     * and a_k . n = n_z cost nothing. */
     for (int col = 1; col <= n; ++col) {
         double f[3], h[3], t[3];
-        axis_cross(m, col, w->C[col], f);
-        axis_image(m, col, &w->J[col], h);
-        const double diag = axis_dot(m, col, h);
+        z_cross(w->C[col], f);
+        for (int i = 0; i < 3; ++i) {
+            h[i] = w->J[col].m[i][2];
+        }
+        const double diag = h[2];
         M[JOINT_DOF(col)][JOINT_DOF(col)] = diag;
         w->Ja[col - 1] = diag;
         for (int k = col - 1; k >= 0; --k) {
-            const msd_mat3 *A = &w->A[k + 1];
-            m3_mul_v(t, A, f);
+            joint_apply(m, w, k + 1, f, t);
             v3_copy(f, t);
-            m3_mul_v(t, A, h);
+            joint_apply(m, w, k + 1, h, t);
             v3_copy(h, t);
-            v3_add_cross(h, m->link[k].b, f); /* b_{k+1} x f, with f already rotated */
+            v3_add_cross(h, m->b_int[k + 1], f); /* b_{k+1} x f, with f already rotated */
             if (k >= 1) {
-                const double e = axis_dot(m, k, h);
+                const double e = h[2];
                 M[JOINT_DOF(k)][JOINT_DOF(col)] = e;
                 M[JOINT_DOF(col)][JOINT_DOF(k)] = e;
             }
@@ -61,6 +64,29 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
             M[JOINT_DOF(col)][3 + i] = h[i];
         }
     }
+}
+
+/* L_ik is a structural zero of the base block: row 3 + c of L (the angular rows) in column c
+ * holds (C_0^)_cc / sqrt(M_0) = 0 (a skew matrix has a zero diagonal). */
+#define BASE_ZERO(i, k) ((k) < 3 && (i) == (k) + 3)
+
+/* m - sum_{k < j} L_ik L_jk. Structural zeros occur only when i or j is an angular row
+ * (3..5); those entries take the careful loop, all others the plain one (no branch in it). */
+static double row_residual(const double (*L)[MSD_MAX_DOF], int i, int j, double m)
+{
+    double s = m;
+    int k = 0;
+    if (j < 6) {
+        for (; k < 3; ++k) {
+            if (!BASE_ZERO(i, k) && !BASE_ZERO(j, k)) {
+                s = SUB(s, MUL(L[i][k], L[j][k]));
+            }
+        }
+    }
+    for (; k < j; ++k) {
+        s = SUB(s, MUL(L[i][k], L[j][k]));
+    }
+    return s;
 }
 
 /* M = L L^T, lower triangle of L, by columns (Cholesky-Crout).
@@ -88,25 +114,19 @@ msd_status msd_stage_cholesky(msd_work *w)
         }
         inv[j] = inv0;
         for (int i = 3; i < dof; ++i) {
-            L[i][j] = MUL(M[i][j], inv0);
+            L[i][j] = BASE_ZERO(i, j) ? 0.0 : MUL(M[i][j], inv0);
         }
     }
+    const double(*Lc)[MSD_MAX_DOF] = (const double(*)[MSD_MAX_DOF])L;
     for (int j = 3; j < dof; ++j) {
-        double d = M[j][j];
-        for (int k = 0; k < j; ++k) {
-            d = SUB(d, MUL(L[j][k], L[j][k]));
-        }
+        const double d = row_residual(Lc, j, j, M[j][j]);
         if (!(d > PIVOT_REL_TOL * M[j][j])) {
             return MSD_ERR_SINGULAR; /* also catches NaN */
         }
         L[j][j] = SQRT(d);
         inv[j] = DIV(1.0, L[j][j]);
         for (int i = j + 1; i < dof; ++i) {
-            double e = M[i][j];
-            for (int k = 0; k < j; ++k) {
-                e = SUB(e, MUL(L[i][k], L[j][k]));
-            }
-            L[i][j] = MUL(e, inv[j]);
+            L[i][j] = MUL(row_residual(Lc, i, j, M[i][j]), inv[j]);
         }
     }
     return MSD_OK;
@@ -126,13 +146,25 @@ void msd_stage_solve(const msd_work *w, const double *b, double *x)
     }
     for (int k = 0; k < dof; ++k) {
         y[k] = MUL(y[k], inv[k]);
-        for (int i = k < 3 ? 3 : k + 1; i < dof; ++i) {
+        int i = k < 3 ? 3 : k + 1;
+        for (; i < 6 && k < 3; ++i) { /* angular rows: one structural zero each */
+            if (!BASE_ZERO(i, k)) {
+                y[i] = SUB(y[i], MUL(w->L[i][k], y[k]));
+            }
+        }
+        for (; i < dof; ++i) {
             y[i] = SUB(y[i], MUL(w->L[i][k], y[k]));
         }
     }
     for (int k = dof - 1; k >= 0; --k) {
         y[k] = MUL(y[k], inv[k]);
-        for (int i = (k < 3 ? k : 0); i < k; ++i) {
+        int i = k < 3 ? k : 0;
+        for (; i < 3 && k >= 3 && k < 6; ++i) {
+            if (!BASE_ZERO(k, i)) {
+                y[i] = SUB(y[i], MUL(w->L[k][i], y[k]));
+            }
+        }
+        for (; i < k; ++i) {
             y[i] = SUB(y[i], MUL(w->L[k][i], y[k]));
         }
     }

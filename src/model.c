@@ -115,28 +115,6 @@ static msd_status check_link(const msd_link *l)
     return MSD_OK;
 }
 
-/* Constants of body k: first moment c = m r, second moment about the origin
- * j = I - m r^ r^ = I + m ((r.r) 1 - r r^T) (parallel axis theorem). */
-static void body_moments(const msd_body *b, double c[3], msd_mat3 *j)
-{
-    const double *r = b->com;
-    const double rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-    for (int i = 0; i < 3; ++i) {
-        c[i] = b->mass * r[i];
-        for (int k = 0; k < 3; ++k) {
-            j->m[i][k] = b->inertia[i][k] + b->mass * ((i == k ? rr : 0.0) - r[i] * r[k]);
-        }
-    }
-    /* exact symmetry, whatever the input's last-bit asymmetry */
-    for (int i = 0; i < 3; ++i) {
-        for (int k = i + 1; k < 3; ++k) {
-            const double avg = 0.5 * (j->m[i][k] + j->m[k][i]);
-            j->m[i][k] = avg;
-            j->m[k][i] = avg;
-        }
-    }
-}
-
 /* Which coordinate axis (with sign) a unit axis is exactly, or general. */
 static int classify_axis(const double a[3], double *sign)
 {
@@ -150,6 +128,8 @@ static int classify_axis(const double a[3], double *sign)
     *sign = 1.0;
     return MSD_AXIS_GENERAL;
 }
+
+static msd_status build(msd_model *model, const msd_body *base, const msd_link *links, int n);
 
 msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_link *links, int n)
 {
@@ -168,11 +148,23 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
         return s;
     }
 
-    memset(model, 0, sizeof(*model));
+    /* build into a local model, so that the inputs may alias *model (rebuilding a model from
+     * its own fields) and *model is written only on success */
+    msd_model local;
+    memset(&local, 0, sizeof(local));
+    msd_status built = build(&local, base, links, n);
+    if (built == MSD_OK) {
+        *model = local;
+    }
+    return built;
+}
+
+/* The body of msd_model_build, on validated inputs. */
+static msd_status build(msd_model *model, const msd_body *base, const msd_link *links, int n)
+{
     model->n = n;
     model->base = *base;
     model->base.name[MSD_NAME_MAX - 1] = '\0'; /* names are always terminated */
-    body_moments(base, model->c_body[0], &model->j_body[0]);
     for (int k = 1; k <= n; ++k) {
         msd_link *l = &model->link[k - 1];
         *l = links[k - 1];
@@ -201,9 +193,8 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
             model->axis[k][model->axis_kind[k] - 1] = model->axis_sign[k];
             v3_copy(l->axis, model->axis[k]);
         }
-        msd_rotation_constants(model, k);
-        body_moments(&l->body, model->c_body[k], &model->j_body[k]);
     }
+    msd_build_frames(model);
     /* composite masses M_k = m_k + M_{k+1}, inward (Eq. 36): constant for fixed-mass systems */
     double mass = 0.0;
     for (int k = n; k >= 0; --k) {

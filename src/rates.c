@@ -12,13 +12,12 @@ void msd_stage_velocities(const msd_model *m, msd_work *w)
     v3_copy(w->v[0], w->rates.v_base);
     v3_copy(w->w[0], w->rates.w_base);
     for (int k = 1; k <= m->n; ++k) {
-        const msd_mat3 *A = &w->A[k];
         double t[3];
-        m3t_mul_v(w->w[k], A, w->w[k - 1]);
-        axis_add_scaled(m, k, w->rates.thetadot[k - 1], w->w[k]);
+        joint_apply_t(m, w, k, w->w[k - 1], w->w[k]);
+        w->w[k][2] = ADD(w->w[k][2], w->rates.thetadot[k - 1]); /* the joint axis is z */
         v3_copy(t, w->v[k - 1]);
-        v3_add_cross(t, w->w[k - 1], m->link[k - 1].b);
-        m3t_mul_v(w->v[k], A, t);
+        v3_add_cross(t, w->w[k - 1], m->b_int[k]);
+        joint_apply_t(m, w, k, t, w->v[k]);
     }
 }
 
@@ -31,14 +30,14 @@ void msd_stage_velocities(const msd_model *m, msd_work *w)
 void msd_stage_momenta(const msd_model *m, msd_work *w)
 {
     for (int k = m->n; k >= 0; --k) {
-        const double *wk = w->w[k], *vk = w->v[k], *c = m->c_body[k];
+        const double *wk = w->w[k], *vk = w->v[k], *c = m->c_int[k];
         double *Q = w->Q[k], *H = w->H[k];
         v3_cross(Q, wk, c);
         if (k == 0) {
             if (m->n > 0) {
                 double AQ[3], wb[3];
-                m3_mul_v(AQ, &w->A[1], w->Q[1]);
-                v3_cross(wb, wk, m->link[0].b);
+                joint_apply(m, w, 1, w->Q[1], AQ);
+                v3_cross(wb, wk, m->b_int[1]);
                 for (int i = 0; i < 3; ++i) {
                     Q[i] = ADD(ADD(Q[i], AQ[i]), MUL(m->mass_composite[1], wb[i]));
                 }
@@ -47,17 +46,16 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
         }
         v3_cross(H, c, vk);
         double jw[3];
-        m3_mul_v(jw, &m->j_body[k], wk);
+        m3_mul_v(jw, &m->j_int[k], wk);
         for (int i = 0; i < 3; ++i) {
             H[i] = ADD(H[i], jw[i]);
         }
         if (k < m->n) {
-            const msd_mat3 *A = &w->A[k + 1];
-            const double *b = m->link[k].b;
+            const double *b = m->b_int[k + 1];
             const double Mo = m->mass_composite[k + 1];
             double AQ[3], AH[3], wb[3], AP[3];
-            m3_mul_v(AQ, A, w->Q[k + 1]);
-            m3_mul_v(AH, A, w->H[k + 1]);
+            joint_apply(m, w, k + 1, w->Q[k + 1], AQ);
+            joint_apply(m, w, k + 1, w->H[k + 1], AH);
             v3_cross(wb, wk, b);
             for (int i = 0; i < 3; ++i) {
                 Q[i] = ADD(ADD(Q[i], AQ[i]), MUL(Mo, wb[i]));

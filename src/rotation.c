@@ -1,4 +1,5 @@
-/* rotation.c - quaternions and the joint rotations A_k = R(q_k) Rot(a_k, theta_k). */
+/* rotation.c - quaternions, the joint rotations of one evaluation (in the internal joint
+ * frames, see msd.h msd_model), and joint rotations in the user's frames. */
 #include "msd_internal.h"
 
 /* Rotation matrix of a unit quaternion (w, x, y, z), scalar first: x_a = R x_b for q "a <- b". */
@@ -19,60 +20,69 @@ void msd_quat_to_matrix(const double q[4], msd_mat3 *R)
     R->m[2][2] = SUB(1.0, MUL(2.0, ADD(xx, yy)));
 }
 
-/* A = R Rot(e_i, s theta) for a coordinate axis e_i with sign s: only the two columns of R
- * orthogonal to the axis mix (12 multiplications instead of 27 + Rodrigues). */
-static void rotate_coordinate(const msd_mat3 *R, int axis, double c, double s, msd_mat3 *A)
-{
-    /* the two columns (i1, i2) that rotate, ordered so that e_i1 x e_i2 = e_i */
-    const int i = axis - 1, i1 = (i + 1) % 3, i2 = (i + 2) % 3;
-    for (int r = 0; r < 3; ++r) {
-        A->m[r][i] = R->m[r][i];
-        A->m[r][i1] = ADD(MUL(c, R->m[r][i1]), MUL(s, R->m[r][i2]));
-        A->m[r][i2] = SUB(MUL(c, R->m[r][i2]), MUL(s, R->m[r][i1]));
-    }
-}
-
-/* A = R Rot(a, theta) with Rodrigues' Rot = c 1 + s a^ + (1 - c) a a^T, so
- * A = P + c (R - P) + s K with the model constants P = (R a) a^T and K = R a^
- * (18 multiplications per joint instead of 27 for the product plus 15 for Rot). */
-static void rotate_general(const msd_model *m, int k, double c, double s, msd_mat3 *A)
-{
-    const msd_mat3 *P = &m->rot_P[k], *B = &m->rot_RmP[k], *K = &m->rot_K[k];
-    for (int r = 0; r < 3; ++r) {
-        for (int col = 0; col < 3; ++col) {
-            A->m[r][col] = ADD(P->m[r][col], ADD(MUL(c, B->m[r][col]), MUL(s, K->m[r][col])));
-        }
-    }
-}
-
-/* The constants of rotate_general for joint k (at model build). */
-void msd_rotation_constants(msd_model *m, int k)
-{
-    const msd_mat3 *R = &m->R_fixed[k];
-    const double *a = m->axis[k];
-    double Ra[3];
-    m3_mul_v(Ra, R, a);
-    for (int r = 0; r < 3; ++r) {
-        /* (R a^)_rc = sum_j R_rj (a^)_jc, a^ = [0 -a2 a1; a2 0 -a0; -a1 a0 0] */
-        m->rot_K[k].m[r][0] = R->m[r][1] * a[2] - R->m[r][2] * a[1];
-        m->rot_K[k].m[r][1] = R->m[r][2] * a[0] - R->m[r][0] * a[2];
-        m->rot_K[k].m[r][2] = R->m[r][0] * a[1] - R->m[r][1] * a[0];
-        for (int col = 0; col < 3; ++col) {
-            m->rot_P[k].m[r][col] = Ra[r] * a[col];
-            m->rot_RmP[k].m[r][col] = R->m[r][col] - m->rot_P[k].m[r][col];
-        }
-    }
-}
-
+/* The only trigonometry of an evaluation: one sincos per joint, of the internal angle
+ * theta_k + theta_offset_k, and the double angle for the rotated inertias. */
 void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w)
 {
     for (int k = 1; k <= m->n; ++k) {
-        const double c = cos(theta[k - 1]);
-        const double s = sin(theta[k - 1]);
-        if (m->axis_kind[k] != MSD_AXIS_GENERAL) {
-            rotate_coordinate(&m->R_fixed[k], m->axis_kind[k], c, m->axis_sign[k] * s, &w->A[k]);
-        } else {
-            rotate_general(m, k, c, s, &w->A[k]);
+        const double t = ADD(theta[k - 1], m->theta_offset[k]);
+        const double c = cos(t), s = sin(t);
+        w->cos_theta[k] = c;
+        w->sin_theta[k] = s;
+        w->cos_2theta[k] = SUB(MUL(c, c), MUL(s, s));
+        w->sin_2theta[k] = MUL(2.0, MUL(c, s));
+    }
+}
+
+msd_status msd_joint_rotation(const msd_model *model, int k, double theta, double A[3][3])
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (A == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (k < 1 || k > model->n) {
+        return MSD_ERR_LINK_COUNT;
+    }
+    if (!isfinite(theta)) {
+        return MSD_ERR_NONFINITE;
+    }
+    /* Rodrigues: Rot = c 1 + s a^ + (1 - c) a a^T; A = R(q) Rot */
+    const double *a = model->axis[k];
+    const double c = cos(theta), s = sin(theta), t = 1.0 - c;
+    const double ax[3][3] = {{0.0, -a[2], a[1]}, {a[2], 0.0, -a[0]}, {-a[1], a[0], 0.0}};
+    double rot[3][3];
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            rot[i][j] = (i == j ? c : 0.0) + s * ax[i][j] + t * a[i] * a[j];
         }
     }
+    const msd_mat3 *R = &model->R_fixed[k];
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            A[i][j] = R->m[i][0] * rot[0][j] + R->m[i][1] * rot[1][j] + R->m[i][2] * rot[2][j];
+        }
+    }
+    return MSD_OK;
+}
+
+msd_status msd_link_vector(const msd_model *model, int body, const double x_internal[3],
+                           double x_link[3])
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (x_internal == NULL || x_link == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (body < 0 || body > model->n) {
+        return MSD_ERR_LINK_COUNT;
+    }
+    double y[3];
+    m3_mul_v(y, &model->U[body], x_internal);
+    v3_copy(x_link, y);
+    return MSD_OK;
 }

@@ -231,7 +231,8 @@ static void joint_springs_conserve_total_energy(void)
     }
     CHECK_STATUS(msd_model_build(&m, &base, links, 4), MSD_OK);
     CHECK_STATUS(msd_state_set(&m, pos, q, theta, NULL, 0.0, &s), MSD_OK);
-    double E_prev = V0, ok = 1;
+    double E_prev = V0;
+    int ok = 1;
     for (int i = 0; i < 300; ++i) {
         for (int j = 0; j < 10; ++j) {
             CHECK_STATUS(msd_step(&m, &s, NULL, 1e-3, NULL, &w, NULL), MSD_OK);

@@ -95,7 +95,24 @@ static inline void tu_random_body(tu_rng *r, double mlo, double mhi, msd_body *b
     tu_random_inertia(r, b->mass, b->inertia);
 }
 
-enum { TU_AXES_RANDOM = 0, TU_AXES_COORDINATE = 1, TU_AXES_MIXED = 2 };
+/* RANDOM: random axes; COORDINATE: +-x, +-y, +-z axes with random fixed rotations; MIXED:
+ * alternating; ALIGNED: coordinate axes and fixed rotations that are products of 90-degree
+ * turns (a typical robot arm described in URDF). */
+enum { TU_AXES_RANDOM = 0, TU_AXES_COORDINATE = 1, TU_AXES_MIXED = 2, TU_AXES_ALIGNED = 3 };
+
+/* q = q * (cos 45, sin 45 e_i): a further 90-degree turn about axis i */
+static inline void tu_quat_turn90(double q[4], int i)
+{
+    const double h = 0.70710678118654752440;
+    const double p[4] = {h, i == 0 ? h : 0.0, i == 1 ? h : 0.0, i == 2 ? h : 0.0};
+    const double r[4] = {q[0] * p[0] - q[1] * p[1] - q[2] * p[2] - q[3] * p[3],
+                         q[0] * p[1] + q[1] * p[0] + q[2] * p[3] - q[3] * p[2],
+                         q[0] * p[2] - q[1] * p[3] + q[2] * p[0] + q[3] * p[1],
+                         q[0] * p[3] + q[1] * p[2] - q[2] * p[1] + q[3] * p[0]};
+    for (int j = 0; j < 4; ++j) {
+        q[j] = r[j];
+    }
+}
 
 /* A random chain: base 50..500 kg, links 0.5..50 kg, offsets up to 1.5 m, random fixed
  * rotations, random or coordinate (+-x, +-y, +-z) axes. */
@@ -111,7 +128,16 @@ static inline void tu_random_model(tu_rng *r, int n, int axes, msd_body *base, m
             l->b[i] = tu_uniform(r, -1.5, 1.5);
         }
         tu_random_quat(r, l->q);
-        const int coord = axes == TU_AXES_COORDINATE || (axes == TU_AXES_MIXED && (k % 2) == 0);
+        if (axes == TU_AXES_ALIGNED) {
+            l->q[0] = 1.0;
+            l->q[1] = l->q[2] = l->q[3] = 0.0;
+            const int turns = (int)(tu_next(r) % 3);
+            for (int t = 0; t < turns; ++t) {
+                tu_quat_turn90(l->q, (int)(tu_next(r) % 3));
+            }
+        }
+        const int coord = axes == TU_AXES_COORDINATE || axes == TU_AXES_ALIGNED ||
+                          (axes == TU_AXES_MIXED && (k % 2) == 0);
         if (coord) {
             const int i = (int)(tu_next(r) % 3);
             l->axis[i] = (tu_next(r) & 1) ? 1.0 : -1.0;

@@ -237,7 +237,7 @@ static void library_agrees_with_independent_oracle(void)
     memset(&all, 0, sizeof(all));
     int cases = 0;
     for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
-        for (int axes = 0; axes < 3; ++axes) {
+        for (int axes = 0; axes < 4; ++axes) {
             for (int rep = 0; rep < 3; ++rep) {
                 worst wst;
                 memset(&wst, 0, sizeof(wst));

@@ -1,0 +1,210 @@
+/*
+ * msd_urdf.h - URDF import and export for msd (optional; include after or instead of msd.h).
+ *
+ * This header is the manual of the URDF part. Conventions are those of msd.h (SI units,
+ * quaternions scalar first, "parent <- child").
+ *
+ * WHAT IS READ
+ *  - <robot> with <link> and <joint> children; every other element (visual, collision,
+ *    material, gazebo, transmission, limit, safety_controller, calibration, ...) is skipped,
+ *    and so are unknown attributes.
+ *  - <link name> with an optional <inertial>: <origin xyz rpy> (centre of mass and the
+ *    orientation of the inertial frame, default 0), <mass value>, <inertia ixx ixy ixz iyy iyz
+ *    izz> (about the centre of mass, inertial-frame axes). msd_body gets mass, com = xyz and
+ *    the link-frame inertia R I R^T, R = R(rpy).
+ *  - rpy is fixed-axis roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll).
+ *  - <joint name type> with <parent link>, <child link>, <origin xyz rpy> (default 0) and
+ *    <axis xyz> (default 1 0 0, in the child frame), <dynamics damping>:
+ *      revolute, continuous -> one msd_link: b = xyz, q = R(rpy) as a quaternion (parent <-
+ *        child), axis, damper_c = damping. Limits are ignored (msd joints are unlimited).
+ *      fixed -> the child link is merged exactly into its parent (mass sum, combined centre
+ *        of mass, combined inertia about it by the parallel-axis theorem, all in the parent's
+ *        frame); its children are re-attached to the parent with composed origins. Names of
+ *        fixed joints and merged links are dropped.
+ *      prismatic, floating, planar -> MSD_ERR_UNSUPPORTED. <mimic> -> MSD_ERR_UNSUPPORTED.
+ *  - The link that is no joint's child is the base (body 0); after merging, the moving joints
+ *    must form one serial chain from it. Link names go to msd_body.name, joint names to
+ *    msd_link.joint_name.
+ *  - A link without <inertial> (or with mass 0, whose inertia must then be zero) is massless.
+ *    A massless link is accepted only when fixed joints merge it into a body with mass;
+ *    otherwise MSD_ERR_MISSING.
+ *
+ * MSD EXTENSIONS (attributes other URDF tools ignore; written by msd_urdf_write_*)
+ *  - <origin ... msd_quat="w x y z"/> on a joint: the exact rotation parent <- child. When
+ *    present it is used instead of rpy (rpy cannot carry a quaternion bit for bit); if rpy is
+ *    present too, both must describe the same rotation within 1e-6 rad (MSD_ERR_PARSE
+ *    otherwise, which catches an rpy edited by hand next to a stale msd_quat). It must be
+ *    within 1e-6 of unit norm (MSD_ERR_QUATERNION).
+ *  - <dynamics damping="c" msd_spring_k="k" msd_spring_theta0="t0"/>: joint spring
+ *    (N m/rad) and its neutral angle (rad); default 0. Friction is ignored.
+ *  - <inertia ... msd_iyx msd_izx msd_izy/>: lower-triangle entries, only when they differ
+ *    from ixy, ixz, iyz in the last bit (msd accepts a 1e-9 relative asymmetry).
+ *  - <link msd_name="..."> and <joint msd_name="...">: the name msd keeps, when the URDF name
+ *    had to differ (the model's name is empty, duplicated, or begins with "_msd_").
+ *
+ * XML: a strict subset: elements, attributes in '' or "", self-closing tags, comments, the
+ * <?xml?> declaration and other processing instructions, CDATA sections (skipped), the
+ * references &lt; &gt; &amp; &quot; &apos; &#N; &#xH;. A UTF-8 byte-order mark is skipped.
+ * <!DOCTYPE> is MSD_ERR_UNSUPPORTED; anything malformed is MSD_ERR_PARSE.
+ * Numbers are decimal ([+-]digits[.digits][e[+-]digits]); inf, nan and hex floats are
+ * MSD_ERR_PARSE, and so is a number that overflows. Numbers are read and written in the C
+ * locale's format whatever the program's locale.
+ *
+ * ERRORS: every function returns an msd_status and leaves the caller's model untouched unless
+ * it returns MSD_OK. The loaders also fill an msd_urdf_error (optional) with a one-line
+ * message "file.urdf:12: joint 'elbow': type 'prismatic' not supported yet" (for a string:
+ * "line 12: ..."; without a line: "file.urdf: ..."). The line is that of the element (or of
+ * the multi-line tag's attribute) at fault.
+ *
+ * THE LIBRARY RULES HOLD: no heap, no global mutable state, no recursion. The loaders work
+ * in a caller-allocated msd_urdf_parser (about 0.3 MB with the defaults; put it in static
+ * storage); the writers use about 13 KB of stack.
+ */
+#ifndef MSD_URDF_H
+#define MSD_URDF_H
+
+#include "msd.h"
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Capacities of msd_urdf_parser. Override with -D when building the library AND its users
+ * (MSD_URDF_CAPACITY_OK() checks that they agree). */
+/* Largest input, bytes (file or string). */
+#ifndef MSD_URDF_MAX_BYTES
+#define MSD_URDF_MAX_BYTES (256 * 1024)
+#endif
+/* Largest number of <link> elements, and of <joint> elements, before fixed-joint merging. */
+#ifndef MSD_URDF_MAX_ELEMENTS
+#if MSD_MAX_LINKS + 1 > 64
+#define MSD_URDF_MAX_ELEMENTS (MSD_MAX_LINKS + 1)
+#else
+#define MSD_URDF_MAX_ELEMENTS 64
+#endif
+#endif
+/* Deepest element nesting, and most attributes on one element. */
+#ifndef MSD_URDF_MAX_DEPTH
+#define MSD_URDF_MAX_DEPTH 32
+#endif
+#ifndef MSD_URDF_MAX_ATTRS
+#define MSD_URDF_MAX_ATTRS 32
+#endif
+#if MSD_URDF_MAX_BYTES < 1 || MSD_URDF_MAX_ELEMENTS < 1 || MSD_URDF_MAX_DEPTH < 2 ||        \
+    MSD_URDF_MAX_ATTRS < 10
+#error "msd_urdf.h: capacity too small"
+#endif
+/* Size of msd_urdf_error.message, NUL included. */
+#define MSD_URDF_MESSAGE_MAX 160
+/* Longest path accepted by msd_urdf_write_file, NUL and the ".tmp" suffix included. */
+#define MSD_URDF_PATH_MAX 4096
+
+/* What went wrong while loading. */
+typedef struct msd_urdf_error {
+    msd_status status;                   /* MSD_OK on success */
+    int line;                            /* 1-based line of the input at fault; 0 if none */
+    char message[MSD_URDF_MESSAGE_MAX];  /* one line, NUL-terminated; "" on success */
+} msd_urdf_error;
+
+/* ---- the parser's workspace: the types below are private; only their size matters ---- */
+
+/* One <link> as read. */
+typedef struct msd_urdf_link_rec {
+    char name[MSD_NAME_MAX];      /* URDF name */
+    char body_name[MSD_NAME_MAX]; /* name for msd_body.name (msd_name, else name) */
+    int line, inertial_line, origin_line, mass_line, inertia_line; /* 0 = element absent */
+    double mass;                  /* kg */
+    double com[3];                /* inertial origin xyz, link frame, m */
+    double rpy[3];                /* inertial origin rpy, rad */
+    double inertia[3][3];         /* about the centre of mass, inertial frame, kg m^2 */
+} msd_urdf_link_rec;
+
+/* One <joint> as read. */
+typedef struct msd_urdf_joint_rec {
+    char name[MSD_NAME_MAX];      /* URDF name */
+    char joint_name[MSD_NAME_MAX];/* name for msd_link.joint_name (msd_name, else name) */
+    char parent[MSD_NAME_MAX], child[MSD_NAME_MAX]; /* link names */
+    int type;                     /* private code */
+    int line, parent_line, child_line, origin_line, axis_line, dynamics_line;
+    int parent_link, child_link;  /* indices into the link records */
+    int has_quat;                 /* msd_quat given */
+    double xyz[3], rpy[3], quat[4], axis[3];
+    double damping, spring_k, spring_theta0;
+} msd_urdf_joint_rec;
+
+typedef struct msd_urdf_attr_rec {
+    size_t name, name_len, value, value_len; /* offsets into the input */
+    int line;
+} msd_urdf_attr_rec;
+
+typedef struct msd_urdf_open_rec {
+    size_t name, name_len;        /* offsets into the input */
+    int kind, line;
+} msd_urdf_open_rec;
+
+/* The loaders' workspace. Allocate it (static storage is fine), pass it, never look inside.
+ * One per thread; it holds nothing between calls. */
+typedef struct msd_urdf_parser {
+    char text[MSD_URDF_MAX_BYTES];                   /* file contents (msd_urdf_load_file) */
+    /* everything below is private */
+    const char *src;
+    size_t len, pos;
+    int line, depth, root_done, n_links, n_joints;
+    msd_urdf_open_rec open[MSD_URDF_MAX_DEPTH];
+    size_t tag_name, tag_name_len;
+    int tag_line, tag_empty, n_attr;
+    msd_urdf_attr_rec attr[MSD_URDF_MAX_ATTRS];
+    msd_urdf_link_rec link[MSD_URDF_MAX_ELEMENTS];
+    msd_urdf_joint_rec joint[MSD_URDF_MAX_ELEMENTS];
+    int parent_joint[MSD_URDF_MAX_ELEMENTS], order[MSD_URDF_MAX_ELEMENTS];
+    int head[MSD_URDF_MAX_ELEMENTS], out_joint[MSD_URDF_MAX_ELEMENTS];
+    double pose_pos[MSD_URDF_MAX_ELEMENTS][3], pose_quat[MSD_URDF_MAX_ELEMENTS][4];
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    msd_model scratch;
+    char decimal_point[8], context[64 + 2 * MSD_NAME_MAX], label[72];
+    msd_urdf_error err;
+} msd_urdf_parser;
+
+/* MSD_OK when parser_size is sizeof(msd_urdf_parser) as the library was compiled (same
+ * capacities), MSD_ERR_CAPACITY otherwise. */
+msd_status msd_urdf_check_sizes(size_t parser_size);
+#define MSD_URDF_CAPACITY_OK() (msd_urdf_check_sizes(sizeof(msd_urdf_parser)) == MSD_OK)
+
+/* ---- loading ---- */
+
+/* Build *model from the URDF text xml[0..len) (no NUL needed; len <= MSD_URDF_MAX_BYTES,
+ * else MSD_ERR_CAPACITY). err may be NULL. The model is built with msd_model_build, so its
+ * checks apply; an unphysical inertia is reported at the line of its link's <inertia>. */
+msd_status msd_urdf_load_string(msd_urdf_parser *p, const char *xml, size_t len,
+                                msd_model *model, msd_urdf_error *err);
+
+/* As msd_urdf_load_string, reading the file at path into p->text. Cannot open or read:
+ * MSD_ERR_IO; larger than MSD_URDF_MAX_BYTES: MSD_ERR_CAPACITY. Messages start with the
+ * path (shortened to its last 60 bytes when longer). */
+msd_status msd_urdf_load_file(msd_urdf_parser *p, const char *path, msd_model *model,
+                              msd_urdf_error *err);
+
+/* ---- writing ---- */
+
+/* Write model as URDF text into buf (size bytes, NUL included) and set *written (may be
+ * NULL) to its length without the NUL. The text loads back to a bit-identical model
+ * (%.17g numbers, msd_quat, the extensions above). robot_name may be NULL ("msd"). Pass
+ * buf = NULL and size = 0 to get the length only. Too small a buffer: MSD_ERR_CAPACITY, buf
+ * untouched. A model not built by msd_model_build: MSD_ERR_MODEL. Link names: the model's;
+ * an empty, duplicated or "_msd_"-prefixed name is replaced by "base", "link<k>" or
+ * "joint<k>" (or "_msd_link<k>", "_msd_joint<k>" if taken) and kept in msd_name. */
+msd_status msd_urdf_write_string(const msd_model *model, const char *robot_name, char *buf,
+                                 size_t size, size_t *written);
+
+/* As msd_urdf_write_string, to the file at path: written to "<path>.tmp" and renamed over
+ * path when complete, so path never holds a partial file. Failure: MSD_ERR_IO, the .tmp
+ * file removed and path untouched; a path longer than MSD_URDF_PATH_MAX - 5: MSD_ERR_CAPACITY. */
+msd_status msd_urdf_write_file(const msd_model *model, const char *robot_name, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* MSD_URDF_H */

@@ -1,0 +1,224 @@
+/* frames.c - the internal joint frames, chosen once per model (msd.h, msd_model): frame k'
+ * is fixed in link k, has its origin at joint k and its z axis along the joint axis, and the
+ * fixed part of each joint rotation is reduced to Rz(gamma) Rx(alpha) with gamma = 0 beyond
+ * the first joint (the left-over z turn of a joint is absorbed by the previous joint's angle
+ * offset: Rz(theta) Rz(g) = Rz(theta + g)). This is the Denavit-Hartenberg normal form of the
+ * rotations (the offsets b stay general vectors). */
+#include "msd_internal.h"
+
+#include <string.h>
+
+/* Entries closer than this to 0 or +-1 are snapped (angles of 0, +-90, 180 deg become exact
+ * permutations); the model moves by at most this much relative. */
+#define SNAP_TOL 1e-13
+
+static void m3_identity(msd_mat3 *R)
+{
+    memset(R, 0, sizeof(*R));
+    R->m[0][0] = R->m[1][1] = R->m[2][2] = 1.0;
+}
+
+/* C = A B, C = A^T B */
+static void m3_mul(const msd_mat3 *A, const msd_mat3 *B, msd_mat3 *C)
+{
+    msd_mat3 t;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            t.m[i][j] = A->m[i][0] * B->m[0][j] + A->m[i][1] * B->m[1][j] + A->m[i][2] * B->m[2][j];
+        }
+    }
+    *C = t;
+}
+
+static void m3t_mul(const msd_mat3 *A, const msd_mat3 *B, msd_mat3 *C)
+{
+    msd_mat3 t;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            t.m[i][j] = A->m[0][i] * B->m[0][j] + A->m[1][i] * B->m[1][j] + A->m[2][i] * B->m[2][j];
+        }
+    }
+    *C = t;
+}
+
+/* Rotation about coordinate axis i by (c, s), as a matrix. */
+static void axis_matrix(int i, double c, double s, msd_mat3 *R)
+{
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    memset(R, 0, sizeof(*R));
+    R->m[i][i] = 1.0;
+    R->m[i1][i1] = c;
+    R->m[i2][i2] = c;
+    R->m[i2][i1] = s;
+    R->m[i1][i2] = -s;
+}
+
+static double snap(double x)
+{
+    if (fabs(x) < SNAP_TOL) {
+        return 0.0;
+    }
+    if (fabs(x - 1.0) < SNAP_TOL) {
+        return 1.0;
+    }
+    if (fabs(x + 1.0) < SNAP_TOL) {
+        return -1.0;
+    }
+    return x;
+}
+
+/* A turn by angle g (exact permutation for multiples of 90 deg, within SNAP_TOL). */
+static msd_turn make_turn(double g)
+{
+    msd_turn t;
+    memset(&t, 0, sizeof(t));
+    t.c = snap(cos(g));
+    t.s = snap(sin(g));
+    if (t.c == 0.0) {
+        t.s = t.s > 0.0 ? 1.0 : -1.0;
+        t.kind = t.s > 0.0 ? MSD_TURN_90 : MSD_TURN_M90;
+    } else if (t.s == 0.0) {
+        t.c = t.c > 0.0 ? 1.0 : -1.0;
+        t.kind = t.c > 0.0 ? MSD_TURN_0 : MSD_TURN_180;
+    } else {
+        t.kind = MSD_TURN_GENERAL;
+    }
+    t.c2 = t.c * t.c - t.s * t.s;
+    t.s2 = 2.0 * t.c * t.s;
+    return t;
+}
+
+static void turn_matrix(int axis, const msd_turn *t, msd_mat3 *R)
+{
+    axis_matrix(axis, t->c, t->s, R);
+}
+
+/* A rotation U with U e_z = a (a unit): exact for coordinate axes. */
+static void frame_with_z(const double a[3], msd_mat3 *U)
+{
+    if (a[0] == 0.0 && a[1] == 0.0) {
+        m3_identity(U);
+        if (a[2] < 0.0) { /* Rx(180): y -> -y, z -> -z */
+            U->m[1][1] = -1.0;
+            U->m[2][2] = -1.0;
+        }
+        return;
+    }
+    /* x' perpendicular to a, from the coordinate axis least aligned with it */
+    int e = 0;
+    for (int i = 1; i < 3; ++i) {
+        if (fabs(a[i]) < fabs(a[e])) {
+            e = i;
+        }
+    }
+    double ex[3] = {0.0, 0.0, 0.0}, x[3], y[3];
+    ex[e] = 1.0;
+    const double d = ex[0] * a[0] + ex[1] * a[1] + ex[2] * a[2];
+    for (int i = 0; i < 3; ++i) {
+        x[i] = ex[i] - d * a[i];
+    }
+    const double nx = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    for (int i = 0; i < 3; ++i) {
+        x[i] /= nx;
+    }
+    y[0] = a[1] * x[2] - a[2] * x[1];
+    y[1] = a[2] * x[0] - a[0] * x[2];
+    y[2] = a[0] * x[1] - a[1] * x[0];
+    for (int i = 0; i < 3; ++i) {
+        U->m[i][0] = x[i];
+        U->m[i][1] = y[i];
+        U->m[i][2] = a[i];
+    }
+}
+
+/* D = Rz(g1) Rx(alpha) Rz(g2), alpha in [0, pi]: D e_z = (s_a sin g1, -s_a cos g1, c_a),
+ * e_z^T D = (s_a sin g2, s_a cos g2, c_a). */
+static void decompose_zxz(const msd_mat3 *D, double *g1, double *alpha, double *g2)
+{
+    const double ca = fmax(-1.0, fmin(1.0, D->m[2][2]));
+    const double sa = hypot(D->m[0][2], D->m[1][2]);
+    *alpha = atan2(sa, ca);
+    if (sa > 1e-12) {
+        *g1 = atan2(D->m[0][2], -D->m[1][2]);
+        *g2 = atan2(D->m[2][0], D->m[2][1]);
+    } else { /* axes parallel: D = Rz(g1) Rx(0 or pi), put all of the z turn in g1 */
+        *g1 = atan2(D->m[1][0], D->m[0][0]);
+        *g2 = 0.0;
+    }
+}
+
+void msd_build_frames(msd_model *m)
+{
+    const int n = m->n;
+    m3_identity(&m->U[0]);
+    m->turn_gamma[0] = make_turn(0.0);
+    m->turn_alpha[0] = make_turn(0.0);
+    m->theta_offset[0] = 0.0;
+    for (int k = 1; k <= n; ++k) {
+        msd_mat3 U0, D, t;
+        frame_with_z(m->axis[k], &U0);
+        m3t_mul(&m->U[k - 1], &m->R_fixed[k], &t);
+        m3_mul(&t, &U0, &D); /* D = U_{k-1}^T R_k U0 */
+        double g1, alpha, g2;
+        decompose_zxz(&D, &g1, &alpha, &g2);
+        msd_mat3 Rz2;
+        const msd_turn tz2 = make_turn(-g2);
+        turn_matrix(2, &tz2, &Rz2);
+        m3_mul(&U0, &Rz2, &m->U[k]); /* U_k = U0 Rz(-g2) */
+        m->turn_alpha[k] = make_turn(alpha);
+        m->theta_offset[k] = 0.0;
+        if (k == 1) {
+            m->turn_gamma[k] = make_turn(g1); /* the base frame is the user's: keep it */
+        } else {
+            /* absorb Rz(g1) into joint k-1: frame (k-1)' turns by g1 about its z axis */
+            const msd_turn tz1 = make_turn(g1);
+            msd_mat3 Rz1;
+            turn_matrix(2, &tz1, &Rz1);
+            m3_mul(&m->U[k - 1], &Rz1, &m->U[k - 1]);
+            m->theta_offset[k - 1] += g1;
+            m->turn_gamma[k] = make_turn(0.0);
+        }
+    }
+    /* constants in the internal frames */
+    for (int k = 0; k <= n; ++k) {
+        const msd_mat3 *U = &m->U[k];
+        int identity = 1;
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                identity &= U->m[i][j] == (i == j ? 1.0 : 0.0);
+            }
+        }
+        m->U_identity[k] = identity;
+        const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
+        const double *r = b->com;
+        const double rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        double c[3];
+        msd_mat3 j, t;
+        for (int i = 0; i < 3; ++i) {
+            c[i] = b->mass * r[i];
+            for (int q = 0; q < 3; ++q) {
+                /* parallel axis: j = I - m r^ r^ = I + m ((r.r) 1 - r r^T) */
+                j.m[i][q] = b->inertia[i][q] + b->mass * ((i == q ? rr : 0.0) - r[i] * r[q]);
+            }
+        }
+        for (int i = 0; i < 3; ++i) {
+            m->c_int[k][i] = U->m[0][i] * c[0] + U->m[1][i] * c[1] + U->m[2][i] * c[2];
+        }
+        m3t_mul(U, &j, &t);
+        m3_mul(&t, U, &m->j_int[k]); /* U^T j U */
+        for (int i = 0; i < 3; ++i) { /* exact symmetry */
+            for (int q = i + 1; q < 3; ++q) {
+                const double avg = 0.5 * (m->j_int[k].m[i][q] + m->j_int[k].m[q][i]);
+                m->j_int[k].m[i][q] = avg;
+                m->j_int[k].m[q][i] = avg;
+            }
+        }
+        if (k >= 1) {
+            const double *bk = m->link[k - 1].b;
+            const msd_mat3 *Up = &m->U[k - 1];
+            for (int i = 0; i < 3; ++i) {
+                m->b_int[k][i] = Up->m[0][i] * bk[0] + Up->m[1][i] * bk[1] + Up->m[2][i] * bk[2];
+            }
+        }
+    }
+}
