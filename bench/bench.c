@@ -107,9 +107,9 @@ static stats time_step(sys *x, int samples, const msd_step_options *o)
 }
 
 /* Stage split: each stage timed alone (median of batches), in pipeline order. */
-enum { ST_ROT, ST_MASSPROP, ST_MATRIX, ST_CHOL, ST_RATES, ST_LOADS, ST_COUNT };
-static const char *STAGE_NAMES[ST_COUNT] = {"rotations", "mass_props", "mass_matrix",
-                                            "cholesky",  "rates_mom",  "loads_deriv"};
+enum { ST_ROT, ST_MASSPROP, ST_MATRIX, ST_CHOL, ST_SOLVE, ST_MOMENTA, ST_LOADS, ST_COUNT };
+static const char *STAGE_NAMES[ST_COUNT] = {"rotations", "mass_props", "mass_matrix", "cholesky",
+                                            "solve",     "vel_mom",    "loads"};
 
 static void time_stages(sys *x, int samples, double out[ST_COUNT])
 {
@@ -127,17 +127,17 @@ static void time_stages(sys *x, int samples, double out[ST_COUNT])
                 case ST_MASSPROP: msd_stage_composites(&x->m, w); break;
                 case ST_MATRIX: msd_stage_mass_matrix(&x->m, w); break;
                 case ST_CHOL: msd_stage_cholesky(w); break;
-                case ST_RATES:
+                case ST_SOLVE:
                     v3_copy(&p[0], x->s.P0);
                     v3_copy(&p[3], x->s.H0);
                     memcpy(&p[6], x->s.Ha, sizeof(double) * (size_t)x->m.n);
                     msd_stage_solve(w, p, p);
+                    break;
+                case ST_MOMENTA:
                     msd_stage_velocities(&x->m, w);
                     msd_stage_momenta(&x->m, w);
                     break;
-                default:
-                    /* loads and the derivative assembly: the whole evaluation minus the rest
-                     * is measured below; here the loads pass alone */
+                default: /* the loads pass (the derivative assembly is the remainder) */
                     msd_stage_loads(&x->m, &x->ld, x->s.theta, w);
                     break;
                 }

@@ -228,8 +228,9 @@ typedef struct msd_work {
     double C[MSD_MAX_LINKS + 1][3];                /* composite first moment about O_k */
     msd_mat3 J[MSD_MAX_LINKS + 1];                 /* composite second moment about O_k */
     double M[MSD_MAX_DOF][MSD_MAX_DOF];            /* generalised mass matrix (full, symmetric) */
-    double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* its Cholesky factor, lower triangle */
-    double L_inv_diag[MSD_MAX_DOF];                /* 1 / L_jj */
+    double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* M = L D L^T: L unit lower triangular */
+    double E[MSD_MAX_DOF][MSD_MAX_DOF];            /* E = L D (lower triangle) */
+    double D_inv[MSD_MAX_DOF];                     /* 1 / D_jj */
     double Ja[MSD_MAX_LINKS];                      /* composite axial inertia J^a_k = M(k,k), kg m^2 */
     msd_rates rates;                               /* rates recovered from the state */
     double w[MSD_MAX_LINKS + 1][3];                /* inertial angular velocity of body k */

@@ -150,7 +150,7 @@ typedef struct msd_urdf_parser {
     char text[MSD_URDF_MAX_BYTES];                   /* file contents (msd_urdf_load_file) */
     /* everything below is private */
     const char *src;
-    size_t len, pos;
+    size_t len, pos, doc_start;
     int line, depth, root_done, n_links, n_joints;
     msd_urdf_open_rec open[MSD_URDF_MAX_DEPTH];
     size_t tag_name, tag_name_len;

@@ -1,5 +1,5 @@
 /* mass_matrix.c - the generalised mass matrix from the composites (paper Eqs. 39, 46-47;
- * equations.md "Generalised mass matrix") and its in-house Cholesky factorisation. */
+ * equations.md "Generalised mass matrix") and its in-house Cholesky (L D L^T) factorisation. */
 #include "msd_internal.h"
 
 /* Smallest pivot accepted, relative to the diagonal entry it came from: below it the mass
@@ -66,87 +66,85 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
     }
 }
 
-/* L_ik is a structural zero of the base block: row 3 + c of L (the angular rows) in column c
- * holds (C_0^)_cc / sqrt(M_0) = 0 (a skew matrix has a zero diagonal). */
+/* L_ik is a structural zero of the base block: the angular row 3 + c in column c holds
+ * (C_0^)_cc / M_0 = 0 (a skew matrix has a zero diagonal). */
 #define BASE_ZERO(i, k) ((k) < 3 && (i) == (k) + 3)
 
-/* m - sum_{k < j} L_ik L_jk. Structural zeros occur only when i or j is an angular row
+/* m - sum_{k < j} L_ik E_jk. Structural zeros occur only when i or j is an angular row
  * (3..5); those entries take the careful loop, all others the plain one (no branch in it). */
-static double row_residual(const double (*L)[MSD_MAX_DOF], int i, int j, double m)
+static double row_residual(const msd_work *w, int i, int j, double m)
 {
     double s = m;
     int k = 0;
     if (j < 6) {
         for (; k < 3; ++k) {
             if (!BASE_ZERO(i, k) && !BASE_ZERO(j, k)) {
-                s = SUB(s, MUL(L[i][k], L[j][k]));
+                s = SUB(s, MUL(w->L[i][k], w->E[j][k]));
             }
         }
     }
     for (; k < j; ++k) {
-        s = SUB(s, MUL(L[i][k], L[j][k]));
+        s = SUB(s, MUL(w->L[i][k], w->E[j][k]));
     }
     return s;
 }
 
-/* M = L L^T, lower triangle of L, by columns (Cholesky-Crout).
- * Why by columns: every entry of column j depends only on columns < j, so the entries of one
- * column are independent and the dependency chain through the divisions and square roots is
- * O(dof) long, not O(dof^2) as in the row-by-row (Banachiewicz) order.
- * Why reciprocals: each column needs one division, not one per entry (w->L_inv_diag keeps
- * 1 / L_jj for the solve as well).
+/* M = L D L^T with L unit lower triangular, by columns (Crout), keeping E = L D.
+ * Why LDL^T and not L L^T: no square roots, one division per pivot; the pivots are the
+ * factorisation's critical path, and the solves need no scaling inside their loops.
+ * Why by columns: the entries of a column depend only on earlier columns, so they are
+ * independent of each other (the dependency chain is O(dof) long).
  * Base block (M_vv = M_0 1): the first three columns are known in closed form,
- * L_jj = sqrt(M_0) and L_ij = M_ij / sqrt(M_0), with L_ij = 0 for i, j < 3, i != j. */
+ * D_jj = M_0, E_ij = M_ij, L_ij = M_ij / M_0, with L_ij = 0 for i, j < 3, i != j. */
 msd_status msd_stage_cholesky(msd_work *w)
 {
     const int dof = w->dof;
-    double(*L)[MSD_MAX_DOF] = w->L;
-    const double(*M)[MSD_MAX_DOF] = (const double(*)[MSD_MAX_DOF])w->M;
-    double *inv = w->L_inv_diag;
-    const double M0 = M[0][0];
+    double *inv = w->D_inv;
+    const double M0 = w->M[0][0];
     if (!(M0 > 0.0)) {
         return MSD_ERR_SINGULAR; /* also catches NaN */
     }
-    const double s0 = SQRT(M0), inv0 = DIV(1.0, s0);
+    const double inv0 = DIV(1.0, M0);
     for (int j = 0; j < 3; ++j) {
         for (int i = 0; i < 3; ++i) {
-            L[i][j] = i == j ? s0 : 0.0;
+            w->L[i][j] = i == j ? 1.0 : 0.0;
+            w->E[i][j] = i == j ? M0 : 0.0;
         }
         inv[j] = inv0;
         for (int i = 3; i < dof; ++i) {
-            L[i][j] = BASE_ZERO(i, j) ? 0.0 : MUL(M[i][j], inv0);
+            w->E[i][j] = w->M[i][j];
+            w->L[i][j] = BASE_ZERO(i, j) ? 0.0 : MUL(w->M[i][j], inv0);
         }
     }
-    const double(*Lc)[MSD_MAX_DOF] = (const double(*)[MSD_MAX_DOF])L;
     for (int j = 3; j < dof; ++j) {
-        const double d = row_residual(Lc, j, j, M[j][j]);
-        if (!(d > PIVOT_REL_TOL * M[j][j])) {
+        const double d = row_residual(w, j, j, w->M[j][j]);
+        if (!(d > PIVOT_REL_TOL * w->M[j][j])) {
             return MSD_ERR_SINGULAR; /* also catches NaN */
         }
-        L[j][j] = SQRT(d);
-        inv[j] = DIV(1.0, L[j][j]);
+        w->E[j][j] = d;
+        w->L[j][j] = 1.0;
+        inv[j] = DIV(1.0, d);
         for (int i = j + 1; i < dof; ++i) {
-            L[i][j] = MUL(row_residual(Lc, i, j, M[i][j]), inv[j]);
+            const double e = row_residual(w, i, j, w->M[i][j]);
+            w->E[i][j] = e;
+            w->L[i][j] = MUL(e, inv[j]);
         }
     }
     return MSD_OK;
 }
 
-/* x = (L L^T)^{-1} b: forward substitution L y = b, then back substitution L^T x = y, both in
- * the column (axpy) order so that the updates after each solved entry are independent. The
- * first three columns of L are diagonal within the base block (see above): their forward
- * updates start at row 3. x may alias b. */
+/* x = (L D L^T)^{-1} b: L y = b, z = D^{-1} y, L^T x = z, both substitutions in the column
+ * (axpy) order so that the updates after each solved entry are independent; L has a unit
+ * diagonal, so nothing is scaled inside the loops. x may alias b. */
 void msd_stage_solve(const msd_work *w, const double *b, double *x)
 {
     const int dof = w->dof;
-    const double *inv = w->L_inv_diag;
     double y[MSD_MAX_DOF];
     for (int i = 0; i < dof; ++i) {
         y[i] = b[i];
     }
     for (int k = 0; k < dof; ++k) {
-        y[k] = MUL(y[k], inv[k]);
-        int i = k < 3 ? 3 : k + 1;
+        int i = k < 3 ? 3 : k + 1; /* the base block of L is the identity */
         for (; i < 6 && k < 3; ++i) { /* angular rows: one structural zero each */
             if (!BASE_ZERO(i, k)) {
                 y[i] = SUB(y[i], MUL(w->L[i][k], y[k]));
@@ -156,10 +154,12 @@ void msd_stage_solve(const msd_work *w, const double *b, double *x)
             y[i] = SUB(y[i], MUL(w->L[i][k], y[k]));
         }
     }
-    for (int k = dof - 1; k >= 0; --k) {
-        y[k] = MUL(y[k], inv[k]);
-        int i = k < 3 ? k : 0;
-        for (; i < 3 && k >= 3 && k < 6; ++i) {
+    for (int k = 0; k < dof; ++k) {
+        y[k] = MUL(y[k], w->D_inv[k]);
+    }
+    for (int k = dof - 1; k >= 3; --k) {
+        int i = 0;
+        for (; i < 3 && k < 6; ++i) {
             if (!BASE_ZERO(k, i)) {
                 y[i] = SUB(y[i], MUL(w->L[k][i], y[k]));
             }

@@ -278,9 +278,9 @@ void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w);
 void msd_stage_composites(const msd_model *m, msd_work *w);
 /* mass matrix M from the composites (base block, joint columns Eqs. 39, 46-47) */
 void msd_stage_mass_matrix(const msd_model *m, msd_work *w);
-/* Cholesky factor L of M; returns MSD_ERR_SINGULAR if M is not numerically positive definite */
+/* Cholesky factorisation M = L D L^T; MSD_ERR_SINGULAR if M is not numerically positive definite */
 msd_status msd_stage_cholesky(msd_work *w);
-/* solve L L^T x = b (dof entries) */
+/* solve L D L^T x = b (dof entries) */
 void msd_stage_solve(const msd_work *w, const double *b, double *x);
 /* outward pass: body angular velocities w_k and origin velocities v_k from the rates */
 void msd_stage_velocities(const msd_model *m, msd_work *w);
