@@ -33,11 +33,13 @@ set(MSD_SOURCES
   src/model.c
   src/mass_properties.c
   src/mass_matrix.c
+  src/articulated.c
   src/rates.c
   src/loads.c
   src/derivatives.c
   src/integrate.c
-  src/diagnostics.c)
+  src/diagnostics.c
+  src/urdf.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})
@@ -53,7 +55,7 @@ function(msd_add_library name type)
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME msd POSITION_INDEPENDENT_CODE ON
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-    PUBLIC_HEADER include/msd.h)
+    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h")
 endfunction()
 
 msd_add_library(msd_static STATIC)

@@ -27,3 +27,12 @@ target_include_directories(msd_ops PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJE
 target_compile_definitions(msd_ops PRIVATE MSD_COUNT_OPS MSD_MAX_LINKS=${MSD_MAX_LINKS})
 target_compile_options(msd_ops PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd_ops PRIVATE m)
+
+# Cholesky against articulated rates, with room for 64 links (the library's sources built again
+# with MSD_MAX_LINKS=64 for this program only).
+add_executable(msd_crossover crossover.c ${MSD_SOURCES_ABS})
+target_include_directories(msd_crossover PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
+                                                 ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(msd_crossover PRIVATE MSD_MAX_LINKS=64)
+target_compile_options(msd_crossover PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+target_link_libraries(msd_crossover PRIVATE m)

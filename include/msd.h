@@ -141,6 +141,26 @@ typedef struct msd_turn {
     double c2, s2;     /* cosine and sine of twice the angle (symmetric-tensor turns) */
 } msd_turn;
 
+/* How the rates are recovered from the momenta (msd_model_set_rates_method). */
+typedef enum msd_rates_method {
+    MSD_RATES_AUTO = 0,        /* the faster of the two for the model's N (the default) */
+    MSD_RATES_CHOLESKY = 1,    /* the paper's: form M (O(N^2)), factor it (O(N^3)), solve */
+    MSD_RATES_ARTICULATED = 2  /* articulated-body factorisation, O(N): M V = p solved in one
+                                  inward and one outward pass without forming M */
+} msd_rates_method;
+
+/* Number of links from which MSD_RATES_AUTO uses the articulated path (measured crossover,
+ * bench/RESULTS.md). */
+#define MSD_ARTICULATED_FROM_N 11
+
+/* An articulated (spatial) inertia about a body origin: momentum (p, h) of velocity (v, w) is
+ * p = Ml v + Mc^T w, h = Mc v + Ma w (for one rigid body: Ml = m 1, Mc = c^, Ma = j). */
+typedef struct msd_articulated {
+    msd_mat3 Ml;   /* symmetric */
+    msd_mat3 Mc;
+    msd_mat3 Ma;   /* symmetric */
+} msd_articulated;
+
 /* A validated model. Fill it only with msd_model_build; treat the fields as read-only.
  * Indices of the per-body arrays: 0 = base, k = link k.
  *
@@ -171,6 +191,9 @@ typedef struct msd_model {
     double c_int[MSD_MAX_LINKS + 1][3];         /* first moment m_k r_k, internal frame, kg m */
     msd_mat3 j_int[MSD_MAX_LINKS + 1];          /* second moment about O_k, I - m r^ r^,
                                                    internal frame, kg m^2 */
+    double inertia_scale[MSD_MAX_LINKS + 1];    /* bound on the axial inertia of bodies k..N
+                                                   about joint k (singularity threshold), kg m^2 */
+    int rates_method;                           /* msd_rates_method as chosen (never AUTO) */
     unsigned int magic;                         /* set by msd_model_build */
 } msd_model;
 
@@ -231,8 +254,16 @@ typedef struct msd_work {
     double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* M = L D L^T: L unit lower triangular */
     double E[MSD_MAX_DOF][MSD_MAX_DOF];            /* E = L D (lower triangle) */
     double D_inv[MSD_MAX_DOF];                     /* 1 / D_jj */
-    double Ja[MSD_MAX_LINKS];                      /* composite axial inertia J^a_k = M(k,k), kg m^2 */
+    double Ja[MSD_MAX_LINKS];                      /* composite axial inertia J^a_k = M(k,k), kg m^2
+                                                      (set by the Cholesky path) */
     msd_rates rates;                               /* rates recovered from the state */
+    /* articulated-body path (MSD_RATES_ARTICULATED) */
+    msd_articulated IA[MSD_MAX_LINKS + 1];         /* articulated inertia of body k about O_k */
+    double U_art[MSD_MAX_LINKS + 1][6];            /* IA_k S_k, and its (1 / D_k) scaled copy */
+    double U_scaled[MSD_MAX_LINKS + 1][6];
+    double u_art[MSD_MAX_LINKS + 1];               /* Ha_k - S_k . z_k */
+    double D_art_inv[MSD_MAX_LINKS + 1];           /* 1 / D_k, D_k = S_k . U_k */
+    double z_art[MSD_MAX_LINKS + 1][6];            /* articulated momentum bias (p, h) */
     double w[MSD_MAX_LINKS + 1][3];                /* inertial angular velocity of body k */
     double v[MSD_MAX_LINKS + 1][3];                /* inertial velocity of O_k */
     double Q[MSD_MAX_LINKS + 1][3];                /* relative linear momentum P_k - M_k v_k */
@@ -283,6 +314,10 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
 
 /* Total mass of the system, kg. */
 double msd_model_mass(const msd_model *model);
+
+/* Choose how rates are recovered from momenta (see msd_rates_method); both give the same
+ * rates to round-off (tested to 1e-12). AUTO picks by N. */
+msd_status msd_model_set_rates_method(msd_model *model, msd_rates_method method);
 
 /* A_k = R(q_k) Rot(axis_k, theta) in the user's frames (link k -> parent), k = 1..n. */
 msd_status msd_joint_rotation(const msd_model *model, int k, double theta, double A[3][3]);

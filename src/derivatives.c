@@ -93,11 +93,14 @@ static int derivative_finite(const msd_model *m, const msd_state *d)
 msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loads, msd_work *w,
                     msd_state *d)
 {
-    msd_status st = msd_recover_rates(m, s, w);
+    int velocities_done;
+    msd_status st = msd_recover_rates(m, s, w, &velocities_done);
     if (st != MSD_OK) {
         return st;
     }
-    msd_stage_velocities(m, w);
+    if (!velocities_done) {
+        msd_stage_velocities(m, w);
+    }
     const msd_loads *ld = loads;
     if (loads != NULL && loads->callback != NULL) {
         st = user_loads(m, s, loads, w);

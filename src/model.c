@@ -131,6 +131,25 @@ static int classify_axis(const double a[3], double *sign)
 
 static msd_status build(msd_model *model, const msd_body *base, const msd_link *links, int n);
 
+/* A configuration-independent bound on the inertia of bodies k..N about any axis through O_k:
+ * sum_i tr(I_i) + m_i reach_i^2, reach_i = |r_i| + |b_{k+1}| + ... + |b_i| (triangle
+ * inequality). Pivots of the articulated path are compared with it. */
+static void inertia_scales(msd_model *m)
+{
+    for (int k = 0; k <= m->n; ++k) {
+        double scale = 0.0, reach = 0.0;
+        for (int i = k; i <= m->n; ++i) {
+            const msd_body *b = i == 0 ? &m->base : &m->link[i - 1].body;
+            if (i > k) {
+                reach += norm3(m->link[i - 1].b);
+            }
+            const double r = reach + norm3(b->com);
+            scale += b->inertia[0][0] + b->inertia[1][1] + b->inertia[2][2] + b->mass * r * r;
+        }
+        m->inertia_scale[k] = scale;
+    }
+}
+
 msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_link *links, int n)
 {
     if (model == NULL || base == NULL || (n > 0 && links == NULL)) {
@@ -201,8 +220,29 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
         mass += k == 0 ? base->mass : model->link[k - 1].body.mass;
         model->mass_composite[k] = mass;
     }
+    inertia_scales(model);
+    model->rates_method = n >= MSD_ARTICULATED_FROM_N ? MSD_RATES_ARTICULATED : MSD_RATES_CHOLESKY;
     model->magic = MSD_MODEL_MAGIC;
     return MSD_OK;
+}
+
+msd_status msd_model_set_rates_method(msd_model *model, msd_rates_method method)
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    switch (method) {
+    case MSD_RATES_AUTO:
+        model->rates_method = model->n >= MSD_ARTICULATED_FROM_N ? MSD_RATES_ARTICULATED
+                                                                 : MSD_RATES_CHOLESKY;
+        return MSD_OK;
+    case MSD_RATES_CHOLESKY:
+    case MSD_RATES_ARTICULATED:
+        model->rates_method = method;
+        return MSD_OK;
+    }
+    return MSD_ERR_OPTION;
 }
 
 double msd_model_mass(const msd_model *model)

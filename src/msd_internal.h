@@ -293,8 +293,13 @@ void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *thet
  * matrix, Cholesky. */
 msd_status msd_factor_mass_matrix(const msd_model *m, const double *theta, msd_work *w);
 
-/* Rotations, composites, mass matrix, Cholesky and rates V = M^{-1} p into w->rates. */
-msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w);
+/* Rates by the O(N) articulated-body factorisation (rotations done); also sets w->w, w->v. */
+msd_status msd_stage_rates_articulated(const msd_model *m, const msd_state *s, msd_work *w);
+
+/* Rates V = M^{-1} p into w->rates by the model's method (and, on the articulated path, the
+ * body velocities w->w, w->v: *velocities_done is set to 1). */
+msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w,
+                             int *velocities_done);
 
 /* One derivative evaluation without argument checks (used by the integrator's stages). */
 msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loads, msd_work *w,

@@ -86,8 +86,17 @@ static void solve_rates(const msd_model *m, const msd_state *s, msd_work *w)
 
 /* Rotations, composites, mass matrix, Cholesky and the rates: the part of an evaluation that
  * rate recovery and the derivative share (computed once per evaluation). */
-msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w)
+msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w,
+                             int *velocities_done)
 {
+    *velocities_done = 0;
+    if (m->rates_method == MSD_RATES_ARTICULATED) {
+        msd_stage_rotations(m, s->theta, w);
+        w->dof = 6 + m->n;
+        msd_status sa = msd_stage_rates_articulated(m, s, w);
+        *velocities_done = sa == MSD_OK;
+        return sa;
+    }
     msd_status st = msd_factor_mass_matrix(m, s->theta, w);
     if (st != MSD_OK) {
         return st;
@@ -124,7 +133,8 @@ msd_status msd_rates_get(const msd_model *model, const msd_state *state, msd_wor
         return st;
     }
     msd_work *w = work != NULL ? work : &local;
-    st = msd_recover_rates(model, state, w);
+    int velocities_done;
+    st = msd_recover_rates(model, state, w, &velocities_done);
     if (st != MSD_OK) {
         return st;
     }

@@ -1,0 +1,121 @@
+/* test_rates_methods.c - the two ways of recovering rates from momenta (Cholesky of the formed
+ * mass matrix; the O(N) articulated-body factorisation) agree to 1e-12 on random models, give
+ * the same derivatives and trajectories, and AUTO picks by N. */
+#include "test_util.h"
+
+static double rel_diff_rates(const msd_rates *a, const msd_rates *b, int n)
+{
+    double d = 0.0, s = 1e-300;
+    for (int i = 0; i < 3; ++i) {
+        d = fmax(d, fmax(fabs(a->v_base[i] - b->v_base[i]), fabs(a->w_base[i] - b->w_base[i])));
+        s = fmax(s, fmax(fabs(a->v_base[i]), fabs(a->w_base[i])));
+    }
+    for (int k = 0; k < n; ++k) {
+        d = fmax(d, fabs(a->thetadot[k] - b->thetadot[k]));
+        s = fmax(s, fabs(a->thetadot[k]));
+    }
+    return d / s;
+}
+
+static double rel_diff_momentum_rates(const msd_state *a, const msd_state *b, int n)
+{
+    double d = 0.0, s = 1e-300;
+    for (int i = 0; i < 3; ++i) {
+        d = fmax(d, fmax(fabs(a->P0[i] - b->P0[i]), fabs(a->H0[i] - b->H0[i])));
+        s = fmax(s, fmax(fabs(a->P0[i]), fabs(a->H0[i])));
+    }
+    for (int k = 0; k < n; ++k) {
+        d = fmax(d, fabs(a->Ha[k] - b->Ha[k]));
+        s = fmax(s, fabs(a->Ha[k]));
+    }
+    return d / s;
+}
+
+static void articulated_and_cholesky_rates_agree(void)
+{
+    tu_rng r = {4242};
+    double worst_v = 0.0, worst_d = 0.0;
+    for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
+        for (int axes = 0; axes < 4; ++axes) {
+            msd_model m;
+            msd_state s;
+            CHECK(tu_random_system(&r, n, axes, 1.0, &m, &s));
+            msd_loads ld;
+            msd_loads_zero(&ld);
+            for (int k = 0; k < n; ++k) {
+                ld.u[k] = tu_uniform(&r, -3.0, 3.0);
+            }
+            const double pt[3] = {0.2, -0.1, 0.3}, f[3] = {1.0, -2.0, 4.0};
+            CHECK_STATUS(msd_loads_add_force(&ld, &m, n, pt, f), MSD_OK);
+            msd_rates rc, ra;
+            msd_state dc, da;
+            msd_work w;
+            CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_CHOLESKY), MSD_OK);
+            CHECK_STATUS(msd_rates_get(&m, &s, &w, &rc), MSD_OK);
+            CHECK_STATUS(msd_derivatives(&m, &s, &ld, &w, &dc), MSD_OK);
+            CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_ARTICULATED), MSD_OK);
+            CHECK_STATUS(msd_rates_get(&m, &s, &w, &ra), MSD_OK);
+            CHECK_STATUS(msd_derivatives(&m, &s, &ld, &w, &da), MSD_OK);
+            const double dv = rel_diff_rates(&rc, &ra, n), dd = rel_diff_momentum_rates(&dc, &da, n);
+            CHECK_MSG(dv < 1e-12 && dd < 1e-12, "n=%d axes=%d: rates %.2e derivatives %.2e", n,
+                      axes, dv, dd);
+            worst_v = fmax(worst_v, dv);
+            worst_d = fmax(worst_d, dd);
+        }
+    }
+    printf("  worst relative difference: rates %.2e, momentum derivatives %.2e\n", worst_v,
+           worst_d);
+}
+
+static void articulated_trajectory_matches_cholesky(void)
+{
+    tu_rng r = {777};
+    msd_model m;
+    msd_state a, b;
+    CHECK(tu_random_system(&r, 12, TU_AXES_RANDOM, 0.5, &m, &a));
+    b = a;
+    msd_work w;
+    CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_CHOLESKY), MSD_OK);
+    for (int i = 0; i < 1000; ++i) {
+        CHECK_STATUS(msd_step(&m, &a, NULL, 1e-3, NULL, &w, NULL), MSD_OK);
+    }
+    CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_ARTICULATED), MSD_OK);
+    for (int i = 0; i < 1000; ++i) {
+        CHECK_STATUS(msd_step(&m, &b, NULL, 1e-3, NULL, &w, NULL), MSD_OK);
+    }
+    double d = 0.0;
+    for (int k = 0; k < m.n; ++k) {
+        d = fmax(d, fabs(a.theta[k] - b.theta[k]));
+    }
+    CHECK_MSG(d < 1e-11, "theta differs by %.3g after 1 s", d);
+}
+
+static void auto_method_picks_by_link_count(void)
+{
+    tu_rng r = {9};
+    for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
+        msd_model m;
+        msd_state s;
+        CHECK(tu_random_system(&r, n, TU_AXES_RANDOM, 0.1, &m, &s));
+        const int expect = n >= MSD_ARTICULATED_FROM_N ? MSD_RATES_ARTICULATED : MSD_RATES_CHOLESKY;
+        CHECK(m.rates_method == expect);
+        CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_CHOLESKY), MSD_OK);
+        CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_AUTO), MSD_OK);
+        CHECK(m.rates_method == expect);
+    }
+    msd_model m;
+    msd_state s;
+    CHECK(tu_random_system(&r, 3, TU_AXES_RANDOM, 0.1, &m, &s));
+    const msd_model before = m;
+    CHECK_STATUS(msd_model_set_rates_method(&m, (msd_rates_method)7), MSD_ERR_OPTION);
+    CHECK(memcmp(&before, &m, sizeof(m)) == 0);
+    CHECK_STATUS(msd_model_set_rates_method(NULL, MSD_RATES_AUTO), MSD_ERR_NULL);
+}
+
+int main(void)
+{
+    RUN(articulated_and_cholesky_rates_agree);
+    RUN(articulated_trajectory_matches_cholesky);
+    RUN(auto_method_picks_by_link_count);
+    return TU_RESULT();
+}
