@@ -386,6 +386,12 @@ msd_status msd_momentum_inertial(const msd_model *model, const msd_state *state,
  * (m/s) (paper Eq. 43). Either output may be NULL. */
 msd_status msd_center_of_mass(const msd_model *model, const msd_state *state, msd_work *work,
                               double r_cm_base[3], double v_cm_base[3]);
+/* Composite axial inertias J^a_k = a_k^T J_k a_k (bodies k..N about joint k's axis, kg m^2),
+ * n entries, at the state's joint angles: the diagonal of the joint block of M, what the joint
+ * controller scales by (paper Eqs. 44-45). O(N). */
+msd_status msd_axial_inertias(const msd_model *model, const msd_state *state, msd_work *work,
+                              double *Ja);
+
 /* The generalised mass matrix at the state's joint angles, row-major into m (dof*dof doubles,
  * dof = 6 + n, ld = dof). */
 msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_work *work,

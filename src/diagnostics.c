@@ -102,6 +102,27 @@ msd_status msd_center_of_mass(const msd_model *model, const msd_state *state, ms
     return MSD_OK;
 }
 
+/* In the internal frames the joint axis is z: J^a_k = (J_k)_zz. */
+msd_status msd_axial_inertias(const msd_model *model, const msd_state *state, msd_work *work,
+                              double *Ja)
+{
+    msd_status st = check_args(model, state);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (Ja == NULL) {
+        return MSD_ERR_NULL;
+    }
+    msd_work local;
+    msd_work *w = work != NULL ? work : &local;
+    msd_stage_rotations(model, state->theta, w);
+    msd_stage_composites(model, w);
+    for (int k = 1; k <= model->n; ++k) {
+        Ja[k - 1] = w->J[k].m[2][2];
+    }
+    return MSD_OK;
+}
+
 msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_work *work,
                            double *m)
 {

@@ -112,8 +112,27 @@ static void auto_method_picks_by_link_count(void)
     CHECK_STATUS(msd_model_set_rates_method(NULL, MSD_RATES_AUTO), MSD_ERR_NULL);
 }
 
+/* The axial inertias are the diagonal of the joint block of the mass matrix. */
+static void axial_inertias_are_the_mass_matrix_diagonal(void)
+{
+    tu_rng r = {31};
+    for (int n = 1; n <= MSD_MAX_LINKS; n += 3) {
+        msd_model m;
+        msd_state s;
+        CHECK(tu_random_system(&r, n, TU_AXES_MIXED, 0.1, &m, &s));
+        double Ja[MSD_MAX_LINKS], M[MSD_MAX_DOF * MSD_MAX_DOF];
+        CHECK_STATUS(msd_axial_inertias(&m, &s, NULL, Ja), MSD_OK);
+        CHECK_STATUS(msd_mass_matrix(&m, &s, NULL, M), MSD_OK);
+        const int dof = 6 + n;
+        for (int k = 0; k < n; ++k) {
+            CHECK_CLOSE(Ja[k], M[(6 + k) * dof + 6 + k], 1e-15, 1e-300);
+        }
+    }
+}
+
 int main(void)
 {
+    RUN(axial_inertias_are_the_mass_matrix_diagonal);
     RUN(articulated_and_cholesky_rates_agree);
     RUN(articulated_trajectory_matches_cholesky);
     RUN(auto_method_picks_by_link_count);
