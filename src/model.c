@@ -239,7 +239,7 @@ msd_status msd_model_set_rates_method(msd_model *model, msd_rates_method method)
         return MSD_OK;
     case MSD_RATES_CHOLESKY:
     case MSD_RATES_ARTICULATED:
-        model->rates_method = method;
+        model->rates_method = (int)method;
         return MSD_OK;
     }
     return MSD_ERR_OPTION;
