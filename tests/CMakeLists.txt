@@ -50,3 +50,20 @@ add_test(NAME library_installs_and_is_found_by_cmake_and_pkg_config
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_check -DCC=${CMAKE_C_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+
+# The instrumented (operation-counting) build computes the same bits as the library.
+add_executable(bits_print_plain bits_print.c)
+target_include_directories(bits_print_plain PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(bits_print_plain PRIVATE ${MSD_TEST_FLAGS})
+target_link_libraries(bits_print_plain PRIVATE msd_static m)
+list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE MSD_TEST_SOURCES_ABS)
+add_executable(bits_print_counted bits_print.c ${MSD_TEST_SOURCES_ABS})
+target_include_directories(bits_print_counted PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(bits_print_counted PRIVATE MSD_COUNT_OPS MSD_MAX_LINKS=${MSD_MAX_LINKS})
+target_compile_options(bits_print_counted PRIVATE ${MSD_TEST_FLAGS})
+target_link_libraries(bits_print_counted PRIVATE m)
+add_test(NAME ops_count_build_computes_same_bits
+  COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:bits_print_plain> -DB=$<TARGET_FILE:bits_print_counted>
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
