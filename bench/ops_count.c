@@ -18,81 +18,91 @@ static void reset(void)
     msd_count_mul = msd_count_add = msd_count_div = msd_count_sqrt = 0;
 }
 
-/* Multiplications of each stage alone, in pipeline order (the rest is the derivative assembly). */
-static void stage_split(const msd_model *m, const msd_state *s, const msd_loads *ld, msd_work *w)
+typedef struct counts {
+    unsigned long long mul, add, div, sqrt;
+} counts;
+
+/* Operations of one msd_derivatives() call with the given rate method and loads. */
+static int count_one(msd_model *m, const msd_state *s, const msd_loads *ld, int method,
+                     counts *c)
 {
-    unsigned long long c[7];
-    double p[MSD_MAX_DOF];
+    static msd_state d;
+    static msd_work w;
+    msd_model_set_rates_method(m, (msd_rates_method)method);
     reset();
-    msd_stage_rotations(m, s->theta, w);
-    c[0] = msd_count_mul;
-    msd_stage_composites(m, w);
-    c[1] = msd_count_mul;
-    msd_stage_mass_matrix(m, w);
-    c[2] = msd_count_mul;
-    msd_stage_cholesky(w);
-    c[3] = msd_count_mul;
-    memcpy(p, s->P0, sizeof(s->P0));
-    memcpy(p + 3, s->H0, sizeof(s->H0));
-    memcpy(p + 6, s->Ha, sizeof(double) * (size_t)m->n);
-    msd_stage_solve(w, p, p);
-    c[4] = msd_count_mul;
-    msd_stage_velocities(m, w);
-    msd_stage_momenta(m, w);
-    c[5] = msd_count_mul;
-    msd_stage_loads(m, ld, s->theta, w);
-    c[6] = msd_count_mul;
-    printf("      mul by stage: rotations %llu, mass props %llu, mass matrix %llu, cholesky %llu, "
-           "solve %llu, velocities+momenta %llu, loads %llu\n",
-           c[0], c[1] - c[0], c[2] - c[1], c[3] - c[2], c[4] - c[3], c[5] - c[4], c[6] - c[5]);
+    if (msd_derivatives(m, s, ld, &w, &d) != MSD_OK) {
+        return 0;
+    }
+    c->mul = msd_count_mul;
+    c->add = msd_count_add;
+    c->div = msd_count_div;
+    c->sqrt = msd_count_sqrt;
+    return 1;
 }
 
 int main(int argc, char **argv)
 {
     const int csv = argc > 1 && strcmp(argv[1], "--csv") == 0;
     if (csv) {
-        printf("n,axes,mul,add,div,sqrt,sincos\n");
+        printf("n,axes,method,loads,mul,add,div,sqrt,sincos\n");
     } else {
-        printf("Operations per msd_derivatives() call (instrumented build of src/)\n");
-        printf("  N  axes     mul    add   div  sqrt  sincos | paper Table 3\n");
+        printf("Operations per msd_derivatives() call, counted by an instrumented build of src/\n"
+               "(mul / add; add includes subtractions; one sincos per joint; no square roots).\n"
+               "Joint torques only, and with a force at a point of the last link (+tip force).\n\n");
+        printf("  N  axes    | Cholesky       +tip force     | articulated    +tip force     "
+               "| div | paper Table 3\n");
     }
     for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
         for (int axes = 0; axes < 2; ++axes) {
             tu_rng r = {(uint64_t)(1000 + 37 * n + axes)};
             static msd_model m;
-            static msd_state s, d;
-            static msd_work w;
+            static msd_state s;
             const int kind = axes == 0 ? TU_AXES_RANDOM : TU_AXES_ALIGNED;
             if (!tu_random_system(&r, n, kind, 0.3, &m, &s)) {
                 fprintf(stderr, "ops_count: cannot build n = %d\n", n);
                 return 1;
             }
-            msd_loads ld;
-            msd_loads_zero(&ld);
-            reset();
-            if (msd_derivatives(&m, &s, &ld, &w, &d) != MSD_OK) {
-                fprintf(stderr, "ops_count: evaluation failed n = %d\n", n);
-                return 1;
+            msd_loads torques, tip;
+            msd_loads_zero(&torques);
+            for (int k = 0; k < n; ++k) {
+                torques.u[k] = 0.1 * (k + 1);
+            }
+            tip = torques;
+            const double p[3] = {0.1, 0.0, 0.2}, f[3] = {1.0, 2.0, -1.0};
+            msd_loads_add_force(&tip, &m, n, p, f);
+            counts c[2][2];
+            for (int method = 0; method < 2; ++method) {
+                for (int loaded = 0; loaded < 2; ++loaded) {
+                    if (!count_one(&m, &s, loaded ? &tip : &torques,
+                                   method == 0 ? MSD_RATES_CHOLESKY : MSD_RATES_ARTICULATED,
+                                   &c[method][loaded])) {
+                        fprintf(stderr, "ops_count: evaluation failed n = %d\n", n);
+                        return 1;
+                    }
+                    if (csv) {
+                        const counts *x = &c[method][loaded];
+                        printf("%d,%s,%s,%s,%llu,%llu,%llu,%llu,%d\n", n,
+                               axes ? "aligned" : "random", method ? "articulated" : "cholesky",
+                               loaded ? "torques+tip_force" : "torques", x->mul, x->add, x->div,
+                               x->sqrt, n);
+                    }
+                }
+            }
+            if (csv) {
+                continue;
             }
             const char *paper = "";
             if (n == 5 && axes == 0) {
-                paper = "6 bodies/5 links: 1461 mul, 1153 add";
+                paper = "6 bodies / 5 links: 1461 / 1153";
             } else if (n == 6 && axes == 0) {
-                paper = "7 bodies/6 links: 1854 mul, 1464 add";
+                paper = "7 bodies / 6 links: 1854 / 1464";
             } else if (n == 6 && axes == 1) {
-                paper = "(Walker-Orin M3, fixed base, 6: 1627 mul, 1255 add)";
+                paper = "(Walker-Orin 3, fixed base: 1627 / 1255)";
             }
-            if (csv) {
-                printf("%d,%s,%llu,%llu,%llu,%llu,%d\n", n, axes ? "aligned" : "random",
-                       msd_count_mul, msd_count_add, msd_count_div, msd_count_sqrt, n);
-            } else {
-                printf("%3d  %-6s %6llu %6llu %5llu %5llu %6d  | %s\n", n,
-                       axes ? "aligned" : "random", msd_count_mul, msd_count_add, msd_count_div,
-                       msd_count_sqrt, n, paper);
-                if (n == 6 || n == 13) {
-                    stage_split(&m, &s, &ld, &w);
-                }
-            }
+            printf("%3d  %-7s | %5llu / %5llu  %5llu / %5llu  | %5llu / %5llu  %5llu / %5llu  | %3llu | %s\n",
+                   n, axes ? "aligned" : "random", c[0][0].mul, c[0][0].add, c[0][1].mul,
+                   c[0][1].add, c[1][0].mul, c[1][0].add, c[1][1].mul, c[1][1].add, c[0][0].div,
+                   paper);
         }
     }
     return 0;
