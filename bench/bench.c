@@ -107,9 +107,9 @@ static stats time_step(sys *x, int samples, const msd_step_options *o)
 }
 
 /* Stage split: each stage timed alone (median of batches), in pipeline order. */
-enum { ST_ROT, ST_MASSPROP, ST_MATRIX, ST_CHOL, ST_SOLVE, ST_MOMENTA, ST_LOADS, ST_COUNT };
+enum { ST_ROT, ST_MASSPROP, ST_MATRIX, ST_CHOL, ST_SOLVE, ST_MOMENTA, ST_LOADS, ST_ARTIC, ST_COUNT };
 static const char *STAGE_NAMES[ST_COUNT] = {"rotations", "mass_props", "mass_matrix", "cholesky",
-                                            "solve",     "vel_mom",    "loads"};
+                                            "solve",     "vel_mom",    "loads",       "articulated"};
 
 static void time_stages(sys *x, int samples, double out[ST_COUNT])
 {
@@ -137,8 +137,12 @@ static void time_stages(sys *x, int samples, double out[ST_COUNT])
                     msd_stage_velocities(&x->m, w);
                     msd_stage_momenta(&x->m, w);
                     break;
-                default: /* the loads pass (the derivative assembly is the remainder) */
+                case ST_LOADS: /* the loads pass (the derivative assembly is the remainder) */
                     msd_stage_loads(&x->m, &x->ld, x->s.theta, w);
+                    break;
+                default: /* the O(N) path: rates and velocities in one (replaces mass_props
+                          * .. solve and the velocities) */
+                    msd_stage_rates_articulated(&x->m, &x->s, w);
                     break;
                 }
             }
@@ -181,8 +185,10 @@ int main(int argc, char **argv)
         }
         printf("\n");
     } else {
-        printf("msd_bench: ns per call (median / p99), %d calls each, MSD_MAX_LINKS = %d\n",
-               samples * BATCH, MSD_MAX_LINKS);
+        printf("msd_bench: ns per call (median / p99), %d calls each, MSD_MAX_LINKS = %d;\n"
+               "derivatives and steps use the default rate method (Cholesky below N = %d,\n"
+               "articulated from it); the stage split times each stage alone\n",
+               samples * BATCH, MSD_MAX_LINKS, MSD_ARTICULATED_FROM_N);
         printf("%3s %-6s %15s %15s %15s %7s | stage medians (ns):", "N", "axes", "derivatives",
                "step RK4", "step RK45", "RK4/d");
         for (int s = 0; s < ST_COUNT; ++s) {
