@@ -67,3 +67,16 @@ add_test(NAME ops_count_build_computes_same_bits
   COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:bits_print_plain> -DB=$<TARGET_FILE:bits_print_counted>
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+
+# Reproducibility across optimisation levels: the library's sources compiled at -O0 compute the
+# same bits as the optimised library (both with -ffp-contract=off).
+add_executable(bits_print_O0 bits_print.c ${MSD_TEST_SOURCES_ABS})
+target_include_directories(bits_print_O0 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(bits_print_O0 PRIVATE MSD_MAX_LINKS=${MSD_MAX_LINKS})
+target_compile_options(bits_print_O0 PRIVATE ${MSD_TEST_FLAGS} -O0)
+target_link_libraries(bits_print_O0 PRIVATE m)
+add_test(NAME results_are_identical_at_O0_and_optimised
+  COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:bits_print_plain> -DB=$<TARGET_FILE:bits_print_O0>
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/O0
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)

@@ -1,4 +1,5 @@
 # Runs two programs and fails unless their outputs are identical. Arguments: A, B, WORK_DIR.
+file(MAKE_DIRECTORY ${WORK_DIR})
 execute_process(COMMAND ${A} OUTPUT_FILE ${WORK_DIR}/a.txt RESULT_VARIABLE ra)
 execute_process(COMMAND ${B} OUTPUT_FILE ${WORK_DIR}/b.txt RESULT_VARIABLE rb)
 if(NOT ra EQUAL 0 OR NOT rb EQUAL 0)
