@@ -36,3 +36,11 @@ target_include_directories(msd_crossover PRIVATE ${PROJECT_SOURCE_DIR}/include $
 target_compile_definitions(msd_crossover PRIVATE MSD_MAX_LINKS=64)
 target_compile_options(msd_crossover PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd_crossover PRIVATE m)
+
+# Bounded cost per step, and a 10^7-step run.
+foreach(prog bounded long_run)
+  add_executable(msd_${prog} ${prog}.c)
+  target_include_directories(msd_${prog} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_options(msd_${prog} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+  target_link_libraries(msd_${prog} PRIVATE msd_static m)
+endforeach()
