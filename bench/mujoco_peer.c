@@ -10,25 +10,12 @@
 #define _POSIX_C_SOURCE 199309L
 #include "msd.h"
 #include "test_models.h"
+#include "bench_util.h"
 
 #include <mujoco/mujoco.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-static double now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 static void write_inertial(FILE *f, const msd_body *b, int indent)
 {
