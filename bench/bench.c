@@ -121,7 +121,7 @@ static void time_stages(sys *x, int samples, double out[ST_COUNT])
                     msd_stage_solve(w, p, p);
                     break;
                 case ST_MOMENTA:
-                    msd_stage_velocities(&x->m, w);
+                    msd_stage_velocities_from(&x->m, w->rates.v_base, w);
                     msd_stage_momenta(&x->m, w);
                     break;
                 case ST_LOADS: /* the loads pass (the derivative assembly is the remainder) */
@@ -129,7 +129,10 @@ static void time_stages(sys *x, int samples, double out[ST_COUNT])
                     break;
                 default: /* the O(N) path: rates and velocities in one (replaces mass_props
                           * .. solve and the velocities) */
-                    msd_stage_rates_articulated(&x->m, &x->s, w);
+                    v3_copy(&p[0], x->s.P0);
+                    v3_copy(&p[3], x->s.H0);
+                    memcpy(&p[6], x->s.Ha, sizeof(double) * (size_t)x->m.n);
+                    msd_stage_rates_articulated(&x->m, p, w);
                     break;
                 }
             }

@@ -64,7 +64,8 @@ typedef enum msd_status {
     MSD_ERR_NONFINITE,       /* NaN or Inf in an input, or produced by the evaluation */
     MSD_ERR_SINGULAR,        /* the generalised mass matrix is not numerically positive definite */
     MSD_ERR_DT,              /* a time step that is not finite and positive */
-    MSD_ERR_OPTION,          /* an integrator option out of range (method, tolerance, cap) */
+    MSD_ERR_OPTION,          /* an option out of range (integrator method, tolerance, cap;
+                                rate method; state form) */
     MSD_ERR_MODEL,           /* the model was not built by msd_model_build (or is corrupted) */
     MSD_ERR_CALLBACK,        /* the user load callback returned a non-zero status */
     MSD_ERR_IO,              /* a file could not be opened, read or written */
@@ -194,18 +195,37 @@ typedef struct msd_model {
     double inertia_scale[MSD_MAX_LINKS + 1];    /* bound on the axial inertia of bodies k..N
                                                    about joint k (singularity threshold), kg m^2 */
     int rates_method;                           /* msd_rates_method as chosen (never AUTO) */
+    int form;                                   /* msd_form given to new states (msd_state_set) */
     unsigned int magic;                         /* set by msd_model_build */
 } msd_model;
 
+/* The two choices of momentum states (msd_model_set_form; docs/orbit_form.md).
+ *  PAPER: the paper's states: P0, H0 about O_0 in the base frame, Ha_k, O_0's position.
+ *  ORBIT: momentum-exact and orbit-separated: the system centre of mass and the total momenta
+ *         in inertial components, and axial momenta of the motion relative to the centre of mass.
+ *         With no external loads the total momenta are constant to the bit under any step, and
+ *         a uniform velocity of the whole system (orbital speed) does not enter the internal
+ *         motion at all. Use it for anything in orbit and for long free-floating runs. */
+typedef enum msd_form {
+    MSD_FORM_PAPER = 0,
+    MSD_FORM_ORBIT = 1
+} msd_form;
+
 /* The state of the system at one time. Also used to hold a state derivative (each field then
- * holds the time derivative of that field; t holds 1). */
+ * holds the time derivative of that field; t holds 1). The meaning of P0, H0, Ha, r_inertial
+ * depends on form:                 PAPER                                ORBIT
+ *   P0          total linear momentum, base frame        same, inertial frame (P_I)
+ *   H0          angular momentum about O_0, base frame   about the centre of mass, inertial (L_I)
+ *   Ha[k-1]     a_k . H_k (about O_k)                    the same for velocities relative to
+ *                                                        the centre of mass (Ha'_k)
+ *   r_inertial  position of O_0, inertial                position of the centre of mass, inertial */
 typedef struct msd_state {
     double t;                        /* time, s */
-    double P0[3];                    /* total linear momentum, base frame, N s */
-    double H0[3];                    /* total angular momentum about O_0, base frame, N m s */
-    double Ha[MSD_MAX_LINKS];        /* Ha_k: angular momentum of bodies k..N about O_k,
-                                        on axis_k, N m s (index k-1) */
-    double r_inertial[3];            /* position of O_0, inertial frame, m */
+    int form;                        /* msd_form of the fields below */
+    double P0[3];                    /* N s (see above) */
+    double H0[3];                    /* N m s (see above) */
+    double Ha[MSD_MAX_LINKS];        /* N m s (index k-1; see above) */
+    double r_inertial[3];            /* m (see above) */
     double q_base[4];                /* attitude, inertial <- base, scalar first */
     double theta[MSD_MAX_LINKS];     /* joint angles, rad (index k-1) */
 } msd_state;
@@ -273,6 +293,7 @@ typedef struct msd_work {
     double G[MSD_MAX_LINKS + 1][3];                /* composite external moment about O_k */
     double u_joint[MSD_MAX_LINKS];                 /* total joint torque used (motor+spring+damper) */
     msd_loads loads;                               /* loads of the last evaluation (with callback's) */
+    double v_cm[3];                                /* ORBIT form: centre-of-mass velocity, base frame */
 } msd_work;
 
 /* Integrators of msd_step. */
@@ -328,15 +349,25 @@ msd_status msd_link_vector(const msd_model *model, int body, const double x_inte
 
 /* ---- state and rates ---- */
 
+/* The form msd_state_set gives to new states (MSD_FORM_PAPER by default). */
+msd_status msd_model_set_form(msd_model *model, msd_form form);
+
 /* Set a state from positions and rates: position of O_0 (inertial), attitude (inertial <-
  * base, normalised), joint angles (n entries, may be NULL for all zero), rates (may be NULL
- * for rest), time. Computes the momenta p = M V. */
+ * for rest), time. Computes the momentum states of the model's form. */
 msd_status msd_state_set(const msd_model *model, const double r_inertial[3],
                          const double q_base[4], const double *theta, const msd_rates *rates,
                          double t, msd_state *state);
 
-/* Recover the rates from a state: V = M^{-1} p by Cholesky. work may be NULL (a local
- * workspace is used, on the stack). */
+/* Convert a state to the other form (same physical state; exact to round-off). */
+msd_status msd_state_convert(const msd_model *model, msd_state *state, msd_form form);
+
+/* Inertial position of the base origin O_0, for a state of either form. work may be NULL. */
+msd_status msd_base_position(const msd_model *model, const msd_state *state, msd_work *work,
+                             double r0_inertial[3]);
+
+/* Recover the rates from a state: V = M^{-1} p (Cholesky or articulated). work may be NULL
+ * (a local workspace is used, on the stack). */
 msd_status msd_rates_get(const msd_model *model, const msd_state *state, msd_work *work,
                          msd_rates *rates);
 

@@ -26,8 +26,9 @@
  *    must form one serial chain from it. Link names go to msd_body.name, joint names to
  *    msd_link.joint_name.
  *  - A link without <inertial> (or with mass 0, whose inertia must then be zero) is massless.
- *    A massless link is accepted only when fixed joints merge it into a body with mass;
- *    otherwise MSD_ERR_MISSING.
+ *    A massless link is accepted only when fixed joints merge it into a body with mass
+ *    (world, base_footprint, tool0, sensor frames); otherwise MSD_ERR_MISSING (no <inertial>)
+ *    or MSD_ERR_MASS (mass 0). Each link's inertia is checked on its own before merging.
  *
  * MSD EXTENSIONS (attributes other URDF tools ignore; written by msd_urdf_write_*)
  *  - <origin ... msd_quat="w x y z"/> on a joint: the exact rotation parent <- child. When
@@ -58,7 +59,10 @@
  *
  * THE LIBRARY RULES HOLD: no heap, no global mutable state, no recursion. The loaders work
  * in a caller-allocated msd_urdf_parser (about 0.3 MB with the defaults; put it in static
- * storage); the writers use about 13 KB of stack.
+ * storage); the writers use about 13 KB of stack. The two *_file functions use C stdio, and
+ * fopen itself allocates inside libc (glibc: the FILE and its buffer); where no heap may be
+ * used at all, read or write the file yourself and use the *_string functions, which make
+ * no heap call.
  */
 #ifndef MSD_URDF_H
 #define MSD_URDF_H

@@ -150,7 +150,7 @@ static msd_status solve6(const msd_articulated *I, const double r[6], double x[6
     return MSD_OK;
 }
 
-msd_status msd_stage_rates_articulated(const msd_model *m, const msd_state *s, msd_work *w)
+msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_work *w)
 {
     const int n = m->n;
     msd_articulated Ia;
@@ -174,7 +174,7 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const msd_state *s, m
         for (int i = 0; i < 6; ++i) {
             Us[i] = MUL(U[i], invD);
         }
-        w->u_art[k] = SUB(s->Ha[k - 1], w->z_art[k][5]);
+        w->u_art[k] = SUB(p[5 + k], w->z_art[k][5]);
         Ia = *I;
         downdate(&Ia, U, Us);
         body_inertia(m, k - 1, &w->IA[k - 1]);
@@ -187,8 +187,8 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const msd_state *s, m
     /* base: IA_0 V_0 = p_0 - z_0 */
     double r[6], V0[6];
     for (int i = 0; i < 3; ++i) {
-        r[i] = SUB(s->P0[i], w->z_art[0][i]);
-        r[3 + i] = SUB(s->H0[i], w->z_art[0][3 + i]);
+        r[i] = SUB(p[i], w->z_art[0][i]);
+        r[3 + i] = SUB(p[3 + i], w->z_art[0][3 + i]);
     }
     msd_status st = solve6(&w->IA[0], r, V0);
     if (st != MSD_OK) {

@@ -21,25 +21,44 @@ static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_l
     return MSD_OK;
 }
 
-/* Kinematic derivatives: dR_0/dt = R(q_0) v_0 (inertial), dq_0/dt = 1/2 q_0 (x) [0; w_0],
- * dtheta/dt = thetadot. The stages of a step leave q_0 slightly off unit norm, so R is the
- * rotation of q_0 / |q_0|: the homogeneous form q v q* divided by |q|^2. */
-static void kinematic_derivatives(const msd_model *m, const msd_state *s, const msd_work *w,
-                                  msd_state *d)
+/* R(q) / |q|^2 from the homogeneous form q v q*: the rotation of q / |q| times 1 / |q|^2
+ * (the stages of a step leave q_0 slightly off unit norm); *inv = 1 / |q|^2. */
+static void homogeneous_rotation(const double q[4], msd_mat3 *R, double *inv)
 {
-    const double *q = s->q_base, *wb = w->rates.w_base;
     const double ww = MUL(q[0], q[0]), xx = MUL(q[1], q[1]), yy = MUL(q[2], q[2]),
                  zz = MUL(q[3], q[3]);
-    const double inv = DIV(1.0, ADD(ADD(ww, xx), ADD(yy, zz)));
+    *inv = DIV(1.0, ADD(ADD(ww, xx), ADD(yy, zz)));
     const double xy = MUL(q[1], q[2]), xz = MUL(q[1], q[3]), yz = MUL(q[2], q[3]);
     const double wx = MUL(q[0], q[1]), wy = MUL(q[0], q[2]), wz = MUL(q[0], q[3]);
-    const msd_mat3 R = {{{SUB(ADD(ww, xx), ADD(yy, zz)), MUL(2.0, SUB(xy, wz)), MUL(2.0, ADD(xz, wy))},
+    const msd_mat3 r = {{{SUB(ADD(ww, xx), ADD(yy, zz)), MUL(2.0, SUB(xy, wz)), MUL(2.0, ADD(xz, wy))},
                          {MUL(2.0, ADD(xy, wz)), SUB(ADD(ww, yy), ADD(xx, zz)), MUL(2.0, SUB(yz, wx))},
                          {MUL(2.0, SUB(xz, wy)), MUL(2.0, ADD(yz, wx)), SUB(ADD(ww, zz), ADD(xx, yy))}}};
-    double Rv[3];
-    m3_mul_v(Rv, &R, w->rates.v_base);
+    *R = r;
+}
+
+/* out = R x / |q|^2 */
+static void rotate_out(const msd_mat3 *R, double inv, const double x[3], double out[3])
+{
+    double t[3];
+    m3_mul_v(t, R, x);
     for (int i = 0; i < 3; ++i) {
-        d->r_inertial[i] = MUL(Rv[i], inv);
+        out[i] = MUL(t[i], inv);
+    }
+}
+
+/* Kinematic derivatives: dq_0/dt = 1/2 q_0 (x) [0; w_0], dtheta/dt = thetadot, and the
+ * position: PAPER dR_0/dt = R(q_0) v_0; ORBIT dR_cm/dt = P_I / M. */
+static void kinematic_derivatives(const msd_model *m, const msd_state *s, const msd_work *w,
+                                  const msd_mat3 *R, double inv, msd_state *d)
+{
+    const double *q = s->q_base, *wb = w->rates.w_base;
+    if (s->form == MSD_FORM_ORBIT) {
+        const double inv_mass = DIV(1.0, m->mass_composite[0]);
+        for (int i = 0; i < 3; ++i) {
+            d->r_inertial[i] = MUL(s->P0[i], inv_mass);
+        }
+    } else {
+        rotate_out(R, inv, w->rates.v_base, d->r_inertial);
     }
     const double hw[3] = {MUL(0.5, wb[0]), MUL(0.5, wb[1]), MUL(0.5, wb[2])};
     d->q_base[0] = -ADD(ADD(MUL(q[1], hw[0]), MUL(q[2], hw[1])), MUL(q[3], hw[2]));
@@ -50,26 +69,59 @@ static void kinematic_derivatives(const msd_model *m, const msd_state *s, const 
         d->theta[k] = w->rates.thetadot[k];
     }
     d->t = 1.0;
+    d->form = s->form;
 }
 
-/* Momentum derivatives:
- *   dP_0/dt  = F_0 - w_0 x P_0
- *   dH_0/dt  = G_0 - w_0 x H_0 - v_0 x Q_0
- *   dHa_k/dt = a_k . (G_k - w_k x H_k - v_k x Q_k) + u_k */
+/* Joint momentum derivatives (both forms; in the ORBIT form the velocities, H and the loads
+ * are those of the frame that translates with the centre of mass):
+ *   dHa_k/dt = a_k . (G_k - w_k x H_k - v_k x Q_k) + u_k  (the internal axis is z: only z
+ *   components of the cross products are needed)
+ * and the base: PAPER dP_0/dt = F_0 - w_0 x P_0, dH_0/dt = G_0 - w_0 x H_0 - v_0 x Q_0;
+ * ORBIT dP_I/dt = R F_0, dL_I/dt = R (G_0 - r_cm x F_0) (set by the caller). */
 static void momentum_derivatives(const msd_model *m, const msd_state *s, const msd_work *w,
                                  msd_state *d)
 {
-    v3_copy(d->P0, w->F[0]);
-    v3_sub_cross(d->P0, w->w[0], s->P0);
-    v3_copy(d->H0, w->G[0]);
-    v3_sub_cross(d->H0, w->w[0], s->H0);
-    v3_sub_cross(d->H0, w->v[0], w->Q[0]);
-    /* the internal joint axis is z: only the z components of the cross products are needed */
+    if (s->form == MSD_FORM_PAPER) {
+        v3_copy(d->P0, w->F[0]);
+        v3_sub_cross(d->P0, w->w[0], s->P0);
+        v3_copy(d->H0, w->G[0]);
+        v3_sub_cross(d->H0, w->w[0], s->H0);
+        v3_sub_cross(d->H0, w->v[0], w->Q[0]);
+    }
     for (int k = 1; k <= m->n; ++k) {
         const double *wk = w->w[k], *vk = w->v[k], *H = w->H[k], *Q = w->Q[k];
         const double wxH = SUB(MUL(wk[0], H[1]), MUL(wk[1], H[0]));
         const double vxQ = SUB(MUL(vk[0], Q[1]), MUL(vk[1], Q[0]));
         d->Ha[k - 1] = ADD(SUB(SUB(w->G[k][2], wxH), vxQ), w->u_joint[k - 1]);
+    }
+}
+
+/* ORBIT form: the frame that translates with the centre of mass accelerates at
+ * a_cm = F_0 / M_0, so every body also carries the fictitious force -m_k a_cm at its own centre
+ * of mass: F'_k = F_k - M_k a_cm, G'_k = G_k - C_k x a_cm (a_cm carried into frame k). Then
+ * G'_0 = G_0 - r_cm x F_0 is the moment about the centre of mass and F'_0 = 0. */
+static void centre_of_mass_frame_loads(const msd_model *m, msd_work *w)
+{
+    const double *F0 = w->F[0];
+    if (F0[0] == 0.0 && F0[1] == 0.0 && F0[2] == 0.0) {
+        return; /* no external force: the frame is inertial */
+    }
+    if (m->rates_method == MSD_RATES_ARTICULATED) {
+        msd_stage_first_moments(m, w); /* the articulated path did not form C_k */
+    }
+    const double inv_mass = DIV(1.0, m->mass_composite[0]);
+    double a[3] = {MUL(F0[0], inv_mass), MUL(F0[1], inv_mass), MUL(F0[2], inv_mass)};
+    for (int k = 0; k <= m->n; ++k) {
+        if (k > 0) {
+            double t[3];
+            joint_apply_t(m, w, k, a, t);
+            v3_copy(a, t);
+        }
+        const double Mk = m->mass_composite[k];
+        v3_sub_cross(w->G[k], w->C[k], a);
+        for (int i = 0; i < 3; ++i) {
+            w->F[k][i] = SUB(w->F[k][i], MUL(Mk, a[i]));
+        }
     }
 }
 
@@ -93,13 +145,9 @@ static int derivative_finite(const msd_model *m, const msd_state *d)
 msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loads, msd_work *w,
                     msd_state *d)
 {
-    int velocities_done;
-    msd_status st = msd_recover_rates(m, s, w, &velocities_done);
+    msd_status st = msd_recover_rates(m, s, w, 1);
     if (st != MSD_OK) {
         return st;
-    }
-    if (!velocities_done) {
-        msd_stage_velocities(m, w);
     }
     const msd_loads *ld = loads;
     if (loads != NULL && loads->callback != NULL) {
@@ -109,11 +157,25 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
         }
         ld = &w->loads;
     }
+    msd_mat3 R;
+    double inv;
+    homogeneous_rotation(s->q_base, &R, &inv);
     msd_stage_momenta(m, w);
-    v3_copy(w->H[0], s->H0);
     msd_stage_loads(m, ld, s->theta, w);
+    if (s->form == MSD_FORM_ORBIT) {
+        double H0[3];
+        m3t_mul_v(H0, &R, s->H0);
+        for (int i = 0; i < 3; ++i) {
+            w->H[0][i] = MUL(H0[i], inv); /* R^T L_I: relative motion about O_0 */
+        }
+        rotate_out(&R, inv, w->F[0], d->P0); /* dP_I/dt = R F_0 */
+        centre_of_mass_frame_loads(m, w);
+        rotate_out(&R, inv, w->G[0], d->H0); /* dL_I/dt = R G'_0 */
+    } else {
+        v3_copy(w->H[0], s->H0);
+    }
     momentum_derivatives(m, s, w, d);
-    kinematic_derivatives(m, s, w, d);
+    kinematic_derivatives(m, s, w, &R, inv, d);
     return derivative_finite(m, d) ? MSD_OK : MSD_ERR_NONFINITE;
 }
 

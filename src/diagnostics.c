@@ -11,7 +11,9 @@ static msd_status check_args(const msd_model *m, const msd_state *s)
     return msd_check_state(m, s);
 }
 
-/* T = 1/2 V^T M V = 1/2 V . p: the momenta are the states, so no matrix product is needed. */
+/* T = 1/2 V^T M V = 1/2 V . p: the momenta are the states, so no matrix product is needed.
+ * ORBIT form: T = 1/2 V' . p' + |P_I|^2 / (2 M) with p' = [0; R^T L_I; Ha'] (the relative
+ * base velocity meets a zero momentum, so it is not needed). */
 msd_status msd_kinetic_energy(const msd_model *model, const msd_state *state, msd_work *work,
                               double *energy)
 {
@@ -27,7 +29,16 @@ msd_status msd_kinetic_energy(const msd_model *model, const msd_state *state, ms
     if (st != MSD_OK) {
         return st;
     }
-    double e = v3_dot(r.v_base, state->P0) + v3_dot(r.w_base, state->H0);
+    double e;
+    if (state->form == MSD_FORM_ORBIT) {
+        msd_mat3 R;
+        msd_quat_to_matrix_any(state->q_base, &R);
+        double Lb[3];
+        m3t_mul_v(Lb, &R, state->H0);
+        e = v3_dot(r.w_base, Lb) + v3_dot(state->P0, state->P0) / model->mass_composite[0];
+    } else {
+        e = v3_dot(r.v_base, state->P0) + v3_dot(r.w_base, state->H0);
+    }
     for (int k = 0; k < model->n; ++k) {
         e += r.thetadot[k] * state->Ha[k];
     }
@@ -39,7 +50,7 @@ msd_status msd_kinetic_energy(const msd_model *model, const msd_state *state, ms
 }
 
 /* Inertial linear momentum R(q_0) P_0; angular momentum about the inertial origin
- * R(q_0) H_0 + R_0 x R(q_0) P_0. */
+ * R(q_0) H_0 + R_0 x R(q_0) P_0. ORBIT form: P_I, and L_I + R_cm x P_I. */
 msd_status msd_momentum_inertial(const msd_model *model, const msd_state *state,
                                  double p_inertial[3], double h_inertial[3])
 {
@@ -57,8 +68,13 @@ msd_status msd_momentum_inertial(const msd_model *model, const msd_state *state,
         q[i] = state->q_base[i] / nrm;
     }
     msd_quat_to_matrix(q, &R);
-    m3_mul_v(p, &R, state->P0);
-    m3_mul_v(h, &R, state->H0);
+    if (state->form == MSD_FORM_ORBIT) {
+        v3_copy(p, state->P0);
+        v3_copy(h, state->H0);
+    } else {
+        m3_mul_v(p, &R, state->P0);
+        m3_mul_v(h, &R, state->H0);
+    }
     v3_add_cross(h, state->r_inertial, p);
     if (!v3_finite(p) || !v3_finite(h)) {
         return MSD_ERR_NONFINITE;
@@ -85,10 +101,17 @@ msd_status msd_center_of_mass(const msd_model *model, const msd_state *state, ms
     msd_stage_rotations(model, state->theta, w);
     msd_stage_composites(model, w);
     const double M0 = model->mass_composite[0];
-    double r[3], v[3];
+    double r[3], v[3], Pb[3];
+    if (state->form == MSD_FORM_ORBIT) { /* P_I is inertial */
+        msd_mat3 R;
+        msd_quat_to_matrix_any(state->q_base, &R);
+        m3t_mul_v(Pb, &R, state->P0);
+    } else {
+        v3_copy(Pb, state->P0);
+    }
     for (int i = 0; i < 3; ++i) {
         r[i] = w->C[0][i] / M0;
-        v[i] = state->P0[i] / M0;
+        v[i] = Pb[i] / M0;
     }
     if (!v3_finite(r) || !v3_finite(v)) {
         return MSD_ERR_NONFINITE;

@@ -39,3 +39,19 @@ void msd_stage_composites(const msd_model *m, msd_work *w)
         }
     }
 }
+
+/* C_k only (the J_k are not needed on the articulated path): C_k = c_k + A C_{k+1} + M_{k+1} b. */
+void msd_stage_first_moments(const msd_model *m, msd_work *w)
+{
+    const int n = m->n;
+    v3_copy(w->C[n], m->c_int[n]);
+    for (int k = n - 1; k >= 0; --k) {
+        const double *b = m->b_int[k + 1];
+        const double Mo = m->mass_composite[k + 1];
+        double y[3];
+        joint_apply(m, w, k + 1, w->C[k + 1], y);
+        for (int i = 0; i < 3; ++i) {
+            w->C[k][i] = ADD(ADD(m->c_int[k][i], y[i]), MUL(Mo, b[i]));
+        }
+    }
+}

@@ -226,6 +226,19 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
     return MSD_OK;
 }
 
+msd_status msd_model_set_form(msd_model *model, msd_form form)
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (form != MSD_FORM_PAPER && form != MSD_FORM_ORBIT) {
+        return MSD_ERR_OPTION;
+    }
+    model->form = (int)form;
+    return MSD_OK;
+}
+
 msd_status msd_model_set_rates_method(msd_model *model, msd_rates_method method)
 {
     msd_status st = msd_check_model(model);
@@ -269,6 +282,9 @@ msd_status msd_check_state(const msd_model *m, const msd_state *s)
 {
     if (s == NULL) {
         return MSD_ERR_NULL;
+    }
+    if (s->form != MSD_FORM_PAPER && s->form != MSD_FORM_ORBIT) {
+        return MSD_ERR_OPTION;
     }
     if (!isfinite(s->t) || !all_finite(s->P0, 3) || !all_finite(s->H0, 3) ||
         !all_finite(s->r_inertial, 3) || !all_finite(s->q_base, 4) ||

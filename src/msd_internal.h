@@ -282,8 +282,6 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w);
 msd_status msd_stage_cholesky(msd_work *w);
 /* solve L D L^T x = b (dof entries) */
 void msd_stage_solve(const msd_work *w, const double *b, double *x);
-/* outward pass: body angular velocities w_k and origin velocities v_k from the rates */
-void msd_stage_velocities(const msd_model *m, msd_work *w);
 /* inward pass: relative linear momenta Q_k and angular momenta H_k (about O_k) */
 void msd_stage_momenta(const msd_model *m, msd_work *w);
 /* inward pass: composite external loads F_k, G_k; joint torques from motors, springs, dampers */
@@ -294,12 +292,20 @@ void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *thet
 msd_status msd_factor_mass_matrix(const msd_model *m, const double *theta, msd_work *w);
 
 /* Rates by the O(N) articulated-body factorisation (rotations done); also sets w->w, w->v. */
-msd_status msd_stage_rates_articulated(const msd_model *m, const msd_state *s, msd_work *w);
+msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_work *w);
 
-/* Rates V = M^{-1} p into w->rates by the model's method (and, on the articulated path, the
- * body velocities w->w, w->v: *velocities_done is set to 1). */
+/* Rates from the state's momenta into w->rates (physical rates whatever the form), by the
+ * model's method; with velocities, also the body velocities w->w, w->v of the motion the
+ * momenta describe (relative to the centre of mass in the ORBIT form). */
 msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w,
-                             int *velocities_done);
+                             int velocities);
+
+/* outward pass from the base velocity v0 (base frame) and the rates' w_base and thetadot */
+void msd_stage_velocities_from(const msd_model *m, const double v0[3], msd_work *w);
+/* composite first moments C_k only (the articulated path does not form the J_k) */
+void msd_stage_first_moments(const msd_model *m, msd_work *w);
+/* R(q) of a quaternion of any non-zero norm (the rotation of q / |q|) */
+void msd_quat_to_matrix_any(const double q[4], msd_mat3 *R);
 
 /* One derivative evaluation without argument checks (used by the integrator's stages). */
 msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loads, msd_work *w,

@@ -7,9 +7,9 @@
 /* Outward pass, k = 1..N:
  *   w_k = A_k^T w_{k-1} + a_k thetadot_k
  *   v_k = A_k^T (v_{k-1} + w_{k-1} x b_k) */
-void msd_stage_velocities(const msd_model *m, msd_work *w)
+void msd_stage_velocities_from(const msd_model *m, const double v0[3], msd_work *w)
 {
-    v3_copy(w->v[0], w->rates.v_base);
+    v3_copy(w->v[0], v0);
     v3_copy(w->w[0], w->rates.w_base);
     for (int k = 1; k <= m->n; ++k) {
         double t[3];
@@ -67,41 +67,65 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
     }
 }
 
-/* Rates V = M^{-1} p, with M factored in w. */
-static void solve_rates(const msd_model *m, const msd_state *s, msd_work *w)
+/* The momentum vector p that M V = p is solved for:
+ *   PAPER: [P_0; H_0; Ha]
+ *   ORBIT: [0; R^T L_I; Ha']: the momenta of the motion relative to the centre of mass,
+ *          whose solution V' has the base-origin velocity relative to the centre of mass. */
+static void momentum_vector(const msd_model *m, const msd_state *s, double *p)
 {
-    double p[MSD_MAX_DOF], V[MSD_MAX_DOF];
-    v3_copy(&p[0], s->P0);
-    v3_copy(&p[3], s->H0);
+    if (s->form == MSD_FORM_ORBIT) {
+        msd_mat3 R;
+        msd_quat_to_matrix_any(s->q_base, &R);
+        v3_zero(&p[0]);
+        m3t_mul_v(&p[3], &R, s->H0);
+    } else {
+        v3_copy(&p[0], s->P0);
+        v3_copy(&p[3], s->H0);
+    }
     for (int k = 0; k < m->n; ++k) {
         p[6 + k] = s->Ha[k];
     }
-    msd_stage_solve(w, p, V);
-    v3_copy(w->rates.v_base, &V[0]);
-    v3_copy(w->rates.w_base, &V[3]);
-    for (int k = 0; k < m->n; ++k) {
-        w->rates.thetadot[k] = V[6 + k];
-    }
 }
 
-/* Rotations, composites, mass matrix, Cholesky and the rates: the part of an evaluation that
- * rate recovery and the derivative share (computed once per evaluation). */
-msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w,
-                             int *velocities_done)
+msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w, int velocities)
 {
-    *velocities_done = 0;
+    double p[MSD_MAX_DOF];
+    momentum_vector(m, s, p);
+    w->dof = 6 + m->n;
     if (m->rates_method == MSD_RATES_ARTICULATED) {
+        /* the outward pass of the factorisation yields the velocities on the way */
         msd_stage_rotations(m, s->theta, w);
-        w->dof = 6 + m->n;
-        msd_status sa = msd_stage_rates_articulated(m, s, w);
-        *velocities_done = sa == MSD_OK;
-        return sa;
+        msd_status sa = msd_stage_rates_articulated(m, p, w);
+        if (sa != MSD_OK) {
+            return sa;
+        }
+    } else {
+        msd_status st = msd_factor_mass_matrix(m, s->theta, w);
+        if (st != MSD_OK) {
+            return st;
+        }
+        double V[MSD_MAX_DOF];
+        msd_stage_solve(w, p, V);
+        v3_copy(w->rates.v_base, &V[0]);
+        v3_copy(w->rates.w_base, &V[3]);
+        for (int k = 0; k < m->n; ++k) {
+            w->rates.thetadot[k] = V[6 + k];
+        }
+        if (velocities) {
+            msd_stage_velocities_from(m, w->rates.v_base, w);
+        }
     }
-    msd_status st = msd_factor_mass_matrix(m, s->theta, w);
-    if (st != MSD_OK) {
-        return st;
+    if (s->form == MSD_FORM_ORBIT) {
+        /* v_0 = v_0' + v_cm, v_cm = R^T P_I / M (the velocities above stay relative) */
+        msd_mat3 R;
+        msd_quat_to_matrix_any(s->q_base, &R);
+        m3t_mul_v(w->v_cm, &R, s->P0);
+        const double inv_mass = DIV(1.0, m->mass_composite[0]);
+        for (int i = 0; i < 3; ++i) {
+            w->v_cm[i] = MUL(w->v_cm[i], inv_mass);
+            w->rates.v_base[i] = ADD(w->rates.v_base[i], w->v_cm[i]);
+        }
     }
-    solve_rates(m, s, w);
     return MSD_OK;
 }
 
@@ -133,8 +157,7 @@ msd_status msd_rates_get(const msd_model *model, const msd_state *state, msd_wor
         return st;
     }
     msd_work *w = work != NULL ? work : &local;
-    int velocities_done;
-    st = msd_recover_rates(model, state, w, &velocities_done);
+    st = msd_recover_rates(model, state, w, 0);
     if (st != MSD_OK) {
         return st;
     }
@@ -143,6 +166,53 @@ msd_status msd_rates_get(const msd_model *model, const msd_state *state, msd_wor
     }
     *rates = w->rates;
     return MSD_OK;
+}
+
+/* p = M V (full matrix from the factor stage) */
+static void mass_matrix_times(const msd_work *w, const double *V, double *p)
+{
+    for (int i = 0; i < w->dof; ++i) {
+        double acc = 0.0;
+        for (int j = 0; j < w->dof; ++j) {
+            acc += w->M[i][j] * V[j];
+        }
+        p[i] = acc;
+    }
+}
+
+/* ORBIT-form momenta of the physical rates V, without large numbers: the relative velocity of
+ * O_0 is v_0' = v_0 - v_cm = -(M_vw w_0 + M_vj thetadot) / M_0 (the coupling part alone), the
+ * relative momenta p' = M V' give L_I = R H'_0 and Ha'; P_I = R P_0; R_cm = R_0 + R C_0 / M_0. */
+static void orbit_momenta(const msd_model *m, const msd_work *w, const double *V, msd_state *s)
+{
+    const int dof = w->dof;
+    const double M0 = m->mass_composite[0];
+    double coupling[3], Vr[MSD_MAX_DOF], pr[MSD_MAX_DOF], P[3], rc[3];
+    for (int i = 0; i < 3; ++i) {
+        double acc = 0.0;
+        for (int j = 3; j < dof; ++j) {
+            acc += w->M[i][j] * V[j];
+        }
+        coupling[i] = acc;
+        P[i] = M0 * V[i] + acc;
+        rc[i] = w->C[0][i] / M0;
+    }
+    for (int j = 0; j < dof; ++j) {
+        Vr[j] = j < 3 ? -coupling[j] / M0 : V[j];
+    }
+    mass_matrix_times(w, Vr, pr);
+    msd_mat3 R;
+    msd_quat_to_matrix(s->q_base, &R);
+    double Rrc[3];
+    m3_mul_v(s->P0, &R, P);
+    m3_mul_v(s->H0, &R, &pr[3]);
+    m3_mul_v(Rrc, &R, rc);
+    for (int i = 0; i < 3; ++i) {
+        s->r_inertial[i] += Rrc[i];
+    }
+    for (int k = 0; k < m->n; ++k) {
+        s->Ha[k] = pr[6 + k];
+    }
 }
 
 msd_status msd_state_set(const msd_model *model, const double r_inertial[3],
@@ -185,27 +255,29 @@ msd_status msd_state_set(const msd_model *model, const double r_inertial[3],
     if (st != MSD_OK) {
         return st;
     }
+    s.form = model->form;
+    double V[MSD_MAX_DOF];
+    const int dof = w.dof;
+    for (int i = 0; i < dof; ++i) {
+        V[i] = 0.0;
+    }
     if (rates != NULL) {
-        double V[MSD_MAX_DOF];
-        const int dof = w.dof;
         v3_copy(&V[0], rates->v_base);
         v3_copy(&V[3], rates->w_base);
         for (int k = 0; k < model->n; ++k) {
             V[6 + k] = rates->thetadot[k];
         }
+    }
+    if (s.form == MSD_FORM_PAPER) {
         double p[MSD_MAX_DOF];
-        for (int i = 0; i < dof; ++i) {
-            double acc = 0.0;
-            for (int j = 0; j < dof; ++j) {
-                acc += w.M[i][j] * V[j];
-            }
-            p[i] = acc;
-        }
+        mass_matrix_times(&w, V, p);
         v3_copy(s.P0, &p[0]);
         v3_copy(s.H0, &p[3]);
         for (int k = 0; k < model->n; ++k) {
             s.Ha[k] = p[6 + k];
         }
+    } else {
+        orbit_momenta(model, &w, V, &s);
     }
     for (int i = 0; i < w.dof; ++i) {
         const double pi = i < 3 ? s.P0[i] : (i < 6 ? s.H0[i - 3] : s.Ha[i - 6]);
@@ -215,4 +287,70 @@ msd_status msd_state_set(const msd_model *model, const double r_inertial[3],
     }
     *state = s;
     return MSD_OK;
+}
+
+msd_status msd_base_position(const msd_model *model, const msd_state *state, msd_work *work,
+                             double r0_inertial[3])
+{
+    msd_status st = msd_check_model(model);
+    if (st == MSD_OK) {
+        st = msd_check_state(model, state);
+    }
+    if (st == MSD_OK && r0_inertial == NULL) {
+        st = MSD_ERR_NULL;
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (state->form == MSD_FORM_PAPER) {
+        v3_copy(r0_inertial, state->r_inertial);
+        return MSD_OK;
+    }
+    /* R_0 = R_cm - R C_0 / M_0 */
+    msd_work local;
+    msd_work *w = work != NULL ? work : &local;
+    msd_stage_rotations(model, state->theta, w);
+    msd_stage_first_moments(model, w);
+    msd_mat3 R;
+    msd_quat_to_matrix_any(state->q_base, &R);
+    double rc[3], Rrc[3];
+    for (int i = 0; i < 3; ++i) {
+        rc[i] = w->C[0][i] / model->mass_composite[0];
+    }
+    m3_mul_v(Rrc, &R, rc);
+    for (int i = 0; i < 3; ++i) {
+        r0_inertial[i] = state->r_inertial[i] - Rrc[i];
+    }
+    return MSD_OK;
+}
+
+msd_status msd_state_convert(const msd_model *model, msd_state *state, msd_form form)
+{
+    msd_status st = msd_check_model(model);
+    if (st == MSD_OK) {
+        st = msd_check_state(model, state);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (form != MSD_FORM_PAPER && form != MSD_FORM_ORBIT) {
+        return MSD_ERR_OPTION;
+    }
+    if ((int)form == state->form) {
+        return MSD_OK;
+    }
+    /* through the physical rates and base position, with a model copy set to the target form */
+    msd_work w;
+    msd_rates v;
+    double r0[3];
+    st = msd_rates_get(model, state, &w, &v);
+    if (st == MSD_OK) {
+        st = msd_base_position(model, state, &w, r0);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_model target = *model;
+    target.form = (int)form;
+    return msd_state_set(&target, r0, state->q_base, state->theta, &v, state->t, state);
 }

@@ -20,6 +20,14 @@ void msd_quat_to_matrix(const double q[4], msd_mat3 *R)
     R->m[2][2] = SUB(1.0, MUL(2.0, ADD(xx, yy)));
 }
 
+void msd_quat_to_matrix_any(const double q[4], msd_mat3 *R)
+{
+    const double inv = DIV(1.0, SQRT(ADD(ADD(MUL(q[0], q[0]), MUL(q[1], q[1])),
+                                         ADD(MUL(q[2], q[2]), MUL(q[3], q[3])))));
+    const double u[4] = {MUL(q[0], inv), MUL(q[1], inv), MUL(q[2], inv), MUL(q[3], inv)};
+    msd_quat_to_matrix(u, R);
+}
+
 /* The only trigonometry of an evaluation: one sincos per joint, of the internal angle
  * theta_k + theta_offset_k, and the double angle for the rotated inertias. */
 void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w)

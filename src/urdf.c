@@ -13,7 +13,7 @@
 
 #define QUAT_UNIT_TOL 1e-6 /* msd_quat within this of unit norm (as msd_model_build requires) */
 #define QUAT_RPY_TOL 1e-6  /* largest rotation between msd_quat and rpy, rad */
-#define NUMBER_MAX 64      /* longest number token, bytes */
+#define NUMBER_MAX 128     /* longest number token, bytes */
 #define VALUE_MAX 512      /* longest decoded numeric attribute value, bytes */
 #define SHOWN_MAX 40       /* longest piece of input quoted in a message, bytes */
 
@@ -1102,16 +1102,18 @@ static msd_status resolve_names(msd_urdf_parser *p)
     for (int i = 1; i < p->n_links; ++i) {
         const int first = find_link(p, p->link[i].name);
         if (first != i) {
-            return fail(p, MSD_ERR_PARSE, p->link[i].line, "link '%s' defined twice (first at line %d)",
-                        p->link[i].name, p->link[first].line);
+            return fail(p, MSD_ERR_PARSE, p->link[i].line,
+                        "link '%s' defined twice (first at line %d)", p->link[i].name,
+                        p->link[first].line);
         }
     }
     for (int i = 0; i < p->n_joints; ++i) {
         msd_urdf_joint_rec *j = &p->joint[i];
         for (int k = 0; k < i; ++k) {
             if (strcmp(p->joint[k].name, j->name) == 0) {
-                return fail(p, MSD_ERR_PARSE, j->line, "joint '%s' defined twice (first at line %d)",
-                            j->name, p->joint[k].line);
+                return fail(p, MSD_ERR_PARSE, j->line,
+                            "joint '%s' defined twice (first at line %d)", j->name,
+                            p->joint[k].line);
             }
         }
         j->parent_link = find_link(p, j->parent);
@@ -1123,8 +1125,8 @@ static msd_status resolve_names(msd_urdf_parser *p)
                         parent ? "parent" : "child", parent ? j->parent : j->child);
         }
         if (j->parent_link == j->child_link) {
-            return fail(p, MSD_ERR_TOPOLOGY, j->line, "joint '%s': link '%s' is its own parent (a cycle)",
-                        j->name, j->parent);
+            return fail(p, MSD_ERR_TOPOLOGY, j->line,
+                        "joint '%s': link '%s' is its own parent (a cycle)", j->name, j->parent);
         }
     }
     return MSD_OK;
