@@ -8,6 +8,7 @@
 #define AXIS_MIN_NORM 1e-9     /* shorter axes are treated as zero */
 #define INERTIA_SYM_TOL 1e-9   /* relative asymmetry allowed in an inertia matrix */
 #define TRIANGLE_TOL 1e-9      /* relative slack in I_a + I_b >= I_c (a lamina has equality) */
+#define UNIT_ULPS 8.9e-16      /* 4 ulps of 1: norms this close to 1 are left as they are */
 
 static int all_finite(const double *x, int count)
 {
@@ -191,17 +192,26 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
         l->joint_name[MSD_NAME_MAX - 1] = '\0';
         const double qn = sqrt(l->q[0] * l->q[0] + l->q[1] * l->q[1] + l->q[2] * l->q[2] +
                                l->q[3] * l->q[3]);
-        for (int i = 0; i < 4; ++i) {
-            l->q[i] /= qn;
+        /* Normalise, but leave what is unit to a few ulps as it is: rebuilding a model from
+         * its own fields must give the same model, bit for bit (normalising twice is not
+         * idempotent in floating point). */
+        if (fabs(qn - 1.0) > UNIT_ULPS) {
+            for (int i = 0; i < 4; ++i) {
+                l->q[i] /= qn;
+            }
         }
-        /* divide by the largest component first, so that huge axes do not overflow */
-        const double big = fmax(fabs(l->axis[0]), fmax(fabs(l->axis[1]), fabs(l->axis[2])));
-        for (int i = 0; i < 3; ++i) {
-            l->axis[i] /= big;
+        if (fabs(norm3(l->axis) - 1.0) > UNIT_ULPS) {
+            /* the largest component first, so that huge axes do not overflow */
+            const double big = fmax(fabs(l->axis[0]), fmax(fabs(l->axis[1]), fabs(l->axis[2])));
+            for (int i = 0; i < 3; ++i) {
+                l->axis[i] /= big;
+            }
+            const double an = norm3(l->axis);
+            for (int i = 0; i < 3; ++i) {
+                l->axis[i] /= an;
+            }
         }
-        const double an = norm3(l->axis);
         for (int i = 0; i < 3; ++i) {
-            l->axis[i] /= an;
             model->axis[k][i] = l->axis[i];
         }
         msd_quat_to_matrix(l->q, &model->R_fixed[k]);

@@ -28,8 +28,9 @@ file(GLOB MSD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 foreach(src ${MSD_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  # src/ is visible so that a room's unit test may check its internals (test_model.c)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                                             ${PROJECT_SOURCE_DIR}/examples)
+                                             ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${name} PRIVATE ${MSD_TEST_FLAGS})
   target_compile_definitions(${name} PRIVATE
     MSD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
