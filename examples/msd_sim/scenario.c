@@ -1,0 +1,355 @@
+/* scenario.c - the msd-sim scenario parser (format in scenario.h). No heap; every loop is
+ * bounded by the input length or a fixed capacity. */
+#include "scenario.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_TOKENS 64
+
+void scenario_defaults(scenario *sc)
+{
+    memset(sc, 0, sizeof(*sc));
+    sc->attitude[0] = 1.0;
+    sc->form = MSD_FORM_PAPER;
+    sc->rates_method = MSD_RATES_AUTO;
+}
+
+/* A number token: strtod with the whole token consumed; "inf" and "-inf" allowed, NaN not. */
+static int parse_number(const char *tok, double *out)
+{
+    char *end = NULL;
+    const double v = strtod(tok, &end);
+    if (end == tok || *end != '\0' || isnan(v)) {
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+static int parse_numbers(char **tok, int count, double *out)
+{
+    for (int i = 0; i < count; ++i) {
+        if (!parse_number(tok[i], &out[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static int parse_int(const char *tok, int lo, int hi, int *out)
+{
+    char *end = NULL;
+    const long v = strtol(tok, &end, 10);
+    if (end == tok || *end != '\0' || v < lo || v > hi) {
+        return 0;
+    }
+    *out = (int)v;
+    return 1;
+}
+
+typedef struct ctx {
+    int n;
+    char *msg;
+    size_t size;
+} ctx;
+
+static msd_status fail(const ctx *c, msd_status s, const char *what)
+{
+    snprintf(c->msg, c->size, "%s", what);
+    return s;
+}
+
+static msd_status need(const ctx *c, int have, int want, const char *key)
+{
+    if (have != want) {
+        char buf[160];
+        snprintf(buf, sizeof(buf), "'%s' takes %d values, got %d", key, want, have);
+        return fail(c, MSD_ERR_PARSE, buf);
+    }
+    return MSD_OK;
+}
+
+static msd_status finite_or_fail(const ctx *c, const double *x, int count, const char *key)
+{
+    for (int i = 0; i < count; ++i) {
+        if (!isfinite(x[i])) {
+            char buf[160];
+            snprintf(buf, sizeof(buf), "'%s': values must be finite", key);
+            return fail(c, MSD_ERR_NONFINITE, buf);
+        }
+    }
+    return MSD_OK;
+}
+
+static msd_status parse_control(const ctx *c, char **tok, int nt, scenario *sc)
+{
+    const int n = c->n;
+    if (nt < 2) {
+        return fail(c, MSD_ERR_PARSE, "'control' needs natural, limits or point");
+    }
+    sc->control = 1;
+    if (strcmp(tok[1], "natural") == 0 || strcmp(tok[1], "limits") == 0) {
+        const int lim = tok[1][0] == 'l';
+        const int vals = lim ? 3 : 2;
+        if (nt != 2 + vals && nt != 3 + vals) {
+            return fail(c, MSD_ERR_PARSE, lim ? "'control limits' takes UMAX RATEMAX ACCELMAX [JOINT]"
+                                              : "'control natural' takes WN ZETA [JOINT]");
+        }
+        double v[3];
+        int joint = 0;
+        if (!parse_numbers(&tok[2], vals, v)) {
+            return fail(c, MSD_ERR_PARSE, "'control': malformed number");
+        }
+        if (nt == 3 + vals && !parse_int(tok[2 + vals], 1, n, &joint)) {
+            return fail(c, MSD_ERR_LINK_COUNT, "'control': joint must be 1..n");
+        }
+        for (int i = 0; i < vals; ++i) {
+            if (!(v[i] >= 0.0) || (!lim && !isfinite(v[i])) || (lim && !(v[i] > 0.0))) {
+                return fail(c, MSD_ERR_OPTION, lim ? "'control limits': limits must be > 0"
+                                                   : "'control natural': values must be finite, >= 0");
+            }
+        }
+        if (lim) {
+            sc->limits_set[joint] = 1;
+            sc->u_max[joint] = v[0];
+            sc->rate_max[joint] = v[1];
+            sc->accel_max[joint] = v[2];
+        } else {
+            sc->natural_set[joint] = 1;
+            sc->wn[joint] = v[0];
+            sc->zeta[joint] = v[1];
+        }
+        return MSD_OK;
+    }
+    if (strcmp(tok[1], "point") == 0) {
+        if (nt != 4 + n) {
+            char buf[160];
+            snprintf(buf, sizeof(buf), "'control point' takes T step|move and %d angles", n);
+            return fail(c, MSD_ERR_PARSE, buf);
+        }
+        if (sc->points >= MSD_CONTROL_MAX_POINTS) {
+            return fail(c, MSD_ERR_CAPACITY, "too many control points");
+        }
+        msd_control_point *p = &sc->point[sc->points];
+        memset(p, 0, sizeof(*p));
+        if (!parse_number(tok[2], &p->t) || !isfinite(p->t)) {
+            return fail(c, MSD_ERR_PARSE, "'control point': malformed time");
+        }
+        if (sc->points > 0 && !(p->t > sc->point[sc->points - 1].t)) {
+            return fail(c, MSD_ERR_OPTION, "'control point': times must increase");
+        }
+        if (strcmp(tok[3], "step") == 0) {
+            p->transition = MSD_CONTROL_STEP;
+        } else if (strcmp(tok[3], "move") == 0) {
+            p->transition = MSD_CONTROL_MOVE;
+        } else {
+            return fail(c, MSD_ERR_PARSE, "'control point': transition must be step or move");
+        }
+        if (!parse_numbers(&tok[4], n, p->theta)) {
+            return fail(c, MSD_ERR_PARSE, "'control point': malformed angle");
+        }
+        msd_status st = finite_or_fail(c, p->theta, n, "control point");
+        if (st == MSD_OK) {
+            sc->points++;
+        }
+        return st;
+    }
+    return fail(c, MSD_ERR_PARSE, "'control' needs natural, limits or point");
+}
+
+static msd_status parse_load(const ctx *c, char **tok, int nt, scenario *sc, int couple)
+{
+    const int vals = couple ? 5 : 8;
+    if (nt != 2 + vals) {
+        return fail(c, MSD_ERR_PARSE, couple ? "'couple' takes BODY T0 T1 CX CY CZ"
+                                             : "'force' takes BODY T0 T1 PX PY PZ FX FY FZ");
+    }
+    if (sc->loads >= SCENARIO_MAX_LOADS) {
+        return fail(c, MSD_ERR_CAPACITY, "too many force and couple lines");
+    }
+    scenario_load *l = &sc->load[sc->loads];
+    memset(l, 0, sizeof(*l));
+    l->couple = couple;
+    if (!parse_int(tok[1], 0, c->n, &l->body)) {
+        return fail(c, MSD_ERR_LINK_COUNT, "body must be 0 (base) .. n");
+    }
+    double v[8];
+    if (!parse_numbers(&tok[2], vals, v)) {
+        return fail(c, MSD_ERR_PARSE, "malformed number");
+    }
+    l->t0 = v[0];
+    l->t1 = v[1];
+    if (isnan(l->t0) || isnan(l->t1) || !(l->t1 > l->t0)) {
+        return fail(c, MSD_ERR_OPTION, "time window must have T1 > T0");
+    }
+    msd_status st = finite_or_fail(c, &v[2], vals - 2, couple ? "couple" : "force");
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (couple) {
+        memcpy(l->vec, &v[2], sizeof(l->vec));
+    } else {
+        memcpy(l->point, &v[2], sizeof(l->point));
+        memcpy(l->vec, &v[5], sizeof(l->vec));
+    }
+    sc->loads++;
+    return MSD_OK;
+}
+
+static msd_status parse_line(const ctx *c, char **tok, int nt, scenario *sc)
+{
+    const char *key = tok[0];
+    const int n = c->n;
+    struct {
+        const char *key;
+        double *dst;
+        int count;
+    } vectors[] = {{"position", sc->position, 3},
+                   {"attitude", sc->attitude, 4},
+                   {"velocity", sc->velocity, 3},
+                   {"angular_velocity", sc->angular_velocity, 3},
+                   {"theta", sc->theta, n},
+                   {"thetadot", sc->thetadot, n}};
+    for (size_t i = 0; i < sizeof(vectors) / sizeof(vectors[0]); ++i) {
+        if (strcmp(key, vectors[i].key) == 0) {
+            msd_status st = need(c, nt - 1, vectors[i].count, key);
+            if (st != MSD_OK) {
+                return st;
+            }
+            double v[MSD_MAX_LINKS + 4];
+            if (!parse_numbers(&tok[1], vectors[i].count, v)) {
+                return fail(c, MSD_ERR_PARSE, "malformed number");
+            }
+            st = finite_or_fail(c, v, vectors[i].count, key);
+            if (st == MSD_OK) {
+                memcpy(vectors[i].dst, v, sizeof(double) * (size_t)vectors[i].count);
+            }
+            return st;
+        }
+    }
+    if (strcmp(key, "form") == 0 || strcmp(key, "rates") == 0) {
+        msd_status st = need(c, nt - 1, 1, key);
+        if (st != MSD_OK) {
+            return st;
+        }
+        if (key[0] == 'f') {
+            if (strcmp(tok[1], "paper") == 0) {
+                sc->form = MSD_FORM_PAPER;
+            } else if (strcmp(tok[1], "orbit") == 0) {
+                sc->form = MSD_FORM_ORBIT;
+            } else {
+                return fail(c, MSD_ERR_PARSE, "'form' must be paper or orbit");
+            }
+        } else if (strcmp(tok[1], "auto") == 0) {
+            sc->rates_method = MSD_RATES_AUTO;
+        } else if (strcmp(tok[1], "cholesky") == 0) {
+            sc->rates_method = MSD_RATES_CHOLESKY;
+        } else if (strcmp(tok[1], "articulated") == 0) {
+            sc->rates_method = MSD_RATES_ARTICULATED;
+        } else {
+            return fail(c, MSD_ERR_PARSE, "'rates' must be auto, cholesky or articulated");
+        }
+        return MSD_OK;
+    }
+    if (strcmp(key, "control") == 0) {
+        return parse_control(c, tok, nt, sc);
+    }
+    if (strcmp(key, "force") == 0 || strcmp(key, "couple") == 0) {
+        return parse_load(c, tok, nt, sc, key[0] == 'c');
+    }
+    char buf[160];
+    snprintf(buf, sizeof(buf), "unknown keyword '%.40s'", key);
+    return fail(c, MSD_ERR_PARSE, buf);
+}
+
+msd_status scenario_parse(const char *text, size_t len, int n, scenario *sc, int *line,
+                          char *msg, size_t size)
+{
+    if (text == NULL || sc == NULL || line == NULL || msg == NULL || size == 0) {
+        return MSD_ERR_NULL;
+    }
+    if (n < 0 || n > MSD_MAX_LINKS) {
+        return MSD_ERR_LINK_COUNT;
+    }
+    const ctx c = {n, msg, size};
+    msg[0] = '\0';
+    size_t pos = 0;
+    int lineno = 0;
+    while (pos < len) {
+        char buf[SCENARIO_MAX_LINE];
+        size_t k = 0;
+        ++lineno;
+        while (pos < len && text[pos] != '\n') {
+            if (k + 1 >= sizeof(buf)) {
+                *line = lineno;
+                return fail(&c, MSD_ERR_CAPACITY, "line longer than 1023 characters");
+            }
+            if (text[pos] == '\0') {
+                *line = lineno;
+                return fail(&c, MSD_ERR_PARSE, "NUL byte in the text");
+            }
+            buf[k++] = text[pos++];
+        }
+        ++pos; /* the newline */
+        buf[k] = '\0';
+        char *hash = strchr(buf, '#');
+        if (hash != NULL) {
+            *hash = '\0';
+        }
+        char *tok[MAX_TOKENS];
+        int nt = 0;
+        for (char *p = buf; *p != '\0';) {
+            while (*p == ' ' || *p == '\t' || *p == '\r') {
+                *p++ = '\0';
+            }
+            if (*p == '\0') {
+                break;
+            }
+            if (nt == MAX_TOKENS) {
+                *line = lineno;
+                return fail(&c, MSD_ERR_CAPACITY, "more than 64 values on a line");
+            }
+            tok[nt++] = p;
+            while (*p != '\0' && *p != ' ' && *p != '\t' && *p != '\r') {
+                ++p;
+            }
+        }
+        if (nt == 0) {
+            continue;
+        }
+        msd_status st = parse_line(&c, tok, nt, sc);
+        if (st != MSD_OK) {
+            *line = lineno;
+            return st;
+        }
+    }
+    const double *q = sc->attitude;
+    const double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (!(qn > 0.0)) {
+        *line = 0;
+        return fail(&c, MSD_ERR_QUATERNION, "attitude quaternion is zero");
+    }
+    for (int i = 0; i < 4; ++i) {
+        sc->attitude[i] /= qn;
+    }
+    return MSD_OK;
+}
+
+msd_status scenario_add_loads(const scenario *sc, const msd_model *m, double t, msd_loads *loads)
+{
+    for (int i = 0; i < sc->loads; ++i) {
+        const scenario_load *l = &sc->load[i];
+        if (!(t >= l->t0 && t < l->t1)) {
+            continue;
+        }
+        const msd_status st = l->couple ? msd_loads_add_couple(loads, m, l->body, l->vec)
+                                        : msd_loads_add_force(loads, m, l->body, l->point, l->vec);
+        if (st != MSD_OK) {
+            return st;
+        }
+    }
+    return MSD_OK;
+}

@@ -1,0 +1,115 @@
+/*
+ * msd_gravity.h - central-body gravity for msd (optional; include after or instead of msd.h).
+ *
+ * This header is the manual of the gravity part. Conventions are those of msd.h (SI units,
+ * quaternions scalar first "a <- b", body 0 = base, link k at array index k-1). The central
+ * body's centre is the inertial origin and its polar (J2) axis is the inertial z axis.
+ *
+ * THE MODEL. Every body k is a rigid body in the field of a point mass mu, optionally with the
+ * zonal J2 term. Its loads are, to second order in its own size over its distance r_k:
+ *  - the force m_k a(r_k) at its centre of mass, r_k the inertial position of that centre;
+ *  - the gravity-gradient couple of its own inertia J_k (about its centre of mass, MacCullagh):
+ *        T_k = 3 mu / r_k^3  u x (J_k u),  u = r_k / |r_k|          (point mass)
+ *    plus the J2 part of the gradient couple (see J2 below).
+ * The forces at the centres of mass alone carry the torques of the mass distribution BETWEEN
+ * the bodies; the couples carry each body's own; together they give the gravity-gradient
+ * torque of the whole system, 3 mu / R^3 U x (J_sys U) about its centre of mass, and its
+ * effect on every joint, through the composite loads. (The second-order force on each body,
+ * of relative size (size/r)^2, about 1e-13 in low orbit, is not applied.)
+ *
+ * THE TIDAL PART KEPT EXACTLY. With R the system centre of mass (inertial) and rho_k the
+ * offset of body k's centre of mass from it, computed from the body-fixed geometry (relative
+ * vectors only), the acceleration at body k is written (Battin)
+ *     a(r_k) = g(R) + dg_k,            g(R) = -mu R / |R|^3,
+ *     dg_k   = -mu / |r_k|^3 (rho_k - f(q_k) R),   q_k = rho_k.(2 R + rho_k) / |R|^2,
+ *     f(q)   = (1 + q)^(3/2) - 1 = q (3 + 3q + q^2) / (1 + (1 + q)^(3/2)),
+ * an exact rewriting of -mu r_k/|r_k|^3 + mu R/|R|^3 (|r_k|^2 = |R|^2 (1 + q_k)) that forms the
+ * small difference of two large accelerations without cancellation: dg_k has full relative
+ * precision. msd_gravity_torque_about_com returns the gravity-gradient torque built from the
+ * dg_k and the couples (about 1e-17 N m error for a 10 t spacecraft with a 10 m arm at
+ * 7000 km, against about 1e-11 N m for the naive -mu r_k/|r_k|^3 form).
+ * The loads themselves hold the total force m_k (g + dg_k) of each body in doubles: its
+ * rounding (half an ulp of m_k |g|, 1e-13 N for 300 kg in low orbit) is an error of the
+ * representation, not of the gravity, and limits the gravity-gradient torque seen through
+ * msd_loads to about 1e-12 N m in that case, 1e-10 relative (tests/test_gravity.c measures
+ * both). The rounding of the uniform part m_k g is common to... no body in particular: each
+ * body's force is rounded once, from an exact tidal part.
+ *
+ * J2 (use_j2 != 0). The zonal acceleration
+ *     a_J2(r) = -3/2 mu J2 Re^2 / |r|^4 [ (1 - 5 s^2) u + 2 s e ],  u = r/|r|, s = u.e, e = z
+ * is added to every body at its own centre of mass r_k = R + rho_k (computed directly there:
+ * its tidal part is about J2 (Re/r)^2 = 1e-3 of the point-mass one and keeps a relative
+ * precision of about 1e-13), and the J2 part of each body's gradient couple,
+ *     T_J2 = -mu J2 Re^2 / (2 |r|^5) [ 6 e x Je - 30 s (e x Ju + u x Je) + (105 s^2 - 15) u x Ju ],
+ * the couple of the Hessian of the J2 potential (tested against the exact sum over mass points).
+ *
+ * USE IN A SIMULATION
+ *     msd_gravity g;
+ *     msd_gravity_earth(&g);                     point-mass Earth; g.use_j2 = 1 adds J2
+ *     msd_loads_zero(&loads);
+ *     loads.callback = msd_gravity_load_callback; loads.user = &g;
+ *     msd_step(&model, &state, &loads, dt, &opts, &work, NULL);
+ * A callback that adds other loads as well calls msd_gravity_loads(&g, model, state, loads)
+ * itself (it ADDS to the loads).
+ *
+ * THE LIBRARY RULES HOLD: libc and libm only, no heap, no global mutable state, no recursion,
+ * every loop bounded by MSD_MAX_LINKS. Every function returns an msd_status and, on error,
+ * leaves its outputs (and the loads) untouched. Status codes: MSD_ERR_NULL (a NULL pointer),
+ * MSD_ERR_MODEL (model not built), MSD_ERR_OPTION (mu not positive; with J2, radius not
+ * positive), MSD_ERR_NONFINITE (NaN/Inf in the configuration or the state, a position at the
+ * centre of the central body, or a non-finite load or running sum), MSD_ERR_QUATERNION (a base
+ * attitude far from unit norm).
+ */
+#ifndef MSD_GRAVITY_H
+#define MSD_GRAVITY_H
+
+#include "msd.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Earth (EGM2008 / WGS 84): gravitational parameter m^3/s^2, equatorial radius m, J2. */
+#define MSD_EARTH_MU 3.986004418e14
+#define MSD_EARTH_RADIUS 6378137.0
+#define MSD_EARTH_J2 1.08262668e-3
+
+/* A central body: its centre at the inertial origin, its polar axis along inertial z. */
+typedef struct msd_gravity {
+    double mu;       /* gravitational parameter G M, m^3/s^2, > 0 */
+    double radius;   /* equatorial radius of the J2 term, m, > 0 (used only with J2) */
+    double j2;       /* zonal coefficient J2 (dimensionless, finite; used only with J2) */
+    int use_j2;      /* 0: point mass only; non-zero: add the J2 term */
+} msd_gravity;
+
+/* The Earth constants above, J2 off (use_j2 = 0). */
+msd_status msd_gravity_earth(msd_gravity *g);
+
+/* The gravitational acceleration at a point, both inertial (m, m/s^2): point mass, plus J2
+ * when enabled. MSD_ERR_NONFINITE at the centre (r = 0). */
+msd_status msd_gravity_acceleration(const msd_gravity *g, const double r_inertial[3],
+                                    double a_inertial[3]);
+
+/* ADD the gravity loads of every body (force at its centre of mass and gradient couple, in its
+ * own frame, see THE MODEL) to *loads, for the state's position, attitude and joint angles.
+ * The loads' callback, user pointer and motor torques are not changed. */
+msd_status msd_gravity_loads(const msd_gravity *g, const msd_model *model,
+                             const msd_state *state, msd_loads *loads);
+
+/* A load callback (msd_load_fn) that calls msd_gravity_loads with user = the msd_gravity
+ * (const msd_gravity *). Returns 0 or the failing msd_status (as int, never 0). */
+int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
+                              const msd_rates *rates, msd_loads *loads, void *user);
+
+/* Diagnostics: the gravity-gradient torque on the whole system about its centre of mass, base
+ * frame (N m): sum_k rho_k x m_k (dg_k + a_J2(r_k) - a_J2(R)) + sum_k (couples), with the
+ * exact tidal parts (the uniform part has no moment about the centre of mass). r_cm_inertial
+ * (may be NULL) receives the system centre of mass R, inertial (m). */
+msd_status msd_gravity_torque_about_com(const msd_gravity *g, const msd_model *model,
+                                        const msd_state *state, double torque_base[3],
+                                        double r_cm_inertial[3]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* MSD_GRAVITY_H */

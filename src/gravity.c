@@ -1,0 +1,410 @@
+/* gravity.c - central-body gravity (msd_gravity.h): the positions of every body's centre of
+ * mass from the body-fixed geometry, the point-mass (and J2) acceleration at each of them with
+ * the tidal part in Battin's form, the gravity-gradient couple of each body's own inertia, and
+ * the loads they make. */
+#include "msd_gravity.h"
+#include "msd_internal.h"
+
+/* Where every body is, from the state: rotations and centres of mass, base frame. */
+typedef struct gravity_geometry {
+    int n;
+    double mass[MSD_MAX_LINKS + 1];
+    msd_mat3 C[MSD_MAX_LINKS + 1];      /* base <- body k (user frames; C[0] = 1) */
+    double c[MSD_MAX_LINKS + 1][3];     /* centre of mass of body k from O_0, base frame */
+    double rho[MSD_MAX_LINKS + 1][3];   /* centre of mass of body k from the system's, base */
+    double R[3];                        /* system centre of mass, inertial position, base frame */
+    double R_inertial[3];               /* the same, inertial frame */
+    double pole[3];                     /* inertial z (polar axis), base frame */
+} gravity_geometry;
+
+/* What gravity does to every body: force (base frame) and couple (body frame). */
+typedef struct gravity_loads {
+    double force[MSD_MAX_LINKS + 1][3];  /* m_k a(r_k), base frame, N */
+    double tidal[MSD_MAX_LINKS + 1][3];  /* m_k (a(r_k) - a(R)), base frame, N */
+    double couple[MSD_MAX_LINKS + 1][3]; /* gradient couple about the centre of mass, body k, N m */
+} gravity_loads;
+
+/* ---- small helpers ---- */
+
+/* out = A B (out may not alias A or B) */
+static void m3_mul(const msd_mat3 *A, const msd_mat3 *B, msd_mat3 *out)
+{
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            out->m[i][j] =
+                A->m[i][0] * B->m[0][j] + A->m[i][1] * B->m[1][j] + A->m[i][2] * B->m[2][j];
+        }
+    }
+}
+
+/* J x with the isotropic part of J removed (J' = J - tr(J)/3 1: it has no moment u x J u, and
+ * dropping it keeps the couple of a nearly isotropic body accurate). */
+static void deviatoric_mul(const double J[3][3], const double x[3], double out[3])
+{
+    const double iso = (J[0][0] + J[1][1] + J[2][2]) / 3.0;
+    for (int i = 0; i < 3; ++i) {
+        out[i] = (J[i][0] * x[0] + J[i][1] * x[1] + J[i][2] * x[2]) - iso * x[i];
+    }
+}
+
+static msd_status check_gravity(const msd_gravity *g)
+{
+    if (g == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (!isfinite(g->mu)) {
+        return MSD_ERR_NONFINITE;
+    }
+    if (!(g->mu > 0.0)) {
+        return MSD_ERR_OPTION;
+    }
+    if (g->use_j2) {
+        if (!isfinite(g->radius) || !isfinite(g->j2)) {
+            return MSD_ERR_NONFINITE;
+        }
+        if (!(g->radius > 0.0)) {
+            return MSD_ERR_OPTION;
+        }
+    }
+    return MSD_OK;
+}
+
+msd_status msd_gravity_earth(msd_gravity *g)
+{
+    if (g == NULL) {
+        return MSD_ERR_NULL;
+    }
+    g->mu = MSD_EARTH_MU;
+    g->radius = MSD_EARTH_RADIUS;
+    g->j2 = MSD_EARTH_J2;
+    g->use_j2 = 0;
+    return MSD_OK;
+}
+
+/* ---- the field ---- */
+
+/* out += the J2 acceleration at r = |r| u, pole e (unit vectors in any one frame):
+ * a_J2 = -3/2 mu J2 Re^2 / r^4 [(1 - 5 s^2) u + 2 s e], s = u.e (gradient of the J2 potential
+ * -mu J2 Re^2 P2(s) / r^3). */
+static void add_j2_acceleration(const msd_gravity *g, const double u[3], double r,
+                                const double e[3], double out[3])
+{
+    const double s = v3_dot(u, e), ratio = g->radius / r;
+    const double k = -1.5 * (g->mu / (r * r)) * g->j2 * ratio * ratio;
+    for (int i = 0; i < 3; ++i) {
+        out[i] += k * ((1.0 - 5.0 * s * s) * u[i] + 2.0 * s * e[i]);
+    }
+}
+
+/* The gradient couple about the centre of mass of a body of inertia J (about its centre of
+ * mass) at r = |r| u from the central body, pole e, all in the body's frame (MacCullagh):
+ *   T = 3 mu / r^3 u x J u
+ *     - mu J2 Re^2 / (2 r^5) [6 e x Je - 30 s (e x Ju + u x Je) + (105 s^2 - 15) u x Ju],
+ * the moment of the field's gradient (the Hessian of the potential) on the body's second
+ * moment: T_i = -eps_ijk (G J)_kj. */
+static void gradient_couple(const msd_gravity *g, const double J[3][3], const double u[3],
+                            double r, const double e[3], double T[3])
+{
+    double Ju[3], uJu[3];
+    deviatoric_mul(J, u, Ju);
+    v3_cross(uJu, u, Ju);
+    const double k3 = 3.0 * (g->mu / (r * r * r));
+    for (int i = 0; i < 3; ++i) {
+        T[i] = k3 * uJu[i];
+    }
+    if (!g->use_j2) {
+        return;
+    }
+    double Je[3], eJe[3], eJu[3], uJe[3];
+    deviatoric_mul(J, e, Je);
+    v3_cross(eJe, e, Je);
+    v3_cross(eJu, e, Ju);
+    v3_cross(uJe, u, Je);
+    const double s = v3_dot(u, e), ratio = g->radius / r;
+    const double k5 = -0.5 * (g->mu / (r * r * r)) * g->j2 * ratio * ratio;
+    for (int i = 0; i < 3; ++i) {
+        T[i] += k5 * (6.0 * eJe[i] - 30.0 * s * (eJu[i] + uJe[i]) +
+                      (105.0 * s * s - 15.0) * uJu[i]);
+    }
+}
+
+/* ---- where the bodies are ---- */
+
+/* Forward kinematics from the state (user frames, msd_joint_rotation): C_k = C_{k-1} A_k,
+ * O_k = O_{k-1} + C_{k-1} b_k, c_k = O_k + C_k com_k; the system centre of mass
+ * r_cm = sum m_k c_k / M and the offsets rho_k = c_k - r_cm, all relative vectors in the base
+ * frame, so no offset is the difference of two large inertial positions. Then
+ * R = R(q0)^T r_inertial + r_cm (base frame) and R_inertial = r_inertial + R(q0) r_cm. */
+static msd_status gravity_geometry_make(const msd_model *m, const msd_state *s,
+                                        gravity_geometry *geo)
+{
+    const int n = m->n;
+    double o[3] = {0.0, 0.0, 0.0}, first[3] = {0.0, 0.0, 0.0}, mass = 0.0;
+    geo->n = n;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            geo->C[0].m[i][j] = i == j ? 1.0 : 0.0;
+        }
+    }
+    for (int k = 0; k <= n && k <= MSD_MAX_LINKS; ++k) {
+        const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
+        if (k > 0) {
+            msd_mat3 A;
+            double Cb[3];
+            const msd_status st = msd_joint_rotation(m, k, s->theta[k - 1], A.m);
+            if (st != MSD_OK) {
+                return st;
+            }
+            m3_mul_v(Cb, &geo->C[k - 1], m->link[k - 1].b);
+            for (int i = 0; i < 3; ++i) {
+                o[i] += Cb[i];
+            }
+            m3_mul(&geo->C[k - 1], &A, &geo->C[k]);
+        }
+        double Cc[3];
+        m3_mul_v(Cc, &geo->C[k], b->com);
+        for (int i = 0; i < 3; ++i) {
+            geo->c[k][i] = o[i] + Cc[i];
+            first[i] += b->mass * geo->c[k][i];
+        }
+        geo->mass[k] = b->mass;
+        mass += b->mass;
+    }
+    double r_cm[3];
+    for (int i = 0; i < 3; ++i) {
+        r_cm[i] = first[i] / mass;
+    }
+    for (int k = 0; k <= n && k <= MSD_MAX_LINKS; ++k) {
+        for (int i = 0; i < 3; ++i) {
+            geo->rho[k][i] = geo->c[k][i] - r_cm[i];
+        }
+    }
+    msd_mat3 R0;
+    double rb[3], Rr[3];
+    msd_quat_to_matrix(s->q_base, &R0);
+    m3t_mul_v(rb, &R0, s->r_inertial);
+    m3_mul_v(Rr, &R0, r_cm);
+    for (int i = 0; i < 3; ++i) {
+        geo->R[i] = rb[i] + r_cm[i];
+        geo->R_inertial[i] = s->r_inertial[i] + Rr[i];
+        geo->pole[i] = R0.m[2][i]; /* R(q0)^T e_z */
+    }
+    if (!v3_finite(geo->R) || !v3_finite(geo->R_inertial)) {
+        return MSD_ERR_NONFINITE;
+    }
+    return MSD_OK;
+}
+
+/* ---- the forces and couples ---- */
+
+/* Battin's form of the tidal acceleration at R + rho:
+ *   dg = -mu / |r|^3 (rho - f(q) R),  q = rho.(2R + rho) / |R|^2,
+ *   f(q) = (1 + q)^(3/2) - 1 = q (3 + 3q + q^2) / (1 + (1 + q)^(3/2)),
+ *   |r|^3 = |R|^3 (1 + q)^(3/2),
+ * exactly -mu r/|r|^3 + mu R/|R|^3 without the cancellation. mu_R3 = mu / |R|^3. */
+static msd_status tidal_acceleration(double mu_R3, const double R[3], double R2,
+                                     const double rho[3], double dg[3])
+{
+    const double q = (2.0 * v3_dot(R, rho) + v3_dot(rho, rho)) / R2;
+    const double p = 1.0 + q; /* |r|^2 / |R|^2 */
+    if (!(p > 0.0)) {
+        return MSD_ERR_NONFINITE; /* the body's centre of mass is at the central body's */
+    }
+    const double p32 = p * sqrt(p);
+    const double f = q * (3.0 + 3.0 * q + q * q) / (1.0 + p32);
+    const double k = -mu_R3 / p32;
+    for (int i = 0; i < 3; ++i) {
+        dg[i] = k * (rho[i] - f * R[i]);
+    }
+    return MSD_OK;
+}
+
+/* Force (base frame) and couple (body frame) of every body:
+ *   F_k = m_k (g(R) + dg_k [+ a_J2(r_k)]), T_k = gradient couple of J_k at r_k = R + rho_k. */
+static msd_status gravity_loads_make(const msd_gravity *g, const msd_model *m,
+                                     const gravity_geometry *geo, gravity_loads *out)
+{
+    const double R2 = v3_dot(geo->R, geo->R), Rn = sqrt(R2);
+    if (!(Rn > 0.0) || !isfinite(R2)) {
+        return MSD_ERR_NONFINITE;
+    }
+    const double mu_R3 = g->mu / (R2 * Rn);
+    double uR[3], aJ2_R[3] = {0.0, 0.0, 0.0}, gR[3];
+    for (int i = 0; i < 3; ++i) {
+        uR[i] = geo->R[i] / Rn;
+        gR[i] = -mu_R3 * geo->R[i];
+    }
+    if (g->use_j2) {
+        add_j2_acceleration(g, uR, Rn, geo->pole, aJ2_R);
+    }
+    for (int k = 0; k <= geo->n && k <= MSD_MAX_LINKS; ++k) {
+        const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
+        double dg[3], r[3], u[3];
+        const msd_status st = tidal_acceleration(mu_R3, geo->R, R2, geo->rho[k], dg);
+        if (st != MSD_OK) {
+            return st;
+        }
+        for (int i = 0; i < 3; ++i) {
+            r[i] = geo->R[i] + geo->rho[k][i];
+        }
+        const double rn = sqrt(v3_dot(r, r));
+        if (!(rn > 0.0)) {
+            return MSD_ERR_NONFINITE;
+        }
+        for (int i = 0; i < 3; ++i) {
+            u[i] = r[i] / rn;
+        }
+        /* J2 at the body's own centre of mass, directly (its tidal part is 1e-3 of dg) */
+        double aJ2[3] = {0.0, 0.0, 0.0};
+        if (g->use_j2) {
+            add_j2_acceleration(g, u, rn, geo->pole, aJ2);
+        }
+        for (int i = 0; i < 3; ++i) {
+            out->tidal[k][i] = geo->mass[k] * (dg[i] + (aJ2[i] - aJ2_R[i]));
+            out->force[k][i] = geo->mass[k] * (gR[i] + (dg[i] + aJ2[i]));
+        }
+        /* the couple, in body k's frame */
+        double u_k[3], e_k[3];
+        m3t_mul_v(u_k, &geo->C[k], u);
+        m3t_mul_v(e_k, &geo->C[k], geo->pole);
+        gradient_couple(g, b->inertia, u_k, rn, e_k, out->couple[k]);
+        if (!v3_finite(out->force[k]) || !v3_finite(out->tidal[k]) ||
+            !v3_finite(out->couple[k])) {
+            return MSD_ERR_NONFINITE;
+        }
+    }
+    return MSD_OK;
+}
+
+/* The common checks of the entry points that take a model and a state. */
+static msd_status check_inputs(const msd_gravity *g, const msd_model *m, const msd_state *s)
+{
+    msd_status st = check_gravity(g);
+    if (st == MSD_OK) {
+        st = msd_check_model(m);
+    }
+    if (st == MSD_OK) {
+        st = msd_check_state(m, s);
+    }
+    return st;
+}
+
+/* ---- public ---- */
+
+msd_status msd_gravity_acceleration(const msd_gravity *g, const double r_inertial[3],
+                                    double a_inertial[3])
+{
+    msd_status st = check_gravity(g);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (r_inertial == NULL || a_inertial == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (!v3_finite(r_inertial)) {
+        return MSD_ERR_NONFINITE;
+    }
+    const double r2 = v3_dot(r_inertial, r_inertial), rn = sqrt(r2);
+    if (!(rn > 0.0) || !isfinite(r2)) {
+        return MSD_ERR_NONFINITE;
+    }
+    const double pole[3] = {0.0, 0.0, 1.0};
+    double u[3], a[3];
+    for (int i = 0; i < 3; ++i) {
+        u[i] = r_inertial[i] / rn;
+        a[i] = -(g->mu / r2) * u[i];
+    }
+    if (g->use_j2) {
+        add_j2_acceleration(g, u, rn, pole, a);
+    }
+    if (!v3_finite(a)) {
+        return MSD_ERR_NONFINITE;
+    }
+    v3_copy(a_inertial, a);
+    return MSD_OK;
+}
+
+msd_status msd_gravity_loads(const msd_gravity *g, const msd_model *model,
+                             const msd_state *state, msd_loads *loads)
+{
+    msd_status st = check_inputs(g, model, state);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (loads == NULL) {
+        return MSD_ERR_NULL;
+    }
+    gravity_geometry geo;
+    gravity_loads gl;
+    st = gravity_geometry_make(model, state, &geo);
+    if (st == MSD_OK) {
+        st = gravity_loads_make(g, model, &geo, &gl);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    /* added to a copy, so that an overflowing running sum leaves *loads untouched */
+    msd_loads sum = *loads;
+    for (int k = 0; k <= model->n && k <= MSD_MAX_LINKS && st == MSD_OK; ++k) {
+        const msd_body *b = k == 0 ? &model->base : &model->link[k - 1].body;
+        double f_body[3];
+        m3t_mul_v(f_body, &geo.C[k], gl.force[k]);
+        st = msd_loads_add_force(&sum, model, k, b->com, f_body);
+        if (st == MSD_OK) {
+            st = msd_loads_add_couple(&sum, model, k, gl.couple[k]);
+        }
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    *loads = sum;
+    return MSD_OK;
+}
+
+int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
+                              const msd_rates *rates, msd_loads *loads, void *user)
+{
+    (void)rates;
+    const msd_status st = msd_gravity_loads((const msd_gravity *)user, model, state, loads);
+    return (int)st;
+}
+
+msd_status msd_gravity_torque_about_com(const msd_gravity *g, const msd_model *model,
+                                        const msd_state *state, double torque_base[3],
+                                        double r_cm_inertial[3])
+{
+    msd_status st = check_inputs(g, model, state);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (torque_base == NULL) {
+        return MSD_ERR_NULL;
+    }
+    gravity_geometry geo;
+    gravity_loads gl;
+    st = gravity_geometry_make(model, state, &geo);
+    if (st == MSD_OK) {
+        st = gravity_loads_make(g, model, &geo, &gl);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    /* the uniform part M g(R) has no moment about the centre of mass (sum m_k rho_k = 0) */
+    double T[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k <= model->n && k <= MSD_MAX_LINKS; ++k) {
+        double Tk[3];
+        m3_mul_v(Tk, &geo.C[k], gl.couple[k]);
+        v3_add_cross(Tk, geo.rho[k], gl.tidal[k]);
+        for (int i = 0; i < 3; ++i) {
+            T[i] += Tk[i];
+        }
+    }
+    if (!v3_finite(T)) {
+        return MSD_ERR_NONFINITE;
+    }
+    v3_copy(torque_base, T);
+    if (r_cm_inertial != NULL) {
+        v3_copy(r_cm_inertial, geo.R_inertial);
+    }
+    return MSD_OK;
+}
