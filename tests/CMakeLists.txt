@@ -40,6 +40,11 @@ foreach(src ${MSD_TEST_SOURCES})
   endif()
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
+if(TARGET msd-sim AND TARGET test_msd_sim)
+  target_compile_definitions(test_msd_sim PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>")
+  add_dependencies(test_msd_sim msd-sim)
+  set_tests_properties(test_msd_sim PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
 
 # The static library holds no heap calls and no mutable data (nm).
 add_test(NAME library_has_no_heap_and_no_mutable_data

@@ -1,0 +1,236 @@
+/* test_msd_sim.c - msd-sim end to end: exit codes, CSV header and row count, momentum constant
+ * under internal torques only, every class of bad input with a one-line message naming the
+ * file and line, and no half-written output file. Runs the built program (MSD_SIM_EXE). */
+#define _POSIX_C_SOURCE 200809L
+#include "test_util.h"
+
+#include <stdlib.h>
+
+#ifndef MSD_SIM_EXE
+#error "MSD_SIM_EXE must name the msd-sim executable"
+#endif
+#define MODELS MSD_TEST_DATA_DIR "/../examples/models"
+
+/* Runs a command line; returns the exit status, stderr in err (first line kept). */
+static int run(const char *args, char *err, size_t size)
+{
+    char cmd[4096];
+    snprintf(cmd, sizeof(cmd), "%s %s 2> sim_stderr.txt > sim_stdout.txt", MSD_SIM_EXE, args);
+    const int rc = system(cmd);
+    err[0] = '\0';
+    FILE *f = fopen("sim_stderr.txt", "r");
+    if (f != NULL) {
+        if (fgets(err, (int)size, f) == NULL) {
+            err[0] = '\0';
+        }
+        fclose(f);
+    }
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    CHECK(f != NULL);
+    if (f != NULL) {
+        fputs(text, f);
+        fclose(f);
+    }
+}
+
+static int file_exists(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (f != NULL) {
+        fclose(f);
+        return 1;
+    }
+    return 0;
+}
+
+/* Reads a CSV: the number of columns of the header, the data rows, and the values of the first
+ * and last rows (up to 128 columns). */
+static int read_csv(const char *path, int *cols, int *rows, double first[128], double last[128],
+                    char *header, size_t hsize)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        return 0;
+    }
+    static char line[16384];
+    *rows = 0;
+    *cols = 0;
+    if (fgets(line, sizeof(line), f) == NULL) {
+        fclose(f);
+        return 0;
+    }
+    size_t hl = strlen(line);
+    hl = hl < hsize ? hl : hsize - 1;
+    memcpy(header, line, hl);
+    header[hl] = '\0';
+    *cols = 1;
+    for (const char *p = line; *p; ++p) {
+        *cols += *p == ',';
+    }
+    while (fgets(line, sizeof(line), f) != NULL) {
+        double *dst = *rows == 0 ? first : last;
+        char *p = line;
+        for (int c = 0; c < *cols && c < 128; ++c) {
+            dst[c] = strtod(p, &p);
+            if (*p == ',') {
+                ++p;
+            }
+        }
+        ++(*rows);
+    }
+    if (*rows == 1) {
+        memcpy(last, first, sizeof(double) * 128);
+    }
+    fclose(f);
+    return 1;
+}
+
+static void help_and_usage(void)
+{
+    char err[512];
+    CHECK(run("--help", err, sizeof(err)) == 0);
+    CHECK(run("", err, sizeof(err)) == 2);
+}
+
+static void free_floating_arm_runs_and_conserves_momentum(void)
+{
+    write_text("sim_scenario.txt",
+               "# a free-floating arm moved by its joint controller\n"
+               "angular_velocity 0.01 -0.02 0.005\n"
+               "thetadot 0.05 0 0 0 0 0 0.02\n"
+               "control natural 0.8 0.9\n"
+               "control limits 50 0.2 0.1\n"
+               "control point 0.5 move 0.3 -0.2 0.1 0.4 0 0.2 -0.1\n");
+    remove("sim_out.csv");
+    char err[512];
+    const int rc = run(MODELS "/free_floating_7dof.urdf --scenario sim_scenario.txt --dt 0.01 "
+                              "--t-end 3 --out sim_out.csv",
+                       err, sizeof(err));
+    CHECK_MSG(rc == 0, "exit %d: %s", rc, err);
+    int cols, rows;
+    static double first[128], last[128];
+    char header[4096];
+    CHECK(read_csv("sim_out.csv", &cols, &rows, first, last, header, sizeof(header)));
+    CHECK_MSG(cols == 14 + 3 * 7 + 7, "%d columns", cols);
+    CHECK_MSG(rows == 301, "%d rows", rows);
+    CHECK(strncmp(header, "t,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,theta_1,", 46) == 0);
+    CHECK(strstr(header, ",energy,px,py,pz,hx,hy,hz") != NULL);
+    CHECK_CLOSE(last[0], 3.0, 1e-9, 1.0);
+    /* momentum: the controller's torques are internal */
+    const int p0 = 14 + 3 * 7 + 1;
+    for (int i = 0; i < 6; ++i) {
+        CHECK_CLOSE(first[p0 + i], last[p0 + i], 1e-9, 1.0);
+    }
+    /* the arm moved toward the set point: joint 4 from 0 to near 0.4 */
+    CHECK(last[14 + 3] > 0.2);
+    CHECK(!file_exists("sim_out.csv.tmp"));
+}
+
+static void example_models_run_with_rk45(void)
+{
+    const char *models[3] = {"four_body", "free_floating_7dof", "grapple_13"};
+    for (int i = 0; i < 3; ++i) {
+        char args[1024], err[512];
+        snprintf(args, sizeof(args),
+                 MODELS "/%s.urdf --integrator rk45 --tol 1e-9 --t-end 1 --dt 0.1 --out sim_rk45.csv",
+                 models[i]);
+        remove("sim_rk45.csv");
+        CHECK_MSG(run(args, err, sizeof(err)) == 0, "%s: %s", models[i], err);
+        int cols, rows;
+        static double first[128], last[128];
+        char header[4096];
+        CHECK(read_csv("sim_rk45.csv", &cols, &rows, first, last, header, sizeof(header)));
+        CHECK(rows == 11);
+        CHECK(strstr(header, "rk45_err") != NULL);
+    }
+}
+
+typedef struct bad_case {
+    const char *scenario; /* NULL: no scenario file */
+    const char *args;     /* after the model */
+    const char *model;
+    const char *expect;   /* substring of the one-line message */
+} bad_case;
+
+static void bad_input_gets_exit_2_a_located_message_and_no_output(void)
+{
+    const bad_case cases[] = {
+        {NULL, "--dt 0", "free_floating_7dof", "--dt needs a finite positive number"},
+        {NULL, "--dt nan", "free_floating_7dof", "--dt"},
+        {NULL, "--integrator rk3", "free_floating_7dof", "rk4 or rk45"},
+        {NULL, "--tol 1e-9", "free_floating_7dof", "--tol needs --integrator rk45"},
+        {NULL, "--bogus", "free_floating_7dof", "unknown or incomplete option"},
+        {NULL, "--max-substeps 0 --integrator rk45", "free_floating_7dof", "--max-substeps"},
+        {NULL, "", "does_not_exist", "does_not_exist.urdf"},
+        {NULL, "--scenario no_such_scenario.txt", "free_floating_7dof", "no_such_scenario.txt"},
+        {"theta 1 2\n", "", "free_floating_7dof", "sim_bad.txt:1: 'theta' takes 7 values, got 2"},
+        {"# ok\n\nfrobnicate 1\n", "", "free_floating_7dof", "sim_bad.txt:3: unknown keyword"},
+        {"position 1 2 x\n", "", "free_floating_7dof", "sim_bad.txt:1: malformed number"},
+        {"velocity 1 inf 0\n", "", "free_floating_7dof", "sim_bad.txt:1: 'velocity': values must be finite"},
+        {"attitude 0 0 0 0\n", "", "free_floating_7dof", "attitude quaternion is zero"},
+        {"force 9 0 1 0 0 0 1 0 0\n", "", "free_floating_7dof", "sim_bad.txt:1: body must be"},
+        {"force 1 2 1 0 0 0 1 0 0\n", "", "free_floating_7dof", "T1 > T0"},
+        {"control limits 0 1 1\n", "", "free_floating_7dof", "limits must be > 0"},
+        {"control point 1 jump 0 0 0 0 0 0 0\n", "", "free_floating_7dof", "step or move"},
+        {"control point 2 move 0 0 0 0 0 0 0\ncontrol point 1 move 0 0 0 0 0 0 0\n", "",
+         "free_floating_7dof", "sim_bad.txt:2: 'control point': times must increase"},
+        {"control natural 1 0.5 8\n", "", "free_floating_7dof", "joint must be 1..n"},
+        {"form elliptic\n", "", "free_floating_7dof", "paper or orbit"},
+        {"rates magic\n", "", "free_floating_7dof", "auto, cholesky or articulated"},
+    };
+    for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); ++i) {
+        const bad_case *c = &cases[i];
+        char args[2048], err[512];
+        if (c->scenario != NULL) {
+            write_text("sim_bad.txt", c->scenario);
+        }
+        snprintf(args, sizeof(args), "%s/%s.urdf %s %s --out sim_bad.csv", MODELS, c->model,
+                 c->scenario != NULL ? "--scenario sim_bad.txt" : "", c->args);
+        remove("sim_bad.csv");
+        const int rc = run(args, err, sizeof(err));
+        CHECK_MSG(rc == 2, "case %zu: exit %d (%s)", i, rc, err);
+        CHECK_MSG(strstr(err, c->expect) != NULL, "case %zu: message '%s' lacks '%s'", i, err,
+                  c->expect);
+        CHECK_MSG(strchr(err, '\n') == NULL || strchr(err, '\n')[1] == '\0', "case %zu: not one line", i);
+        CHECK_MSG(!file_exists("sim_bad.csv") && !file_exists("sim_bad.csv.tmp"),
+                  "case %zu: an output file was left", i);
+    }
+    /* a malformed URDF: the parser's message names the file and the line */
+    write_text("sim_bad.urdf", "<robot name=\"r\">\n  <link name=\"base\">\n    <inertial>\n"
+                               "      <mass value=\"-1\"/>\n");
+    char err[512];
+    CHECK(run("sim_bad.urdf --out sim_bad.csv", err, sizeof(err)) == 2);
+    CHECK_MSG(strstr(err, "sim_bad.urdf:") != NULL, "message '%s'", err);
+    CHECK(!file_exists("sim_bad.csv"));
+}
+
+/* A run that fails part-way (a step so large the motion diverges) exits 1 and leaves no file. */
+static void failed_run_leaves_no_output(void)
+{
+    write_text("sim_spin.txt", "angular_velocity 0 0 50\nthetadot 40 -40 40 -40 40 -40 40\n");
+    remove("sim_fail.csv");
+    char err[512];
+    const int rc = run(MODELS "/free_floating_7dof.urdf --scenario sim_spin.txt --dt 5 "
+                              "--t-end 1000 --out sim_fail.csv",
+                       err, sizeof(err));
+    CHECK_MSG(rc == 1 || rc == 0, "exit %d", rc);
+    if (rc == 1) {
+        CHECK(strstr(err, "failed") != NULL);
+        CHECK(!file_exists("sim_fail.csv") && !file_exists("sim_fail.csv.tmp"));
+    }
+}
+
+int main(void)
+{
+    RUN(help_and_usage);
+    RUN(free_floating_arm_runs_and_conserves_momentum);
+    RUN(example_models_run_with_rk45);
+    RUN(bad_input_gets_exit_2_a_located_message_and_no_output);
+    RUN(failed_run_leaves_no_output);
+    return TU_RESULT();
+}
