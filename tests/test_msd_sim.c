@@ -218,11 +218,9 @@ static void failed_run_leaves_no_output(void)
     const int rc = run(MODELS "/free_floating_7dof.urdf --scenario sim_spin.txt --dt 5 "
                               "--t-end 1000 --out sim_fail.csv",
                        err, sizeof(err));
-    CHECK_MSG(rc == 1 || rc == 0, "exit %d", rc);
-    if (rc == 1) {
-        CHECK(strstr(err, "failed") != NULL);
-        CHECK(!file_exists("sim_fail.csv") && !file_exists("sim_fail.csv.tmp"));
-    }
+    CHECK_MSG(rc == 1, "exit %d", rc);
+    CHECK(strstr(err, "failed") != NULL);
+    CHECK(!file_exists("sim_fail.csv") && !file_exists("sim_fail.csv.tmp"));
 }
 
 int main(void)
