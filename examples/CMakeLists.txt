@@ -9,3 +9,30 @@ target_include_directories(msd-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim)
 target_compile_options(msd-sim PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd-sim PRIVATE msd_static m)
 install(TARGETS msd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Examples that load URDF models from examples/models.
+foreach(ex free_floating_7dof grapple_13 realtime_loop)
+  add_executable(${ex} ${ex}.c)
+  target_compile_definitions(${ex} PRIVATE MSD_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+  target_compile_options(${ex} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+  target_link_libraries(${ex} PRIVATE msd_static m)
+endforeach()
+
+# Plots (when gnuplot is installed): `cmake --build build --target plots` runs the examples and
+# writes PNG files into build/examples/plots.
+find_program(GNUPLOT gnuplot)
+if(GNUPLOT)
+  set(plot_dir ${CMAKE_CURRENT_BINARY_DIR}/plots)
+  set(pngs "")
+  foreach(ex four_body free_floating_7dof grapple_13)
+    add_custom_command(OUTPUT ${plot_dir}/${ex}.png
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${plot_dir}
+      COMMAND sh -c "$<TARGET_FILE:${ex}> > ${plot_dir}/${ex}.csv"
+      COMMAND ${GNUPLOT} -e "csv='${plot_dir}/${ex}.csv'" -e "png='${plot_dir}/${ex}.png'"
+              ${CMAKE_CURRENT_SOURCE_DIR}/plots/${ex}.gp
+      DEPENDS ${ex} ${CMAKE_CURRENT_SOURCE_DIR}/plots/${ex}.gp
+      COMMENT "plot ${ex}" VERBATIM)
+    list(APPEND pngs ${plot_dir}/${ex}.png)
+  endforeach()
+  add_custom_target(plots DEPENDS ${pngs})
+endif()
