@@ -257,6 +257,10 @@ typedef struct msd_loads {
                                             by body k-1 (which feels the reaction), N m (index k-1) */
     msd_load_fn callback;                /* optional, may be NULL */
     void *user;                          /* passed to callback */
+    const double *Ja;                    /* set by the library during a callback: the composite
+                                            axial inertias J^a of the evaluation in progress
+                                            (n entries), or NULL when not formed (articulated
+                                            path); ignored on input */
 } msd_loads;
 
 /* Workspace of one derivative evaluation; results of the last evaluation stay readable

@@ -529,8 +529,9 @@ static law_out joint_law(const msd_control_joint *j, double Ja, double theta, do
     return o;
 }
 
-msd_status msd_control_torques(msd_control *ctrl, const msd_model *model,
-                               const msd_state *state, const msd_rates *rates, double *u_out)
+/* The torques with J^a given (Ja_given, n entries) or computed here (NULL). */
+static msd_status torques(msd_control *ctrl, const msd_model *model, const msd_state *state,
+                          const msd_rates *rates, const double *Ja_given, double *u_out)
 {
     msd_status st = check_ctrl(ctrl);
     if (st != MSD_OK) {
@@ -556,11 +557,16 @@ msd_status msd_control_torques(msd_control *ctrl, const msd_model *model,
             return MSD_ERR_NONFINITE;
         }
     }
-    /* J^a_n at the state's angles (time-varying), in the controller's own workspace */
+    /* J^a_n at the state's angles (time-varying): from the evaluation in progress when it
+     * formed them, else in the controller's own workspace */
     double Ja[MSD_MAX_LINKS];
-    st = msd_axial_inertias(model, state, &ctrl->work, Ja);
-    if (st != MSD_OK) {
-        return st;
+    if (Ja_given != NULL) {
+        memcpy(Ja, Ja_given, sizeof(double) * (size_t)n);
+    } else {
+        st = msd_axial_inertias(model, state, &ctrl->work, Ja);
+        if (st != MSD_OK) {
+            return st;
+        }
     }
     double u[MSD_MAX_LINKS], p[MSD_MAX_LINKS], v[MSD_MAX_LINKS], a[MSD_MAX_LINKS];
     double w_c[MSD_MAX_LINKS];
@@ -597,6 +603,12 @@ msd_status msd_control_torques(msd_control *ctrl, const msd_model *model,
     return MSD_OK;
 }
 
+msd_status msd_control_torques(msd_control *ctrl, const msd_model *model,
+                               const msd_state *state, const msd_rates *rates, double *u_out)
+{
+    return torques(ctrl, model, state, rates, NULL, u_out);
+}
+
 /* ---- the load callback ---- */
 
 int msd_control_load_callback(const msd_model *model, const msd_state *state,
@@ -608,7 +620,7 @@ int msd_control_load_callback(const msd_model *model, const msd_state *state,
         return (int)st;
     }
     double u[MSD_MAX_LINKS];
-    st = loads == NULL ? MSD_ERR_NULL : msd_control_torques(ctrl, model, state, rates, u);
+    st = loads == NULL ? MSD_ERR_NULL : torques(ctrl, model, state, rates, loads->Ja, u);
     ctrl->callback_status = (int)st;
     if (st != MSD_OK) {
         return (int)st;

@@ -15,6 +15,8 @@ static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_l
     memcpy(w->loads.u, loads->u, (size_t)m->n * sizeof(loads->u[0]));
     w->loads.callback = loads->callback;
     w->loads.user = loads->user;
+    /* the Cholesky path formed M, whose joint diagonal is J^a: a controller need not redo it */
+    w->loads.Ja = m->rates_method == MSD_RATES_ARTICULATED ? NULL : w->Ja;
     if (loads->callback(m, s, &w->rates, &w->loads, loads->user) != 0) {
         return MSD_ERR_CALLBACK;
     }
