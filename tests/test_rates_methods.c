@@ -130,8 +130,56 @@ static void axial_inertias_are_the_mass_matrix_diagonal(void)
     }
 }
 
+/* A load callback sees the evaluation's J^a on the Cholesky path (NULL on the articulated
+ * one), equal to msd_axial_inertias at the stage's angles. */
+typedef struct ja_probe {
+    int calls, with_ja;
+    double worst;
+} ja_probe;
+
+static int probe_ja(const msd_model *m, const msd_state *s, const msd_rates *v, msd_loads *ld,
+                    void *user)
+{
+    (void)v;
+    ja_probe *p = user;
+    p->calls++;
+    if (ld->Ja != NULL) {
+        double Ja[MSD_MAX_LINKS];
+        if (msd_axial_inertias(m, s, NULL, Ja) != MSD_OK) {
+            return 1;
+        }
+        p->with_ja++;
+        for (int k = 0; k < m->n; ++k) {
+            p->worst = fmax(p->worst, fabs(Ja[k] - ld->Ja[k]) / Ja[k]);
+        }
+    }
+    return 0;
+}
+
+static void callback_sees_the_evaluations_axial_inertias(void)
+{
+    tu_rng r = {77};
+    msd_model m;
+    msd_state s;
+    CHECK(tu_random_system(&r, 6, TU_AXES_RANDOM, 0.3, &m, &s));
+    ja_probe p = {0, 0, 0.0};
+    msd_loads ld;
+    msd_loads_zero(&ld);
+    ld.callback = probe_ja;
+    ld.user = &p;
+    msd_work w;
+    CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_CHOLESKY), MSD_OK);
+    CHECK_STATUS(msd_step(&m, &s, &ld, 0.01, NULL, &w, NULL), MSD_OK);
+    CHECK(p.calls == 4 && p.with_ja == 4);
+    CHECK_MSG(p.worst < 1e-15, "J^a differs by %.3g", p.worst);
+    CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_ARTICULATED), MSD_OK);
+    CHECK_STATUS(msd_step(&m, &s, &ld, 0.01, NULL, &w, NULL), MSD_OK);
+    CHECK(p.calls == 8 && p.with_ja == 4);
+}
+
 int main(void)
 {
+    RUN(callback_sees_the_evaluations_axial_inertias);
     RUN(axial_inertias_are_the_mass_matrix_diagonal);
     RUN(articulated_and_cholesky_rates_agree);
     RUN(articulated_trajectory_matches_cholesky);
