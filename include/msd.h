@@ -45,6 +45,14 @@ extern "C" {
 #if MSD_MAX_LINKS < 1
 #error "MSD_MAX_LINKS must be at least 1"
 #endif
+/* Largest number of reaction wheels on the base (-DMSD_MAX_WHEELS=n). */
+#ifndef MSD_MAX_WHEELS
+#define MSD_MAX_WHEELS 4
+#endif
+#if MSD_MAX_WHEELS < 1
+#error "MSD_MAX_WHEELS must be at least 1"
+#endif
+
 /* Largest number of degrees of freedom: 6 for the base plus one per link. */
 #define MSD_MAX_DOF (6 + MSD_MAX_LINKS)
 /* Default and largest sub-step cap of the adaptive RK45 step. */
@@ -196,6 +204,12 @@ typedef struct msd_model {
                                                    about joint k (singularity threshold), kg m^2 */
     int rates_method;                           /* msd_rates_method as chosen (never AUTO) */
     int form;                                   /* msd_form given to new states (msd_state_set) */
+    /* reaction wheels on the base (msd_model_add_wheel): balanced rotors about fixed base
+     * axes; their transverse inertia is part of the base's, their axial inertia is not */
+    int n_wheels;
+    double wheel_axis[MSD_MAX_WHEELS][3];       /* unit spin axis, base frame */
+    double wheel_inertia[MSD_MAX_WHEELS];       /* axial inertia, kg m^2 */
+    double wheel_friction[MSD_MAX_WHEELS];      /* viscous friction on the wheel rate, N m s */
     unsigned int magic;                         /* set by msd_model_build */
 } msd_model;
 
@@ -228,6 +242,8 @@ typedef struct msd_state {
     double r_inertial[3];            /* m (see above) */
     double q_base[4];                /* attitude, inertial <- base, scalar first */
     double theta[MSD_MAX_LINKS];     /* joint angles, rad (index k-1) */
+    double hw[MSD_MAX_WHEELS];       /* wheel axial angular momenta J_i (a_i . w_0 + Omega_i),
+                                        N m s (both forms; they are included in H0) */
 } msd_state;
 
 /* Generalised velocity V. */
@@ -235,6 +251,7 @@ typedef struct msd_rates {
     double v_base[3];                /* inertial velocity of O_0, base frame, m/s */
     double w_base[3];                /* inertial angular velocity of the base, base frame, rad/s */
     double thetadot[MSD_MAX_LINKS];  /* joint rates, rad/s (index k-1) */
+    double wheel_rate[MSD_MAX_WHEELS]; /* wheel spin rates relative to the base, rad/s */
 } msd_rates;
 
 struct msd_loads;
@@ -253,6 +270,8 @@ typedef int (*msd_load_fn)(const msd_model *model, const msd_state *state,
 typedef struct msd_loads {
     double force[MSD_MAX_LINKS + 1][3];  /* external force on body k, body-k frame, N */
     double moment[MSD_MAX_LINKS + 1][3]; /* external moment on body k about O_k, body-k frame, N m */
+    double u_wheel[MSD_MAX_WHEELS];      /* wheel motor torques about the wheel axes, N m (the
+                                            base feels the reaction) */
     double u[MSD_MAX_LINKS];             /* joint motor torque on link k about axis_k, applied
                                             by body k-1 (which feels the reaction), N m (index k-1) */
     msd_load_fn callback;                /* optional, may be NULL */
@@ -336,6 +355,13 @@ typedef struct msd_step_info {
  * must be within 1e-6 of unit norm and is normalised. Precomputes the constants.
  * On error *model is untouched. */
 msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_link *links, int n);
+
+/* Add a reaction wheel to a built model (before states are set): spin axis in the base frame
+ * (any finite non-zero length; normalised), axial inertia > 0 (kg m^2; the base's inertia must
+ * already hold the wheel's transverse inertia and not its axial one), viscous friction >= 0
+ * (N m s). MSD_ERR_CAPACITY beyond MSD_MAX_WHEELS. */
+msd_status msd_model_add_wheel(msd_model *model, const double axis[3], double inertia,
+                               double friction);
 
 /* Total mass of the system, kg. */
 double msd_model_mass(const msd_model *model);

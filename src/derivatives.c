@@ -13,6 +13,7 @@ static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_l
     memcpy(w->loads.force, loads->force, bodies * sizeof(loads->force[0]));
     memcpy(w->loads.moment, loads->moment, bodies * sizeof(loads->moment[0]));
     memcpy(w->loads.u, loads->u, (size_t)m->n * sizeof(loads->u[0]));
+    memcpy(w->loads.u_wheel, loads->u_wheel, sizeof(loads->u_wheel));
     w->loads.callback = loads->callback;
     w->loads.user = loads->user;
     /* the Cholesky path formed M, whose joint diagonal is J^a: a controller need not redo it */
@@ -139,6 +140,9 @@ static int derivative_finite(const msd_model *m, const msd_state *d)
     for (int k = 0; k < m->n; ++k) {
         acc += d->Ha[k] + d->theta[k];
     }
+    for (int i = 0; i < m->n_wheels; ++i) {
+        acc += d->hw[i];
+    }
     /* a sum of finite numbers can overflow to Inf only if some term is huge: still reject */
     return isfinite(acc);
 }
@@ -177,6 +181,11 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
         v3_copy(w->H[0], s->H0);
     }
     momentum_derivatives(m, s, w, d);
+    /* wheels: dh_i/dt = motor torque - friction Omega_i (axisymmetric rotors on fixed axes) */
+    for (int i = 0; i < m->n_wheels; ++i) {
+        const double motor = ld != NULL ? ld->u_wheel[i] : 0.0;
+        d->hw[i] = SUB(motor, MUL(m->wheel_friction[i], w->rates.wheel_rate[i]));
+    }
     kinematic_derivatives(m, s, w, &R, inv, d);
     return derivative_finite(m, d) ? MSD_OK : MSD_ERR_NONFINITE;
 }

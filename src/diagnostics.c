@@ -42,6 +42,12 @@ msd_status msd_kinetic_energy(const msd_model *model, const msd_state *state, ms
     for (int k = 0; k < model->n; ++k) {
         e += r.thetadot[k] * state->Ha[k];
     }
+    /* wheels: H0 holds their h_i a_i, whose w_0 part is not in M V; their own energy is
+     * h_i^2 / (2 J_i) */
+    for (int i = 0; i < model->n_wheels; ++i) {
+        e += state->hw[i] * (state->hw[i] / model->wheel_inertia[i] -
+                             v3_dot(model->wheel_axis[i], r.w_base));
+    }
     if (!isfinite(e)) {
         return MSD_ERR_NONFINITE;
     }

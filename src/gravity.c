@@ -133,8 +133,9 @@ static void gradient_couple(const msd_gravity *g, const double J[3][3], const do
 /* Forward kinematics from the state (user frames, msd_joint_rotation): C_k = C_{k-1} A_k,
  * O_k = O_{k-1} + C_{k-1} b_k, c_k = O_k + C_k com_k; the system centre of mass
  * r_cm = sum m_k c_k / M and the offsets rho_k = c_k - r_cm, all relative vectors in the base
- * frame, so no offset is the difference of two large inertial positions. Then
- * R = R(q0)^T r_inertial + r_cm (base frame) and R_inertial = r_inertial + R(q0) r_cm. */
+ * frame, so no offset is the difference of two large inertial positions. Then the system
+ * centre of mass: PAPER form R_inertial = r_inertial + R(q0) r_cm (r_inertial is O_0), ORBIT
+ * form R_inertial = r_inertial; R = R(q0)^T R_inertial in the base frame. */
 static msd_status gravity_geometry_make(const msd_model *m, const msd_state *s,
                                         gravity_geometry *geo)
 {
@@ -179,14 +180,19 @@ static msd_status gravity_geometry_make(const msd_model *m, const msd_state *s,
             geo->rho[k][i] = geo->c[k][i] - r_cm[i];
         }
     }
+    /* the attitude normalised: the stages of a step leave q slightly off unit norm */
+    const double *qs = s->q_base;
+    const double qn = sqrt(qs[0] * qs[0] + qs[1] * qs[1] + qs[2] * qs[2] + qs[3] * qs[3]);
+    const double q[4] = {qs[0] / qn, qs[1] / qn, qs[2] / qn, qs[3] / qn};
     msd_mat3 R0;
     double rb[3], Rr[3];
-    msd_quat_to_matrix(s->q_base, &R0);
+    msd_quat_to_matrix(q, &R0);
     m3t_mul_v(rb, &R0, s->r_inertial);
     m3_mul_v(Rr, &R0, r_cm);
+    const int orbit = s->form == MSD_FORM_ORBIT; /* r_inertial is then R itself */
     for (int i = 0; i < 3; ++i) {
-        geo->R[i] = rb[i] + r_cm[i];
-        geo->R_inertial[i] = s->r_inertial[i] + Rr[i];
+        geo->R[i] = orbit ? rb[i] : rb[i] + r_cm[i];
+        geo->R_inertial[i] = orbit ? s->r_inertial[i] : s->r_inertial[i] + Rr[i];
         geo->pole[i] = R0.m[2][i]; /* R(q0)^T e_z */
     }
     if (!v3_finite(geo->R) || !v3_finite(geo->R_inertial)) {
@@ -203,9 +209,10 @@ static msd_status gravity_geometry_make(const msd_model *m, const msd_state *s,
  *   |r|^3 = |R|^3 (1 + q)^(3/2),
  * exactly -mu r/|r|^3 + mu R/|R|^3 without the cancellation. mu_R3 = mu / |R|^3. */
 static msd_status tidal_acceleration(double mu_R3, const double R[3], double R2,
-                                     const double rho[3], double dg[3])
+                                     const double rho[3], double dg[3], double *q_out)
 {
     const double q = (2.0 * v3_dot(R, rho) + v3_dot(rho, rho)) / R2;
+    *q_out = q;
     const double p = 1.0 + q; /* |r|^2 / |R|^2 */
     if (!(p > 0.0)) {
         return MSD_ERR_NONFINITE; /* the body's centre of mass is at the central body's */
@@ -217,6 +224,31 @@ static msd_status tidal_acceleration(double mu_R3, const double R[3], double R2,
         dg[i] = k * (rho[i] - f * R[i]);
     }
     return MSD_OK;
+}
+
+/* The J2 part of the tidal acceleration, a_J2(R + rho) - a_J2(R), without cancellation.
+ * In units of |R| (u = R/|R|, rho' = rho/|R|, Z = u.e, zeta = Z + rho'.e, p = 1 + q):
+ *   a_J2 = K [A (u + rho') + B e],  A = p^(-5/2) - 5 zeta^2 p^(-7/2),  B = 2 zeta p^(-5/2),
+ *   K = -3/2 mu J2 Re^2 / |R|^4, and at R itself A_R = 1 - 5 Z^2, B_R = 2 Z; the differences
+ *   A - A_R = d5 - 5 [delta (2Z + delta) p^(-7/2) + Z^2 d7],  B - B_R = 2 [delta p^(-5/2) + Z d5]
+ * with delta = rho'.e and d_n = p^(-n/2) - 1 = expm1(-n/2 log1p(q)), so
+ *   da = K [(A - A_R) u + A rho' + (B - B_R) e]. */
+static void j2_tidal_acceleration(const msd_gravity *g, const double u[3], double Rn,
+                                  const double e[3], const double rho[3], double q,
+                                  double da[3])
+{
+    const double ratio = g->radius / Rn;
+    const double K = -1.5 * (g->mu / (Rn * Rn)) * g->j2 * ratio * ratio;
+    const double lp = log1p(q);
+    const double d5 = expm1(-2.5 * lp), d7 = expm1(-3.5 * lp);
+    const double Z = v3_dot(u, e), delta = v3_dot(rho, e) / Rn, zeta = Z + delta;
+    const double p52 = 1.0 + d5, p72 = 1.0 + d7;
+    const double dA = d5 - 5.0 * (delta * (2.0 * Z + delta) * p72 + Z * Z * d7);
+    const double dB = 2.0 * (delta * p52 + Z * d5);
+    const double A = p52 - 5.0 * zeta * zeta * p72;
+    for (int i = 0; i < 3; ++i) {
+        da[i] = K * (dA * u[i] + A * (rho[i] / Rn) + dB * e[i]);
+    }
 }
 
 /* Force (base frame) and couple (body frame) of every body:
@@ -239,8 +271,8 @@ static msd_status gravity_loads_make(const msd_gravity *g, const msd_model *m,
     }
     for (int k = 0; k <= geo->n && k <= MSD_MAX_LINKS; ++k) {
         const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
-        double dg[3], r[3], u[3];
-        const msd_status st = tidal_acceleration(mu_R3, geo->R, R2, geo->rho[k], dg);
+        double dg[3], r[3], u[3], q = 0.0;
+        const msd_status st = tidal_acceleration(mu_R3, geo->R, R2, geo->rho[k], dg, &q);
         if (st != MSD_OK) {
             return st;
         }
@@ -254,14 +286,13 @@ static msd_status gravity_loads_make(const msd_gravity *g, const msd_model *m,
         for (int i = 0; i < 3; ++i) {
             u[i] = r[i] / rn;
         }
-        /* J2 at the body's own centre of mass, directly (its tidal part is 1e-3 of dg) */
-        double aJ2[3] = {0.0, 0.0, 0.0};
+        double daJ2[3] = {0.0, 0.0, 0.0};
         if (g->use_j2) {
-            add_j2_acceleration(g, u, rn, geo->pole, aJ2);
+            j2_tidal_acceleration(g, uR, Rn, geo->pole, geo->rho[k], q, daJ2);
         }
         for (int i = 0; i < 3; ++i) {
-            out->tidal[k][i] = geo->mass[k] * (dg[i] + (aJ2[i] - aJ2_R[i]));
-            out->force[k][i] = geo->mass[k] * (gR[i] + (dg[i] + aJ2[i]));
+            out->tidal[k][i] = geo->mass[k] * (dg[i] + daJ2[i]);
+            out->force[k][i] = geo->mass[k] * (gR[i] + (aJ2_R[i] + (dg[i] + daJ2[i])));
         }
         /* the couple, in body k's frame */
         double u_k[3], e_k[3];
@@ -276,7 +307,9 @@ static msd_status gravity_loads_make(const msd_gravity *g, const msd_model *m,
     return MSD_OK;
 }
 
-/* The common checks of the entry points that take a model and a state. */
+/* The common checks of the entry points that take a model and a state. The attitude need
+ * not be of unit norm (it is normalised): the load callback sees the stages of a step, whose
+ * quaternions are off unit norm by about (w dt)^2 / 32, more than msd_check_state accepts. */
 static msd_status check_inputs(const msd_gravity *g, const msd_model *m, const msd_state *s)
 {
     msd_status st = check_gravity(g);
@@ -284,7 +317,12 @@ static msd_status check_inputs(const msd_gravity *g, const msd_model *m, const m
         st = msd_check_model(m);
     }
     if (st == MSD_OK) {
-        st = msd_check_state(m, s);
+        st = msd_check_state(m, s); /* finite first, then the quaternion's norm */
+        if (st == MSD_ERR_QUATERNION) {
+            const double *q = s->q_base;
+            const double qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+            st = qq > 0.0 && isfinite(qq) ? MSD_OK : MSD_ERR_QUATERNION;
+        }
     }
     return st;
 }

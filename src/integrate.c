@@ -8,14 +8,14 @@
 /* The integrated fields of msd_state; Ha and theta have n entries each. */
 typedef struct field {
     size_t offset;
-    int fixed_len; /* > 0: fixed length; 0: n entries */
+    int fixed_len; /* > 0: fixed length; 0: n entries; -1: one per wheel */
 } field;
 
 static const field FIELDS[] = {
     {offsetof(msd_state, t), 1},          {offsetof(msd_state, P0), 3},
     {offsetof(msd_state, H0), 3},         {offsetof(msd_state, Ha), 0},
     {offsetof(msd_state, r_inertial), 3}, {offsetof(msd_state, q_base), 4},
-    {offsetof(msd_state, theta), 0},
+    {offsetof(msd_state, theta), 0},      {offsetof(msd_state, hw), -1},
 };
 #define FIELD_COUNT ((int)(sizeof(FIELDS) / sizeof(FIELDS[0])))
 
@@ -29,17 +29,17 @@ static const double *field_cptr(const msd_state *s, int f)
     return (const double *)(const void *)((const char *)s + FIELDS[f].offset);
 }
 
-static int field_len(int f, int n)
+static int field_len(int f, int n, int wheels)
 {
-    return FIELDS[f].fixed_len > 0 ? FIELDS[f].fixed_len : n;
+    return FIELDS[f].fixed_len > 0 ? FIELDS[f].fixed_len : (FIELDS[f].fixed_len == 0 ? n : wheels);
 }
 
 /* out = y + h sum_j c[j] k[j] over every integrated field (out may alias y). */
-static void state_combine(int n, msd_state *out, const msd_state *y, double h, const double *c,
+static void state_combine(const msd_model *m, msd_state *out, const msd_state *y, double h, const double *c,
                           const msd_state *k, int count)
 {
     for (int f = 0; f < FIELD_COUNT; ++f) {
-        const int len = field_len(f, n);
+        const int len = field_len(f, m->n, m->n_wheels);
         const double *yf = field_cptr(y, f);
         double *of = field_ptr(out, f);
         for (int i = 0; i < len; ++i) {
@@ -72,20 +72,20 @@ static msd_status step_rk4(const msd_model *m, const msd_state *y, const msd_loa
     msd_state k[4], ys = *y; /* entries past n stay as in y */
     msd_status st = msd_eval(m, y, loads, w, &k[0]);
     if (st == MSD_OK) {
-        state_combine(m->n, &ys, y, h, HALF, &k[0], 1);
+        state_combine(m, &ys, y, h, HALF, &k[0], 1);
         st = msd_eval(m, &ys, loads, w, &k[1]);
     }
     if (st == MSD_OK) {
-        state_combine(m->n, &ys, y, h, HALF, &k[1], 1);
+        state_combine(m, &ys, y, h, HALF, &k[1], 1);
         st = msd_eval(m, &ys, loads, w, &k[2]);
     }
     if (st == MSD_OK) {
-        state_combine(m->n, &ys, y, h, ONE, &k[2], 1);
+        state_combine(m, &ys, y, h, ONE, &k[2], 1);
         st = msd_eval(m, &ys, loads, w, &k[3]);
     }
     if (st == MSD_OK) {
         *out = *y;
-        state_combine(m->n, out, y, h, FINAL, k, 4);
+        state_combine(m, out, y, h, FINAL, k, 4);
     }
     return st;
 }
@@ -113,7 +113,7 @@ static msd_status step_dp(const msd_model *m, const msd_state *y, const msd_load
     msd_state ys = *y; /* entries past n stay as in y */
     msd_status st = MSD_OK;
     for (int s = 1; s < 7 && st == MSD_OK; ++s) {
-        state_combine(m->n, &ys, y, h, DP_A[s], k, s);
+        state_combine(m, &ys, y, h, DP_A[s], k, s);
         st = msd_eval(m, &ys, loads, w, &k[s]);
         if (s == 6) {
             *out = ys;
@@ -124,20 +124,20 @@ static msd_status step_dp(const msd_model *m, const msd_state *y, const msd_load
         msd_state zero;
         memset(&zero, 0, sizeof(zero));
         *err = zero;
-        state_combine(m->n, err, &zero, h, DP_E, k, 7);
+        state_combine(m, err, &zero, h, DP_E, k, 7);
     }
     return st;
 }
 
 /* RMS norm of err scaled by tol (1 + max(|y|, |y_new|)), and the largest |err| component.
  * The time field is not part of it. */
-static double error_norm(int n, const msd_state *y, const msd_state *yn, const msd_state *err,
+static double error_norm(const msd_model *m, const msd_state *y, const msd_state *yn, const msd_state *err,
                          double tol, double *err_max)
 {
     double sum = 0.0, emax = 0.0;
     int count = 0;
     for (int f = 1; f < FIELD_COUNT; ++f) {
-        const int len = field_len(f, n);
+        const int len = field_len(f, m->n, m->n_wheels);
         for (int i = 0; i < len; ++i) {
             const double e = fabs(field_cptr(err, f)[i]);
             const double scale = tol * (1.0 + fmax(fabs(field_cptr(y, f)[i]),
@@ -188,7 +188,7 @@ static msd_status step_rk45(const msd_model *m, const msd_state *y0, const msd_l
             break;
         }
         double emax;
-        const double e = error_norm(m->n, &y, &yn, &err, tol, &emax);
+        const double e = error_norm(m, &y, &yn, &err, tol, &emax);
         if (!isfinite(e)) {
             st = MSD_ERR_NONFINITE;
             break;

@@ -236,6 +236,45 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
     return MSD_OK;
 }
 
+msd_status msd_model_add_wheel(msd_model *model, const double axis[3], double inertia,
+                               double friction)
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (axis == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (!all_finite(axis, 3) || !isfinite(inertia) || !isfinite(friction)) {
+        return MSD_ERR_NONFINITE;
+    }
+    const double an = norm3(axis);
+    if (!(an > AXIS_MIN_NORM)) {
+        return MSD_ERR_AXIS;
+    }
+    if (!(inertia > 0.0)) {
+        return MSD_ERR_INERTIA;
+    }
+    if (friction < 0.0) {
+        return MSD_ERR_OPTION;
+    }
+    if (model->n_wheels >= MSD_MAX_WHEELS) {
+        return MSD_ERR_CAPACITY;
+    }
+    const int i = model->n_wheels;
+    const double big = fmax(fabs(axis[0]), fmax(fabs(axis[1]), fabs(axis[2])));
+    double a[3] = {axis[0] / big, axis[1] / big, axis[2] / big};
+    const double n2 = norm3(a);
+    for (int k = 0; k < 3; ++k) {
+        model->wheel_axis[i][k] = a[k] / n2;
+    }
+    model->wheel_inertia[i] = inertia;
+    model->wheel_friction[i] = friction;
+    model->n_wheels = i + 1;
+    return MSD_OK;
+}
+
 msd_status msd_model_set_form(msd_model *model, msd_form form)
 {
     msd_status st = msd_check_model(model);
@@ -281,7 +320,8 @@ msd_status msd_check_model(const msd_model *m)
     if (m == NULL) {
         return MSD_ERR_NULL;
     }
-    if (m->magic != MSD_MODEL_MAGIC || m->n < 0 || m->n > MSD_MAX_LINKS) {
+    if (m->magic != MSD_MODEL_MAGIC || m->n < 0 || m->n > MSD_MAX_LINKS || m->n_wheels < 0 ||
+        m->n_wheels > MSD_MAX_WHEELS) {
         return MSD_ERR_MODEL;
     }
     return MSD_OK;
@@ -298,7 +338,8 @@ msd_status msd_check_state(const msd_model *m, const msd_state *s)
     }
     if (!isfinite(s->t) || !all_finite(s->P0, 3) || !all_finite(s->H0, 3) ||
         !all_finite(s->r_inertial, 3) || !all_finite(s->q_base, 4) ||
-        !all_finite(s->Ha, m->n) || !all_finite(s->theta, m->n)) {
+        !all_finite(s->Ha, m->n) || !all_finite(s->theta, m->n) ||
+        !all_finite(s->hw, m->n_wheels)) {
         return MSD_ERR_NONFINITE;
     }
     const double *q = s->q_base;

@@ -85,6 +85,10 @@ static void momentum_vector(const msd_model *m, const msd_state *s, double *p)
     for (int k = 0; k < m->n; ++k) {
         p[6 + k] = s->Ha[k];
     }
+    /* the wheels' axial momenta are part of H0 (and L_I) but not of M V */
+    for (int i = 0; i < m->n_wheels; ++i) {
+        v3_add_scaled(&p[3], -s->hw[i], m->wheel_axis[i]);
+    }
 }
 
 msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w, int velocities)
@@ -114,6 +118,11 @@ msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w
         if (velocities) {
             msd_stage_velocities_from(m, w->rates.v_base, w);
         }
+    }
+    /* wheel rates relative to the base: Omega_i = h_i / J_i - a_i . w_0 */
+    for (int i = 0; i < m->n_wheels; ++i) {
+        w->rates.wheel_rate[i] = SUB(DIV(s->hw[i], m->wheel_inertia[i]),
+                                     v3_dot(m->wheel_axis[i], w->rates.w_base));
     }
     if (s->form == MSD_FORM_ORBIT) {
         /* v_0 = v_0' + v_cm, v_cm = R^T P_I / M (the velocities above stay relative) */
@@ -183,7 +192,8 @@ static void mass_matrix_times(const msd_work *w, const double *V, double *p)
 /* ORBIT-form momenta of the physical rates V, without large numbers: the relative velocity of
  * O_0 is v_0' = v_0 - v_cm = -(M_vw w_0 + M_vj thetadot) / M_0 (the coupling part alone), the
  * relative momenta p' = M V' give L_I = R H'_0 and Ha'; P_I = R P_0; R_cm = R_0 + R C_0 / M_0. */
-static void orbit_momenta(const msd_model *m, const msd_work *w, const double *V, msd_state *s)
+static void orbit_momenta(const msd_model *m, const msd_work *w, const double *V,
+                          const double hsum[3], msd_state *s)
 {
     const int dof = w->dof;
     const double M0 = m->mass_composite[0];
@@ -205,7 +215,11 @@ static void orbit_momenta(const msd_model *m, const msd_work *w, const double *V
     msd_quat_to_matrix(s->q_base, &R);
     double Rrc[3];
     m3_mul_v(s->P0, &R, P);
-    m3_mul_v(s->H0, &R, &pr[3]);
+    double H0r[3];
+    for (int i = 0; i < 3; ++i) {
+        H0r[i] = pr[3 + i] + hsum[i];
+    }
+    m3_mul_v(s->H0, &R, H0r);
     m3_mul_v(Rrc, &R, rc);
     for (int i = 0; i < 3; ++i) {
         s->r_inertial[i] += Rrc[i];
@@ -268,16 +282,28 @@ msd_status msd_state_set(const msd_model *model, const double r_inertial[3],
             V[6 + k] = rates->thetadot[k];
         }
     }
+    /* wheel momenta h_i = J_i (a_i . w_0 + Omega_i), added to H0 (or L_I) */
+    double hsum[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < model->n_wheels; ++i) {
+        const double Om = rates != NULL ? rates->wheel_rate[i] : 0.0;
+        if (!isfinite(Om)) {
+            return MSD_ERR_NONFINITE;
+        }
+        s.hw[i] = model->wheel_inertia[i] * (v3_dot(model->wheel_axis[i], &V[3]) + Om);
+        v3_add_scaled(hsum, s.hw[i], model->wheel_axis[i]);
+    }
     if (s.form == MSD_FORM_PAPER) {
         double p[MSD_MAX_DOF];
         mass_matrix_times(&w, V, p);
         v3_copy(s.P0, &p[0]);
-        v3_copy(s.H0, &p[3]);
+        for (int i = 0; i < 3; ++i) {
+            s.H0[i] = p[3 + i] + hsum[i];
+        }
         for (int k = 0; k < model->n; ++k) {
             s.Ha[k] = p[6 + k];
         }
     } else {
-        orbit_momenta(model, &w, V, &s);
+        orbit_momenta(model, &w, V, hsum, &s);
     }
     for (int i = 0; i < w.dof; ++i) {
         const double pi = i < 3 ? s.P0[i] : (i < 6 ? s.H0[i - 3] : s.Ha[i - 6]);

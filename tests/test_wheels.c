@@ -1,0 +1,229 @@
+/* test_wheels.c - reaction wheels on the base: spinning a wheel up turns the base by what the
+ * angular momentum dictates; a three-wheel eigen-axis slew matches the closed-form
+ * rigid-body-plus-wheels solution; friction moves momentum from wheel to base but never
+ * changes the total; both momentum forms agree; bad wheel parameters are rejected. */
+#include "test_util.h"
+
+static void base_body(msd_body *b, double jx, double jy, double jz)
+{
+    memset(b, 0, sizeof(*b));
+    b->mass = 500.0;
+    b->inertia[0][0] = jx;
+    b->inertia[1][1] = jy;
+    b->inertia[2][2] = jz;
+}
+
+/* Base at rest, one wheel along z, motor torque u for T seconds: h = u T, the base turns at
+ * w = -h / J_z (J_z without the wheel's axial inertia) by phi = -u T^2 / (2 J_z); the wheel
+ * spins at Omega = h / J_w - w. */
+static void spinning_a_wheel_up_turns_the_base(void)
+{
+    msd_body b;
+    base_body(&b, 300.0, 350.0, 400.0);
+    msd_model m;
+    CHECK_STATUS(msd_model_build(&m, &b, NULL, 0), MSD_OK);
+    const double axis[3] = {0.0, 0.0, 2.0}, Jw = 0.05, u = 0.2, T = 20.0;
+    CHECK_STATUS(msd_model_add_wheel(&m, axis, Jw, 0.0), MSD_OK);
+    const double r0[3] = {0, 0, 0}, q0[4] = {1, 0, 0, 0};
+    msd_state s;
+    msd_work w;
+    CHECK_STATUS(msd_state_set(&m, r0, q0, NULL, NULL, 0.0, &s), MSD_OK);
+    msd_loads ld;
+    msd_loads_zero(&ld);
+    ld.u_wheel[0] = u;
+    for (int i = 0; i < 2000; ++i) {
+        CHECK_STATUS(msd_step(&m, &s, &ld, T / 2000, NULL, &w, NULL), MSD_OK);
+    }
+    msd_rates r;
+    CHECK_STATUS(msd_rates_get(&m, &s, &w, &r), MSD_OK);
+    const double h = u * T, wz = -h / 400.0, phi = -u * T * T / (2.0 * 400.0);
+    CHECK_CLOSE(s.hw[0], h, 1e-13, 1.0);
+    CHECK_CLOSE(r.w_base[2], wz, 1e-12, 1e-3);
+    CHECK_CLOSE(r.wheel_rate[0], h / Jw - wz, 1e-12, 1.0);
+    CHECK_CLOSE(s.q_base[0], cos(phi / 2), 1e-12, 1.0);
+    CHECK_CLOSE(s.q_base[3], sin(phi / 2), 1e-12, 1.0);
+    double p[3], hi[3];
+    CHECK_STATUS(msd_momentum_inertial(&m, &s, p, hi), MSD_OK);
+    CHECK(fabs(hi[0]) < 1e-13 && fabs(hi[1]) < 1e-13 && fabs(hi[2]) < 1e-13);
+    printf("  spin-up: base turned %.6f rad (closed form %.6f)\n", 2 * atan2(s.q_base[3], s.q_base[0]), phi);
+}
+
+/* Wheels along x, y, z; the wheel torques u = -J_b e thetaddot(t) keep the total momentum zero,
+ * so the base turns about the fixed axis e by theta(t). Rest-to-rest: thetaddot is a half sine
+ * acc sin(pi t / t1) on [0, t1], zero to t2, and the mirrored half sine to t2 + t1 (smooth, so
+ * RK4 keeps its order): theta = 2 acc t1 t2 / pi. */
+typedef struct slew {
+    double J[3], e[3], acc, t1, t2;
+} slew;
+
+static double slew_acc(const slew *sl, double t)
+{
+    const double pi = 3.14159265358979323846;
+    if (t < sl->t1) {
+        return sl->acc * sin(pi * t / sl->t1);
+    }
+    if (t < sl->t2) {
+        return 0.0;
+    }
+    return t < sl->t2 + sl->t1 ? -sl->acc * sin(pi * (t - sl->t2) / sl->t1) : 0.0;
+}
+
+static int slew_wheels(const msd_model *m, const msd_state *s, const msd_rates *v, msd_loads *ld,
+                       void *user)
+{
+    (void)m;
+    (void)v;
+    const slew *sl = user;
+    const double a = slew_acc(sl, s->t);
+    for (int i = 0; i < 3; ++i) {
+        ld->u_wheel[i] = -sl->J[i] * sl->e[i] * a;
+    }
+    return 0;
+}
+
+static void three_wheel_slew_matches_closed_form(void)
+{
+    slew sl = {{300.0, 350.0, 400.0}, {0.48, -0.6, 0.64}, 0.002, 10.0, 30.0};
+    msd_body b;
+    base_body(&b, sl.J[0], sl.J[1], sl.J[2]);
+    msd_model m;
+    CHECK_STATUS(msd_model_build(&m, &b, NULL, 0), MSD_OK);
+    for (int i = 0; i < 3; ++i) {
+        const double ax[3] = {i == 0, i == 1, i == 2};
+        CHECK_STATUS(msd_model_add_wheel(&m, ax, 0.04, 0.0), MSD_OK);
+    }
+    const double r0[3] = {0, 0, 0}, q0[4] = {1, 0, 0, 0};
+    msd_state s;
+    msd_work w;
+    CHECK_STATUS(msd_state_set(&m, r0, q0, NULL, NULL, 0.0, &s), MSD_OK);
+    msd_loads ld;
+    msd_loads_zero(&ld);
+    ld.callback = slew_wheels;
+    ld.user = &sl;
+    for (int i = 0; i < 5000; ++i) {
+        CHECK_STATUS(msd_step(&m, &s, &ld, 0.01, NULL, &w, NULL), MSD_OK);
+    }
+    const double theta = 2.0 * sl.acc * sl.t1 * sl.t2 / 3.14159265358979323846;
+    const double q[4] = {cos(theta / 2), sin(theta / 2) * sl.e[0], sin(theta / 2) * sl.e[1],
+                         sin(theta / 2) * sl.e[2]};
+    double err = 0.0;
+    for (int i = 0; i < 4; ++i) {
+        err = fmax(err, fabs(s.q_base[i] - q[i]));
+    }
+    msd_rates r;
+    CHECK_STATUS(msd_rates_get(&m, &s, &w, &r), MSD_OK);
+    printf("  eigen-axis slew of %.4f rad: attitude error %.2e, final rate %.2e rad/s\n", theta,
+           err, fabs(r.w_base[0]) + fabs(r.w_base[1]) + fabs(r.w_base[2]));
+    CHECK_MSG(err < 1e-10, "attitude error %.3g", err);
+    CHECK(fabs(r.w_base[0]) + fabs(r.w_base[1]) + fabs(r.w_base[2]) < 1e-10);
+}
+
+/* A spinning wheel with friction slows down; the base takes its momentum; the total stays. */
+static void wheel_friction_conserves_total_momentum(void)
+{
+    tu_rng rng = {12};
+    msd_body b;
+    msd_link links[3];
+    tu_random_model(&rng, 3, TU_AXES_RANDOM, &b, links);
+    msd_model m;
+    CHECK_STATUS(msd_model_build(&m, &b, links, 3), MSD_OK);
+    const double ax[3] = {1.0, 1.0, 0.0};
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, 0.1, 0.02), MSD_OK);
+    for (int form = 0; form < 2; ++form) {
+        CHECK_STATUS(msd_model_set_form(&m, (msd_form)form), MSD_OK);
+        const double r0[3] = {1, 2, 3}, q0[4] = {1, 0, 0, 0}, th[3] = {0.2, 0.4, -0.3};
+        msd_rates v;
+        tu_random_rates(&rng, 3, 0.05, &v);
+        v.wheel_rate[0] = 300.0;
+        msd_state s;
+        msd_work w;
+        CHECK_STATUS(msd_state_set(&m, r0, q0, th, &v, 0.0, &s), MSD_OK);
+        double p0[3], h0[3], T0;
+        CHECK_STATUS(msd_momentum_inertial(&m, &s, p0, h0), MSD_OK);
+        CHECK_STATUS(msd_kinetic_energy(&m, &s, &w, &T0), MSD_OK);
+        CHECK_CLOSE(T0, 0.5 * 0.1 * 300.0 * 300.0, 0.01, 1.0); /* dominated by the wheel */
+        for (int i = 0; i < 3000; ++i) {
+            CHECK_STATUS(msd_step(&m, &s, NULL, 0.01, NULL, &w, NULL), MSD_OK);
+        }
+        double p1[3], h1[3], T1;
+        CHECK_STATUS(msd_momentum_inertial(&m, &s, p1, h1), MSD_OK);
+        CHECK_STATUS(msd_kinetic_energy(&m, &s, &w, &T1), MSD_OK);
+        msd_rates r;
+        CHECK_STATUS(msd_rates_get(&m, &s, &w, &r), MSD_OK);
+        for (int i = 0; i < 3; ++i) {
+            CHECK_CLOSE(h1[i], h0[i], 1e-10, 1.0);
+            CHECK_CLOSE(p1[i], p0[i], 1e-10, 1.0);
+        }
+        CHECK(r.wheel_rate[0] < 0.9 * 300.0); /* friction slowed it */
+        CHECK(T1 < T0);
+    }
+}
+
+/* The wheel's energy and momentum as set from rates, and both forms' rates agree. */
+static void wheel_states_are_consistent_in_both_forms(void)
+{
+    tu_rng rng = {13};
+    msd_body b;
+    msd_link links[4];
+    tu_random_model(&rng, 4, TU_AXES_MIXED, &b, links);
+    msd_model m;
+    CHECK_STATUS(msd_model_build(&m, &b, links, 4), MSD_OK);
+    const double a1[3] = {0.0, 1.0, 0.0}, a2[3] = {0.3, -0.2, 0.9};
+    CHECK_STATUS(msd_model_add_wheel(&m, a1, 0.05, 0.0), MSD_OK);
+    CHECK_STATUS(msd_model_add_wheel(&m, a2, 0.08, 0.0), MSD_OK);
+    const double r0[3] = {7e6, 0, 0}, q0[4] = {0.5, 0.5, 0.5, 0.5}, th[4] = {0.1, 0.2, 0.3, 0.4};
+    msd_rates v;
+    tu_random_rates(&rng, 4, 0.1, &v);
+    v.wheel_rate[0] = 100.0;
+    v.wheel_rate[1] = -250.0;
+    msd_rates got[2];
+    double T[2];
+    for (int form = 0; form < 2; ++form) {
+        CHECK_STATUS(msd_model_set_form(&m, (msd_form)form), MSD_OK);
+        msd_state s;
+        msd_work w;
+        CHECK_STATUS(msd_state_set(&m, r0, q0, th, &v, 0.0, &s), MSD_OK);
+        CHECK_STATUS(msd_rates_get(&m, &s, &w, &got[form]), MSD_OK);
+        CHECK_STATUS(msd_kinetic_energy(&m, &s, &w, &T[form]), MSD_OK);
+        CHECK_CLOSE(got[form].wheel_rate[0], 100.0, 1e-12, 1.0);
+        CHECK_CLOSE(got[form].wheel_rate[1], -250.0, 1e-12, 1.0);
+        for (int i = 0; i < 3; ++i) {
+            CHECK_CLOSE(got[form].w_base[i], v.w_base[i], 1e-11, 1.0);
+        }
+    }
+    CHECK_CLOSE(T[0], T[1], 1e-12, 1.0);
+}
+
+static void bad_wheels_are_rejected_and_the_model_untouched(void)
+{
+    msd_body b;
+    base_body(&b, 1, 1, 1);
+    msd_model m;
+    CHECK_STATUS(msd_model_build(&m, &b, NULL, 0), MSD_OK);
+    const msd_model before = m;
+    const double zero[3] = {0, 0, 0}, nanax[3] = {NAN, 0, 1}, ax[3] = {0, 0, 1};
+    CHECK_STATUS(msd_model_add_wheel(&m, NULL, 1.0, 0.0), MSD_ERR_NULL);
+    CHECK_STATUS(msd_model_add_wheel(&m, zero, 1.0, 0.0), MSD_ERR_AXIS);
+    CHECK_STATUS(msd_model_add_wheel(&m, nanax, 1.0, 0.0), MSD_ERR_NONFINITE);
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, 0.0, 0.0), MSD_ERR_INERTIA);
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, -1.0, 0.0), MSD_ERR_INERTIA);
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, 1.0, -0.1), MSD_ERR_OPTION);
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, INFINITY, 0.0), MSD_ERR_NONFINITE);
+    CHECK(memcmp(&before, &m, sizeof(m)) == 0);
+    for (int i = 0; i < MSD_MAX_WHEELS; ++i) {
+        CHECK_STATUS(msd_model_add_wheel(&m, ax, 1.0, 0.0), MSD_OK);
+    }
+    const msd_model full = m;
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, 1.0, 0.0), MSD_ERR_CAPACITY);
+    CHECK(memcmp(&full, &m, sizeof(m)) == 0);
+}
+
+int main(void)
+{
+    RUN(spinning_a_wheel_up_turns_the_base);
+    RUN(three_wheel_slew_matches_closed_form);
+    RUN(wheel_friction_conserves_total_momentum);
+    RUN(wheel_states_are_consistent_in_both_forms);
+    RUN(bad_wheels_are_rejected_and_the_model_untouched);
+    return TU_RESULT();
+}
