@@ -39,6 +39,7 @@ set(MSD_SOURCES
   src/derivatives.c
   src/integrate.c
   src/diagnostics.c
+  src/capture.c
   src/urdf.c
   src/control.c
   src/gravity.c)

@@ -363,6 +363,35 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
 msd_status msd_model_add_wheel(msd_model *model, const double axis[3], double inertia,
                                double friction);
 
+/* ---- mass changes: capture, release, fuel use ---- */
+
+/* How msd_change_body treats the motion. */
+typedef enum msd_change_mode {
+    MSD_CHANGE_KEEP_RATES = 0,   /* a commanded change: positions and rates kept, momenta follow */
+    MSD_CHANGE_KEEP_MOMENTA = 1  /* an impulse-free internal change: the momentum states (of the
+                                    paper form) kept, rates follow */
+} msd_change_mode;
+
+/* Replace the mass properties of body k (0 = base) between steps (e.g. a fuel tank draining,
+ * a payload stowed). The model is rebuilt and the state updated; on error both are untouched. */
+msd_status msd_change_body(msd_model *model, msd_state *state, int body, const msd_body *props,
+                           msd_change_mode mode);
+
+/* Inelastic capture: a free rigid target (mass properties in body k's frame: centre of mass from
+ * O_k, inertia about its centre of mass in body-k axes, at the instant of capture) moving with
+ * inertial velocity v (its centre of mass) and angular velocity w (both inertial components) is
+ * rigidly attached to body k. The combined system's inertial linear and angular momentum equal
+ * the sum before; body k's properties become the merged ones. */
+msd_status msd_capture(msd_model *model, msd_state *state, int body, const msd_body *target,
+                       const double v_inertial[3], const double w_inertial[3]);
+
+/* Release: the part of body k with mass properties part (body-k frame) separates with the
+ * velocity it has as part of body k (returned: its centre of mass velocity and its angular
+ * velocity, inertial components; may be NULL); body k keeps remaining. The momenta of the
+ * system and the part sum to those before. */
+msd_status msd_release(msd_model *model, msd_state *state, int body, const msd_body *remaining,
+                       const msd_body *part, double v_inertial[3], double w_inertial[3]);
+
 /* Total mass of the system, kg. */
 double msd_model_mass(const msd_model *model);
 

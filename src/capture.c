@@ -1,0 +1,333 @@
+/* capture.c - mass changes between steps: commanded changes, capture of a free target and
+ * release of a part. The generalised momenta of a rigid body attached to body k are its
+ * momentum projected through the chain (J^T h): linear momentum and moment about O_0 for the
+ * base rows, the moment about each joint axis j <= k for the joint rows. An impulsive force
+ * between two bodies that become one rigid body does no generalised impulse in the combined
+ * system, so capture adds the target's projections to the momenta (and release subtracts the
+ * part's). Computed in the PAPER form; ORBIT states are converted there and back. */
+#include "msd_internal.h"
+
+#include <string.h>
+
+/* Rotation base <- body k and position of O_k (from O_0), base frame, user frames. */
+static void body_pose(const msd_model *m, const double *theta, int k, double R[3][3],
+                      double o[3])
+{
+    double Rc[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, oc[3] = {0, 0, 0};
+    for (int j = 1; j <= k; ++j) {
+        double A[3][3], Rn[3][3];
+        (void)msd_joint_rotation(m, j, theta[j - 1], A);
+        const double *b = m->link[j - 1].b;
+        for (int r = 0; r < 3; ++r) {
+            oc[r] += Rc[r][0] * b[0] + Rc[r][1] * b[1] + Rc[r][2] * b[2];
+        }
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) {
+                Rn[r][c] = Rc[r][0] * A[0][c] + Rc[r][1] * A[1][c] + Rc[r][2] * A[2][c];
+            }
+        }
+        memcpy(Rc, Rn, sizeof(Rc));
+    }
+    memcpy(R, Rc, sizeof(Rc));
+    v3_copy(o, oc);
+}
+
+/* Generalised momenta (paper form) of a rigid body attached to body k: its centre of mass at
+ * rho from O_k (frame k), linear momentum Pb and angular momentum about its centre of mass hb,
+ * both in base components; added to p with sign sg. */
+static void add_projection(const msd_model *m, const double *theta, int k, const double rho[3],
+                           const double Pb[3], const double hb[3], double sg, double *p)
+{
+    double R[3][3], o[3], r[3];
+    body_pose(m, theta, k, R, o);
+    for (int i = 0; i < 3; ++i) {
+        r[i] = o[i] + R[i][0] * rho[0] + R[i][1] * rho[1] + R[i][2] * rho[2];
+    }
+    double H[3];
+    v3_cross(H, r, Pb);
+    for (int i = 0; i < 3; ++i) {
+        H[i] += hb[i];
+        p[i] += sg * Pb[i];
+        p[3 + i] += sg * H[i];
+    }
+    /* joint j <= k: a_j . (moment about O_j), in base components */
+    for (int j = 1; j <= k; ++j) {
+        double Rj[3][3], oj[3], aj[3], d[3], Hj[3];
+        body_pose(m, theta, j, Rj, oj);
+        const double *a = m->axis[j];
+        for (int i = 0; i < 3; ++i) {
+            aj[i] = Rj[i][0] * a[0] + Rj[i][1] * a[1] + Rj[i][2] * a[2];
+            d[i] = r[i] - oj[i];
+        }
+        v3_cross(Hj, d, Pb);
+        for (int i = 0; i < 3; ++i) {
+            Hj[i] += hb[i];
+        }
+        p[5 + j] += sg * v3_dot(aj, Hj);
+    }
+}
+
+/* Mass properties of two bodies in one frame, merged: mass, centre of mass, inertia about it. */
+static void merge(const msd_body *a, const msd_body *b, double sign, msd_body *out)
+{
+    /* sign -1: remove b from a (release) */
+    const double m = a->mass + sign * b->mass;
+    msd_body r = *a;
+    r.mass = m;
+    double J[3][3];
+    for (int i = 0; i < 3; ++i) {
+        r.com[i] = (a->mass * a->com[i] + sign * b->mass * b->com[i]) / m;
+    }
+    /* second moments about the origin, summed, then moved to the new centre of mass */
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            const double da = a->mass * ((i == j ? v3_dot(a->com, a->com) : 0.0) - a->com[i] * a->com[j]);
+            const double db = b->mass * ((i == j ? v3_dot(b->com, b->com) : 0.0) - b->com[i] * b->com[j]);
+            J[i][j] = a->inertia[i][j] + da + sign * (b->inertia[i][j] + db);
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            const double dc = m * ((i == j ? v3_dot(r.com, r.com) : 0.0) - r.com[i] * r.com[j]);
+            r.inertia[i][j] = J[i][j] - dc;
+        }
+    }
+    for (int i = 0; i < 3; ++i) { /* exact symmetry */
+        for (int j = i + 1; j < 3; ++j) {
+            const double avg = 0.5 * (r.inertia[i][j] + r.inertia[j][i]);
+            r.inertia[i][j] = r.inertia[j][i] = avg;
+        }
+    }
+    *out = r;
+}
+
+/* A model with body k's properties replaced (validated by msd_model_build), keeping the model's
+ * choices (form, rate method, wheels). */
+static msd_status rebuilt(const msd_model *m, int k, const msd_body *props, msd_model *out)
+{
+    msd_body base = m->base;
+    msd_link links[MSD_MAX_LINKS];
+    memcpy(links, m->link, sizeof(links));
+    if (k == 0) {
+        base = *props;
+    } else {
+        links[k - 1].body = *props;
+    }
+    msd_status st = msd_model_build(out, &base, links, m->n);
+    if (st != MSD_OK) {
+        return st;
+    }
+    out->form = m->form;
+    out->rates_method = m->rates_method;
+    out->n_wheels = m->n_wheels;
+    memcpy(out->wheel_axis, m->wheel_axis, sizeof(m->wheel_axis));
+    memcpy(out->wheel_inertia, m->wheel_inertia, sizeof(m->wheel_inertia));
+    memcpy(out->wheel_friction, m->wheel_friction, sizeof(m->wheel_friction));
+    return MSD_OK;
+}
+
+static msd_status check(const msd_model *m, const msd_state *s, int body, const void *props)
+{
+    msd_status st = msd_check_model(m);
+    if (st == MSD_OK) {
+        st = msd_check_state(m, s);
+    }
+    if (st == MSD_OK && props == NULL) {
+        st = MSD_ERR_NULL;
+    }
+    if (st == MSD_OK && (body < 0 || body > m->n)) {
+        st = MSD_ERR_LINK_COUNT;
+    }
+    return st;
+}
+
+/* The paper-form state of s (a copy converted if needed). */
+static msd_status as_paper(const msd_model *m, const msd_state *s, msd_state *paper)
+{
+    *paper = *s;
+    return msd_state_convert(m, paper, MSD_FORM_PAPER);
+}
+
+/* p of the new model := p (paper form), then back to the state's own form. */
+static msd_status finish(msd_model *model, msd_state *state, const msd_model *nm,
+                         const msd_state *paper_new)
+{
+    msd_state out = *paper_new;
+    msd_status st = msd_check_state(nm, &out);
+    if (st == MSD_OK) {
+        msd_work w;
+        msd_rates r;
+        st = msd_rates_get(nm, &out, &w, &r); /* the new mass matrix must be usable */
+    }
+    if (st == MSD_OK && state->form == MSD_FORM_ORBIT) {
+        st = msd_state_convert(nm, &out, MSD_FORM_ORBIT);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    *model = *nm;
+    *state = out;
+    return MSD_OK;
+}
+
+msd_status msd_change_body(msd_model *model, msd_state *state, int body, const msd_body *props,
+                           msd_change_mode mode)
+{
+    msd_status st = check(model, state, body, props);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (mode != MSD_CHANGE_KEEP_RATES && mode != MSD_CHANGE_KEEP_MOMENTA) {
+        return MSD_ERR_OPTION;
+    }
+    msd_model nm;
+    st = rebuilt(model, body, props, &nm);
+    msd_state paper;
+    if (st == MSD_OK) {
+        st = as_paper(model, state, &paper);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (mode == MSD_CHANGE_KEEP_RATES) {
+        msd_work w;
+        msd_rates r;
+        msd_model pm = nm;
+        pm.form = MSD_FORM_PAPER;
+        st = msd_rates_get(model, state, &w, &r);
+        if (st == MSD_OK) {
+            st = msd_state_set(&pm, paper.r_inertial, paper.q_base, paper.theta, &r, paper.t,
+                               &paper);
+        }
+        if (st != MSD_OK) {
+            return st;
+        }
+    }
+    return finish(model, state, &nm, &paper);
+}
+
+msd_status msd_capture(msd_model *model, msd_state *state, int body, const msd_body *target,
+                       const double v_inertial[3], const double w_inertial[3])
+{
+    msd_status st = check(model, state, body, target);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (v_inertial == NULL || w_inertial == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (!v3_finite(v_inertial) || !v3_finite(w_inertial)) {
+        return MSD_ERR_NONFINITE;
+    }
+    const msd_body *own = body == 0 ? &model->base : &model->link[body - 1].body;
+    msd_body merged;
+    merge(own, target, 1.0, &merged);
+    msd_model nm;
+    st = rebuilt(model, body, &merged, &nm);
+    msd_state paper;
+    if (st == MSD_OK) {
+        st = as_paper(model, state, &paper);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    /* the target's momenta in base components: P = m v, h = R_k I R_k^T w (about its c.m.) */
+    msd_mat3 Rq;
+    msd_quat_to_matrix_any(paper.q_base, &Rq);
+    double R[3][3], o[3], vb[3], wb[3], wk[3], hk[3], Pb[3], hb[3];
+    body_pose(model, paper.theta, body, R, o);
+    m3t_mul_v(vb, &Rq, v_inertial);
+    m3t_mul_v(wb, &Rq, w_inertial);
+    for (int i = 0; i < 3; ++i) {
+        wk[i] = R[0][i] * wb[0] + R[1][i] * wb[1] + R[2][i] * wb[2];
+        Pb[i] = target->mass * vb[i];
+    }
+    for (int i = 0; i < 3; ++i) {
+        hk[i] = target->inertia[i][0] * wk[0] + target->inertia[i][1] * wk[1] +
+                target->inertia[i][2] * wk[2];
+    }
+    for (int i = 0; i < 3; ++i) {
+        hb[i] = R[i][0] * hk[0] + R[i][1] * hk[1] + R[i][2] * hk[2];
+    }
+    double p[MSD_MAX_DOF] = {0};
+    add_projection(model, paper.theta, body, target->com, Pb, hb, 1.0, p);
+    for (int i = 0; i < 3; ++i) {
+        paper.P0[i] += p[i];
+        paper.H0[i] += p[3 + i];
+    }
+    for (int k = 0; k < model->n; ++k) {
+        paper.Ha[k] += p[6 + k];
+    }
+    return finish(model, state, &nm, &paper);
+}
+
+msd_status msd_release(msd_model *model, msd_state *state, int body, const msd_body *remaining,
+                       const msd_body *part, double v_inertial[3], double w_inertial[3])
+{
+    msd_status st = check(model, state, body, part);
+    if (st == MSD_OK && remaining == NULL) {
+        st = MSD_ERR_NULL;
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_model nm;
+    st = rebuilt(model, body, remaining, &nm);
+    msd_state paper;
+    if (st == MSD_OK) {
+        st = as_paper(model, state, &paper);
+    }
+    msd_work w;
+    msd_rates r;
+    if (st == MSD_OK) {
+        st = msd_rates_get(model, &paper, &w, &r);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    /* the part moves with body k: angular velocity w_k and the velocity of its centre of mass */
+    double R[3][3], o[3], wk[3], vk[3], vpart_k[3];
+    body_pose(model, paper.theta, body, R, o);
+    msd_stage_velocities_from(model, r.v_base, &w); /* w->w, w->v of every body (internal frames) */
+    (void)msd_link_vector(model, body, w.w[body], wk);
+    (void)msd_link_vector(model, body, w.v[body], vk);
+    v3_copy(vpart_k, vk);
+    v3_add_cross(vpart_k, wk, part->com);
+    double vb[3], wb[3], Pb[3], hk[3], hb[3];
+    for (int i = 0; i < 3; ++i) {
+        vb[i] = R[i][0] * vpart_k[0] + R[i][1] * vpart_k[1] + R[i][2] * vpart_k[2];
+        wb[i] = R[i][0] * wk[0] + R[i][1] * wk[1] + R[i][2] * wk[2];
+        Pb[i] = part->mass * vb[i];
+    }
+    for (int i = 0; i < 3; ++i) {
+        hk[i] = part->inertia[i][0] * wk[0] + part->inertia[i][1] * wk[1] +
+                part->inertia[i][2] * wk[2];
+    }
+    for (int i = 0; i < 3; ++i) {
+        hb[i] = R[i][0] * hk[0] + R[i][1] * hk[1] + R[i][2] * hk[2];
+    }
+    double p[MSD_MAX_DOF] = {0};
+    add_projection(model, paper.theta, body, part->com, Pb, hb, -1.0, p);
+    for (int i = 0; i < 3; ++i) {
+        paper.P0[i] += p[i];
+        paper.H0[i] += p[3 + i];
+    }
+    for (int k = 0; k < model->n; ++k) {
+        paper.Ha[k] += p[6 + k];
+    }
+    msd_mat3 Rq;
+    msd_quat_to_matrix_any(paper.q_base, &Rq);
+    double vi[3], wi[3];
+    m3_mul_v(vi, &Rq, vb);
+    m3_mul_v(wi, &Rq, wb);
+    st = finish(model, state, &nm, &paper);
+    if (st == MSD_OK) {
+        if (v_inertial != NULL) {
+            v3_copy(v_inertial, vi);
+        }
+        if (w_inertial != NULL) {
+            v3_copy(w_inertial, wi);
+        }
+    }
+    return st;
+}

@@ -1,0 +1,171 @@
+/* test_capture.c - mass changes between steps: an inelastic capture of a free tumbling target by
+ * the end effector conserves the combined inertial momentum; a release returns the part's
+ * momentum; a commanded change keeps the rates, an impulse-free change keeps the momenta; in both
+ * forms. */
+#include "test_util.h"
+
+static void total(const msd_model *m, const msd_state *s, double p[3], double h[3])
+{
+    CHECK_STATUS(msd_momentum_inertial(m, s, p, h), MSD_OK);
+}
+
+/* The free target's inertial momenta: m v and, about the inertial origin, r x m v + I_in w. */
+static void target_momentum(const msd_model *m, const msd_state *s, int body, const msd_body *t,
+                            const double v[3], const double w[3], double p[3], double h[3])
+{
+    /* inertial pose of body k from the chain (user frames) */
+    double R[3][3], Rq[3][3], o[3];
+    msd_state paper = *s;
+    CHECK_STATUS(msd_state_convert(m, &paper, MSD_FORM_PAPER), MSD_OK);
+    tu_quat_matrix(paper.q_base, Rq);
+    memcpy(R, Rq, sizeof(R));
+    memcpy(o, paper.r_inertial, sizeof(o));
+    for (int j = 1; j <= body; ++j) {
+        double A[3][3], Rn[3][3];
+        CHECK_STATUS(msd_joint_rotation(m, j, paper.theta[j - 1], A), MSD_OK);
+        const double *b = m->link[j - 1].b;
+        for (int r = 0; r < 3; ++r) {
+            o[r] += R[r][0] * b[0] + R[r][1] * b[1] + R[r][2] * b[2];
+            for (int c = 0; c < 3; ++c) {
+                Rn[r][c] = R[r][0] * A[0][c] + R[r][1] * A[1][c] + R[r][2] * A[2][c];
+            }
+        }
+        memcpy(R, Rn, sizeof(R));
+    }
+    double rc[3], Iw[3], wk[3];
+    for (int i = 0; i < 3; ++i) {
+        rc[i] = o[i] + R[i][0] * t->com[0] + R[i][1] * t->com[1] + R[i][2] * t->com[2];
+        p[i] = t->mass * v[i];
+        wk[i] = R[0][i] * w[0] + R[1][i] * w[1] + R[2][i] * w[2];
+    }
+    for (int i = 0; i < 3; ++i) {
+        const double x = t->inertia[i][0] * wk[0] + t->inertia[i][1] * wk[1] + t->inertia[i][2] * wk[2];
+        Iw[i] = x;
+    }
+    for (int i = 0; i < 3; ++i) {
+        h[i] = R[i][0] * Iw[0] + R[i][1] * Iw[1] + R[i][2] * Iw[2];
+    }
+    h[0] += rc[1] * p[2] - rc[2] * p[1];
+    h[1] += rc[2] * p[0] - rc[0] * p[2];
+    h[2] += rc[0] * p[1] - rc[1] * p[0];
+}
+
+static void capture_conserves_combined_momentum(void)
+{
+    tu_rng r = {606};
+    for (int form = 0; form < 2; ++form) {
+        msd_body base;
+        msd_link links[7];
+        tu_random_model(&r, 7, TU_AXES_ALIGNED, &base, links);
+        msd_model m;
+        CHECK_STATUS(msd_model_build(&m, &base, links, 7), MSD_OK);
+        CHECK_STATUS(msd_model_set_form(&m, (msd_form)form), MSD_OK);
+        const double pos[3] = {100, -50, 20}, q[4] = {0.9, 0.1, -0.3, 0.3};
+        double th[7];
+        for (int k = 0; k < 7; ++k) {
+            th[k] = tu_uniform(&r, -1.0, 1.0);
+        }
+        msd_rates v;
+        tu_random_rates(&r, 7, 0.05, &v);
+        msd_state s;
+        CHECK_STATUS(msd_state_set(&m, pos, q, th, &v, 0.0, &s), MSD_OK);
+        /* a 400 kg target tumbling at 4 deg/s, drifting at 5 cm/s, grasped 0.5 m off the tip */
+        msd_body t;
+        memset(&t, 0, sizeof(t));
+        t.mass = 400.0;
+        t.com[0] = 0.5;
+        tu_random_inertia(&r, 400.0, t.inertia);
+        const double vt[3] = {0.05, -0.02, 0.01}, wt[3] = {0.0, 0.0698, 0.01};
+        double p0[3], h0[3], pt[3], ht[3];
+        total(&m, &s, p0, h0);
+        target_momentum(&m, &s, 7, &t, vt, wt, pt, ht);
+        const double mass0 = msd_model_mass(&m);
+        CHECK_STATUS(msd_capture(&m, &s, 7, &t, vt, wt), MSD_OK);
+        CHECK(s.form == form);
+        CHECK_CLOSE(msd_model_mass(&m), mass0 + 400.0, 1e-15, 1.0);
+        double p1[3], h1[3];
+        total(&m, &s, p1, h1);
+        double err = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            err = fmax(err, fabs(p1[i] - (p0[i] + pt[i])) / fmax(1.0, fabs(p0[i] + pt[i])));
+            err = fmax(err, fabs(h1[i] - (h0[i] + ht[i])) / fmax(1.0, fabs(h0[i] + ht[i])));
+        }
+        printf("  capture (form %d): combined momentum error %.2e relative\n", form, err);
+        CHECK_MSG(err < 1e-12, "momentum error %.3g", err);
+        /* and the combined system integrates on, conserving it */
+        msd_work w;
+        for (int i = 0; i < 500; ++i) {
+            CHECK_STATUS(msd_step(&m, &s, NULL, 0.01, NULL, &w, NULL), MSD_OK);
+        }
+        double p2[3], h2[3];
+        total(&m, &s, p2, h2);
+        for (int i = 0; i < 3; ++i) {
+            CHECK_CLOSE(p2[i], p1[i], 1e-10, 1.0);
+            CHECK_CLOSE(h2[i], h1[i], 1e-10, 1.0);
+        }
+        /* release the same target again: the momenta split back */
+        msd_body remaining = m.link[6].body;
+        memcpy(&remaining, &links[6].body, sizeof(remaining));
+        double vr[3], wr[3], pr[3], hr[3];
+        total(&m, &s, p2, h2);
+        msd_body tt = t;
+        CHECK_STATUS(msd_release(&m, &s, 7, &remaining, &tt, vr, wr), MSD_OK);
+        double p3[3], h3[3];
+        total(&m, &s, p3, h3);
+        target_momentum(&m, &s, 7, &t, vr, wr, pr, hr);
+        double err2 = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            err2 = fmax(err2, fabs(p3[i] + pr[i] - p2[i]) / fmax(1.0, fabs(p2[i])));
+            err2 = fmax(err2, fabs(h3[i] + hr[i] - h2[i]) / fmax(1.0, fabs(h2[i])));
+        }
+        CHECK_MSG(err2 < 1e-11, "release momentum error %.3g", err2);
+        CHECK_CLOSE(msd_model_mass(&m), mass0, 1e-13, 1.0);
+    }
+}
+
+static void commanded_change_keeps_rates_and_free_change_keeps_momenta(void)
+{
+    tu_rng r = {707};
+    msd_model m;
+    msd_state s;
+    CHECK(tu_random_system(&r, 5, TU_AXES_RANDOM, 0.2, &m, &s));
+    msd_body tank = m.base;
+    tank.mass *= 0.8; /* fuel used */
+    msd_work w;
+    msd_rates before, after;
+    CHECK_STATUS(msd_rates_get(&m, &s, &w, &before), MSD_OK);
+    msd_model m1 = m;
+    msd_state s1 = s;
+    CHECK_STATUS(msd_change_body(&m1, &s1, 0, &tank, MSD_CHANGE_KEEP_RATES), MSD_OK);
+    CHECK_STATUS(msd_rates_get(&m1, &s1, &w, &after), MSD_OK);
+    for (int i = 0; i < 3; ++i) {
+        CHECK_CLOSE(after.w_base[i], before.w_base[i], 1e-12, 1e-3);
+        CHECK_CLOSE(after.v_base[i], before.v_base[i], 1e-12, 1e-3);
+    }
+    CHECK_CLOSE(m1.base.mass, tank.mass, 1e-15, 1.0);
+    msd_model m2 = m;
+    msd_state s2 = s;
+    CHECK_STATUS(msd_change_body(&m2, &s2, 0, &tank, MSD_CHANGE_KEEP_MOMENTA), MSD_OK);
+    for (int i = 0; i < 3; ++i) {
+        CHECK(s2.P0[i] == s.P0[i] && s2.H0[i] == s.H0[i]);
+    }
+    /* bad input leaves everything alone */
+    const msd_model mb = m;
+    const msd_state sb = s;
+    msd_body bad = tank;
+    bad.mass = -1.0;
+    CHECK_STATUS(msd_change_body(&m, &s, 0, &bad, MSD_CHANGE_KEEP_RATES), MSD_ERR_MASS);
+    CHECK_STATUS(msd_change_body(&m, &s, 9, &tank, MSD_CHANGE_KEEP_RATES), MSD_ERR_LINK_COUNT);
+    CHECK_STATUS(msd_change_body(&m, &s, 0, &tank, (msd_change_mode)5), MSD_ERR_OPTION);
+    const double nanv[3] = {NAN, 0, 0}, zero[3] = {0, 0, 0};
+    CHECK_STATUS(msd_capture(&m, &s, 1, &tank, nanv, zero), MSD_ERR_NONFINITE);
+    CHECK_STATUS(msd_capture(&m, &s, 1, NULL, zero, zero), MSD_ERR_NULL);
+    CHECK(memcmp(&mb, &m, sizeof(m)) == 0 && memcmp(&sb, &s, sizeof(s)) == 0);
+}
+
+int main(void)
+{
+    RUN(capture_conserves_combined_momentum);
+    RUN(commanded_change_keeps_rates_and_free_change_keeps_momenta);
+    return TU_RESULT();
+}
