@@ -270,6 +270,12 @@ typedef int (*msd_load_fn)(const msd_model *model, const msd_state *state,
 typedef struct msd_loads {
     double force[MSD_MAX_LINKS + 1][3];  /* external force on body k, body-k frame, N */
     double moment[MSD_MAX_LINKS + 1][3]; /* external moment on body k about O_k, body-k frame, N m */
+    double accel_inertial[3];            /* a uniform acceleration field acting on every body at
+                                            its centre of mass (e.g. gravity at the system's
+                                            centre of mass), inertial components, m/s^2: applied
+                                            analytically, so it never cancels against the tidal
+                                            forces in force[] (and in the ORBIT form it moves
+                                            only the centre of mass) */
     double u_wheel[MSD_MAX_WHEELS];      /* wheel motor torques about the wheel axes, N m (the
                                             base feels the reaction) */
     double u[MSD_MAX_LINKS];             /* joint motor torque on link k about axis_k, applied

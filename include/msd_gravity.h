@@ -10,7 +10,8 @@
  *  - the force m_k a(r_k) at its centre of mass, r_k the inertial position of that centre;
  *  - the gravity-gradient couple of its own inertia J_k (about its centre of mass, MacCullagh):
  *        T_k = 3 mu / r_k^3  u x (J_k u),  u = r_k / |r_k|          (point mass)
- *    plus the J2 part of the gradient couple (see J2 below).
+ *    plus the J2 part of the gradient couple (see J2 below). The base's J includes the axial
+ *    inertia of its reaction wheels (msd_model_add_wheel), which its own inertia leaves out.
  * The forces at the centres of mass alone carry the torques of the mass distribution BETWEEN
  * the bodies; the couples carry each body's own; together they give the gravity-gradient
  * torque of the whole system, 3 mu / R^3 U x (J_sys U) about its centre of mass, and its
@@ -19,29 +20,39 @@
  *
  * THE TIDAL PART KEPT EXACTLY. With R the system centre of mass (inertial) and rho_k the
  * offset of body k's centre of mass from it, computed from the body-fixed geometry (relative
- * vectors only), the acceleration at body k is written (Battin)
+ * vectors only, never the difference of two large inertial positions), the acceleration at
+ * body k is written (Battin)
  *     a(r_k) = g(R) + dg_k,            g(R) = -mu R / |R|^3,
  *     dg_k   = -mu / |r_k|^3 (rho_k - f(q_k) R),   q_k = rho_k.(2 R + rho_k) / |R|^2,
  *     f(q)   = (1 + q)^(3/2) - 1 = q (3 + 3q + q^2) / (1 + (1 + q)^(3/2)),
- * an exact rewriting of -mu r_k/|r_k|^3 + mu R/|R|^3 (|r_k|^2 = |R|^2 (1 + q_k)) that forms the
- * small difference of two large accelerations without cancellation: dg_k has full relative
- * precision. msd_gravity_torque_about_com returns the gravity-gradient torque built from the
- * dg_k and the couples (about 1e-17 N m error for a 10 t spacecraft with a 10 m arm at
- * 7000 km, against about 1e-11 N m for the naive -mu r_k/|r_k|^3 form).
- * The loads themselves hold the total force m_k (g + dg_k) of each body in doubles: its
- * rounding (half an ulp of m_k |g|, 1e-13 N for 300 kg in low orbit) is an error of the
- * representation, not of the gravity, and limits the gravity-gradient torque seen through
- * msd_loads to about 1e-12 N m in that case, 1e-10 relative (tests/test_gravity.c measures
- * both). The rounding of the uniform part m_k g is common to... no body in particular: each
- * body's force is rounded once, from an exact tidal part.
+ * an exact rewriting of -mu r_k/|r_k|^3 + mu R/|R|^3 (|r_k|^2 = |R|^2 (1 + q_k), and
+ * ((1+q)^(3/2) - 1)((1+q)^(3/2) + 1) = (1+q)^3 - 1) that forms the small difference of two
+ * large accelerations without cancellation: dg_k has full relative precision.
+ * R is O_0 + R(q0) r_cm in the PAPER form, r_inertial itself in the ORBIT form.
  *
- * J2 (use_j2 != 0). The zonal acceleration
- *     a_J2(r) = -3/2 mu J2 Re^2 / |r|^4 [ (1 - 5 s^2) u + 2 s e ],  u = r/|r|, s = u.e, e = z
- * is added to every body at its own centre of mass r_k = R + rho_k (computed directly there:
- * its tidal part is about J2 (Re/r)^2 = 1e-3 of the point-mass one and keeps a relative
- * precision of about 1e-13), and the J2 part of each body's gradient couple,
- *     T_J2 = -mu J2 Re^2 / (2 |r|^5) [ 6 e x Je - 30 s (e x Ju + u x Je) + (105 s^2 - 15) u x Ju ],
- * the couple of the Hessian of the J2 potential (tested against the exact sum over mass points).
+ * PRECISION, AND WHAT SURVIVES IT (measured in tests/test_gravity.c on a 1e4 kg base with a
+ * 10 m, 300 kg arm at 7000 km, gradient torque 0.02 N m, against a __float128 reference):
+ *  - msd_gravity_torque_about_com, built from the dg_k and the couples: 1e-17 N m (the naive
+ *    -mu r_k/|r_k|^3 form: 8e-12 N m);
+ *  - the loads hold the TOTAL force m_k (g + dg_k) of each body in doubles, and its moment
+ *    about O_k: their rounding (half an ulp of m_k |g|, 1e-11 N for the base) limits the
+ *    torque the loads imply to 3e-12 N m (naive forces: 5e-12 N m), and the library's own
+ *    composite moments (about O_k, holding the uniform part c_k x m_k g) to about 1e-11 N m
+ *    (ORBIT form dL/dt), relative 4e-10. That floor belongs to the loads interface, not to
+ *    the gravity: it would go only if the uniform part g(R) could be passed to the dynamics
+ *    apart from the tidal forces.
+ *
+ * J2 (use_j2 != 0). The zonal acceleration (pole e = inertial z)
+ *     a_J2(r) = -3/2 mu J2 Re^2 / |r|^4 [ (1 - 5 s^2) u + 2 s e ],  u = r/|r|, s = u.e,
+ * the gradient of the J2 potential -mu J2 Re^2 P2(s) / |r|^3, acts on every body at its own
+ * centre of mass, split like the point-mass part into a_J2(R) and a tidal part
+ * a_J2(r_k) - a_J2(R) computed without cancellation (powers of 1 + q by expm1/log1p); and
+ * each body's gradient couple gets the J2 part of the Hessian,
+ *     T_J2 = -mu J2 Re^2 / (2 |r|^5) [ 6 e x Je - 30 s (e x Ju + u x Je) + (105 s^2 - 15) u x Ju ]
+ * (tested against the exact torque of mass points in the J2 field).
+ *
+ * THE ATTITUDE of the state is normalised here (any finite non-zero q_base is accepted): the
+ * callback sees the stages of a step, whose quaternions are off unit norm.
  *
  * USE IN A SIMULATION
  *     msd_gravity g;
@@ -50,15 +61,17 @@
  *     loads.callback = msd_gravity_load_callback; loads.user = &g;
  *     msd_step(&model, &state, &loads, dt, &opts, &work, NULL);
  * A callback that adds other loads as well calls msd_gravity_loads(&g, model, state, loads)
- * itself (it ADDS to the loads).
+ * itself (it ADDS to the loads). In orbit use the ORBIT form (msd_model_set_form): the PAPER
+ * form's states carry the orbital momentum, and adaptive RK45 on a chain at orbital speed
+ * hits its sub-step cap there even without gravity (docs/orbit_form.md).
  *
  * THE LIBRARY RULES HOLD: libc and libm only, no heap, no global mutable state, no recursion,
  * every loop bounded by MSD_MAX_LINKS. Every function returns an msd_status and, on error,
  * leaves its outputs (and the loads) untouched. Status codes: MSD_ERR_NULL (a NULL pointer),
  * MSD_ERR_MODEL (model not built), MSD_ERR_OPTION (mu not positive; with J2, radius not
- * positive), MSD_ERR_NONFINITE (NaN/Inf in the configuration or the state, a position at the
- * centre of the central body, or a non-finite load or running sum), MSD_ERR_QUATERNION (a base
- * attitude far from unit norm).
+ * positive; a state of unknown form), MSD_ERR_NONFINITE (NaN/Inf in the configuration or the
+ * state, a centre of mass at the centre of the central body, or a non-finite load or running
+ * sum), MSD_ERR_QUATERNION (a zero base attitude quaternion).
  */
 #ifndef MSD_GRAVITY_H
 #define MSD_GRAVITY_H

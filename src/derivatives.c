@@ -14,11 +14,23 @@ static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_l
     memcpy(w->loads.moment, loads->moment, bodies * sizeof(loads->moment[0]));
     memcpy(w->loads.u, loads->u, (size_t)m->n * sizeof(loads->u[0]));
     memcpy(w->loads.u_wheel, loads->u_wheel, sizeof(loads->u_wheel));
+    v3_copy(w->loads.accel_inertial, loads->accel_inertial);
     w->loads.callback = loads->callback;
     w->loads.user = loads->user;
     /* the Cholesky path formed M, whose joint diagonal is J^a: a controller need not redo it */
     w->loads.Ja = m->rates_method == MSD_RATES_ARTICULATED ? NULL : w->Ja;
-    if (loads->callback(m, s, &w->rates, &w->loads, loads->user) != 0) {
+    /* the callback sees the stage's state with its attitude quaternion normalised (the stages
+     * of a step leave it slightly off unit norm, which public functions would reject) */
+    msd_state sn = *s;
+    double qn = 0.0;
+    for (int i = 0; i < 4; ++i) {
+        qn += sn.q_base[i] * sn.q_base[i];
+    }
+    qn = sqrt(qn);
+    for (int i = 0; i < 4; ++i) {
+        sn.q_base[i] /= qn;
+    }
+    if (loads->callback(m, &sn, &w->rates, &w->loads, loads->user) != 0) {
         return MSD_ERR_CALLBACK;
     }
     return MSD_OK;
@@ -99,6 +111,28 @@ static void momentum_derivatives(const msd_model *m, const msd_state *s, const m
     }
 }
 
+/* PAPER form: a uniform acceleration a (inertial) on every body at its centre of mass adds, in
+ * composite form, F_k += M_k a and G_k += C_k x a (a carried into frame k): exact, with no sum
+ * over bodies of large forces whose moments cancel. (ORBIT form: it only accelerates the centre
+ * of mass, dP_I/dt += M a; the internal motion does not see it.) */
+static void uniform_field_loads(const msd_model *m, const double a_base[3], msd_work *w)
+{
+    if (m->rates_method == MSD_RATES_ARTICULATED) {
+        msd_stage_first_moments(m, w); /* the articulated path did not form C_k */
+    }
+    double a[3];
+    v3_copy(a, a_base);
+    for (int k = 0; k <= m->n; ++k) {
+        if (k > 0) {
+            double t[3];
+            joint_apply_t(m, w, k, a, t);
+            v3_copy(a, t);
+        }
+        v3_add_cross(w->G[k], w->C[k], a);
+        v3_add_scaled(w->F[k], m->mass_composite[k], a);
+    }
+}
+
 /* ORBIT form: the frame that translates with the centre of mass accelerates at
  * a_cm = F_0 / M_0, so every body also carries the fictitious force -m_k a_cm at its own centre
  * of mass: F'_k = F_k - M_k a_cm, G'_k = G_k - C_k x a_cm (a_cm carried into frame k). Then
@@ -168,13 +202,26 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
     homogeneous_rotation(s->q_base, &R, &inv);
     msd_stage_momenta(m, w);
     msd_stage_loads(m, ld, s->theta, w);
+    const double *au = ld != NULL ? ld->accel_inertial : NULL;
+    const int uniform = au != NULL && (au[0] != 0.0 || au[1] != 0.0 || au[2] != 0.0);
+    if (uniform && s->form == MSD_FORM_PAPER) {
+        double ab[3];
+        m3t_mul_v(ab, &R, au);
+        for (int i = 0; i < 3; ++i) {
+            ab[i] = MUL(ab[i], inv);
+        }
+        uniform_field_loads(m, ab, w);
+    }
     if (s->form == MSD_FORM_ORBIT) {
         double H0[3];
         m3t_mul_v(H0, &R, s->H0);
         for (int i = 0; i < 3; ++i) {
             w->H[0][i] = MUL(H0[i], inv); /* R^T L_I: relative motion about O_0 */
         }
-        rotate_out(&R, inv, w->F[0], d->P0); /* dP_I/dt = R F_0 */
+        rotate_out(&R, inv, w->F[0], d->P0); /* dP_I/dt = R F_0 (+ M a_uniform) */
+        if (uniform) {
+            v3_add_scaled(d->P0, m->mass_composite[0], au);
+        }
         centre_of_mass_frame_loads(m, w);
         rotate_out(&R, inv, w->G[0], d->H0); /* dL_I/dt = R G'_0 */
     } else {

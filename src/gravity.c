@@ -39,11 +39,11 @@ static void m3_mul(const msd_mat3 *A, const msd_mat3 *B, msd_mat3 *out)
 
 /* J x with the isotropic part of J removed (J' = J - tr(J)/3 1: it has no moment u x J u, and
  * dropping it keeps the couple of a nearly isotropic body accurate). */
-static void deviatoric_mul(const double J[3][3], const double x[3], double out[3])
+static void deviatoric_mul(const msd_mat3 *J, const double x[3], double out[3])
 {
-    const double iso = (J[0][0] + J[1][1] + J[2][2]) / 3.0;
+    const double iso = (J->m[0][0] + J->m[1][1] + J->m[2][2]) / 3.0;
     for (int i = 0; i < 3; ++i) {
-        out[i] = (J[i][0] * x[0] + J[i][1] * x[1] + J[i][2] * x[2]) - iso * x[i];
+        out[i] = (J->m[i][0] * x[0] + J->m[i][1] * x[1] + J->m[i][2] * x[2]) - iso * x[i];
     }
 }
 
@@ -102,7 +102,7 @@ static void add_j2_acceleration(const msd_gravity *g, const double u[3], double 
  *     - mu J2 Re^2 / (2 r^5) [6 e x Je - 30 s (e x Ju + u x Je) + (105 s^2 - 15) u x Ju],
  * the moment of the field's gradient (the Hessian of the potential) on the body's second
  * moment: T_i = -eps_ijk (G J)_kj. */
-static void gradient_couple(const msd_gravity *g, const double J[3][3], const double u[3],
+static void gradient_couple(const msd_gravity *g, const msd_mat3 *J, const double u[3],
                             double r, const double e[3], double T[3])
 {
     double Ju[3], uJu[3];
@@ -150,7 +150,7 @@ static msd_status gravity_geometry_make(const msd_model *m, const msd_state *s,
     for (int k = 0; k <= n && k <= MSD_MAX_LINKS; ++k) {
         const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
         if (k > 0) {
-            msd_mat3 A;
+            msd_mat3 A = {{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}};
             double Cb[3];
             const msd_status st = msd_joint_rotation(m, k, s->theta[k - 1], A.m);
             if (st != MSD_OK) {
@@ -251,8 +251,31 @@ static void j2_tidal_acceleration(const msd_gravity *g, const double u[3], doubl
     }
 }
 
+/* The whole inertia of body k about its centre of mass, own frame. For the base: its own
+ * (which holds the wheels' transverse inertia) plus the axial inertia of every reaction wheel,
+ * J_i a_i a_i^T: the rotors' mass feels the gradient whatever their spin, and its torque on
+ * a rotor reaches the base through the bearings. */
+static void body_inertia(const msd_model *m, int k, msd_mat3 *J)
+{
+    const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            J->m[i][j] = b->inertia[i][j];
+        }
+    }
+    for (int w = 0; k == 0 && w < m->n_wheels && w < MSD_MAX_WHEELS; ++w) {
+        const double *a = m->wheel_axis[w];
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                J->m[i][j] += m->wheel_inertia[w] * a[i] * a[j];
+            }
+        }
+    }
+}
+
 /* Force (base frame) and couple (body frame) of every body:
- *   F_k = m_k (g(R) + dg_k [+ a_J2(r_k)]), T_k = gradient couple of J_k at r_k = R + rho_k. */
+ *   F_k = m_k (g(R) + [a_J2(R)] + dg_k + [da_J2,k]), tidal part m_k (dg_k + [da_J2,k]),
+ *   T_k = gradient couple of J_k at r_k = R + rho_k (no cancellation there: computed at r_k). */
 static msd_status gravity_loads_make(const msd_gravity *g, const msd_model *m,
                                      const gravity_geometry *geo, gravity_loads *out)
 {
@@ -270,7 +293,6 @@ static msd_status gravity_loads_make(const msd_gravity *g, const msd_model *m,
         add_j2_acceleration(g, uR, Rn, geo->pole, aJ2_R);
     }
     for (int k = 0; k <= geo->n && k <= MSD_MAX_LINKS; ++k) {
-        const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
         double dg[3], r[3], u[3], q = 0.0;
         const msd_status st = tidal_acceleration(mu_R3, geo->R, R2, geo->rho[k], dg, &q);
         if (st != MSD_OK) {
@@ -298,7 +320,9 @@ static msd_status gravity_loads_make(const msd_gravity *g, const msd_model *m,
         double u_k[3], e_k[3];
         m3t_mul_v(u_k, &geo->C[k], u);
         m3t_mul_v(e_k, &geo->C[k], geo->pole);
-        gradient_couple(g, b->inertia, u_k, rn, e_k, out->couple[k]);
+        msd_mat3 J;
+        body_inertia(m, k, &J);
+        gradient_couple(g, &J, u_k, rn, e_k, out->couple[k]);
         if (!v3_finite(out->force[k]) || !v3_finite(out->tidal[k]) ||
             !v3_finite(out->couple[k])) {
             return MSD_ERR_NONFINITE;
@@ -381,12 +405,31 @@ msd_status msd_gravity_loads(const msd_gravity *g, const msd_model *model,
     if (st != MSD_OK) {
         return st;
     }
-    /* added to a copy, so that an overflowing running sum leaves *loads untouched */
+    /* added to a copy, so that an overflowing running sum leaves *loads untouched. The field
+     * at the system's centre of mass goes into the uniform acceleration, which the library
+     * applies analytically; only the tidal forces m_k dg_k go into the per-body forces, so
+     * nothing large cancels in the composite moments. */
     msd_loads sum = *loads;
-    for (int k = 0; k <= model->n && k <= MSD_MAX_LINKS && st == MSD_OK; ++k) {
+    {
+        /* the field at the centre of mass, inertial components (the pole is inertial z) */
+        const double *Ri = geo.R_inertial;
+        const double R2 = v3_dot(Ri, Ri), Rn = sqrt(R2), mu_R3 = g->mu / (R2 * Rn);
+        double a_cm[3] = {0.0, 0.0, 0.0};
+        if (g->use_j2) {
+            const double uR[3] = {Ri[0] / Rn, Ri[1] / Rn, Ri[2] / Rn}, pole[3] = {0.0, 0.0, 1.0};
+            add_j2_acceleration(g, uR, Rn, pole, a_cm);
+        }
+        for (int i = 0; i < 3; ++i) {
+            sum.accel_inertial[i] += -mu_R3 * Ri[i] + a_cm[i];
+        }
+        if (!v3_finite(sum.accel_inertial)) {
+            return MSD_ERR_NONFINITE;
+        }
+    }
+    for (int k = 0; k <= geo.n && k <= MSD_MAX_LINKS && st == MSD_OK; ++k) {
         const msd_body *b = k == 0 ? &model->base : &model->link[k - 1].body;
         double f_body[3];
-        m3t_mul_v(f_body, &geo.C[k], gl.force[k]);
+        m3t_mul_v(f_body, &geo.C[k], gl.tidal[k]);
         st = msd_loads_add_force(&sum, model, k, b->com, f_body);
         if (st == MSD_OK) {
             st = msd_loads_add_couple(&sum, model, k, gl.couple[k]);
@@ -429,7 +472,7 @@ msd_status msd_gravity_torque_about_com(const msd_gravity *g, const msd_model *m
     }
     /* the uniform part M g(R) has no moment about the centre of mass (sum m_k rho_k = 0) */
     double T[3] = {0.0, 0.0, 0.0};
-    for (int k = 0; k <= model->n && k <= MSD_MAX_LINKS; ++k) {
+    for (int k = 0; k <= geo.n && k <= MSD_MAX_LINKS; ++k) {
         double Tk[3];
         m3_mul_v(Tk, &geo.C[k], gl.couple[k]);
         v3_add_cross(Tk, geo.rho[k], gl.tidal[k]);
