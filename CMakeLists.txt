@@ -42,7 +42,8 @@ set(MSD_SOURCES
   src/capture.c
   src/urdf.c
   src/control.c
-  src/gravity.c)
+  src/gravity.c
+  src/robotics.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})
@@ -58,7 +59,7 @@ function(msd_add_library name type)
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME msd POSITION_INDEPENDENT_CODE ON
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h")
+    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h")
 endfunction()
 
 msd_add_library(msd_static STATIC)

@@ -4,14 +4,28 @@ target_compile_options(four_body PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(four_body PRIVATE msd_static m)
 
 # msd-sim: the command-line simulator (installed).
-add_executable(msd-sim msd_sim/msd_sim.c msd_sim/scenario.c)
+add_executable(msd-sim msd_sim/msd_sim.c msd_sim/scenario.c msd_sim/sim_core.c)
 target_include_directories(msd-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim)
 target_compile_options(msd-sim PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd-sim PRIVATE msd_static m)
 install(TARGETS msd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# msd-mc: Monte Carlo campaigns of msd-sim runs, and msd-mc-merge (installed, with the GNU
+# parallel and Slurm scripts).
+add_executable(msd-mc msd_mc/msd_mc.c msd_mc/dispersion.c msd_sim/scenario.c msd_sim/sim_core.c)
+target_include_directories(msd-mc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc)
+target_compile_options(msd-mc PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+target_link_libraries(msd-mc PRIVATE msd_static m)
+add_executable(msd-mc-merge msd_mc/msd_mc_merge.c)
+target_compile_options(msd-mc-merge PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+target_link_libraries(msd-mc-merge PRIVATE m)
+install(TARGETS msd-mc msd-mc-merge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS msd_mc/run_parallel.sh msd_mc/campaign.sbatch
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/msd/msd_mc)
+
 # Examples that load URDF models from examples/models.
-foreach(ex free_floating_7dof grapple_13 realtime_loop)
+foreach(ex free_floating_7dof grapple_13 realtime_loop leo_grapple)
   add_executable(${ex} ${ex}.c)
   target_compile_definitions(${ex} PRIVATE MSD_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
   target_compile_options(${ex} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
@@ -24,7 +38,7 @@ find_program(GNUPLOT gnuplot)
 if(GNUPLOT)
   set(plot_dir ${CMAKE_CURRENT_BINARY_DIR}/plots)
   set(pngs "")
-  foreach(ex four_body free_floating_7dof grapple_13)
+  foreach(ex four_body free_floating_7dof grapple_13 leo_grapple)
     add_custom_command(OUTPUT ${plot_dir}/${ex}.png
       COMMAND ${CMAKE_COMMAND} -E make_directory ${plot_dir}
       COMMAND sh -c "$<TARGET_FILE:${ex}> > ${plot_dir}/${ex}.csv"

@@ -1,0 +1,186 @@
+/* leo_grapple.c - a spacecraft in a 500 km circular orbit (point-mass gravity with its
+ * gravity-gradient torques, ORBIT form), with three reaction wheels holding the base attitude
+ * and a 7-joint arm, captures a target tumbling at 4 deg/s with its end effector and brings it
+ * to rest relative to the base: the joint controller holds the arm's pose, the wheels absorb the
+ * target's angular momentum.
+ * CSV on stdout: t, base attitude error (deg), wheel speeds (rpm), joint angles, the target's
+ * rate relative to the base (deg/s), angular momentum about the centre of mass (inertial), and
+ * the orbit radius. Plot: examples/plots/leo_grapple.gp. */
+#include "example_util.h"
+#include "msd_control.h"
+#include "msd_gravity.h"
+
+#include <string.h>
+
+#define N 7
+
+typedef struct mission {
+    msd_gravity gravity;
+    msd_control ctrl;
+    double kp, kd; /* wheel attitude law: base torque -kp theta_err - kd w, N m/rad, N m s */
+} mission;
+
+/* Gravity, the wheels' attitude hold, then the joint controller. */
+static int mission_loads(const msd_model *m, const msd_state *s, const msd_rates *r,
+                         msd_loads *ld, void *user)
+{
+    mission *x = user;
+    if (msd_gravity_loads(&x->gravity, m, s, ld) != MSD_OK) {
+        return 1;
+    }
+    /* attitude error: the rotation vector of q (inertial <- base, target identity) */
+    const double sg = s->q_base[0] >= 0.0 ? 2.0 : -2.0;
+    for (int i = 0; i < 3; ++i) {
+        const double tau = -x->kp * sg * s->q_base[1 + i] - x->kd * r->w_base[i];
+        ld->u_wheel[i] += -tau; /* the base feels minus the wheel motor torque */
+    }
+    return msd_control_load_callback(m, s, r, ld, &x->ctrl);
+}
+
+/* the end effector point (0.1 m beyond link 7's origin along its z) velocity, inertial */
+static void tip_velocity(const msd_model *m, const msd_state *s, msd_work *w, double v[3],
+                         double w_in[3])
+{
+    msd_rates r;
+    example_check(msd_rates_get(m, s, w, &r), "rates", s->t);
+    double wk[3], vk[3], R[3][3], Rq[3][3];
+    msd_link_vector(m, N, w->w[N], wk);
+    msd_link_vector(m, N, w->v[N], vk);
+    /* in ORBIT form the work velocities are relative to the centre of mass: add its velocity */
+    const double tip[3] = {0.0, 0.0, 0.1};
+    const double vt[3] = {vk[0] + wk[1] * tip[2] - wk[2] * tip[1],
+                          vk[1] + wk[2] * tip[0] - wk[0] * tip[2],
+                          vk[2] + wk[0] * tip[1] - wk[1] * tip[0]};
+    /* rotation inertial <- link N */
+    double Rc[3][3];
+    {
+        const double *q = s->q_base;
+        const double qq[4] = {q[0], q[1], q[2], q[3]};
+        const double w0 = qq[0], x = qq[1], y = qq[2], z = qq[3];
+        const double Rb[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w0 * z), 2 * (x * z + w0 * y)},
+                                 {2 * (x * y + w0 * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w0 * x)},
+                                 {2 * (x * z - w0 * y), 2 * (y * z + w0 * x), 1 - 2 * (x * x + y * y)}};
+        memcpy(Rq, Rb, sizeof(Rq));
+    }
+    memcpy(Rc, Rq, sizeof(Rc));
+    for (int k = 1; k <= N; ++k) {
+        double A[3][3], Rn[3][3];
+        msd_joint_rotation(m, k, s->theta[k - 1], A);
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                Rn[i][j] = Rc[i][0] * A[0][j] + Rc[i][1] * A[1][j] + Rc[i][2] * A[2][j];
+            }
+        }
+        memcpy(Rc, Rn, sizeof(Rc));
+    }
+    memcpy(R, Rc, sizeof(R));
+    double vcm_b[3];
+    msd_center_of_mass(m, s, w, NULL, vcm_b);
+    for (int i = 0; i < 3; ++i) {
+        const double vcm_i = Rq[i][0] * vcm_b[0] + Rq[i][1] * vcm_b[1] + Rq[i][2] * vcm_b[2];
+        const double vrel = R[i][0] * vt[0] + R[i][1] * vt[1] + R[i][2] * vt[2];
+        /* w->v is relative to the centre of mass in the ORBIT form */
+        v[i] = vrel + vcm_i;
+        w_in[i] = R[i][0] * wk[0] + R[i][1] * wk[1] + R[i][2] * wk[2];
+    }
+}
+
+int main(void)
+{
+    static msd_model model;
+    static msd_state state;
+    static msd_work work;
+    static mission x;
+    example_load("free_floating_7dof.urdf", &model);
+    const double axes[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (int i = 0; i < 3; ++i) {
+        example_check(msd_model_add_wheel(&model, axes[i], 0.1, 1e-4), "wheel", 0.0);
+    }
+    example_check(msd_model_set_form(&model, MSD_FORM_ORBIT), "form", 0.0);
+    example_check(msd_gravity_earth(&x.gravity), "gravity", 0.0);
+    const double r_orbit = MSD_EARTH_RADIUS + 500e3;
+    const double v_orbit = sqrt(MSD_EARTH_MU / r_orbit);
+    const double r0[3] = {r_orbit, 0.0, 0.0}, q0[4] = {1.0, 0.0, 0.0, 0.0};
+    const double theta0[N] = {0.0, 0.6, 0.0, 1.2, 0.0, 0.6, 0.0};
+    msd_rates v;
+    memset(&v, 0, sizeof(v));
+    v.v_base[1] = v_orbit;
+    example_check(msd_state_set(&model, r0, q0, theta0, &v, 0.0, &state), "state", 0.0);
+    example_check(msd_control_init(&x.ctrl, &model, &state), "controller", 0.0);
+    example_check(msd_control_set_natural(&x.ctrl, MSD_CONTROL_ALL, 0.6, 1.0), "gains", 0.0);
+    example_check(msd_control_set_limits(&x.ctrl, MSD_CONTROL_ALL, 50.0, 0.2, 0.1), "limits", 0.0);
+    x.kp = 20.0;
+    x.kd = 300.0;
+    msd_loads loads;
+    msd_loads_zero(&loads);
+    loads.callback = mission_loads;
+    loads.user = &x;
+
+    printf("t,attitude_deg,wheel1_rpm,wheel2_rpm,wheel3_rpm");
+    for (int k = 1; k <= N; ++k) {
+        printf(",theta_%d", k);
+    }
+    printf(",target_rel_rate_deg_s,Lx,Ly,Lz,radius_km\n");
+    const double dt = 0.005, t_capture = 10.0, t_end = 300.0;
+    const long steps = (long)(t_end / dt + 0.5), capture_step = (long)(t_capture / dt + 0.5);
+    for (long i = 0; i <= steps; ++i) {
+        if (i == capture_step) {
+            /* a 150 kg target tumbling at 4 deg/s, met by the end effector 0.3 m beyond it,
+             * closing at 2 cm/s */
+            msd_body target;
+            memset(&target, 0, sizeof(target));
+            target.mass = 150.0;
+            target.com[2] = 0.4;
+            target.inertia[0][0] = 20.0;
+            target.inertia[1][1] = 25.0;
+            target.inertia[2][2] = 15.0;
+            double vt[3], wt[3];
+            tip_velocity(&model, &state, &work, vt, wt);
+            const double tumble = 4.0 / 57.29577951308232;
+            wt[0] += 0.6 * tumble;
+            wt[2] += 0.8 * tumble;
+            vt[0] -= 0.02;
+            example_check(msd_capture(&model, &state, N, &target, vt, wt), "capture", state.t);
+        }
+        if (i % 200 == 0) {
+            msd_rates r;
+            example_check(msd_rates_get(&model, &state, &work, &r), "rates", state.t);
+            /* the target's rate relative to the base: link N's w minus the base's, same frame */
+            double wkl[3], wrel = 0.0;
+            msd_link_vector(&model, N, work.w[N], wkl);
+            {
+                double Rc[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+                for (int k = 1; k <= N; ++k) {
+                    double A[3][3], Rn[3][3];
+                    msd_joint_rotation(&model, k, state.theta[k - 1], A);
+                    for (int a = 0; a < 3; ++a) {
+                        for (int b = 0; b < 3; ++b) {
+                            Rn[a][b] = Rc[a][0] * A[0][b] + Rc[a][1] * A[1][b] + Rc[a][2] * A[2][b];
+                        }
+                    }
+                    memcpy(Rc, Rn, sizeof(Rc));
+                }
+                for (int a = 0; a < 3; ++a) {
+                    const double wb = Rc[a][0] * wkl[0] + Rc[a][1] * wkl[1] + Rc[a][2] * wkl[2];
+                    wrel += (wb - r.w_base[a]) * (wb - r.w_base[a]);
+                }
+            }
+            printf("%.2f,%.6f", state.t, example_angle_deg(q0, state.q_base));
+            for (int k = 0; k < 3; ++k) {
+                printf(",%.4f", r.wheel_rate[k] * 9.549296585513721);
+            }
+            for (int k = 0; k < N; ++k) {
+                printf(",%.6f", state.theta[k]);
+            }
+            const double *L = state.H0;
+            printf(",%.6f,%.9e,%.9e,%.9e,%.6f\n", 57.29577951308232 * sqrt(wrel), L[0], L[1], L[2],
+                   sqrt(state.r_inertial[0] * state.r_inertial[0] +
+                        state.r_inertial[1] * state.r_inertial[1] +
+                        state.r_inertial[2] * state.r_inertial[2]) / 1e3);
+        }
+        if (i < steps) {
+            example_check(msd_step(&model, &state, &loads, dt, NULL, &work, NULL), "step", state.t);
+        }
+    }
+    return 0;
+}
