@@ -4,25 +4,11 @@ target_compile_options(four_body PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(four_body PRIVATE msd_static m)
 
 # msd-sim: the command-line simulator (installed).
-add_executable(msd-sim msd_sim/msd_sim.c msd_sim/scenario.c msd_sim/sim_core.c)
+add_executable(msd-sim msd_sim/msd_sim.c msd_sim/scenario.c)
 target_include_directories(msd-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim)
 target_compile_options(msd-sim PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd-sim PRIVATE msd_static m)
 install(TARGETS msd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-
-# msd-mc: Monte Carlo campaigns of msd-sim runs, and msd-mc-merge (installed, with the GNU
-# parallel and Slurm scripts).
-add_executable(msd-mc msd_mc/msd_mc.c msd_mc/dispersion.c msd_sim/scenario.c msd_sim/sim_core.c)
-target_include_directories(msd-mc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim
-                                          ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc)
-target_compile_options(msd-mc PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
-target_link_libraries(msd-mc PRIVATE msd_static m)
-add_executable(msd-mc-merge msd_mc/msd_mc_merge.c)
-target_compile_options(msd-mc-merge PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
-target_link_libraries(msd-mc-merge PRIVATE m)
-install(TARGETS msd-mc msd-mc-merge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS msd_mc/run_parallel.sh msd_mc/campaign.sbatch
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/msd/msd_mc)
 
 # Examples that load URDF models from examples/models.
 foreach(ex free_floating_7dof grapple_13 realtime_loop leo_grapple)
