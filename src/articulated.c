@@ -103,8 +103,11 @@ static void momentum_to_parent(const msd_model *m, const msd_work *w, int k, con
 }
 
 /* Solve the 6 x 6 symmetric positive definite IA x = r (LDL^T, in place on a copy); a pivot
- * below PIVOT_REL_TOL of its diagonal entry means singular. */
-static msd_status solve6(const msd_articulated *I, const double r[6], double x[6])
+ * below PIVOT_REL_TOL of the system's scale (its mass for the translational pivots, its
+ * inertia bound for the rotational ones) means singular: comparing with the pivot's own
+ * diagonal would miss a base far lighter than what it carries. */
+static msd_status solve6(const msd_articulated *I, double mass, double inertia, const double r[6],
+                         double x[6])
 {
     double A[6][6], d[6], y[6];
     for (int i = 0; i < 3; ++i) {
@@ -120,7 +123,7 @@ static msd_status solve6(const msd_articulated *I, const double r[6], double x[6
         for (int k = 0; k < j; ++k) {
             dj = SUB(dj, MUL(A[j][k], MUL(A[j][k], d[k])));
         }
-        if (!(dj > PIVOT_REL_TOL * A[j][j])) {
+        if (!(dj > PIVOT_REL_TOL * (j < 3 ? mass : inertia))) {
             return MSD_ERR_SINGULAR; /* also catches NaN */
         }
         d[j] = dj;
@@ -190,7 +193,7 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_
         r[i] = SUB(p[i], w->z_art[0][i]);
         r[3 + i] = SUB(p[3 + i], w->z_art[0][3 + i]);
     }
-    msd_status st = solve6(&w->IA[0], r, V0);
+    msd_status st = solve6(&w->IA[0], m->mass_composite[0], m->inertia_scale[0], r, V0);
     if (st != MSD_OK) {
         return st;
     }

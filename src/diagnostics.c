@@ -146,8 +146,15 @@ msd_status msd_axial_inertias(const msd_model *model, const msd_state *state, ms
     msd_work *w = work != NULL ? work : &local;
     msd_stage_rotations(model, state->theta, w);
     msd_stage_composites(model, w);
+    double out[MSD_MAX_LINKS];
     for (int k = 1; k <= model->n; ++k) {
-        Ja[k - 1] = w->J[k].m[2][2];
+        out[k - 1] = w->J[k].m[2][2];
+        if (!isfinite(out[k - 1])) {
+            return MSD_ERR_NONFINITE;
+        }
+    }
+    for (int k = 0; k < model->n; ++k) {
+        Ja[k] = out[k];
     }
     return MSD_OK;
 }
@@ -168,6 +175,13 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
     msd_stage_composites(model, w);
     msd_stage_mass_matrix(model, w);
     const int dof = w->dof;
+    for (int i = 0; i < dof; ++i) {
+        for (int j = 0; j < dof; ++j) {
+            if (!isfinite(w->M[i][j])) {
+                return MSD_ERR_NONFINITE;
+            }
+        }
+    }
     for (int i = 0; i < dof; ++i) {
         for (int j = 0; j < dof; ++j) {
             m[i * dof + j] = w->M[i][j];

@@ -20,36 +20,52 @@ static int all_finite(const double *x, int count)
     return 1;
 }
 
-/* Eigenvalues of a symmetric 3x3 matrix, ascending (closed form, trigonometric). */
+/* Eigenvalues of a symmetric 3x3 matrix, ascending, by cyclic Jacobi rotations (accurate to
+ * the last digits even for nearly equal eigenvalues, where the trigonometric closed form loses
+ * half of them: a slender rod's tiny axial moment). At most 32 sweeps; 6 or so are typical. */
 static void sym3_eigenvalues(const double S[3][3], double ev[3])
 {
-    const double p1 = S[0][1] * S[0][1] + S[0][2] * S[0][2] + S[1][2] * S[1][2];
-    const double q = (S[0][0] + S[1][1] + S[2][2]) / 3.0;
-    if (p1 == 0.0) {
-        double a = S[0][0], b = S[1][1], c = S[2][2], t;
-        if (a > b) { t = a; a = b; b = t; }
-        if (b > c) { t = b; b = c; c = t; }
-        if (a > b) { t = a; a = b; b = t; }
-        ev[0] = a;
-        ev[1] = b;
-        ev[2] = c;
-        return;
+    double a[3][3];
+    memcpy(a, S, sizeof(a));
+    for (int i = 0; i < 3; ++i) { /* symmetric part */
+        for (int j = i + 1; j < 3; ++j) {
+            a[i][j] = a[j][i] = 0.5 * (S[i][j] + S[j][i]);
+        }
     }
-    const double d0 = S[0][0] - q, d1 = S[1][1] - q, d2 = S[2][2] - q;
-    const double p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1;
-    const double p = sqrt(p2 / 6.0);
-    /* B = (S - q I) / p; r = det(B) / 2 */
-    const double b00 = d0 / p, b11 = d1 / p, b22 = d2 / p;
-    const double b01 = S[0][1] / p, b02 = S[0][2] / p, b12 = S[1][2] / p;
-    const double det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02) +
-                       b02 * (b01 * b12 - b11 * b02);
-    double r = det / 2.0;
-    r = r < -1.0 ? -1.0 : (r > 1.0 ? 1.0 : r);
-    const double phi = acos(r) / 3.0;
-    const double two_pi_3 = 2.0943951023931954923;
-    ev[2] = q + 2.0 * p * cos(phi);
-    ev[0] = q + 2.0 * p * cos(phi + two_pi_3);
-    ev[1] = 3.0 * q - ev[0] - ev[2];
+    for (int sweep = 0; sweep < 32; ++sweep) {
+        const double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
+        if (off == 0.0) {
+            break;
+        }
+        for (int p = 0; p < 2; ++p) {
+            for (int q = p + 1; q < 3; ++q) {
+                if (a[p][q] == 0.0) {
+                    continue;
+                }
+                const double theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                const double t = (theta >= 0.0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
+                const double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
+                for (int k = 0; k < 3; ++k) { /* A <- A J */
+                    const double akp = a[k][p], akq = a[k][q];
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for (int k = 0; k < 3; ++k) { /* A <- J^T A */
+                    const double apk = a[p][k], aqk = a[q][k];
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+                a[p][q] = a[q][p] = 0.0;
+            }
+        }
+    }
+    double x = a[0][0], y = a[1][1], z = a[2][2], t;
+    if (x > y) { t = x; x = y; y = t; }
+    if (y > z) { t = y; y = z; z = t; }
+    if (x > y) { t = x; x = y; y = t; }
+    ev[0] = x;
+    ev[1] = y;
+    ev[2] = z;
 }
 
 /* |a| without overflow or underflow for any finite a (scaled by the largest component). */
@@ -132,6 +148,20 @@ static int classify_axis(const double a[3], double *sign)
 
 static msd_status build(msd_model *model, const msd_body *base, const msd_link *links, int n);
 
+/* Every precomputed constant is finite (finite inputs can still overflow in m r r^T, sums of
+ * masses or the inertia scales). */
+static int derived_finite(const msd_model *m)
+{
+    for (int k = 0; k <= m->n; ++k) {
+        if (!isfinite(m->mass_composite[k]) || !isfinite(m->inertia_scale[k]) ||
+            !all_finite(m->c_int[k], 3) || !all_finite(&m->j_int[k].m[0][0], 9) ||
+            !all_finite(m->b_int[k], 3) || !isfinite(m->theta_offset[k])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* A configuration-independent bound on the inertia of bodies k..N about any axis through O_k:
  * sum_i tr(I_i) + m_i reach_i^2, reach_i = |r_i| + |b_{k+1}| + ... + |b_i| (triangle
  * inequality). Pivots of the articulated path are compared with it. */
@@ -173,6 +203,9 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
     msd_model local;
     memset(&local, 0, sizeof(local));
     msd_status built = build(&local, base, links, n);
+    if (built == MSD_OK && !derived_finite(&local)) {
+        built = MSD_ERR_NONFINITE; /* finite inputs whose moments or scales overflow */
+    }
     if (built == MSD_OK) {
         *model = local;
     }

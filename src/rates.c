@@ -138,13 +138,18 @@ msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w
     return MSD_OK;
 }
 
-static int rates_finite(const msd_rates *r, int n)
+static int rates_finite(const msd_rates *r, int n, int wheels)
 {
     if (!v3_finite(r->v_base) || !v3_finite(r->w_base)) {
         return 0;
     }
     for (int k = 0; k < n; ++k) {
         if (!isfinite(r->thetadot[k])) {
+            return 0;
+        }
+    }
+    for (int i = 0; i < wheels; ++i) {
+        if (!isfinite(r->wheel_rate[i])) {
             return 0;
         }
     }
@@ -170,7 +175,7 @@ msd_status msd_rates_get(const msd_model *model, const msd_state *state, msd_wor
     if (st != MSD_OK) {
         return st;
     }
-    if (!rates_finite(&w->rates, model->n)) {
+    if (!rates_finite(&w->rates, model->n, model->n_wheels)) {
         return MSD_ERR_NONFINITE;
     }
     *rates = w->rates;
@@ -254,7 +259,7 @@ msd_status msd_state_set(const msd_model *model, const double r_inertial[3],
     if (st != MSD_OK) {
         return st;
     }
-    if (rates != NULL && !rates_finite(rates, model->n)) {
+    if (rates != NULL && !rates_finite(rates, model->n, model->n_wheels)) {
         return MSD_ERR_NONFINITE;
     }
     const double *q = s.q_base;
@@ -344,9 +349,14 @@ msd_status msd_base_position(const msd_model *model, const msd_state *state, msd
         rc[i] = w->C[0][i] / model->mass_composite[0];
     }
     m3_mul_v(Rrc, &R, rc);
+    double r0[3];
     for (int i = 0; i < 3; ++i) {
-        r0_inertial[i] = state->r_inertial[i] - Rrc[i];
+        r0[i] = state->r_inertial[i] - Rrc[i];
     }
+    if (!v3_finite(r0)) {
+        return MSD_ERR_NONFINITE;
+    }
+    v3_copy(r0_inertial, r0);
     return MSD_OK;
 }
 

@@ -89,6 +89,9 @@ msd_status msd_link_vector(const msd_model *model, int body, const double x_inte
     if (body < 0 || body > model->n) {
         return MSD_ERR_LINK_COUNT;
     }
+    if (!v3_finite(x_internal)) {
+        return MSD_ERR_NONFINITE;
+    }
     double y[3];
     m3_mul_v(y, &model->U[body], x_internal);
     v3_copy(x_link, y);

@@ -86,3 +86,10 @@ add_test(NAME results_are_identical_at_O0_and_optimised
   COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:bits_print_plain> -DB=$<TARGET_FILE:bits_print_O0>
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/O0
           -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+
+# The fuzzers' findings, fixed: each must now hold (tests/fuzz/repro_findings.c).
+add_executable(fuzz_findings_stay_fixed fuzz/repro_findings.c)
+target_include_directories(fuzz_findings_stay_fixed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(fuzz_findings_stay_fixed PRIVATE ${MSD_TEST_FLAGS})
+target_link_libraries(fuzz_findings_stay_fixed PRIVATE msd_static m)
+add_test(NAME fuzz_findings_stay_fixed COMMAND fuzz_findings_stay_fixed)

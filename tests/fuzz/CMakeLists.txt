@@ -1,0 +1,80 @@
+# libFuzzer targets (clang only): fuzz_numeric (bytes -> models, states, loads, options) and
+# fuzz_urdf (bytes -> a URDF document). Built only with MSD_FUZZ=ON and a clang C compiler.
+#
+# Two ways in:
+#  - from the top-level project:  option(MSD_FUZZ ...) + add_subdirectory(tests/fuzz);
+#  - standalone (what .ci/fuzz.sh does, whatever the top level contains):
+#      CC=clang cmake -S tests/fuzz -B build-fuzz -DMSD_FUZZ=ON && cmake --build build-fuzz
+# Either way the library's sources are compiled once more here, instrumented for coverage
+# (-fsanitize=fuzzer-no-link) and with ASan + UBSan; the normal libraries are not touched.
+cmake_minimum_required(VERSION 3.16)
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  project(msd_fuzz LANGUAGES C)
+  set(CMAKE_C_STANDARD 11)
+  set(CMAKE_C_STANDARD_REQUIRED ON)
+  set(CMAKE_C_EXTENSIONS OFF)
+  option(MSD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+  set(MSD_MAX_LINKS 16 CACHE STRING "Largest number of links of a model")
+  get_filename_component(MSD_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+  # the library's source list, read from the top-level set(MSD_SOURCES ...); all of src/*.c
+  # if it cannot be found
+  file(READ ${MSD_ROOT}/CMakeLists.txt MSD_TOP)
+  string(REGEX MATCH "set\\(MSD_SOURCES([^)]*)\\)" MSD_MATCH "${MSD_TOP}")
+  set(MSD_FUZZ_LIB_SOURCES "")
+  if(MSD_MATCH)
+    string(REGEX REPLACE "[ \t\r\n]+" ";" MSD_LIST "${CMAKE_MATCH_1}")
+    foreach(f ${MSD_LIST})
+      if(f MATCHES "\\.c$")
+        list(APPEND MSD_FUZZ_LIB_SOURCES ${MSD_ROOT}/${f})
+      endif()
+    endforeach()
+  endif()
+  if(NOT MSD_FUZZ_LIB_SOURCES)
+    file(GLOB MSD_FUZZ_LIB_SOURCES ${MSD_ROOT}/src/*.c)
+  endif()
+  set(MSD_FUZZ_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wshadow)
+else()
+  set(MSD_ROOT ${PROJECT_SOURCE_DIR})
+  list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE MSD_FUZZ_LIB_SOURCES)
+  set(MSD_FUZZ_WARNINGS ${MSD_WARNINGS})
+endif()
+
+if(NOT MSD_FUZZ)
+  return()
+endif()
+if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(WARNING "MSD_FUZZ needs clang (libFuzzer); the C compiler is ${CMAKE_C_COMPILER_ID}: "
+                  "no fuzz targets. Configure with CC=clang.")
+  return()
+endif()
+
+set(MSD_FUZZ_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+set(MSD_FUZZ_FLAGS -g -O1 -ffp-contract=off ${MSD_FUZZ_SANITIZE})
+
+# The library, instrumented.
+add_library(msd_fuzz_lib STATIC ${MSD_FUZZ_LIB_SOURCES})
+target_include_directories(msd_fuzz_lib PUBLIC ${MSD_ROOT}/include PRIVATE ${MSD_ROOT}/src)
+target_compile_definitions(msd_fuzz_lib PUBLIC MSD_MAX_LINKS=${MSD_MAX_LINKS})
+target_compile_options(msd_fuzz_lib PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAGS}
+                                            -fsanitize=fuzzer-no-link)
+target_link_libraries(msd_fuzz_lib PUBLIC m)
+
+foreach(name fuzz_numeric fuzz_urdf)
+  add_executable(${name} ${name}.c)
+  target_compile_options(${name} PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAGS}
+                                         -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer ${MSD_FUZZ_SANITIZE})
+  target_link_libraries(${name} PRIVATE msd_fuzz_lib)
+endforeach()
+
+# Seeds for corpus_numeric/ (a few structured inputs; fuzz_numeric reads any bytes).
+add_executable(fuzz_numeric_seeds gen_numeric_seeds.c)
+target_compile_options(fuzz_numeric_seeds PRIVATE ${MSD_FUZZ_WARNINGS})
+
+# The library bugs fuzz_numeric found, as checks that fail until fixed (not a ctest yet).
+add_executable(repro_findings repro_findings.c)
+target_include_directories(repro_findings PRIVATE ${MSD_ROOT}/tests ${MSD_ROOT}/src)
+target_compile_options(repro_findings PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAGS})
+target_link_options(repro_findings PRIVATE ${MSD_FUZZ_SANITIZE})
+target_link_libraries(repro_findings PRIVATE msd_fuzz_lib)
