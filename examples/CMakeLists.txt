@@ -4,11 +4,25 @@ target_compile_options(four_body PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(four_body PRIVATE msd_static m)
 
 # msd-sim: the command-line simulator (installed).
-add_executable(msd-sim msd_sim/msd_sim.c msd_sim/scenario.c)
+add_executable(msd-sim msd_sim/msd_sim.c msd_sim/scenario.c msd_sim/sim_core.c)
 target_include_directories(msd-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim)
 target_compile_options(msd-sim PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd-sim PRIVATE msd_static m)
 install(TARGETS msd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# msd-mc: Monte Carlo campaigns of msd-sim runs, and msd-mc-merge (installed, with the GNU
+# parallel and Slurm scripts).
+add_executable(msd-mc msd_mc/msd_mc.c msd_mc/dispersion.c msd_sim/scenario.c msd_sim/sim_core.c)
+target_include_directories(msd-mc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc)
+target_compile_options(msd-mc PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+target_link_libraries(msd-mc PRIVATE msd_static m)
+add_executable(msd-mc-merge msd_mc/msd_mc_merge.c)
+target_compile_options(msd-mc-merge PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+target_link_libraries(msd-mc-merge PRIVATE m)
+install(TARGETS msd-mc msd-mc-merge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS msd_mc/run_parallel.sh msd_mc/campaign.sbatch
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/msd/msd_mc)
 
 # Examples that load URDF models from examples/models.
 foreach(ex free_floating_7dof grapple_13 realtime_loop leo_grapple)
@@ -35,4 +49,11 @@ if(GNUPLOT)
     list(APPEND pngs ${plot_dir}/${ex}.png)
   endforeach()
   add_custom_target(plots DEPENDS ${pngs})
+  # The grapple Monte Carlo campaign (examples/campaign_grapple/run.sh: 1000 runs, about 3 CPU
+  # minutes, GNU parallel on every core): writes build/examples/campaign_grapple/, with
+  # campaign.csv, summary.txt and campaign_grapple.png. Not part of `all`.
+  add_custom_target(campaign_grapple
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/campaign_grapple/run.sh ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/campaign_grapple
+    DEPENDS msd-mc msd-mc-merge VERBATIM)
 endif()

@@ -87,6 +87,34 @@ add_test(NAME results_are_identical_at_O0_and_optimised
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/O0
           -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
 
+# msd-mc: the sampler's unit test links its sources; the end-to-end tests run the programs.
+if(TARGET test_msd_mc_dispersion)
+  target_sources(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_mc/dispersion.c
+                                                ${PROJECT_SOURCE_DIR}/examples/msd_sim/scenario.c)
+  target_include_directories(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_sim
+                                                            ${PROJECT_SOURCE_DIR}/examples/msd_mc)
+endif()
+if(TARGET test_msd_mc)
+  set_tests_properties(test_msd_mc PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+if(TARGET msd-mc AND TARGET msd-mc-merge AND TARGET msd-sim AND TARGET test_msd_mc)
+  target_compile_definitions(test_msd_mc PRIVATE MSD_MC_EXE="$<TARGET_FILE:msd-mc>"
+    MSD_MC_MERGE_EXE="$<TARGET_FILE:msd-mc-merge>" MSD_SIM_EXE="$<TARGET_FILE:msd-sim>"
+    MSD_MC_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/msd_mc_work")
+  add_dependencies(test_msd_mc msd-mc msd-mc-merge msd-sim)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/msd_mc_work)
+endif()
+if(TARGET msd-mc AND TARGET msd-mc-merge)
+  # GNU parallel for real (skipped when it is not installed) and the Slurm array mapping
+  add_test(NAME msd_mc_gnu_parallel_equals_serial
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc_parallel.sh $<TARGET_FILE:msd-mc>
+            $<TARGET_FILE:msd-mc-merge> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/msd_mc_parallel)
+  set_tests_properties(msd_mc_gnu_parallel_equals_serial PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME msd_mc_slurm_array_maps_tasks_to_shards
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc_slurm.sh $<TARGET_FILE:msd-mc>
+            $<TARGET_FILE:msd-mc-merge> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/msd_mc_slurm)
+endif()
+
 # The fuzzers' findings, fixed: each must now hold (tests/fuzz/repro_findings.c).
 add_executable(fuzz_findings_stay_fixed fuzz/repro_findings.c)
 target_include_directories(fuzz_findings_stay_fixed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include "msd_control.h"
 #include "msd_urdf.h"
 #include "scenario.h"
+#include "sim_core.h"
 
 #include <errno.h>
 #include <math.h>
@@ -41,29 +42,12 @@ static const char USAGE[] =
     "angular momentum about the inertial origin hx hy hz; rk45: the error norm of the step.\n";
 
 typedef struct sim {
-    msd_model model;
-    msd_state state;
-    msd_work work;
-    msd_control ctrl;
-    scenario sc;
-    int control;
+    sim_core core;
     msd_urdf_parser parser;
     char text[SCENARIO_MAX_BYTES + 1];
 } sim;
 
 static sim S; /* static storage: the program allocates nothing on the heap */
-
-/* The load callback: the scenario's forces and couples active at the stage time, then the
- * joint controller. */
-static int sim_loads(const msd_model *m, const msd_state *s, const msd_rates *r, msd_loads *ld,
-                     void *user)
-{
-    sim *x = user;
-    if (scenario_add_loads(&x->sc, m, s->t, ld) != MSD_OK) {
-        return 1;
-    }
-    return x->control ? msd_control_load_callback(m, s, r, ld, &x->ctrl) : 0;
-}
 
 static int bad_input(const char *what)
 {
@@ -81,106 +65,6 @@ static int parse_positive(const char *opt, const char *arg, double *out)
     }
     *out = v;
     return 1;
-}
-
-static int read_file(const char *path, char *buf, size_t cap, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
-        return 0;
-    }
-    const size_t got = fread(buf, 1, cap + 1, f);
-    const int err = ferror(f);
-    fclose(f);
-    if (err) {
-        fprintf(stderr, "%s: read error\n", path);
-        return 0;
-    }
-    if (got > cap) {
-        fprintf(stderr, "%s: larger than %zu bytes\n", path, cap);
-        return 0;
-    }
-    *len = got;
-    return 1;
-}
-
-static void write_header(FILE *out, int n, int rk45)
-{
-    fprintf(out, "t,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz");
-    for (int k = 1; k <= n; ++k) {
-        fprintf(out, ",theta_%d", k);
-    }
-    for (int k = 1; k <= n; ++k) {
-        fprintf(out, ",thetadot_%d", k);
-    }
-    for (int k = 1; k <= n; ++k) {
-        fprintf(out, ",u_%d", k);
-    }
-    fprintf(out, ",energy,px,py,pz,hx,hy,hz%s\n", rk45 ? ",rk45_err" : "");
-}
-
-static msd_status write_row(FILE *out, const msd_step_info *info, int rk45)
-{
-    sim *x = &S;
-    const int n = x->model.n;
-    msd_rates r;
-    double r0[3], T, p[3], h[3];
-    msd_status st = msd_rates_get(&x->model, &x->state, &x->work, &r);
-    if (st == MSD_OK) {
-        st = msd_base_position(&x->model, &x->state, &x->work, r0);
-    }
-    if (st == MSD_OK) {
-        st = msd_kinetic_energy(&x->model, &x->state, &x->work, &T);
-    }
-    if (st == MSD_OK) {
-        st = msd_momentum_inertial(&x->model, &x->state, p, h);
-    }
-    if (st != MSD_OK) {
-        return st;
-    }
-    const msd_state *s = &x->state;
-    fprintf(out, "%.9g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g", s->t, r0[0], r0[1], r0[2],
-            s->q_base[0], s->q_base[1], s->q_base[2], s->q_base[3]);
-    fprintf(out, ",%.15g,%.15g,%.15g,%.15g,%.15g,%.15g", r.v_base[0], r.v_base[1], r.v_base[2],
-            r.w_base[0], r.w_base[1], r.w_base[2]);
-    for (int k = 0; k < n; ++k) {
-        fprintf(out, ",%.15g", s->theta[k]);
-    }
-    for (int k = 0; k < n; ++k) {
-        fprintf(out, ",%.15g", r.thetadot[k]);
-    }
-    for (int k = 0; k < n; ++k) {
-        fprintf(out, ",%.9g", x->control && x->ctrl.has_last ? x->ctrl.u_last[k] : 0.0);
-    }
-    fprintf(out, ",%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g", T, p[0], p[1], p[2], h[0], h[1],
-            h[2]);
-    if (rk45) {
-        fprintf(out, ",%.6g", info != NULL ? info->err_norm : 0.0);
-    }
-    fputc('\n', out);
-    return MSD_OK;
-}
-
-/* Controller from the scenario: gains and limits (all joints, then per joint), points. */
-static msd_status setup_control(void)
-{
-    sim *x = &S;
-    msd_status st = msd_control_init(&x->ctrl, &x->model, &x->state);
-    for (int j = 0; j <= x->model.n && st == MSD_OK; ++j) {
-        if (x->sc.natural_set[j]) {
-            st = msd_control_set_natural(&x->ctrl, j == 0 ? MSD_CONTROL_ALL : j, x->sc.wn[j],
-                                         x->sc.zeta[j]);
-        }
-        if (st == MSD_OK && x->sc.limits_set[j]) {
-            st = msd_control_set_limits(&x->ctrl, j == 0 ? MSD_CONTROL_ALL : j, x->sc.u_max[j],
-                                        x->sc.rate_max[j], x->sc.accel_max[j]);
-        }
-    }
-    if (st == MSD_OK && x->sc.points > 0) {
-        st = msd_control_set_script(&x->ctrl, x->sc.point, x->sc.points);
-    }
-    return st;
 }
 
 int main(int argc, char **argv)
@@ -251,55 +135,34 @@ int main(int argc, char **argv)
         return bad_input("--tol needs --integrator rk45");
     }
     sim *x = &S;
+    sim_core *c = &x->core;
     msd_urdf_error uerr;
-    if (msd_urdf_load_file(&x->parser, model_path, &x->model, &uerr) != MSD_OK) {
+    if (msd_urdf_load_file(&x->parser, model_path, &c->model, &uerr) != MSD_OK) {
         fprintf(stderr, "%s\n", uerr.message);
         return 2;
     }
-    const int n = x->model.n;
-    scenario_defaults(&x->sc);
+    const int n = c->model.n;
+    scenario_defaults(&c->sc);
     if (scenario_path != NULL) {
         size_t len = 0;
-        if (!read_file(scenario_path, x->text, SCENARIO_MAX_BYTES, &len)) {
+        if (!sim_read_file(scenario_path, x->text, SCENARIO_MAX_BYTES, &len)) {
             return 2;
         }
         int line = 0;
         char msg[200];
-        if (scenario_parse(x->text, len, n, &x->sc, &line, msg, sizeof(msg)) != MSD_OK) {
+        if (scenario_parse(x->text, len, n, &c->sc, &line, msg, sizeof(msg)) != MSD_OK) {
             fprintf(stderr, "%s:%d: %s\n", scenario_path, line, msg);
             return 2;
         }
     }
-    msd_model_set_form(&x->model, (msd_form)x->sc.form);
-    msd_model_set_rates_method(&x->model, (msd_rates_method)x->sc.rates_method);
-    msd_rates v0;
-    memset(&v0, 0, sizeof(v0));
-    memcpy(v0.v_base, x->sc.velocity, sizeof(v0.v_base));
-    memcpy(v0.w_base, x->sc.angular_velocity, sizeof(v0.w_base));
-    memcpy(v0.thetadot, x->sc.thetadot, sizeof(v0.thetadot));
-    msd_status st = msd_state_set(&x->model, x->sc.position, x->sc.attitude, x->sc.theta, &v0,
-                                  0.0, &x->state);
+    const char *stage = NULL;
+    msd_status st = sim_core_setup(c, &stage);
     if (st != MSD_OK) {
-        fprintf(stderr, "%s: initial state: %s\n", scenario_path ? scenario_path : model_path,
+        fprintf(stderr, "%s: %s: %s\n", scenario_path ? scenario_path : model_path, stage,
                 msd_status_str(st));
         return 2;
     }
-    x->control = x->sc.control;
-    if (x->control && (st = setup_control()) != MSD_OK) {
-        fprintf(stderr, "%s: controller: %s\n", scenario_path, msd_status_str(st));
-        return 2;
-    }
-    msd_loads loads;
-    msd_loads_zero(&loads);
-    loads.callback = sim_loads;
-    loads.user = x;
-    msd_step_options opt = msd_step_options_default();
-    if (rk45) {
-        opt.method = MSD_RK45;
-        opt.adaptive = tol > 0.0;
-        opt.tol = tol;
-        opt.max_substeps = max_sub;
-    }
+    const msd_step_options opt = sim_core_options(rk45, tol, max_sub);
 
     char tmp[4096];
     FILE *out = stdout;
@@ -313,29 +176,29 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    const long steps = (long)ceil(t_end / dt - 1e-9);
+    const long steps = sim_core_steps(t_end, dt);
     const long per_row = every > 0.0 ? (long)fmax(1.0, floor(every / dt + 0.5)) : 1;
-    write_header(out, n, rk45);
-    int failed = write_row(out, NULL, rk45) != MSD_OK;
+    sim_core_write_header(out, n, rk45);
+    int failed = sim_core_write_row(c, out, NULL, rk45) != MSD_OK;
     const time_t start = time(NULL);
     time_t last_report = start;
     for (long i = 1; i <= steps && !failed; ++i) {
-        const double h = i == steps ? t_end - x->state.t : dt;
+        const double h = sim_core_step_length(i, steps, c->state.t, t_end, dt);
         msd_step_info info;
-        st = msd_step(&x->model, &x->state, &loads, h > 0.0 ? h : dt, &opt, &x->work, &info);
+        st = msd_step(&c->model, &c->state, &c->loads, h, &opt, &c->work, &info);
         if (st != MSD_OK) {
-            fprintf(stderr, "msd-sim: step at t = %g s failed: %s\n", x->state.t,
+            fprintf(stderr, "msd-sim: step at t = %g s failed: %s\n", c->state.t,
                     msd_status_str(st));
             failed = 1;
             break;
         }
         if (i % per_row == 0 || i == steps) {
-            failed = write_row(out, &info, rk45) != MSD_OK;
+            failed = sim_core_write_row(c, out, &info, rk45) != MSD_OK;
         }
         const time_t now = time(NULL);
         if (now - last_report >= 2) {
-            fprintf(stderr, "msd-sim: t = %.3f of %.3f s (%.0f %%)\n", x->state.t, t_end,
-                    100.0 * x->state.t / t_end);
+            fprintf(stderr, "msd-sim: t = %.3f of %.3f s (%.0f %%)\n", c->state.t, t_end,
+                    100.0 * c->state.t / t_end);
             last_report = now;
         }
     }
