@@ -20,7 +20,10 @@
  *  - Momentum states p = [P_0; H_0; Ha_1..N] = M(theta) V: total linear momentum and total
  *    angular momentum about O_0 (base frame), and for every joint k the angular momentum of
  *    bodies k..N about O_k projected on axis_k. Their time derivatives are derivatives of
- *    these components in the moving frames.
+ *    these components in the moving frames: dp/dt = M Vdot + (dM/dt) V, and the base force
+ *    F_0 and moment G_0 (about O_0) and the joint torques enter dp/dt with unit coefficients.
+ *    With reaction wheels, H_0 also holds the wheels' axial momenta sum h_i a_i, which are
+ *    not part of M V (M is the (6 + N) matrix of the chain; the wheels add their own states).
  *
  * THE LIBRARY: C11, libc and libm only; no heap, no global mutable state, no recursion.
  * All storage is in the structs below, sized by MSD_MAX_LINKS at compile time; users may put
