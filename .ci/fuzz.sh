@@ -20,7 +20,7 @@ bdir=${FUZZ_BUILD:-build-fuzz}
 time_per=${FUZZ_TIME:-60}
 timeout_per=${FUZZ_TIMEOUT:-10}
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_numeric fuzz_urdf)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_numeric fuzz_urdf fuzz_scenario)
 
 command -v clang >/dev/null || { echo ".ci/fuzz.sh: clang not found (apt-get install clang)" >&2; exit 1; }
 
@@ -36,6 +36,7 @@ for t in "${targets[@]}"; do
   case "$t" in
     fuzz_numeric) seeds=tests/fuzz/corpus_numeric; extra=(-max_len=4096) ;;
     fuzz_urdf) seeds=tests/fuzz/corpus_urdf; extra=(-max_len=16384 -dict=tests/fuzz/urdf.dict) ;;
+    fuzz_scenario) seeds=tests/fuzz/corpus_scenario; extra=(-max_len=4096) ;;
     *) echo ".ci/fuzz.sh: unknown target $t" >&2; exit 2 ;;
   esac
   work="$bdir/corpus/$t"

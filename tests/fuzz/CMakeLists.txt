@@ -1,5 +1,5 @@
-# libFuzzer targets (clang only): fuzz_numeric (bytes -> models, states, loads, options) and
-# fuzz_urdf (bytes -> a URDF document). Built only with MSD_FUZZ=ON and a clang C compiler.
+# libFuzzer targets (clang only): fuzz_numeric (bytes -> models, states, loads, options),
+# fuzz_urdf (bytes -> a URDF document) and fuzz_scenario (bytes -> an msd-sim scenario). Built only with MSD_FUZZ=ON and a clang C compiler.
 #
 # Two ways in:
 #  - from the top-level project:  option(MSD_FUZZ ...) + add_subdirectory(tests/fuzz);
@@ -67,6 +67,14 @@ foreach(name fuzz_numeric fuzz_urdf)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer ${MSD_FUZZ_SANITIZE})
   target_link_libraries(${name} PRIVATE msd_fuzz_lib)
 endforeach()
+
+# The msd-sim scenario parser.
+add_executable(fuzz_scenario fuzz_scenario.c ${MSD_ROOT}/examples/msd_sim/scenario.c)
+target_include_directories(fuzz_scenario PRIVATE ${MSD_ROOT}/examples/msd_sim)
+target_compile_options(fuzz_scenario PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAGS}
+                                             -fsanitize=fuzzer)
+target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer ${MSD_FUZZ_SANITIZE})
+target_link_libraries(fuzz_scenario PRIVATE msd_fuzz_lib)
 
 # Seeds for corpus_numeric/ (a few structured inputs; fuzz_numeric reads any bytes).
 add_executable(fuzz_numeric_seeds gen_numeric_seeds.c)
