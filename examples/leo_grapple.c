@@ -9,6 +9,7 @@
 #include "example_util.h"
 #include "msd_control.h"
 #include "msd_gravity.h"
+#include "msd_robotics.h"
 
 #include <string.h>
 
@@ -35,54 +36,6 @@ static int mission_loads(const msd_model *m, const msd_state *s, const msd_rates
         ld->u_wheel[i] += -tau; /* the base feels minus the wheel motor torque */
     }
     return msd_control_load_callback(m, s, r, ld, &x->ctrl);
-}
-
-/* the end effector point (0.1 m beyond link 7's origin along its z) velocity, inertial */
-static void tip_velocity(const msd_model *m, const msd_state *s, msd_work *w, double v[3],
-                         double w_in[3])
-{
-    msd_rates r;
-    example_check(msd_rates_get(m, s, w, &r), "rates", s->t);
-    double wk[3], vk[3], R[3][3], Rq[3][3];
-    msd_link_vector(m, N, w->w[N], wk);
-    msd_link_vector(m, N, w->v[N], vk);
-    /* in ORBIT form the work velocities are relative to the centre of mass: add its velocity */
-    const double tip[3] = {0.0, 0.0, 0.1};
-    const double vt[3] = {vk[0] + wk[1] * tip[2] - wk[2] * tip[1],
-                          vk[1] + wk[2] * tip[0] - wk[0] * tip[2],
-                          vk[2] + wk[0] * tip[1] - wk[1] * tip[0]};
-    /* rotation inertial <- link N */
-    double Rc[3][3];
-    {
-        const double *q = s->q_base;
-        const double qq[4] = {q[0], q[1], q[2], q[3]};
-        const double w0 = qq[0], x = qq[1], y = qq[2], z = qq[3];
-        const double Rb[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w0 * z), 2 * (x * z + w0 * y)},
-                                 {2 * (x * y + w0 * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w0 * x)},
-                                 {2 * (x * z - w0 * y), 2 * (y * z + w0 * x), 1 - 2 * (x * x + y * y)}};
-        memcpy(Rq, Rb, sizeof(Rq));
-    }
-    memcpy(Rc, Rq, sizeof(Rc));
-    for (int k = 1; k <= N; ++k) {
-        double A[3][3], Rn[3][3];
-        msd_joint_rotation(m, k, s->theta[k - 1], A);
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) {
-                Rn[i][j] = Rc[i][0] * A[0][j] + Rc[i][1] * A[1][j] + Rc[i][2] * A[2][j];
-            }
-        }
-        memcpy(Rc, Rn, sizeof(Rc));
-    }
-    memcpy(R, Rc, sizeof(R));
-    double vcm_b[3];
-    msd_center_of_mass(m, s, w, NULL, vcm_b);
-    for (int i = 0; i < 3; ++i) {
-        const double vcm_i = Rq[i][0] * vcm_b[0] + Rq[i][1] * vcm_b[1] + Rq[i][2] * vcm_b[2];
-        const double vrel = R[i][0] * vt[0] + R[i][1] * vt[1] + R[i][2] * vt[2];
-        /* w->v is relative to the centre of mass in the ORBIT form */
-        v[i] = vrel + vcm_i;
-        w_in[i] = R[i][0] * wk[0] + R[i][1] * wk[1] + R[i][2] * wk[2];
-    }
 }
 
 int main(void)
@@ -134,8 +87,10 @@ int main(void)
             target.inertia[0][0] = 20.0;
             target.inertia[1][1] = 25.0;
             target.inertia[2][2] = 15.0;
+            /* the end effector: 0.1 m beyond link 7's origin along its z */
+            const double tip[3] = {0.0, 0.0, 0.1};
             double vt[3], wt[3];
-            tip_velocity(&model, &state, &work, vt, wt);
+            example_check(msd_point_velocity(&model, &state, N, tip, vt, wt), "tip", state.t);
             const double tumble = 4.0 / 57.29577951308232;
             wt[0] += 0.6 * tumble;
             wt[2] += 0.8 * tumble;
@@ -145,25 +100,12 @@ int main(void)
         if (i % 200 == 0) {
             msd_rates r;
             example_check(msd_rates_get(&model, &state, &work, &r), "rates", state.t);
-            /* the target's rate relative to the base: link N's w minus the base's, same frame */
-            double wkl[3], wrel = 0.0;
-            msd_link_vector(&model, N, work.w[N], wkl);
-            {
-                double Rc[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-                for (int k = 1; k <= N; ++k) {
-                    double A[3][3], Rn[3][3];
-                    msd_joint_rotation(&model, k, state.theta[k - 1], A);
-                    for (int a = 0; a < 3; ++a) {
-                        for (int b = 0; b < 3; ++b) {
-                            Rn[a][b] = Rc[a][0] * A[0][b] + Rc[a][1] * A[1][b] + Rc[a][2] * A[2][b];
-                        }
-                    }
-                    memcpy(Rc, Rn, sizeof(Rc));
-                }
-                for (int a = 0; a < 3; ++a) {
-                    const double wb = Rc[a][0] * wkl[0] + Rc[a][1] * wkl[1] + Rc[a][2] * wkl[2];
-                    wrel += (wb - r.w_base[a]) * (wb - r.w_base[a]);
-                }
+            /* the target's rate relative to the base: link N's angular velocity minus the base's */
+            double wN[3], w0[3], wrel = 0.0;
+            example_check(msd_point_velocity(&model, &state, N, NULL, NULL, wN), "w", state.t);
+            example_check(msd_point_velocity(&model, &state, 0, NULL, NULL, w0), "w", state.t);
+            for (int a = 0; a < 3; ++a) {
+                wrel += (wN[a] - w0[a]) * (wN[a] - w0[a]);
             }
             printf("%.2f,%.6f", state.t, example_angle_deg(q0, state.q_base));
             for (int k = 0; k < 3; ++k) {
