@@ -261,9 +261,12 @@ struct msd_loads;
 struct msd_work;
 
 /* A user load callback, called at every derivative evaluation (every RK stage) with the
- * stage's state and the rates recovered from it. It ADDS loads into *loads, which holds a copy
- * of the constant loads given to the step. Return 0 for success; any other value aborts the
- * evaluation with MSD_ERR_CALLBACK. It must not modify the model or the state. */
+ * stage's state (its attitude quaternion normalised: the stages of a step leave it slightly off
+ * unit norm) and the rates recovered from it. It ADDS loads into *loads, which holds a copy of
+ * the constant loads given to the step (and, in loads->Ja, the evaluation's axial inertias when
+ * formed). Return 0 for success; any other value aborts the evaluation with MSD_ERR_CALLBACK.
+ * It must not modify the model or the state. In the ORBIT form the state's r_inertial is the
+ * centre of mass (msd_base_position gives O_0). */
 typedef int (*msd_load_fn)(const msd_model *model, const msd_state *state,
                            const msd_rates *rates, struct msd_loads *loads, void *user);
 
