@@ -43,7 +43,8 @@ set(MSD_SOURCES
   src/urdf.c
   src/control.c
   src/gravity.c
-  src/robotics.c)
+  src/robotics.c
+  src/linearize.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})

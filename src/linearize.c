@@ -1,0 +1,178 @@
+/* linearize.c - the state-space matrices A = df/dx and B = df/du of the momentum-state
+ * dynamics about a state and input, by fourth-order central differences of the derivative
+ * evaluation (Richardson extrapolation of two central differences). The evaluation used is the
+ * unchecked one of the integrator's stages: perturbed attitude quaternions are slightly off
+ * unit norm, which the public checks would refuse. */
+#include "msd_internal.h"
+#include "msd_robotics.h"
+
+#include <string.h>
+
+/* Pointers to the scalar entries of x within a state, in the documented order. */
+static int state_entries(const msd_model *m, msd_state *s, double **e)
+{
+    int k = 0;
+    for (int i = 0; i < 3; ++i) {
+        e[k++] = &s->P0[i];
+    }
+    for (int i = 0; i < 3; ++i) {
+        e[k++] = &s->H0[i];
+    }
+    for (int i = 0; i < m->n; ++i) {
+        e[k++] = &s->Ha[i];
+    }
+    for (int i = 0; i < 3; ++i) {
+        e[k++] = &s->r_inertial[i];
+    }
+    for (int i = 0; i < 4; ++i) {
+        e[k++] = &s->q_base[i];
+    }
+    for (int i = 0; i < m->n; ++i) {
+        e[k++] = &s->theta[i];
+    }
+    for (int i = 0; i < m->n_wheels; ++i) {
+        e[k++] = &s->hw[i];
+    }
+    return k;
+}
+
+static int input_entries(const msd_model *m, msd_loads *l, double **e)
+{
+    int k = 0;
+    for (int i = 0; i < m->n; ++i) {
+        e[k++] = &l->u[i];
+    }
+    for (int i = 0; i < 3; ++i) {
+        e[k++] = &l->force[0][i];
+    }
+    for (int i = 0; i < 3; ++i) {
+        e[k++] = &l->moment[0][i];
+    }
+    for (int i = 0; i < m->n_wheels; ++i) {
+        e[k++] = &l->u_wheel[i];
+    }
+    return k;
+}
+
+msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu)
+{
+    msd_status st = msd_check_model(model);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (nx == NULL || nu == NULL) {
+        return MSD_ERR_NULL;
+    }
+    *nx = 13 + 2 * model->n + model->n_wheels;
+    *nu = 6 + model->n + model->n_wheels;
+    return MSD_OK;
+}
+
+/* f(x) as a vector, from one evaluation. */
+static msd_status eval_vector(const msd_model *m, const msd_state *s, const msd_loads *l,
+                              msd_work *w, double *f)
+{
+    msd_state d;
+    memset(&d, 0, sizeof(d));
+    msd_status st = msd_eval(m, s, l, w, &d);
+    if (st != MSD_OK) {
+        return st;
+    }
+    double *e[MSD_LIN_MAX_X];
+    const int nx = state_entries(m, &d, e);
+    for (int i = 0; i < nx; ++i) {
+        f[i] = *e[i];
+    }
+    return MSD_OK;
+}
+
+/* Column j of the Jacobian of f with respect to the scalar *p (part of s or l), fourth order:
+ * D(h) = (f(+h) - f(-h)) / 2h, result (4 D(h/2) - D(h)) / 3. */
+static msd_status column(const msd_model *m, msd_state *s, msd_loads *l, double *p, double h,
+                         msd_work *w, int nx, double *col)
+{
+    double fp[MSD_LIN_MAX_X] = {0.0}, fm[MSD_LIN_MAX_X] = {0.0}, d1[MSD_LIN_MAX_X] = {0.0};
+    const double x0 = *p;
+    msd_status st = MSD_OK;
+    for (int pass = 0; pass < 2 && st == MSD_OK; ++pass) {
+        const double hh = pass == 0 ? h : 0.5 * h;
+        *p = x0 + hh;
+        st = eval_vector(m, s, l, w, fp);
+        if (st == MSD_OK) {
+            *p = x0 - hh;
+            st = eval_vector(m, s, l, w, fm);
+        }
+        for (int i = 0; i < nx && st == MSD_OK; ++i) {
+            const double d = (fp[i] - fm[i]) / (2.0 * hh);
+            if (pass == 0) {
+                d1[i] = d;
+            } else {
+                col[i] = (4.0 * d - d1[i]) / 3.0;
+            }
+        }
+    }
+    *p = x0;
+    return st;
+}
+
+msd_status msd_linearize(const msd_model *model, const msd_state *state, const msd_loads *loads,
+                         double *A, double *B, double *f)
+{
+    msd_status st = msd_check_model(model);
+    if (st == MSD_OK) {
+        st = msd_check_state(model, state);
+    }
+    if (st == MSD_OK && (A == NULL || B == NULL)) {
+        st = MSD_ERR_NULL;
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_state s = *state;
+    msd_loads l;
+    if (loads != NULL) {
+        l = *loads;
+    } else {
+        msd_loads_zero(&l);
+    }
+    msd_work w;
+    double *xe[MSD_LIN_MAX_X], *ue[MSD_LIN_MAX_U];
+    const int nx = state_entries(model, &s, xe);
+    const int nu = input_entries(model, &l, ue);
+    double f0[MSD_LIN_MAX_X] = {0.0}, col[MSD_LIN_MAX_X] = {0.0};
+    static const double REL_STEP = 1e-4;
+    st = eval_vector(model, &s, &l, &w, f0);
+    /* A and B are assembled in local order and written only when every column succeeded */
+    double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X] = {0.0}, Bl[MSD_LIN_MAX_X * MSD_LIN_MAX_U] = {0.0};
+    for (int j = 0; j < nx && st == MSD_OK; ++j) {
+        st = column(model, &s, &l, xe[j], REL_STEP * (1.0 + fabs(*xe[j])), &w, nx, col);
+        for (int i = 0; i < nx; ++i) {
+            Al[i * nx + j] = col[i];
+        }
+    }
+    for (int j = 0; j < nu && st == MSD_OK; ++j) {
+        st = column(model, &s, &l, ue[j], REL_STEP * (1.0 + fabs(*ue[j])), &w, nx, col);
+        for (int i = 0; i < nx; ++i) {
+            Bl[i * nu + j] = col[i];
+        }
+    }
+    for (int i = 0; i < nx * nx && st == MSD_OK; ++i) {
+        if (!isfinite(Al[i])) {
+            st = MSD_ERR_NONFINITE;
+        }
+    }
+    for (int i = 0; i < nx * nu && st == MSD_OK; ++i) {
+        if (!isfinite(Bl[i])) {
+            st = MSD_ERR_NONFINITE;
+        }
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    memcpy(A, Al, sizeof(double) * (size_t)(nx * nx));
+    memcpy(B, Bl, sizeof(double) * (size_t)(nx * nu));
+    if (f != NULL) {
+        memcpy(f, f0, sizeof(double) * (size_t)nx);
+    }
+    return MSD_OK;
+}

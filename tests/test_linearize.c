@@ -1,0 +1,204 @@
+/* test_linearize.c - A = df/dx and B = df/du of the momentum-state dynamics: B has the exact
+ * structure the loads enter with (unit coefficients), the kinematic block of A is the inverse
+ * mass matrix (dtheta_dot/dp = M^-1), and A predicts independent directional differences. */
+#include "msd_robotics.h"
+#include "test_util.h"
+
+#include <stdlib.h>
+
+static double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+
+/* Dense inverse by Gauss-Jordan (test side). */
+static void invert(int n, const double *M, double *Minv)
+{
+    double a[MSD_MAX_DOF][2 * MSD_MAX_DOF];
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < 2 * n; ++j) {
+            a[i][j] = j < n ? M[i * n + j] : (j - n == i ? 1.0 : 0.0);
+        }
+    }
+    for (int c = 0; c < n; ++c) {
+        int p = c;
+        for (int r = c + 1; r < n; ++r) {
+            if (fabs(a[r][c]) > fabs(a[p][c])) {
+                p = r;
+            }
+        }
+        for (int j = 0; j < 2 * n; ++j) {
+            const double t = a[c][j];
+            a[c][j] = a[p][j];
+            a[p][j] = t;
+        }
+        const double d = a[c][c];
+        for (int j = 0; j < 2 * n; ++j) {
+            a[c][j] /= d;
+        }
+        for (int r = 0; r < n; ++r) {
+            if (r != c) {
+                const double f = a[r][c];
+                for (int j = 0; j < 2 * n; ++j) {
+                    a[r][j] -= f * a[c][j];
+                }
+            }
+        }
+    }
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            Minv[i * n + j] = a[i][n + j];
+        }
+    }
+}
+
+static void linearisation_matches_structure_and_differences(void)
+{
+    tu_rng r = {314};
+    for (int trial = 0; trial < 6; ++trial) {
+        const int n = 1 + trial * 2;
+        msd_model m;
+        msd_state s;
+        CHECK(tu_random_system(&r, n, trial % 4, 0.4, &m, &s));
+        msd_loads ld;
+        msd_loads_zero(&ld);
+        for (int k = 0; k < n; ++k) {
+            ld.u[k] = tu_uniform(&r, -1.0, 1.0);
+        }
+        const double pt[3] = {0.2, 0.1, -0.3}, fo[3] = {1.0, -2.0, 0.5};
+        CHECK_STATUS(msd_loads_add_force(&ld, &m, n, pt, fo), MSD_OK);
+        int nx, nu;
+        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
+        double f[MSD_LIN_MAX_X];
+        CHECK_STATUS(msd_linearize(&m, &s, &ld, A, B, f), MSD_OK);
+        /* B: joint torques enter dHa with unit coefficients, F_0 dP_0 and G_0 dH_0 */
+        double bworst = 0.0;
+        for (int i = 0; i < nx; ++i) {
+            for (int j = 0; j < nu; ++j) {
+                double expect = 0.0;
+                if (j < n && i == 6 + j) {
+                    expect = 1.0;
+                } else if (j >= n && j < n + 3 && i == j - n) {
+                    expect = 1.0;
+                } else if (j >= n + 3 && j < n + 6 && i == 3 + (j - n - 3)) {
+                    expect = 1.0;
+                }
+                if (i < 6 + n) { /* the momentum rows; kinematic rows do not see the loads */
+                    bworst = fmax(bworst, fabs(B[i * nu + j] - expect));
+                } else {
+                    bworst = fmax(bworst, fabs(B[i * nu + j]));
+                }
+            }
+        }
+        CHECK_MSG(bworst < 1e-9, "B structure off by %.3g", bworst);
+        /* kinematic block: d(thetadot)/d(Ha) = (M^-1) joint block */
+        const int dof = 6 + n;
+        double M[MSD_MAX_DOF * MSD_MAX_DOF], Mi[MSD_MAX_DOF * MSD_MAX_DOF];
+        CHECK_STATUS(msd_mass_matrix(&m, &s, NULL, M), MSD_OK);
+        invert(dof, M, Mi);
+        double kworst = 0.0, kscale = 0.0;
+        const int theta_row = 13 + n;
+        for (int a = 0; a < n; ++a) {
+            for (int b = 0; b < n; ++b) {
+                const double got = A[(theta_row + a) * nx + (6 + b)], exp = Mi[(6 + a) * dof + 6 + b];
+                kworst = fmax(kworst, fabs(got - exp));
+                kscale = fmax(kscale, fabs(exp));
+            }
+        }
+        CHECK_MSG(kworst < 1e-8 * kscale, "kinematic block off by %.3g (scale %.3g)", kworst, kscale);
+        /* A delta against an independent central difference along a random direction */
+        double delta[MSD_LIN_MAX_X];
+        for (int i = 0; i < nx; ++i) {
+            delta[i] = tu_uniform(&r, -1.0, 1.0);
+        }
+        const double eps = 1e-8;
+        msd_state sp = s, sm = s;
+        int k = 0;
+        for (int i = 0; i < 3; ++i, ++k) {
+            sp.P0[i] += eps * delta[k];
+            sm.P0[i] -= eps * delta[k];
+        }
+        for (int i = 0; i < 3; ++i, ++k) {
+            sp.H0[i] += eps * delta[k];
+            sm.H0[i] -= eps * delta[k];
+        }
+        for (int i = 0; i < n; ++i, ++k) {
+            sp.Ha[i] += eps * delta[k];
+            sm.Ha[i] -= eps * delta[k];
+        }
+        for (int i = 0; i < 3; ++i, ++k) {
+            sp.r_inertial[i] += eps * delta[k];
+            sm.r_inertial[i] -= eps * delta[k];
+        }
+        for (int i = 0; i < 4; ++i, ++k) {
+            sp.q_base[i] += eps * delta[k];
+            sm.q_base[i] -= eps * delta[k];
+        }
+        for (int i = 0; i < n; ++i, ++k) {
+            sp.theta[i] += eps * delta[k];
+            sm.theta[i] -= eps * delta[k];
+        }
+        msd_state dp, dm;
+        msd_work w;
+        CHECK_STATUS(msd_derivatives(&m, &sp, &ld, &w, &dp), MSD_OK);
+        CHECK_STATUS(msd_derivatives(&m, &sm, &ld, &w, &dm), MSD_OK);
+        double diff[MSD_LIN_MAX_X];
+        k = 0;
+        for (int i = 0; i < 3; ++i) {
+            diff[k++] = (dp.P0[i] - dm.P0[i]) / (2 * eps);
+        }
+        for (int i = 0; i < 3; ++i) {
+            diff[k++] = (dp.H0[i] - dm.H0[i]) / (2 * eps);
+        }
+        for (int i = 0; i < n; ++i) {
+            diff[k++] = (dp.Ha[i] - dm.Ha[i]) / (2 * eps);
+        }
+        for (int i = 0; i < 3; ++i) {
+            diff[k++] = (dp.r_inertial[i] - dm.r_inertial[i]) / (2 * eps);
+        }
+        for (int i = 0; i < 4; ++i) {
+            diff[k++] = (dp.q_base[i] - dm.q_base[i]) / (2 * eps);
+        }
+        for (int i = 0; i < n; ++i) {
+            diff[k++] = (dp.theta[i] - dm.theta[i]) / (2 * eps);
+        }
+        double worst = 0.0, scale = 1e-300;
+        for (int i = 0; i < nx; ++i) {
+            double ad = 0.0;
+            for (int j = 0; j < nx; ++j) {
+                ad += A[i * nx + j] * delta[j];
+            }
+            worst = fmax(worst, fabs(ad - diff[i]));
+            scale = fmax(scale, fabs(diff[i]));
+        }
+        CHECK_MSG(worst < 1e-6 * scale, "n=%d: A delta vs difference %.3g (scale %.3g)", n, worst,
+                  scale);
+        if (trial == 5) {
+            printf("  n = %d: B structure %.1e, kinematic block %.1e relative, A delta %.1e relative\n",
+                   n, bworst, kworst / kscale, worst / scale);
+        }
+    }
+}
+
+static void bad_input_is_rejected(void)
+{
+    tu_rng r = {2};
+    msd_model m;
+    msd_state s;
+    CHECK(tu_random_system(&r, 2, TU_AXES_RANDOM, 0.1, &m, &s));
+    memset(A, 0xa5, sizeof(A));
+    const unsigned char before = ((unsigned char *)A)[0];
+    CHECK_STATUS(msd_linearize(&m, &s, NULL, NULL, B, NULL), MSD_ERR_NULL);
+    CHECK_STATUS(msd_linearize(NULL, &s, NULL, A, B, NULL), MSD_ERR_NULL);
+    msd_state bad = s;
+    bad.theta[0] = NAN;
+    CHECK_STATUS(msd_linearize(&m, &bad, NULL, A, B, NULL), MSD_ERR_NONFINITE);
+    CHECK(((unsigned char *)A)[0] == before);
+    int nx, nu;
+    CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
+    CHECK(nx == 13 + 4 && nu == 6 + 2);
+}
+
+int main(void)
+{
+    RUN(linearisation_matches_structure_and_differences);
+    RUN(bad_input_is_rejected);
+    return TU_RESULT();
+}
