@@ -71,13 +71,12 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
  *   PAPER: [P_0; H_0; Ha]
  *   ORBIT: [0; R^T L_I; Ha']: the momenta of the motion relative to the centre of mass,
  *          whose solution V' has the base-origin velocity relative to the centre of mass. */
-static void momentum_vector(const msd_model *m, const msd_state *s, double *p)
+static void momentum_vector(const msd_model *m, const msd_state *s, const msd_mat3 *R,
+                            double *p)
 {
     if (s->form == MSD_FORM_ORBIT) {
-        msd_mat3 R;
-        msd_quat_to_matrix_any(s->q_base, &R);
         v3_zero(&p[0]);
-        m3t_mul_v(&p[3], &R, s->H0);
+        m3t_mul_v(&p[3], R, s->H0);
     } else {
         v3_copy(&p[0], s->P0);
         v3_copy(&p[3], s->H0);
@@ -93,8 +92,13 @@ static void momentum_vector(const msd_model *m, const msd_state *s, double *p)
 
 msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w, int velocities)
 {
+    /* ORBIT form: the attitude matrix, once, for p' and for v_cm below */
+    msd_mat3 R = {{{0.0}}};
+    if (s->form == MSD_FORM_ORBIT) {
+        msd_quat_to_matrix_any(s->q_base, &R);
+    }
     double p[MSD_MAX_DOF];
-    momentum_vector(m, s, p);
+    momentum_vector(m, s, &R, p);
     w->dof = 6 + m->n;
     if (m->rates_method == MSD_RATES_ARTICULATED) {
         /* the outward pass of the factorisation yields the velocities on the way */
@@ -126,8 +130,6 @@ msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w
     }
     if (s->form == MSD_FORM_ORBIT) {
         /* v_0 = v_0' + v_cm, v_cm = R^T P_I / M (the velocities above stay relative) */
-        msd_mat3 R;
-        msd_quat_to_matrix_any(s->q_base, &R);
         m3t_mul_v(w->v_cm, &R, s->P0);
         const double inv_mass = DIV(1.0, m->mass_composite[0]);
         for (int i = 0; i < 3; ++i) {
