@@ -44,7 +44,8 @@ set(MSD_SOURCES
   src/control.c
   src/gravity.c
   src/robotics.c
-  src/linearize.c)
+  src/linearize.c
+  src/eigen.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})

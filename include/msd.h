@@ -85,6 +85,8 @@ typedef enum msd_status {
     MSD_ERR_TOPOLOGY,        /* not a serial chain: branching, cycle, dangling or missing parent */
     MSD_ERR_MISSING,         /* a required element or attribute is missing */
     MSD_ERR_CAPACITY,        /* input larger than a documented fixed capacity (file size, names) */
+    MSD_ERR_NOT_STEADY,      /* not a steady motion where one is required (second-order form:
+                                joint rates not zero) */
     MSD_STATUS_COUNT         /* number of codes (not a status) */
 } msd_status;
 

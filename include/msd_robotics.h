@@ -142,6 +142,64 @@ msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu);
 msd_status msd_linearize(const msd_model *model, const msd_state *state, const msd_loads *loads,
                          double *A, double *B, double *f);
 
+/* ---- second-order linear form about a steady motion (NEWEUL note, Eqs. 6 and 19) ---- */
+
+/* COORDINATES y (f = 3 + n entries): y = [phi (3); dtheta (n)]. The reference motion is the
+ * state's configuration turning rigidly at the state's base angular velocity Omega (base
+ * components, constant): R_ref(t) = R_0 exp(t Omega^), theta_ref = theta_0. The perturbed
+ * motion is R_0(t) = R_ref(t) exp(phi^) (phi: small rotation vector of the base from the
+ * reference, base components) and theta = theta_0 + dtheta, so to first order
+ *     w_0 = Omega + Omega x phi + phidot.
+ * The base translation is separated as in the note's Eqs. (13)-(19): the total linear
+ * momentum keeps its reference value (inertial), so the centre of mass moves as in the
+ * reference motion and y holds only rotation and internal motion. The linearised equations
+ *     M y'' + (D + G) y' + (K + N) y = h,   h = h0 + H u                              (4)
+ * hold with M (the reduced mass matrix of Eq. 16: the Schur complement of the translational
+ * block of msd's M), D and K symmetric (damping; stiffness incl. centrifugal), G and N
+ * skew-symmetric (gyroscopic; circulatory). u is msd_linearize's input (joint torques, base
+ * force F_0, base moment G_0; no wheels) as a change from the loads given; h0 = M y''(0) is
+ * the residual generalised force of the reference motion: zero (to round-off) when it is a
+ * steady motion (a relative equilibrium), so check it. Loads, springs, dampers and the load
+ * callback (e.g. a controller, whose gains then appear in D and K) enter at the state's time;
+ * loads that depend on attitude or joint angles (gravity gradient) give their stiffness. */
+#define MSD_SO_MAX (3 + MSD_MAX_LINKS)
+typedef struct msd_second_order {
+    int f;                                   /* number of coordinates, 3 + n */
+    int nu;                                  /* inputs, n + 6 (columns of H) */
+    double omega[3];                         /* Omega, base frame, rad/s */
+    double M[MSD_SO_MAX][MSD_SO_MAX];        /* reduced mass matrix, symmetric positive definite */
+    double D[MSD_SO_MAX][MSD_SO_MAX];        /* damping, symmetric */
+    double G[MSD_SO_MAX][MSD_SO_MAX];        /* gyroscopic, skew-symmetric */
+    double K[MSD_SO_MAX][MSD_SO_MAX];        /* stiffness, symmetric */
+    double N[MSD_SO_MAX][MSD_SO_MAX];        /* circulatory, skew-symmetric */
+    double H[MSD_SO_MAX][6 + MSD_MAX_LINKS]; /* input matrix of Eq. (4) */
+    double h0[MSD_SO_MAX];                   /* residual generalised force of the reference */
+} msd_second_order;
+
+/* The second-order form (4) about the state. The joint rates of the state must be zero (a
+ * steady motion has none): |thetadot_k| > 1e-9 (1 + |Omega|) gives MSD_ERR_NOT_STEADY. By
+ * fourth-order central differences of the generalised accelerations with steps 1e-4 rad and
+ * 1e-4 (1 + |Omega|) rad/s: about 1e-10 relative to the largest entry (tested against an
+ * independent Lagrangian linearisation to 1e-8). Models with wheels: MSD_ERR_UNSUPPORTED.
+ * out is written only on success. */
+msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
+                                 const msd_loads *loads, msd_second_order *out);
+
+/* Eigenvalues of the first-order system of Eq. (4), x = [y; y'], A = [0 I; -M^-1 (K + N),
+ * -M^-1 (D + G)]: 2 f values into re, im (each 2 * MSD_SO_MAX long), complex pairs adjacent
+ * with the positive imaginary part first, sorted by increasing modulus. A mode
+ * exp(s t) with s = sigma + i omega_d has damped frequency omega_d (rad/s) and damping ratio
+ * -sigma / |s|. MSD_ERR_SINGULAR if M is not positive definite, MSD_ERR_NONFINITE if the QR
+ * iteration does not converge. */
+msd_status msd_second_order_eigenvalues(const msd_second_order *so, double *re, double *im);
+
+/* Eigenvalues of a real n x n matrix A (row-major, row stride ld >= n; n 1..2 * MSD_SO_MAX):
+ * Hessenberg reduction and Francis double-shift QR, at most 60 iterations per eigenvalue;
+ * accurate to round-off relative to the norm of A (for well-conditioned eigenvalues). Ordered
+ * as msd_second_order_eigenvalues. A is not modified. */
+#define MSD_EIG_MAX (2 * MSD_SO_MAX)
+msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *im);
+
 #ifdef __cplusplus
 }
 #endif

@@ -23,6 +23,7 @@ const char *msd_status_str(msd_status s)
     case MSD_ERR_TOPOLOGY: return "MSD_ERR_TOPOLOGY: not a serial chain";
     case MSD_ERR_MISSING: return "MSD_ERR_MISSING: a required element or attribute is missing";
     case MSD_ERR_CAPACITY: return "MSD_ERR_CAPACITY: input exceeds a fixed capacity";
+    case MSD_ERR_NOT_STEADY: return "MSD_ERR_NOT_STEADY: not a steady motion (joint rates)";
     case MSD_STATUS_COUNT: break;
     }
     return "unknown msd_status";

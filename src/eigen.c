@@ -1,0 +1,371 @@
+/* eigen.c - eigenvalues of a real matrix (balancing, Householder reduction to Hessenberg form,
+ * Francis double-shift QR with deflation) and of the second-order form of msd_robotics.h.
+ * Fixed capacity MSD_EIG_MAX, no heap, every loop bounded. */
+#include "msd_internal.h"
+#include "msd_robotics.h"
+
+#include <float.h>
+#include <string.h>
+
+typedef double eig_mat[MSD_EIG_MAX][MSD_EIG_MAX];
+
+/* Diagonal similarity by powers of two so rows and columns have comparable norms (Parlett and
+ * Reinsch): exact in floating point, and it keeps the QR's round-off relative to small entries. */
+static void balance(eig_mat A, int n)
+{
+    for (int sweep = 0; sweep < 64; ++sweep) {
+        int changed = 0;
+        for (int i = 0; i < n; ++i) {
+            double c = 0.0, r = 0.0;
+            for (int j = 0; j < n; ++j) {
+                if (j != i) {
+                    c += fabs(A[j][i]);
+                    r += fabs(A[i][j]);
+                }
+            }
+            if (c == 0.0 || r == 0.0) {
+                continue;
+            }
+            const double s = c + r;
+            double f = 1.0, g = r / 2.0;
+            for (int it = 0; it < 1100 && c < g; ++it) {
+                f *= 2.0;
+                c *= 4.0;
+            }
+            g = r * 2.0;
+            for (int it = 0; it < 1100 && c > g; ++it) {
+                f /= 2.0;
+                c /= 4.0;
+            }
+            if ((c + r) / f < 0.95 * s) {
+                changed = 1;
+                for (int j = 0; j < n; ++j) {
+                    A[i][j] /= f;
+                    A[j][i] *= f;
+                }
+            }
+        }
+        if (!changed) {
+            break;
+        }
+    }
+}
+
+/* A <- Q^T A Q upper Hessenberg, Q a product of Householder reflectors. */
+static void hessenberg(eig_mat A, int n)
+{
+    for (int k = 0; k + 2 < n; ++k) {
+        double v[MSD_EIG_MAX], norm = 0.0;
+        for (int i = k + 1; i < n; ++i) {
+            v[i] = A[i][k];
+            norm += v[i] * v[i];
+        }
+        norm = sqrt(norm);
+        if (norm == 0.0) {
+            continue;
+        }
+        const double alpha = v[k + 1] > 0.0 ? -norm : norm;
+        v[k + 1] -= alpha;
+        double vv = 0.0;
+        for (int i = k + 1; i < n; ++i) {
+            vv += v[i] * v[i];
+        }
+        const double beta = 2.0 / vv;
+        /* from the left: rows k+1.., then from the right: columns k+1.. */
+        for (int j = k; j < n; ++j) {
+            double s = 0.0;
+            for (int i = k + 1; i < n; ++i) {
+                s += v[i] * A[i][j];
+            }
+            s *= beta;
+            for (int i = k + 1; i < n; ++i) {
+                A[i][j] -= s * v[i];
+            }
+        }
+        for (int i = 0; i < n; ++i) {
+            double s = 0.0;
+            for (int j = k + 1; j < n; ++j) {
+                s += A[i][j] * v[j];
+            }
+            s *= beta;
+            for (int j = k + 1; j < n; ++j) {
+                A[i][j] -= s * v[j];
+            }
+        }
+        A[k + 1][k] = alpha;
+        for (int i = k + 2; i < n; ++i) {
+            A[i][k] = 0.0;
+        }
+    }
+}
+
+/* Householder reflector P = I - beta v v^T with P x = (alpha, 0, ...) for x of length m (2, 3);
+ * returns 0 when x = 0 (nothing to do). */
+static int reflector(const double *x, int m, double *v, double *beta)
+{
+    double norm = 0.0;
+    for (int i = 0; i < m; ++i) {
+        norm += x[i] * x[i];
+    }
+    norm = sqrt(norm);
+    if (norm == 0.0) {
+        return 0;
+    }
+    const double alpha = x[0] > 0.0 ? -norm : norm;
+    double vv = 0.0;
+    for (int i = 0; i < m; ++i) {
+        v[i] = x[i];
+    }
+    v[0] -= alpha;
+    for (int i = 0; i < m; ++i) {
+        vv += v[i] * v[i];
+    }
+    *beta = 2.0 / vv;
+    return 1;
+}
+
+/* H <- P H P on the active block lo..hi, P acting on rows/columns k..k+m-1. */
+static void apply_reflector(eig_mat H, int lo, int hi, int k, int m, const double *v, double beta)
+{
+    const int c0 = k > lo ? k - 1 : lo;
+    for (int j = c0; j <= hi; ++j) {
+        double s = 0.0;
+        for (int i = 0; i < m; ++i) {
+            s += v[i] * H[k + i][j];
+        }
+        s *= beta;
+        for (int i = 0; i < m; ++i) {
+            H[k + i][j] -= s * v[i];
+        }
+    }
+    const int r1 = k + m < hi ? k + m : hi;
+    for (int i = lo; i <= r1; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < m; ++j) {
+            s += H[i][k + j] * v[j];
+        }
+        s *= beta;
+        for (int j = 0; j < m; ++j) {
+            H[i][k + j] -= s * v[j];
+        }
+    }
+}
+
+/* One Francis double-shift step on the unreduced block lo..hi (hi - lo >= 2), shifts the
+ * eigenvalues of the trailing 2 x 2 (sum s, product t): the bulge of (H - s1)(H - s2) e_1 is
+ * chased down the subdiagonal by 3-element reflectors and a last 2-element one. */
+static void francis_step(eig_mat H, int lo, int hi, double s, double t)
+{
+    double x[3];
+    x[0] = H[lo][lo] * H[lo][lo] + H[lo][lo + 1] * H[lo + 1][lo] - s * H[lo][lo] + t;
+    x[1] = H[lo + 1][lo] * (H[lo][lo] + H[lo + 1][lo + 1] - s);
+    x[2] = H[lo + 1][lo] * H[lo + 2][lo + 1];
+    for (int k = lo; k + 2 <= hi; ++k) {
+        double v[3], beta;
+        if (reflector(x, 3, v, &beta)) {
+            apply_reflector(H, lo, hi, k, 3, v, beta);
+        }
+        x[0] = H[k + 1][k];
+        x[1] = H[k + 2][k];
+        x[2] = k + 3 <= hi ? H[k + 3][k] : 0.0;
+    }
+    double v[2], beta;
+    if (reflector(x, 2, v, &beta)) {
+        apply_reflector(H, lo, hi, hi - 1, 2, v, beta);
+    }
+    /* the reflectors leave round-off below the subdiagonal: it is zero by construction */
+    for (int i = lo + 2; i <= hi; ++i) {
+        for (int j = lo; j < i - 1; ++j) {
+            H[i][j] = 0.0;
+        }
+    }
+}
+
+/* Eigenvalues of the 2 x 2 [a b; c d]. */
+static void eig2(double a, double b, double c, double d, double *re, double *im)
+{
+    const double p = 0.5 * (a - d), disc = p * p + b * c;
+    const double mean = 0.5 * (a + d);
+    if (disc >= 0.0) {
+        const double r = sqrt(disc);
+        const double l1 = mean + (p >= 0.0 ? r : -r);
+        const double det = a * d - b * c;
+        re[0] = l1;
+        re[1] = l1 != 0.0 ? det / l1 : mean - (p >= 0.0 ? r : -r);
+        im[0] = im[1] = 0.0;
+    } else {
+        const double r = sqrt(-disc);
+        re[0] = re[1] = mean;
+        im[0] = r;
+        im[1] = -r;
+    }
+}
+
+/* Eigenvalues of the Hessenberg H (n x n) into re, im; 0 on success, -1 if an eigenvalue
+ * needs more than 60 iterations. */
+static int hessenberg_qr(eig_mat H, int n, double *re, double *im)
+{
+    double norm = 0.0;
+    for (int i = 0; i < n; ++i) {
+        for (int j = i > 0 ? i - 1 : 0; j < n; ++j) {
+            norm += fabs(H[i][j]);
+        }
+    }
+    int hi = n - 1, its = 0;
+    for (int guard = 0; guard < 60 * n + n && hi >= 0; ++guard) {
+        /* deflate: the lowest negligible subdiagonal entry in the active block */
+        int lo = hi;
+        while (lo > 0) {
+            double s = fabs(H[lo - 1][lo - 1]) + fabs(H[lo][lo]);
+            if (s == 0.0) {
+                s = norm;
+            }
+            if (fabs(H[lo][lo - 1]) <= DBL_EPSILON * s) {
+                H[lo][lo - 1] = 0.0;
+                break;
+            }
+            --lo;
+        }
+        if (lo == hi) {
+            re[hi] = H[hi][hi];
+            im[hi] = 0.0;
+            --hi;
+            its = 0;
+        } else if (lo == hi - 1) {
+            eig2(H[hi - 1][hi - 1], H[hi - 1][hi], H[hi][hi - 1], H[hi][hi], &re[hi - 1],
+                 &im[hi - 1]);
+            hi -= 2;
+            its = 0;
+        } else {
+            if (its >= 60) {
+                return -1;
+            }
+            double s = H[hi - 1][hi - 1] + H[hi][hi];
+            double t = H[hi - 1][hi - 1] * H[hi][hi] - H[hi - 1][hi] * H[hi][hi - 1];
+            if (its == 10 || its == 20) {
+                /* exceptional shift: breaks the cycles the standard shifts can fall into */
+                const double w = fabs(H[hi][hi - 1]) + fabs(H[hi - 1][hi - 2]), h = H[hi][hi];
+                s = 2.0 * h + 1.5 * w;
+                t = h * h + 1.5 * w * h + w * w;
+            }
+            francis_step(H, lo, hi, s, t);
+            ++its;
+        }
+    }
+    return hi < 0 ? 0 : -1;
+}
+
+/* Order: increasing modulus, a complex pair with the positive imaginary part first. */
+static void sort_eigenvalues(double *re, double *im, int n)
+{
+    for (int i = 1; i < n; ++i) {
+        const double r = re[i], m = im[i], a = hypot(r, m);
+        int j = i - 1;
+        while (j >= 0) {
+            const double aj = hypot(re[j], im[j]);
+            if (aj < a || (aj == a && im[j] >= m)) {
+                break;
+            }
+            re[j + 1] = re[j];
+            im[j + 1] = im[j];
+            --j;
+        }
+        re[j + 1] = r;
+        im[j + 1] = m;
+    }
+}
+
+msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *im)
+{
+    if (A == NULL || re == NULL || im == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (n < 1 || n > MSD_EIG_MAX || ld < n) {
+        return MSD_ERR_LINK_COUNT;
+    }
+    eig_mat H;
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            H[i][j] = A[(size_t)i * (size_t)ld + (size_t)j];
+            if (!isfinite(H[i][j])) {
+                return MSD_ERR_NONFINITE;
+            }
+        }
+    }
+    balance(H, n);
+    hessenberg(H, n);
+    double r[MSD_EIG_MAX], m[MSD_EIG_MAX];
+    if (hessenberg_qr(H, n, r, m) != 0) {
+        return MSD_ERR_NONFINITE;
+    }
+    for (int i = 0; i < n; ++i) {
+        if (!isfinite(r[i]) || !isfinite(m[i])) {
+            return MSD_ERR_NONFINITE;
+        }
+    }
+    sort_eigenvalues(r, m, n);
+    memcpy(re, r, sizeof(double) * (size_t)n);
+    memcpy(im, m, sizeof(double) * (size_t)n);
+    return MSD_OK;
+}
+
+/* A = [0 1; -M^-1 (K + N), -M^-1 (D + G)] of x = [y; y'], by a Cholesky factor of M. */
+msd_status msd_second_order_eigenvalues(const msd_second_order *so, double *re, double *im)
+{
+    if (so == NULL || re == NULL || im == NULL) {
+        return MSD_ERR_NULL;
+    }
+    const int f = so->f;
+    if (f < 1 || f > MSD_SO_MAX) {
+        return MSD_ERR_LINK_COUNT;
+    }
+    double L[MSD_SO_MAX][MSD_SO_MAX];
+    memset(L, 0, sizeof(L));
+    for (int j = 0; j < f; ++j) {
+        double d = so->M[j][j];
+        for (int k = 0; k < j; ++k) {
+            d -= L[j][k] * L[j][k];
+        }
+        if (!(d > 0.0)) {
+            return MSD_ERR_SINGULAR;
+        }
+        L[j][j] = sqrt(d);
+        for (int i = j + 1; i < f; ++i) {
+            double s = so->M[i][j];
+            for (int k = 0; k < j; ++k) {
+                s -= L[i][k] * L[j][k];
+            }
+            L[i][j] = s / L[j][j];
+        }
+    }
+    double A[MSD_EIG_MAX * MSD_EIG_MAX];
+    const int n = 2 * f;
+    memset(A, 0, sizeof(double) * (size_t)(n * n));
+    for (int i = 0; i < f; ++i) {
+        A[i * n + f + i] = 1.0;
+    }
+    for (int col = 0; col < 2 * f; ++col) {
+        /* column col of -M^-1 [K + N, D + G] by forward and back substitution */
+        double x[MSD_SO_MAX];
+        for (int i = 0; i < f; ++i) {
+            x[i] = col < f ? -(so->K[i][col] + so->N[i][col])
+                           : -(so->D[i][col - f] + so->G[i][col - f]);
+        }
+        for (int i = 0; i < f; ++i) {
+            for (int k = 0; k < i; ++k) {
+                x[i] -= L[i][k] * x[k];
+            }
+            x[i] /= L[i][i];
+        }
+        for (int i = f - 1; i >= 0; --i) {
+            for (int k = i + 1; k < f; ++k) {
+                x[i] -= L[k][i] * x[k];
+            }
+            x[i] /= L[i][i];
+        }
+        for (int i = 0; i < f; ++i) {
+            A[(f + i) * n + col] = x[i];
+        }
+    }
+    return msd_eigenvalues(A, n, n, re, im);
+}

@@ -1,0 +1,593 @@
+/* test_second_order.c - the second-order form M y'' + (D + G) y' + (K + N) y = h about a steady
+ * motion and the eigenvalue solver: known spectra, the textbook linearisation of a rigid
+ * spinner (Euler's equations), independence of where O_0 is (translation separated, the note's
+ * Eq. 16), the NEWEUL note's nutation-damper listing (seed 002, Fig. 3), its eigenvalues
+ * against a fit (Prony) of the nonlinear simulation, and hostile input. The independent
+ * Lagrangian (NEWEUL-method) comparison on random chains is test_second_order_oracle.c. */
+#include "msd_robotics.h"
+#include "nutation_damper_model.h"
+#include "test_util.h"
+
+#include <complex.h>
+
+static msd_second_order so;
+
+static void v3_cross_test(double out[3], const double a[3], const double b[3])
+{
+    const double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
+                 z = a[0] * b[1] - a[1] * b[0];
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+static int failing_callback(const msd_model *model, const msd_state *state,
+                            const msd_rates *rates, msd_loads *loads, void *user)
+{
+    (void)model;
+    (void)state;
+    (void)rates;
+    (void)loads;
+    (void)user;
+    return 1;
+}
+
+/* ---- eigenvalues ---- */
+
+/* Index of the computed eigenvalue nearest to (r, i); its distance in *d. */
+static int nearest(const double *re, const double *im, int n, double r, double i, double *d)
+{
+    int best = 0;
+    *d = INFINITY;
+    for (int k = 0; k < n; ++k) {
+        const double e = hypot(re[k] - r, im[k] - i);
+        if (e < *d) {
+            *d = e;
+            best = k;
+        }
+    }
+    return best;
+}
+
+/* Dense inverse by Gauss-Jordan with partial pivoting (test side). */
+static void invert(int n, double a[MSD_EIG_MAX][2 * MSD_EIG_MAX])
+{
+    for (int c = 0; c < n; ++c) {
+        int p = c;
+        for (int r = c + 1; r < n; ++r) {
+            if (fabs(a[r][c]) > fabs(a[p][c])) {
+                p = r;
+            }
+        }
+        for (int j = 0; j < 2 * n; ++j) {
+            const double t = a[c][j];
+            a[c][j] = a[p][j];
+            a[p][j] = t;
+        }
+        const double d = a[c][c];
+        for (int j = 0; j < 2 * n; ++j) {
+            a[c][j] /= d;
+        }
+        for (int r = 0; r < n; ++r) {
+            if (r != c) {
+                const double f = a[r][c];
+                for (int j = 0; j < 2 * n; ++j) {
+                    a[r][j] -= f * a[c][j];
+                }
+            }
+        }
+    }
+}
+
+/* A = T B T^-1 with B block diagonal holding the given eigenvalues (complex ones as 2 x 2
+ * rotation-scaling blocks [a b; -b a]), T random with unit diagonal dominance. */
+static void similar_matrix(tu_rng *r, int n, const double *lre, const double *lim, double *A)
+{
+    double B[MSD_EIG_MAX][MSD_EIG_MAX] = {{0.0}};
+    for (int k = 0; k < n; ++k) {
+        if (lim[k] != 0.0 && k + 1 < n) {
+            B[k][k] = B[k + 1][k + 1] = lre[k];
+            B[k][k + 1] = lim[k];
+            B[k + 1][k] = -lim[k];
+            ++k;
+        } else {
+            B[k][k] = lre[k];
+        }
+    }
+    static double T[MSD_EIG_MAX][2 * MSD_EIG_MAX];
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            T[i][j] = (i == j ? 2.0 : 0.0) + tu_uniform(r, -0.5, 0.5);
+            T[i][n + j] = T[i][j];
+        }
+    }
+    /* T[:, 0..n) keeps T, T[:, n..2n) becomes T^-1 by the Gauss-Jordan sweep on a copy */
+    static double Ti[MSD_EIG_MAX][2 * MSD_EIG_MAX];
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < 2 * n; ++j) {
+            Ti[i][j] = j < n ? T[i][j] : (j - n == i ? 1.0 : 0.0);
+        }
+    }
+    invert(n, Ti);
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            double s = 0.0;
+            for (int a = 0; a < n; ++a) {
+                for (int b = 0; b < n; ++b) {
+                    s += T[i][a] * B[a][b] * Ti[b][n + j];
+                }
+            }
+            A[i * n + j] = s;
+        }
+    }
+}
+
+static void eigenvalues_of_matrices_with_known_spectra(void)
+{
+    tu_rng r = {2718};
+    double A[MSD_EIG_MAX * MSD_EIG_MAX], re[MSD_EIG_MAX], im[MSD_EIG_MAX];
+    double worst = 0.0;
+    for (int trial = 0; trial < 40; ++trial) {
+        const int n = 1 + trial % MSD_EIG_MAX;
+        double lre[MSD_EIG_MAX], lim[MSD_EIG_MAX];
+        for (int k = 0; k < n; ++k) {
+            lre[k] = tu_uniform(&r, -3.0, 3.0);
+            lim[k] = 0.0;
+            if (k + 1 < n && tu_uniform(&r, 0.0, 1.0) < 0.5) {
+                lim[k] = tu_uniform(&r, 0.1, 4.0);
+                lre[k + 1] = lre[k];
+                lim[k + 1] = -lim[k];
+                ++k;
+            }
+        }
+        similar_matrix(&r, n, lre, lim, A);
+        CHECK_STATUS(msd_eigenvalues(A, n, n, re, im), MSD_OK);
+        for (int k = 0; k < n; ++k) {
+            double d;
+            (void)nearest(re, im, n, lre[k], lim[k], &d);
+            worst = fmax(worst, d / 4.0);
+        }
+        for (int k = 1; k < n; ++k) {
+            CHECK(hypot(re[k - 1], im[k - 1]) <= hypot(re[k], im[k]) * (1.0 + 1e-15));
+        }
+        for (int k = 0; k + 1 < n; ++k) {
+            if (im[k] > 0.0) {
+                CHECK(im[k + 1] == -im[k] && re[k + 1] == re[k]);
+                ++k;
+            }
+        }
+    }
+    printf("  40 matrices n = 1..%d, T diag(blocks) T^-1: eigenvalue error %.2e (relative)\n",
+           MSD_EIG_MAX, worst);
+    CHECK(worst < 1e-11);
+
+    /* companion matrix of (x - 1)(x + 2)(x^2 + 2x + 5) = x^4 + 3x^3 + 5x^2 + x - 10 */
+    const double C[16] = {-3.0, -5.0, -1.0, 10.0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+    CHECK_STATUS(msd_eigenvalues(C, 4, 4, re, im), MSD_OK);
+    const double cre[4] = {1.0, -2.0, -1.0, -1.0}, cim[4] = {0.0, 0.0, 2.0, -2.0};
+    for (int k = 0; k < 4; ++k) {
+        double d;
+        (void)nearest(re, im, 4, cre[k], cim[k], &d);
+        CHECK(d < 1e-13);
+    }
+    /* power sums of random non-symmetric matrices: sum lambda^p = trace(A^p), p = 1..3 */
+    double worst_trace = 0.0;
+    for (int trial = 0; trial < 20; ++trial) {
+        const int n = 2 + trial;
+        static double P[MSD_EIG_MAX * MSD_EIG_MAX], Q[MSD_EIG_MAX * MSD_EIG_MAX];
+        for (int i = 0; i < n * n; ++i) {
+            A[i] = tu_uniform(&r, -1.0, 1.0) * (trial % 3 == 0 ? pow(10.0, (i % 7) - 3) : 1.0);
+            P[i] = A[i];
+        }
+        CHECK_STATUS(msd_eigenvalues(A, n, n, re, im), MSD_OK);
+        double norm = 0.0;
+        for (int i = 0; i < n * n; ++i) {
+            norm = fmax(norm, fabs(A[i]) * n);
+        }
+        for (int p = 1; p <= 3; ++p) {
+            double tr = 0.0;
+            for (int i = 0; i < n; ++i) {
+                tr += P[i * n + i];
+            }
+            double complex s = 0.0;
+            for (int k = 0; k < n; ++k) {
+                s += cpow(re[k] + I * im[k], p);
+            }
+            const double e = cabs(s - tr) / pow(norm, p);
+            worst_trace = fmax(worst_trace, e);
+            CHECK_MSG(e < 1e-12, "n %d p %d: |sum lambda^p - trace A^p| = %.3g", n, p, e);
+            for (int i = 0; i < n; ++i) {
+                for (int j = 0; j < n; ++j) {
+                    double t = 0.0;
+                    for (int k = 0; k < n; ++k) {
+                        t += P[i * n + k] * A[k * n + j];
+                    }
+                    Q[i * n + j] = t;
+                }
+            }
+            memcpy(P, Q, sizeof(double) * (size_t)(n * n));
+        }
+    }
+    printf("  20 random matrices n = 2..21 (some badly scaled): power sums %.2e\n", worst_trace);
+}
+
+static void eigenvalues_reject_bad_input(void)
+{
+    double A[4] = {1.0, 2.0, 3.0, 4.0}, re[2] = {7.0, 7.0}, im[2] = {7.0, 7.0};
+    CHECK_STATUS(msd_eigenvalues(NULL, 2, 2, re, im), MSD_ERR_NULL);
+    CHECK_STATUS(msd_eigenvalues(A, 2, 2, NULL, im), MSD_ERR_NULL);
+    CHECK_STATUS(msd_eigenvalues(A, 2, 2, re, NULL), MSD_ERR_NULL);
+    CHECK_STATUS(msd_eigenvalues(A, 0, 2, re, im), MSD_ERR_LINK_COUNT);
+    CHECK_STATUS(msd_eigenvalues(A, MSD_EIG_MAX + 1, MSD_EIG_MAX + 1, re, im), MSD_ERR_LINK_COUNT);
+    CHECK_STATUS(msd_eigenvalues(A, 2, 1, re, im), MSD_ERR_LINK_COUNT);
+    A[3] = NAN;
+    CHECK_STATUS(msd_eigenvalues(A, 2, 2, re, im), MSD_ERR_NONFINITE);
+    A[3] = INFINITY;
+    CHECK_STATUS(msd_eigenvalues(A, 2, 2, re, im), MSD_ERR_NONFINITE);
+    CHECK(re[0] == 7.0 && re[1] == 7.0 && im[0] == 7.0 && im[1] == 7.0);
+    CHECK_STATUS(msd_second_order_eigenvalues(NULL, re, im), MSD_ERR_NULL);
+    msd_second_order bad;
+    memset(&bad, 0, sizeof(bad));
+    CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_LINK_COUNT);
+    bad.f = 1;
+    CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_SINGULAR);
+    CHECK(re[0] == 7.0 && im[0] == 7.0);
+}
+
+/* ---- a rigid spinner: Euler's equations linearised about a steady spin ---- */
+
+static msd_status spinner(const double I3[3], const double com[3], double Om, int axis,
+                          msd_model *m, msd_state *s)
+{
+    msd_body b;
+    memset(&b, 0, sizeof(b));
+    b.mass = 50.0;
+    for (int i = 0; i < 3; ++i) {
+        b.inertia[i][i] = I3[i];
+        b.com[i] = com[i];
+    }
+    msd_status st = msd_model_build(m, &b, NULL, 0);
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_rates v;
+    memset(&v, 0, sizeof(v));
+    v.w_base[axis] = Om;
+    /* the centre of mass at rest: v_0 = -w x c */
+    v3_cross_test(v.v_base, com, v.w_base);
+    const double r0[3] = {1.0, -2.0, 3.0}, q0[4] = {0.5, 0.5, -0.5, 0.5};
+    return msd_state_set(m, r0, q0, NULL, &v, 0.0, s);
+}
+
+static void rigid_spinner_has_euler_linearisation(void)
+{
+    const double I3[3] = {80.0, 100.0, 150.0}, zero[3] = {0.0, 0.0, 0.0};
+    const double Om = 2.0;
+    msd_model m;
+    msd_state s;
+    CHECK_STATUS(spinner(I3, zero, Om, 2, &m, &s), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &so), MSD_OK);
+    CHECK(so.f == 3 && so.nu == 6);
+    /* Ix phi_x'' - Om (Ix + Iy - Iz) phi_y' + (Iz - Iy) Om^2 phi_x = 0 and the y twin */
+    const double Gxy = -Om * (I3[0] + I3[1] - I3[2]);
+    const double Kx = (I3[2] - I3[1]) * Om * Om, Ky = (I3[2] - I3[0]) * Om * Om;
+    const double Mx[3][3] = {{I3[0], 0, 0}, {0, I3[1], 0}, {0, 0, I3[2]}};
+    const double Gx[3][3] = {{0, Gxy, 0}, {-Gxy, 0, 0}, {0, 0, 0}};
+    const double Kk[3][3] = {{Kx, 0, 0}, {0, Ky, 0}, {0, 0, 0}};
+    double e = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            e = fmax(e, fabs(so.M[i][j] - Mx[i][j]) / 150.0);
+            e = fmax(e, fabs(so.G[i][j] - Gx[i][j]) / fabs(Gxy));
+            e = fmax(e, fabs(so.K[i][j] - Kk[i][j]) / Ky);
+            e = fmax(e, fabs(so.D[i][j]) / fabs(Gxy));
+            e = fmax(e, fabs(so.N[i][j]) / Ky);
+        }
+        e = fmax(e, fabs(so.h0[i]) / Ky);
+    }
+    printf("  major-axis spinner vs Euler's equations: %.2e relative\n", e);
+    CHECK(e < 1e-10);
+    double re[MSD_EIG_MAX], im[MSD_EIG_MAX], d;
+    CHECK_STATUS(msd_second_order_eigenvalues(&so, re, im), MSD_OK);
+    const double wn = Om * sqrt((I3[2] - I3[0]) * (I3[2] - I3[1]) / (I3[0] * I3[1]));
+    (void)nearest(re, im, 6, 0.0, wn, &d);
+    CHECK_MSG(d < 1e-9 * wn, "nutation eigenvalue off by %.3g", d);
+    (void)nearest(re, im, 6, 0.0, Om, &d);
+    CHECK_MSG(d < 1e-9 * Om, "spin-tilt eigenvalue off by %.3g", d);
+    CHECK(hypot(re[0], im[0]) < 1e-7 && hypot(re[1], im[1]) < 1e-7);
+
+    /* spin about the intermediate axis: divergence at Om sqrt((Iy - Iz)(Iz - Ix) / (Ix Iy)) */
+    const double Imid[3] = {80.0, 150.0, 100.0};
+    CHECK_STATUS(spinner(Imid, zero, Om, 2, &m, &s), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &so), MSD_OK);
+    CHECK_STATUS(msd_second_order_eigenvalues(&so, re, im), MSD_OK);
+    const double grow = Om * sqrt((Imid[1] - Imid[2]) * (Imid[2] - Imid[0]) / (Imid[0] * Imid[1]));
+    (void)nearest(re, im, 6, grow, 0.0, &d);
+    CHECK_MSG(d < 1e-9 * grow, "divergence rate off by %.3g", d);
+
+    /* the centre of mass away from O_0 changes nothing: translation is separated (Eq. 16) */
+    const double com[3] = {0.3, -0.2, 0.5};
+    msd_second_order at_cm = so;
+    CHECK_STATUS(spinner(I3, zero, Om, 2, &m, &s), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &at_cm), MSD_OK);
+    CHECK_STATUS(spinner(I3, com, Om, 2, &m, &s), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &so), MSD_OK);
+    e = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            e = fmax(e, fabs(so.M[i][j] - at_cm.M[i][j]) / 150.0);
+            e = fmax(e, fabs(so.G[i][j] - at_cm.G[i][j]) / fabs(Gxy));
+            e = fmax(e, fabs(so.K[i][j] - at_cm.K[i][j]) / Ky);
+        }
+    }
+    printf("  centre of mass 0.62 m from O_0: differs from at O_0 by %.2e relative\n", e);
+    CHECK(e < 1e-9);
+
+    /* off a principal axis the spin is no steady motion: h0 = -Om x I Om (Euler torque) */
+    msd_body b;
+    memset(&b, 0, sizeof(b));
+    b.mass = 50.0;
+    b.inertia[0][0] = 80.0;
+    b.inertia[1][1] = 100.0;
+    b.inertia[2][2] = 150.0;
+    CHECK_STATUS(msd_model_build(&m, &b, NULL, 0), MSD_OK);
+    msd_rates v;
+    memset(&v, 0, sizeof(v));
+    v.w_base[0] = 0.3;
+    v.w_base[2] = 2.0;
+    const double q0[4] = {1.0, 0.0, 0.0, 0.0};
+    CHECK_STATUS(msd_state_set(&m, zero, q0, NULL, &v, 0.0, &s), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &so), MSD_OK);
+    const double Iw[3] = {80.0 * 0.3, 0.0, 150.0 * 2.0};
+    double h0[3];
+    v3_cross_test(h0, v.w_base, Iw);
+    for (int i = 0; i < 3; ++i) {
+        CHECK_CLOSE(so.h0[i], -h0[i], 1e-9, 1.0);
+    }
+}
+
+/* ---- the NEWEUL note's spin-stabilised satellite with a nutation damper ---- */
+
+/* The note's Fig. 3 entries with the particles' mass M3 = 0, in msd's coordinates
+ * y = [PHI, TET, (spin angle), DEL]: row/column 1, 2, 4 of the note are 0, 1, 3 here. */
+static void note_listing(const nutation_satellite *p, double M[4][4], double D[4][4],
+                         double G[4][4], double K[4][4])
+{
+    memset(M, 0, sizeof(double) * 16);
+    memset(D, 0, sizeof(double) * 16);
+    memset(G, 0, sizeof(double) * 16);
+    memset(K, 0, sizeof(double) * 16);
+    const double OM = p->OM, IX1 = p->IX1, IY1 = p->IY1, IZ1 = p->IZ1, IX2 = p->IX2;
+    M[0][0] = IX1 + IX2;
+    M[0][3] = M[3][0] = IX2;
+    M[1][1] = IY1 + IX2;
+    M[3][3] = IX2;
+    D[3][3] = p->D1;
+    G[0][1] = -OM * IX1 - OM * IY1 + IZ1 * OM - 2.0 * OM * IX2;
+    G[1][0] = OM * IY1 + OM * IX1 - IZ1 * OM + 2.0 * OM * IX2;
+    G[1][3] = 2.0 * OM * IX2;
+    G[3][1] = -2.0 * OM * IX2;
+    K[0][0] = -OM * OM * IY1 + IZ1 * OM * OM - OM * OM * IX2;
+    K[0][3] = K[3][0] = -OM * OM * IX2;
+    K[1][1] = -OM * OM * IX1 + IZ1 * OM * OM - OM * OM * IX2;
+    K[3][3] = -OM * OM * IX2 + p->C1;
+    /* the spin angle (not a coordinate of the note: its spin is prescribed) */
+    M[2][2] = IZ1;
+}
+
+static void nutation_damper_matches_the_note_listing(void)
+{
+    const nutation_satellite *p = &nutation_default;
+    msd_model m;
+    msd_state s;
+    CHECK_STATUS(nutation_build(p, &m), MSD_OK);
+    CHECK_STATUS(nutation_state(p, &m, 0.0, &s), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &so), MSD_OK);
+    CHECK(so.f == 4);
+    double M[4][4], D[4][4], G[4][4], K[4][4];
+    note_listing(p, M, D, G, K);
+    double em = 0.0, ed = 0.0, eg = 0.0, ek = 0.0, en = 0.0, eh = 0.0;
+    for (int i = 0; i < 4; ++i) {
+        for (int j = 0; j < 4; ++j) {
+            em = fmax(em, fabs(so.M[i][j] - M[i][j]) / M[2][2]);
+            ed = fmax(ed, fabs(so.D[i][j] - D[i][j]) / p->D1);
+            eg = fmax(eg, fabs(so.G[i][j] - G[i][j]) / fabs(G[0][1]));
+            ek = fmax(ek, fabs(so.K[i][j] - K[i][j]) / K[1][1]);
+            en = fmax(en, fabs(so.N[i][j]) / K[1][1]);
+        }
+        eh = fmax(eh, fabs(so.h0[i]) / K[1][1]);
+    }
+    printf("  vs the note's Fig. 3 (M3 = 0): M %.1e D %.1e G %.1e K %.1e; N %.1e h0 %.1e\n", em,
+           ed, eg, ek, en, eh);
+    CHECK(em < 1e-8 && ed < 1e-8 && eg < 1e-8 && ek < 1e-8 && en < 1e-8 && eh < 1e-12);
+    /* inputs: the hinge torque drives DEL only (it is internal), the base moment phi */
+    for (int i = 0; i < 4; ++i) {
+        CHECK_CLOSE(so.H[i][0], i == 3 ? 1.0 : 0.0, 1e-9, 1.0);
+        for (int a = 0; a < 3; ++a) {
+            CHECK_CLOSE(so.H[i][1 + a], 0.0, 1e-9, 1.0);       /* force at O_0 = C1 */
+            CHECK_CLOSE(so.H[i][4 + a], i == a ? 1.0 : 0.0, 1e-9, 1.0);
+        }
+    }
+}
+
+/* Least squares by modified Gram-Schmidt: rows x cols (cols <= 8), test side. */
+static void least_squares(double (*A)[8], double *b, int rows, int cols, double *x)
+{
+    double R[8][8] = {{0.0}}, qb[8] = {0.0};
+    for (int j = 0; j < cols; ++j) {
+        for (int k = 0; k < j; ++k) {
+            double s = 0.0;
+            for (int i = 0; i < rows; ++i) {
+                s += A[i][k] * A[i][j];
+            }
+            R[k][j] = s;
+            for (int i = 0; i < rows; ++i) {
+                A[i][j] -= s * A[i][k];
+            }
+        }
+        double s = 0.0;
+        for (int i = 0; i < rows; ++i) {
+            s += A[i][j] * A[i][j];
+        }
+        R[j][j] = sqrt(s);
+        for (int i = 0; i < rows; ++i) {
+            A[i][j] /= R[j][j];
+        }
+        double t = 0.0;
+        for (int i = 0; i < rows; ++i) {
+            t += A[i][j] * b[i];
+        }
+        qb[j] = t;
+        for (int i = 0; i < rows; ++i) {
+            b[i] -= t * A[i][j];
+        }
+    }
+    for (int j = cols - 1; j >= 0; --j) {
+        double s = qb[j];
+        for (int k = j + 1; k < cols; ++k) {
+            s -= R[j][k] * x[k];
+        }
+        x[j] = s / R[j][j];
+    }
+}
+
+#define PRONY_SAMPLES 1200
+static double wx[PRONY_SAMPLES], prony_A[PRONY_SAMPLES][8], prony_b[PRONY_SAMPLES];
+
+/* Simulate from a transverse rate dwx (RK4, 10 ms), sample w_x every 50 ms for 60 s and fit
+ * four exponentials (Prony): w_x[i] = sum_j a_j w_x[i - j], j = 1..4, the roots z of
+ * z^4 - a_1 z^3 - ... - a_4 are exp(s 0.05). sfit[k] = (Re, Im) of the root nearest the
+ * linearisation's mode modes[k]. */
+static void prony_fit(const nutation_satellite *p, const msd_model *m, double dwx,
+                      const double *re, const double *im, const int *modes, double sfit[2][2])
+{
+    const double dt = 0.01, sample = 0.05;
+    msd_state s;
+    CHECK_STATUS(nutation_state(p, m, dwx, &s), MSD_OK);
+    msd_work w;
+    msd_rates v;
+    for (int i = 0; i < PRONY_SAMPLES; ++i) {
+        CHECK_STATUS(msd_rates_get(m, &s, &w, &v), MSD_OK);
+        wx[i] = v.w_base[0];
+        for (int j = 0; j < 5; ++j) {
+            CHECK_STATUS(msd_step(m, &s, NULL, dt, NULL, &w, NULL), MSD_OK);
+        }
+    }
+    const int order = 4, rows = PRONY_SAMPLES - order;
+    for (int i = 0; i < rows; ++i) {
+        for (int j = 0; j < order; ++j) {
+            prony_A[i][j] = wx[i + order - 1 - j];
+        }
+        prony_b[i] = wx[i + order];
+    }
+    double a[8];
+    least_squares(prony_A, prony_b, rows, order, a);
+    const double comp[16] = {a[0], a[1], a[2], a[3], 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+    double zr[4], zi[4];
+    CHECK_STATUS(msd_eigenvalues(comp, 4, 4, zr, zi), MSD_OK);
+    for (int k = 0; k < 2; ++k) {
+        const double complex zpred = cexp((re[modes[k]] + I * im[modes[k]]) * sample);
+        double d;
+        const int j = nearest(zr, zi, 4, creal(zpred), cimag(zpred), &d);
+        const double complex sf = clog(zr[j] + I * zi[j]) / sample;
+        sfit[k][0] = creal(sf);
+        sfit[k][1] = cimag(sf);
+    }
+}
+
+static void nutation_damper_eigenvalues_match_the_nonlinear_response(void)
+{
+    const nutation_satellite *p = &nutation_default;
+    msd_model m;
+    msd_state s;
+    CHECK_STATUS(nutation_build(p, &m), MSD_OK);
+    CHECK_STATUS(nutation_state(p, &m, 0.0, &s), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &so), MSD_OK);
+    double re[MSD_EIG_MAX], im[MSD_EIG_MAX];
+    CHECK_STATUS(msd_second_order_eigenvalues(&so, re, im), MSD_OK);
+    /* the two damped modes (nutation and pendulum), positive frequency */
+    int modes[2], nm = 0;
+    for (int k = 0; k < 8 && nm < 2; ++k) {
+        if (im[k] > 0.0 && re[k] < -1e-6) {
+            modes[nm++] = k;
+        }
+    }
+    CHECK(nm == 2);
+    if (nm != 2) {
+        return;
+    }
+    /* nonlinear response to a small transverse rate: w_x(t) in the base frame holds the
+     * two damped modes only (the spin-tilt mode is a pure spin about another axis); the fit
+     * differs from the linearisation by the nonlinearity, so by the amplitude squared */
+    const double amplitude[2] = {2e-4, 2e-5}, tol_f[2] = {1e-6, 1e-8}, tol_d[2] = {1e-5, 1e-7};
+    for (int run = 0; run < 2; ++run) {
+        double sfit[2][2];
+        prony_fit(p, &m, amplitude[run], re, im, modes, sfit);
+        for (int k = 0; k < 2; ++k) {
+            const double sr = re[modes[k]], si = im[modes[k]];
+            const double ef = fabs(sfit[k][1] - si) / si, ed = fabs(sfit[k][0] - sr) / fabs(sr);
+            printf("  dw_x %.0e rad/s, mode %d: linearisation %.10f %+.10f i, nonlinear fit "
+                   "%.10f %+.10f i (frequency %.1e, decay rate %.1e relative)\n",
+                   amplitude[run], k, sr, si, sfit[k][0], sfit[k][1], ef, ed);
+            CHECK(ef < tol_f[run] && ed < tol_d[run]);
+        }
+    }
+}
+
+/* ---- hostile input ---- */
+
+static void second_order_form_rejects_bad_input(void)
+{
+    const nutation_satellite *p = &nutation_default;
+    msd_model m;
+    msd_state s;
+    CHECK_STATUS(nutation_build(p, &m), MSD_OK);
+    CHECK_STATUS(nutation_state(p, &m, 0.0, &s), MSD_OK);
+    static msd_second_order out, untouched;
+    memset(&out, 0x5a, sizeof(out));
+    untouched = out;
+    CHECK_STATUS(msd_second_order_form(NULL, &s, NULL, &out), MSD_ERR_NULL);
+    CHECK_STATUS(msd_second_order_form(&m, NULL, NULL, &out), MSD_ERR_NULL);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, NULL), MSD_ERR_NULL);
+    msd_model bad = m;
+    bad.magic = 0;
+    CHECK_STATUS(msd_second_order_form(&bad, &s, NULL, &out), MSD_ERR_MODEL);
+    msd_state sb = s;
+    sb.H0[1] = NAN;
+    CHECK_STATUS(msd_second_order_form(&m, &sb, NULL, &out), MSD_ERR_NONFINITE);
+    /* a moving hinge is no steady motion */
+    msd_rates v;
+    memset(&v, 0, sizeof(v));
+    v.w_base[2] = p->OM;
+    v.thetadot[0] = 1e-6;
+    const double r0[3] = {0.0, 0.0, 0.0}, q0[4] = {1.0, 0.0, 0.0, 0.0};
+    CHECK_STATUS(msd_state_set(&m, r0, q0, NULL, &v, 0.0, &sb), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &sb, NULL, &out), MSD_ERR_NOT_STEADY);
+    /* wheels are not supported */
+    msd_model mw = m;
+    const double ax[3] = {0.0, 0.0, 1.0};
+    CHECK_STATUS(msd_model_add_wheel(&mw, ax, 0.1, 0.0), MSD_OK);
+    CHECK_STATUS(nutation_state(p, &mw, 0.0, &sb), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&mw, &sb, NULL, &out), MSD_ERR_UNSUPPORTED);
+    /* a failing load callback */
+    msd_loads l;
+    CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
+    l.callback = failing_callback;
+    CHECK_STATUS(msd_second_order_form(&m, &s, &l, &out), MSD_ERR_CALLBACK);
+    /* loads so large the accelerations overflow */
+    CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
+    l.u[0] = 1e308;
+    CHECK_STATUS(msd_second_order_form(&m, &s, &l, &out), MSD_ERR_NONFINITE);
+    CHECK(memcmp(&out, &untouched, sizeof(out)) == 0);
+}
+
+int main(void)
+{
+    RUN(eigenvalues_of_matrices_with_known_spectra);
+    RUN(eigenvalues_reject_bad_input);
+    RUN(rigid_spinner_has_euler_linearisation);
+    RUN(nutation_damper_matches_the_note_listing);
+    RUN(nutation_damper_eigenvalues_match_the_nonlinear_response);
+    RUN(second_order_form_rejects_bad_input);
+    return TU_RESULT();
+}
