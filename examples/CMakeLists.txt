@@ -3,6 +3,11 @@ add_executable(four_body four_body.c)
 target_compile_options(four_body PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(four_body PRIVATE msd_static m)
 
+# The NEWEUL note's nutation-damper satellite (msd_second_order_form and the simulation).
+add_executable(nutation_damper nutation_damper.c)
+target_compile_options(nutation_damper PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+target_link_libraries(nutation_damper PRIVATE msd_static m)
+
 # msd-sim: the command-line simulator (installed).
 add_executable(msd-sim msd_sim/msd_sim.c msd_sim/scenario.c msd_sim/sim_core.c)
 target_include_directories(msd-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim)
