@@ -30,7 +30,7 @@ install(PROGRAMS msd_mc/run_parallel.sh msd_mc/campaign.sbatch
         DESTINATION ${CMAKE_INSTALL_DATADIR}/msd/msd_mc)
 
 # Examples that load URDF models from examples/models.
-foreach(ex free_floating_7dof grapple_13 realtime_loop leo_grapple)
+foreach(ex free_floating_7dof grapple_13 realtime_loop leo_grapple resolved_rate)
   add_executable(${ex} ${ex}.c)
   target_compile_definitions(${ex} PRIVATE MSD_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
   target_compile_options(${ex} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
@@ -43,7 +43,7 @@ find_program(GNUPLOT gnuplot)
 if(GNUPLOT)
   set(plot_dir ${CMAKE_CURRENT_BINARY_DIR}/plots)
   set(pngs "")
-  foreach(ex four_body free_floating_7dof grapple_13 leo_grapple)
+  foreach(ex four_body free_floating_7dof grapple_13 leo_grapple resolved_rate)
     add_custom_command(OUTPUT ${plot_dir}/${ex}.png
       COMMAND ${CMAKE_COMMAND} -E make_directory ${plot_dir}
       COMMAND sh -c "$<TARGET_FILE:${ex}> > ${plot_dir}/${ex}.csv"
