@@ -43,7 +43,7 @@ find_program(GNUPLOT gnuplot)
 if(GNUPLOT)
   set(plot_dir ${CMAKE_CURRENT_BINARY_DIR}/plots)
   set(pngs "")
-  foreach(ex four_body free_floating_7dof grapple_13 leo_grapple resolved_rate)
+  foreach(ex four_body free_floating_7dof grapple_13 leo_grapple resolved_rate nutation_damper)
     add_custom_command(OUTPUT ${plot_dir}/${ex}.png
       COMMAND ${CMAKE_COMMAND} -E make_directory ${plot_dir}
       COMMAND sh -c "$<TARGET_FILE:${ex}> > ${plot_dir}/${ex}.csv"

@@ -37,9 +37,12 @@
  * w_0 x H_0 + v_0 x P_0] are the moving-frame (Kirchhoff) terms. S is skew-symmetric, so
  *     C + C^T = Mdot, i.e. Mdot - 2 C is skew-symmetric (passivity, Ploen et al.).
  *
- * LIMITS. Reaction wheels (msd_model_add_wheel) are not supported by the dynamics functions
- * (generalised Jacobian, inverse dynamics, Coriolis matrix: MSD_ERR_UNSUPPORTED); the pure
- * kinematics (pose, velocity, Jacobian) accept them. States of either form are accepted.
+ * REACTION WHEELS (msd_model_add_wheel) are accepted everywhere. Their axial momenta h_i
+ * (state.hw) are part of H_0 but not of M V: the generalised Jacobian holds them like stored
+ * momentum (exact for free wheels: no motor torque, no friction); in Eq. (3) S uses the state's
+ * H_0, so C V holds their gyroscopic term w_0 x h_w (h_w = sum h_i a_i), and the rate of their
+ * momenta, sum (u_wheel_i - friction_i Omega_i) a_i, adds to the base moment row: inverse
+ * dynamics accounts for it. States of either form are accepted.
  * All functions are re-entrant, use no heap and leave outputs untouched on error.
  */
 #ifndef MSD_ROBOTICS_H
@@ -88,7 +91,7 @@ typedef struct msd_free_floating {
     double base_drift[6];                    /* M_b^{-1} p_b: [v_0; w_0] at thetadot = 0 */
 } msd_free_floating;
 
-/* Generalised Jacobian, drift and momentum-conserving base motion at the state (no wheels). */
+/* Generalised Jacobian, drift and momentum-conserving base motion at the state. */
 msd_status msd_generalized_jacobian(const msd_model *model, const msd_state *state, int body,
                                     const double point[3], msd_free_floating *ff);
 
@@ -120,7 +123,7 @@ msd_status msd_mass_matrix_derivative(const msd_model *model, const msd_state *s
                                       double *dM);
 
 /* Coriolis matrix C of Eq. (3) and (optional, may be NULL) Mdot = sum_k dM/dtheta_k
- * thetadot_k at the state, row-major dof x dof (dof = 6 + n). No wheels. */
+ * thetadot_k at the state, row-major dof x dof (dof = 6 + n). */
 msd_status msd_coriolis_matrix(const msd_model *model, const msd_state *state, double *C,
                                double *Mdot);
 
@@ -157,9 +160,11 @@ msd_status msd_linearize(const msd_model *model, const msd_state *state, const m
  * hold with M (the reduced mass matrix of Eq. 16: the Schur complement of the translational
  * block of msd's M), D and K symmetric (damping; stiffness incl. centrifugal), G and N
  * skew-symmetric (gyroscopic; circulatory). u is msd_linearize's input (joint torques, base
- * force F_0, base moment G_0; no wheels) as a change from the loads given; h0 = M y''(0) is
+ * force F_0, base moment G_0; not wheel torques) as a change from the loads given; h0 = M y''(0) is
  * the residual generalised force of the reference motion: zero (to round-off) when it is a
- * steady motion (a relative equilibrium), so check it. Loads, springs, dampers and the load
+ * steady motion (a relative equilibrium), so check it. Wheels keep their axial momenta (a
+ * dual-spin body); a wheel whose momentum would change (friction, motor torque) gives
+ * MSD_ERR_UNSUPPORTED. The load callback sees PAPER-form states. Loads, springs, dampers and the load
  * callback (e.g. a controller, whose gains then appear in D and K) enter at the state's time;
  * loads that depend on attitude or joint angles (gravity gradient) give their stiffness. */
 #define MSD_SO_MAX (3 + MSD_MAX_LINKS)
@@ -180,8 +185,7 @@ typedef struct msd_second_order {
  * steady motion has none): |thetadot_k| > 1e-9 (1 + |Omega|) gives MSD_ERR_NOT_STEADY. By
  * fourth-order central differences of the generalised accelerations with steps 1e-4 rad and
  * 1e-4 (1 + |Omega|) rad/s: about 1e-10 relative to the largest entry (tested against an
- * independent Lagrangian linearisation to 1e-8). Models with wheels: MSD_ERR_UNSUPPORTED.
- * out is written only on success. */
+ * independent Lagrangian linearisation to 1e-8). out is written only on success. */
 msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
                                  const msd_loads *loads, msd_second_order *out);
 

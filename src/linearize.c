@@ -190,6 +190,7 @@ typedef struct so_reference {
     double omega[3];
     double P_inertial[3];
     double r_cm[3];
+    double hw[MSD_MAX_WHEELS];
 } so_reference;
 
 /* q0 exp(phi^) as a quaternion (scalar first). */
@@ -252,6 +253,10 @@ static msd_status so_accel(const so_reference *ref, const double *y, const doubl
     for (int k = 0; k < n; ++k) {
         rates.thetadot[k] = V[6 + k];
     }
+    /* the wheels keep their axial momenta: Omega_i = h_i / J_i - a_i . w_0 */
+    for (int i = 0; i < m->n_wheels; ++i) {
+        rates.wheel_rate[i] = ref->hw[i] / m->wheel_inertia[i] - v3_dot(m->wheel_axis[i], &V[3]);
+    }
     /* O_0 such that the centre of mass is the reference's: r_0 = r_cm - R C_0 / m */
     double r0[3];
     m3_mul_v(r0, &R, w.C[0]);
@@ -278,6 +283,11 @@ static msd_status so_accel(const so_reference *ref, const double *y, const doubl
     msd_state d;
     memset(&d, 0, sizeof(d));
     st = msd_eval(m, &s, &l, &we, &d);
+    for (int i = 0; i < m->n_wheels && st == MSD_OK; ++i) {
+        if (d.hw[i] != 0.0) {
+            st = MSD_ERR_UNSUPPORTED; /* wheel friction or torque: h_i is no constant */
+        }
+    }
     double Cm[MSD_MAX_DOF * MSD_MAX_DOF], Mdot[MSD_MAX_DOF * MSD_MAX_DOF];
     if (st == MSD_OK) {
         st = msd_coriolis_matrix(m, &s, Cm, Mdot);
@@ -384,6 +394,7 @@ static msd_status so_setup(const msd_model *model, const msd_state *state,
     ref->t = paper.t;
     memcpy(ref->q0, paper.q_base, sizeof(ref->q0));
     memcpy(ref->theta0, paper.theta, sizeof(double) * (size_t)model->n);
+    memcpy(ref->hw, paper.hw, sizeof(ref->hw));
     v3_copy(ref->omega, rates.w_base);
     msd_mat3 R;
     msd_quat_to_matrix_any(paper.q_base, &R);
@@ -404,9 +415,6 @@ msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
     }
     if (st == MSD_OK && out == NULL) {
         st = MSD_ERR_NULL;
-    }
-    if (st == MSD_OK && model->n_wheels > 0) {
-        st = MSD_ERR_UNSUPPORTED;
     }
     msd_loads l;
     if (loads != NULL) {

@@ -332,11 +332,6 @@ static void chol6_solve(const mat6 *F, double x[6])
     }
 }
 
-static msd_status check_no_wheels(const msd_model *model)
-{
-    return model->n_wheels > 0 ? MSD_ERR_UNSUPPORTED : MSD_OK;
-}
-
 /* M (row-major dof x dof) and the Cholesky factor of its base block */
 static msd_status mass_and_base_factor(const msd_model *model, const msd_state *state,
                                        double *M, mat6 *L)
@@ -365,10 +360,6 @@ msd_status msd_generalized_jacobian(const msd_model *model, const msd_state *sta
     if (ff == NULL) {
         return MSD_ERR_NULL;
     }
-    st = check_no_wheels(model);
-    if (st != MSD_OK) {
-        return st;
-    }
     double M[MSD_MAX_DOF * MSD_MAX_DOF];
     mat6 L;
     st = mass_and_base_factor(model, state, M, &L);
@@ -385,7 +376,13 @@ msd_status msd_generalized_jacobian(const msd_model *model, const msd_state *sta
     msd_free_floating out;
     memset(&out, 0, sizeof(out));
     out.n = n;
+    /* the wheels' axial momenta are part of H_0 but not of M V: held, like stored momentum */
     double y[6] = {paper.P0[0], paper.P0[1], paper.P0[2], paper.H0[0], paper.H0[1], paper.H0[2]};
+    for (int i = 0; i < model->n_wheels; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            y[3 + c] -= paper.hw[i] * model->wheel_axis[i][c];
+        }
+    }
     chol6_solve(&L, y);
     memcpy(out.base_drift, y, sizeof(y));
     for (int j = 0; j < n; ++j) {
@@ -518,7 +515,8 @@ static msd_status loads_at_state(const msd_model *model, const msd_state *state,
  * the acceleration A at the rates V. Outward: accelerations of O_k and of body k; inward:
  * composite force and moment about O_k; projection on the base (base frame) and axes. */
 static void newton_euler(const msd_model *model, const msd_kinematics *K, const double *theta,
-                         const msd_rates *V, const msd_rates *A, const msd_loads *L, double *q)
+                         const msd_rates *V, const msd_rates *A, const msd_loads *L,
+                         const double wheel_moment[3], double *q)
 {
     const int n = model->n;
     double w[MSD_MAX_LINKS + 1][3], al[MSD_MAX_LINKS + 1][3], acc[MSD_MAX_LINKS + 1][3];
@@ -605,6 +603,31 @@ static void newton_euler(const msd_model *model, const msd_kinematics *K, const 
     }
     m3t_mul_v(q, R0, f[0]);
     m3t_mul_v(q + 3, R0, g[0]);
+    for (int i = 0; i < 3; ++i) {
+        q[3 + i] += wheel_moment[i];
+    }
+}
+
+/* What the wheels add to the base's moment equation (base frame): the rate of their axial
+ * momenta, sum (u_i - c_i Omega_i) a_i, and the gyroscopic term w_0 x h_w, h_w = sum h_i a_i. */
+static void wheel_moment(const msd_model *model, const msd_state *state, const msd_rates *V,
+                         const msd_loads *L, double out[3])
+{
+    double hw[3] = {0.0, 0.0, 0.0};
+    out[0] = out[1] = out[2] = 0.0;
+    for (int i = 0; i < model->n_wheels; ++i) {
+        const double *a = model->wheel_axis[i];
+        const double hdot = L->u_wheel[i] - model->wheel_friction[i] * V->wheel_rate[i];
+        for (int c = 0; c < 3; ++c) {
+            hw[c] += state->hw[i] * a[c];
+            out[c] += hdot * a[c];
+        }
+    }
+    double g[3];
+    v3_cross(g, V->w_base, hw);
+    for (int c = 0; c < 3; ++c) {
+        out[c] += g[c];
+    }
 }
 
 /* Shared set-up of the inverse dynamics: checks, kinematics, rates and loads at the state. */
@@ -616,10 +639,6 @@ static msd_status dynamics_setup(const msd_model *model, const msd_state *state,
     if (st != MSD_OK) {
         return st;
     }
-    st = check_no_wheels(model);
-    if (st != MSD_OK) {
-        return st;
-    }
     st = msd_rates_get(model, state, NULL, V);
     if (st != MSD_OK) {
         return st;
@@ -627,10 +646,10 @@ static msd_status dynamics_setup(const msd_model *model, const msd_state *state,
     return loads_at_state(model, state, V, ext, L);
 }
 
-static int loads_finite(const msd_loads *L, int n)
+static int loads_finite(const msd_loads *L, int n, int wheels)
 {
     return all_finite(&L->force[0][0], 3 * (n + 1)) && all_finite(&L->moment[0][0], 3 * (n + 1)) &&
-           all_finite(L->u, n);
+           all_finite(L->u, n) && all_finite(L->u_wheel, wheels);
 }
 
 msd_status msd_inverse_dynamics(const msd_model *model, const msd_state *state,
@@ -648,11 +667,12 @@ msd_status msd_inverse_dynamics(const msd_model *model, const msd_state *state,
     }
     const int n = model->n;
     if (!all_finite(accel->v_base, 3) || !all_finite(accel->w_base, 3) ||
-        !all_finite(accel->thetadot, n) || !loads_finite(&L, n)) {
+        !all_finite(accel->thetadot, n) || !loads_finite(&L, n, model->n_wheels)) {
         return MSD_ERR_NONFINITE;
     }
-    double out[MSD_MAX_DOF];
-    newton_euler(model, &K, state->theta, &V, accel, &L, out);
+    double out[MSD_MAX_DOF], wm[3];
+    wheel_moment(model, state, &V, &L, wm);
+    newton_euler(model, &K, state->theta, &V, accel, &L, wm, out);
     if (!all_finite(out, 6 + n)) {
         return MSD_ERR_NONFINITE;
     }
@@ -676,7 +696,7 @@ msd_status msd_inverse_dynamics_free_floating(const msd_model *model, const msd_
     if ((thetaddot == NULL && n > 0) || base_accel == NULL || (u == NULL && n > 0)) {
         return MSD_ERR_NULL;
     }
-    if ((n > 0 && !all_finite(thetaddot, n)) || !loads_finite(&L, n)) {
+    if ((n > 0 && !all_finite(thetaddot, n)) || !loads_finite(&L, n, model->n_wheels)) {
         return MSD_ERR_NONFINITE;
     }
     double M[MSD_MAX_DOF * MSD_MAX_DOF];
@@ -687,8 +707,9 @@ msd_status msd_inverse_dynamics_free_floating(const msd_model *model, const msd_
     }
     msd_rates A;
     memset(&A, 0, sizeof(A));
-    double b[MSD_MAX_DOF];
-    newton_euler(model, &K, state->theta, &V, &A, &L, b);
+    double b[MSD_MAX_DOF], wm[3];
+    wheel_moment(model, state, &V, &L, wm);
+    newton_euler(model, &K, state->theta, &V, &A, &L, wm, b);
     double ab[6];
     for (int i = 0; i < 6; ++i) {
         double s = b[i];
@@ -921,10 +942,6 @@ msd_status msd_coriolis_matrix(const msd_model *model, const msd_state *state, d
     if (C == NULL) {
         return MSD_ERR_NULL;
     }
-    st = check_no_wheels(model);
-    if (st != MSD_OK) {
-        return st;
-    }
     msd_rates R;
     st = msd_rates_get(model, state, NULL, &R);
     if (st != MSD_OK) {
@@ -970,7 +987,8 @@ msd_status msd_coriolis_matrix(const msd_model *model, const msd_state *state, d
             out[i * dof + j] = 0.5 * md[i * dof + j] + 0.5 * (Y[i][j] - Y[j][i]);
         }
     }
-    /* moving-frame terms: S = [0 -P^; -P^ -H^] on the base block */
+    /* moving-frame terms: S = [0 -P^; -P^ -H^] on the base block; H_0 is the state's, which
+     * holds the wheels' axial momenta, so S V has their gyroscopic term w_0 x h_w */
     const double *P = paper.P0, *H = paper.H0;
     const double Px[3][3] = {{0.0, -P[2], P[1]}, {P[2], 0.0, -P[0]}, {-P[1], P[0], 0.0}};
     const double Hx[3][3] = {{0.0, -H[2], H[1]}, {H[2], 0.0, -H[0]}, {-H[1], H[0], 0.0}};

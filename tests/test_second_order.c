@@ -563,10 +563,10 @@ static void second_order_form_rejects_bad_input(void)
     const double r0[3] = {0.0, 0.0, 0.0}, q0[4] = {1.0, 0.0, 0.0, 0.0};
     CHECK_STATUS(msd_state_set(&m, r0, q0, NULL, &v, 0.0, &sb), MSD_OK);
     CHECK_STATUS(msd_second_order_form(&m, &sb, NULL, &out), MSD_ERR_NOT_STEADY);
-    /* wheels are not supported */
+    /* a wheel with friction: its momentum is no constant of the motion */
     msd_model mw = m;
     const double ax[3] = {0.0, 0.0, 1.0};
-    CHECK_STATUS(msd_model_add_wheel(&mw, ax, 0.1, 0.0), MSD_OK);
+    CHECK_STATUS(msd_model_add_wheel(&mw, ax, 0.1, 0.01), MSD_OK);
     CHECK_STATUS(nutation_state(p, &mw, 0.0, &sb), MSD_OK);
     CHECK_STATUS(msd_second_order_form(&mw, &sb, NULL, &out), MSD_ERR_UNSUPPORTED);
     /* a failing load callback */
