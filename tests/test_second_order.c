@@ -209,6 +209,37 @@ static void eigenvalues_of_matrices_with_known_spectra(void)
         }
     }
     printf("  20 random matrices n = 2..21 (some badly scaled): power sums %.2e\n", worst_trace);
+
+    /* cyclic permutations (the roots of unity; standard shifts stall on them, the exceptional
+     * ones must break the cycle), the zero matrix, a Jordan block (defective: n-th root) */
+    double worst_cyc = 0.0;
+    for (int n = 2; n <= 12; ++n) {
+        memset(A, 0, sizeof(double) * (size_t)(n * n));
+        for (int i = 0; i < n; ++i) {
+            A[((i + 1) % n) * n + i] = 1.0;
+        }
+        CHECK_STATUS(msd_eigenvalues(A, n, n, re, im), MSD_OK);
+        for (int k = 0; k < n; ++k) {
+            double d;
+            const double ang = 2.0 * 3.14159265358979323846 * k / n;
+            (void)nearest(re, im, n, cos(ang), sin(ang), &d);
+            worst_cyc = fmax(worst_cyc, d);
+        }
+    }
+    printf("  cyclic permutations n = 2..12 (roots of unity): %.2e\n", worst_cyc);
+    CHECK(worst_cyc < 1e-12);
+    memset(A, 0, sizeof(double) * 25);
+    CHECK_STATUS(msd_eigenvalues(A, 5, 5, re, im), MSD_OK);
+    for (int k = 0; k < 5; ++k) {
+        CHECK(re[k] == 0.0 && im[k] == 0.0);
+    }
+    for (int i = 0; i < 16; ++i) {
+        A[i] = (i % 5 == 0) ? 2.0 : (i % 5 == 1 ? 1.0 : 0.0); /* 4 x 4 Jordan block at 2 */
+    }
+    CHECK_STATUS(msd_eigenvalues(A, 4, 4, re, im), MSD_OK);
+    for (int k = 0; k < 4; ++k) {
+        CHECK(hypot(re[k] - 2.0, im[k]) < 1e-3); /* eps^(1/4) */
+    }
 }
 
 static void eigenvalues_reject_bad_input(void)
