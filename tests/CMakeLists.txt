@@ -5,7 +5,7 @@ find_package(Threads REQUIRED)
 set(MSD_TEST_FLAGS ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/oracle.c)
-  add_library(msd_oracle STATIC oracle/oracle.c)
+  add_library(msd_oracle STATIC oracle/oracle.c oracle/neweul.c)
   target_include_directories(msd_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/oracle)
   target_compile_options(msd_oracle PRIVATE ${MSD_TEST_FLAGS})
   target_link_libraries(msd_oracle PUBLIC m)
