@@ -288,9 +288,16 @@ static msd_status so_accel(const so_reference *ref, const double *y, const doubl
             st = MSD_ERR_UNSUPPORTED; /* wheel friction or torque: h_i is no constant */
         }
     }
+    /* Mdot = sum_k dM/dtheta_k thetadot_k: zero unless a joint moves (most columns) */
     double Cm[MSD_MAX_DOF * MSD_MAX_DOF], Mdot[MSD_MAX_DOF * MSD_MAX_DOF];
-    if (st == MSD_OK) {
+    int moving = 0;
+    for (int k = 0; k < n; ++k) {
+        moving |= V[6 + k] != 0.0;
+    }
+    if (st == MSD_OK && moving) {
         st = msd_coriolis_matrix(m, &s, Cm, Mdot);
+    } else {
+        memset(Mdot, 0, sizeof(double) * (size_t)(dof * dof));
     }
     if (st != MSD_OK) {
         return st;
