@@ -183,11 +183,12 @@ typedef struct msd_second_order {
 
 /* The second-order form (4) about the state. The joint rates of the state must be zero (a
  * steady motion has none): |thetadot_k| > 1e-9 (1 + |Omega|) gives MSD_ERR_NOT_STEADY. By
- * fourth-order central differences of the generalised accelerations with steps 1e-4 rad and
- * 1e-4 (1 + |Omega|) rad/s: about 1e-10 relative to the largest entry (tested against an
- * independent Lagrangian linearisation to 1e-8). Cost: 4 (3 f + 3) evaluations of the
- * accelerations, about 0.3 ms at n = 4 and 8 ms at n = 16 (bench machine of README). out is
- * written only on success. */
+ * fourth-order central differences of the generalised accelerations with steps 1e-3 rad,
+ * 3e-3 (1 + |Omega|) rad/s and 1 + |u_0| (the accelerations are affine in u): M exact to
+ * round-off, D, G, K, N, H within 2e-10 of each matrix's largest entry (measured against an
+ * independent NEWEUL-method oracle on random chains; tested to 1e-8). Cost: 4 (3 f + 3)
+ * evaluations of the accelerations, about 0.3 ms at n = 4 and 8 ms at n = 16 (the README's
+ * machine). out is written only on success. */
 msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
                                  const msd_loads *loads, msd_second_order *out);
 

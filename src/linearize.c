@@ -438,8 +438,11 @@ msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
     }
     const int n = model->n, f = 3 + n, nu = 6 + n;
     const double wn = sqrt(v3_dot(ref.omega, ref.omega));
-    /* columns of F_y, F_y' and F_u, and F itself */
-    static const double STEP = 1e-4;
+    /* columns of F_y, F_y' and F_u, and F itself. Steps: 1e-3 rad for y and 3e-3 (1 + |Omega|)
+     * rad/s for y' (where fourth-order truncation and round-off balance, measured against the
+     * independent oracle of tests/test_second_order_oracle.c), 1 + |u0| for the inputs (the
+     * accelerations are affine in them: no truncation error at any step) */
+    static const double STEP = 1e-3;
     double J[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS][MSD_SO_MAX];
     double F0[MSD_SO_MAX] = {0.0}, z0[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS] = {0.0};
     memset(J, 0, sizeof(J));
@@ -447,11 +450,11 @@ msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
     for (int j = 0; j < 2 * f + nu && st == MSD_OK; ++j) {
         double h = STEP;
         if (j >= f && j < 2 * f) {
-            h = STEP * (1.0 + wn);
+            h = 3.0 * STEP * (1.0 + wn);
         } else if (j >= 2 * f) {
             const int i = j - 2 * f;
             const double u0 = i < n ? l.u[i] : i < n + 3 ? l.force[0][i - n] : l.moment[0][i - n - 3];
-            h = STEP * (1.0 + fabs(u0));
+            h = 1.0 + fabs(u0);
         }
         st = so_column(&ref, f, j, h, J[j]);
     }
