@@ -44,6 +44,12 @@ foreach(src ${MSD_TEST_SOURCES})
   endif()
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
+# The nutation-damper example runs to its end (its physics: test_second_order).
+if(TARGET nutation_damper)
+  add_test(NAME example_nutation_damper_runs COMMAND nutation_damper)
+  set_tests_properties(example_nutation_damper_runs PROPERTIES
+    PASS_REGULAR_EXPRESSION "minor-axis spinner [^\n]*[(]unstable[)]" FAIL_REGULAR_EXPRESSION "failed")
+endif()
 if(TARGET msd-sim AND TARGET test_msd_sim)
   target_compile_definitions(test_msd_sim PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>")
   add_dependencies(test_msd_sim msd-sim)
