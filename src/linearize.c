@@ -289,12 +289,13 @@ static msd_status so_accel(const so_reference *ref, const double *y, const doubl
         }
     }
     /* Mdot = sum_k dM/dtheta_k thetadot_k: zero unless a joint moves (most columns) */
-    double Cm[MSD_MAX_DOF * MSD_MAX_DOF], Mdot[MSD_MAX_DOF * MSD_MAX_DOF];
+    double Mdot[MSD_MAX_DOF * MSD_MAX_DOF];
     int moving = 0;
     for (int k = 0; k < n; ++k) {
         moving |= V[6 + k] != 0.0;
     }
     if (st == MSD_OK && moving) {
+        double Cm[MSD_MAX_DOF * MSD_MAX_DOF];
         st = msd_coriolis_matrix(m, &s, Cm, Mdot);
     } else {
         memset(Mdot, 0, sizeof(double) * (size_t)(dof * dof));
@@ -332,14 +333,15 @@ static msd_status so_column(const so_reference *ref, int f, int j, double h, dou
 {
     double z[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS] = {0.0};
     double d1[MSD_SO_MAX] = {0.0}, fp[MSD_SO_MAX] = {0.0}, fm[MSD_SO_MAX] = {0.0};
+    const double *zd = z + f, *zu = zd + f; /* y' and du within z */
     msd_status st = MSD_OK;
     for (int pass = 0; pass < 2 && st == MSD_OK; ++pass) {
         const double hh = pass == 0 ? h : 0.5 * h;
         z[j] = hh;
-        st = so_accel(ref, z, z + f, z + 2 * f, fp);
+        st = so_accel(ref, z, zd, zu, fp);
         if (st == MSD_OK) {
             z[j] = -hh;
-            st = so_accel(ref, z, z + f, z + 2 * f, fm);
+            st = so_accel(ref, z, zd, zu, fm);
         }
         for (int i = 0; i < f && st == MSD_OK; ++i) {
             const double d = (fp[i] - fm[i]) / (2.0 * hh);
@@ -349,6 +351,39 @@ static msd_status so_column(const so_reference *ref, int f, int j, double h, dou
                 col[i] = (4.0 * d - d1[i]) / 3.0;
             }
         }
+    }
+    return st;
+}
+
+/* F0 = F(0) and the columns J[j] = dF/dz_j of F_y, F_y' and F_u (z = [y; y'; du]). Steps:
+ * 1e-3 rad for y and 3e-3 (1 + |Omega|) rad/s for y' (where fourth-order truncation and
+ * round-off balance, measured against the independent oracle of
+ * tests/test_second_order_oracle.c), 1 + |u0| for the inputs (the accelerations are affine in
+ * them: no truncation error at any step). */
+static msd_status so_jacobian(const so_reference *ref,
+                              double J[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS][MSD_SO_MAX],
+                              double F0[MSD_SO_MAX])
+{
+    const msd_loads *l = ref->loads;
+    static const double STEP = 1e-3;
+    const int n = ref->m->n, f = 3 + n, nu = 6 + n;
+    const double wn = sqrt(v3_dot(ref->omega, ref->omega));
+    const double z0[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS] = {0.0};
+    const double *zd = z0 + f, *zu = zd + f;
+    memset(J, 0, sizeof(double) * (size_t)(2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS) * MSD_SO_MAX);
+    msd_status st = so_accel(ref, z0, zd, zu, F0);
+    for (int j = 0; j < 2 * f + nu && st == MSD_OK; ++j) {
+        double h = STEP;
+        if (j >= f && j < 2 * f) {
+            h = 3.0 * STEP * (1.0 + wn);
+        } else if (j >= 2 * f) {
+            const int i = j - 2 * f;
+            const double u0 = i < n       ? l->u[i]
+                              : i < n + 3 ? l->force[0][i - n]
+                                          : l->moment[0][i - n - 3];
+            h = 1.0 + fabs(u0);
+        }
+        st = so_column(ref, f, j, h, J[j]);
     }
     return st;
 }
@@ -413,70 +448,23 @@ static msd_status so_setup(const msd_model *model, const msd_state *state,
     return MSD_OK;
 }
 
-msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
-                                 const msd_loads *loads, msd_second_order *out)
+/* The form from the mass matrix at the reference (w) and F's columns: the reduced M, then
+ * C = -M F_y', K = -M F_y, H = M F_u, h0 = M F0 split into symmetric and skew parts. */
+static void so_assemble(const msd_model *model, const msd_work *w,
+                        const double (*J)[MSD_SO_MAX], const double *F0, msd_second_order *out)
 {
-    msd_status st = msd_check_model(model);
-    if (st == MSD_OK) {
-        st = msd_check_state(model, state);
-    }
-    if (st == MSD_OK && out == NULL) {
-        st = MSD_ERR_NULL;
-    }
-    msd_loads l;
-    if (loads != NULL) {
-        l = *loads;
-    } else {
-        msd_loads_zero(&l);
-    }
-    so_reference ref;
-    if (st == MSD_OK) {
-        st = so_setup(model, state, &l, &ref);
-    }
-    if (st != MSD_OK) {
-        return st;
-    }
     const int n = model->n, f = 3 + n, nu = 6 + n;
-    const double wn = sqrt(v3_dot(ref.omega, ref.omega));
-    /* columns of F_y, F_y' and F_u, and F itself. Steps: 1e-3 rad for y and 3e-3 (1 + |Omega|)
-     * rad/s for y' (where fourth-order truncation and round-off balance, measured against the
-     * independent oracle of tests/test_second_order_oracle.c), 1 + |u0| for the inputs (the
-     * accelerations are affine in them: no truncation error at any step) */
-    static const double STEP = 1e-3;
-    double J[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS][MSD_SO_MAX];
-    double F0[MSD_SO_MAX] = {0.0}, z0[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS] = {0.0};
-    memset(J, 0, sizeof(J));
-    st = so_accel(&ref, z0, z0 + f, z0 + 2 * f, F0);
-    for (int j = 0; j < 2 * f + nu && st == MSD_OK; ++j) {
-        double h = STEP;
-        if (j >= f && j < 2 * f) {
-            h = 3.0 * STEP * (1.0 + wn);
-        } else if (j >= 2 * f) {
-            const int i = j - 2 * f;
-            const double u0 = i < n ? l.u[i] : i < n + 3 ? l.force[0][i - n] : l.moment[0][i - n - 3];
-            h = 1.0 + fabs(u0);
-        }
-        st = so_column(&ref, f, j, h, J[j]);
-    }
-    msd_work w;
-    if (st == MSD_OK) {
-        st = msd_factor_mass_matrix(model, ref.theta0, &w);
-    }
-    if (st != MSD_OK) {
-        return st;
-    }
     msd_second_order so;
     memset(&so, 0, sizeof(so));
     so.f = f;
     so.nu = nu;
-    v3_copy(so.omega, ref.omega);
     /* reduced mass matrix (Eq. 16): the Schur complement of the translational block m 1 */
     const double mass = model->mass_composite[0];
     for (int i = 0; i < f; ++i) {
         for (int j = 0; j < f; ++j) {
-            double s = w.M[3 + i][3 + j];
+            double s = w->M[3 + i][3 + j];
             for (int a = 0; a < 3; ++a) {
-                s -= w.M[3 + i][a] * w.M[a][3 + j] / mass;
+                s -= w->M[3 + i][a] * w->M[a][3 + j] / mass;
             }
             so.M[i][j] = s;
         }
@@ -513,6 +501,45 @@ msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
             so.N[i][j] = 0.5 * (K[i][j] - K[j][i]);
         }
     }
+    *out = so;
+}
+
+msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
+                                 const msd_loads *loads, msd_second_order *out)
+{
+    msd_status st = msd_check_model(model);
+    if (st == MSD_OK) {
+        st = msd_check_state(model, state);
+    }
+    if (st == MSD_OK && out == NULL) {
+        st = MSD_ERR_NULL;
+    }
+    msd_loads l;
+    if (loads != NULL) {
+        l = *loads;
+    } else {
+        msd_loads_zero(&l);
+    }
+    so_reference ref;
+    if (st == MSD_OK) {
+        st = so_setup(model, state, &l, &ref);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    double J[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS][MSD_SO_MAX];
+    double F0[MSD_SO_MAX] = {0.0};
+    st = so_jacobian(&ref, J, F0);
+    msd_work w;
+    if (st == MSD_OK) {
+        st = msd_factor_mass_matrix(model, ref.theta0, &w);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_second_order so;
+    so_assemble(model, &w, (const double(*)[MSD_SO_MAX])J, F0, &so);
+    v3_copy(so.omega, ref.omega);
     if (!so_finite(&so)) {
         return MSD_ERR_NONFINITE;
     }
