@@ -187,8 +187,8 @@ typedef struct msd_second_order {
  * 3e-3 (1 + |Omega|) rad/s and 1 + |u_0| (the accelerations are affine in u): M exact to
  * round-off, D, G, K, N, H within 2e-10 of each matrix's largest entry (measured against an
  * independent NEWEUL-method oracle on random chains; tested to 1e-8). Cost: 4 (3 f + 3)
- * evaluations of the accelerations, about 0.3 ms at n = 4 and 8 ms at n = 16 (the README's
- * machine). out is written only on success. */
+ * evaluations of the accelerations, 0.2 ms at n = 4 and 2-3 ms at n = 16 (bench/RESULTS.md,
+ * msd_design). out is written only on success. */
 msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
                                  const msd_loads *loads, msd_second_order *out);
 

@@ -288,18 +288,6 @@ static msd_status so_accel(const so_reference *ref, const double *y, const doubl
             st = MSD_ERR_UNSUPPORTED; /* wheel friction or torque: h_i is no constant */
         }
     }
-    /* Mdot = sum_k dM/dtheta_k thetadot_k: zero unless a joint moves (most columns) */
-    double Mdot[MSD_MAX_DOF * MSD_MAX_DOF];
-    int moving = 0;
-    for (int k = 0; k < n; ++k) {
-        moving |= V[6 + k] != 0.0;
-    }
-    if (st == MSD_OK && moving) {
-        double Cm[MSD_MAX_DOF * MSD_MAX_DOF];
-        st = msd_coriolis_matrix(m, &s, Cm, Mdot);
-    } else {
-        memset(Mdot, 0, sizeof(double) * (size_t)(dof * dof));
-    }
     if (st != MSD_OK) {
         return st;
     }
@@ -311,10 +299,24 @@ static msd_status so_accel(const so_reference *ref, const double *y, const doubl
     for (int k = 0; k < n; ++k) {
         b[6 + k] = d.Ha[k];
     }
-    for (int i = 0; i < dof; ++i) {
-        for (int j = 0; j < dof; ++j) {
-            b[i] -= Mdot[i * dof + j] * V[j];
+    /* b = p' - Mdot V, Mdot = sum_k dM/dtheta_k thetadot_k over the joints that move (in most
+     * columns none, in the joint-rate ones one) */
+    for (int k = 0; k < n && st == MSD_OK; ++k) {
+        if (V[6 + k] == 0.0) {
+            continue;
         }
+        double dM[MSD_MAX_DOF * MSD_MAX_DOF];
+        st = msd_mass_matrix_derivative(m, &s, k + 1, dM);
+        for (int i = 0; i < dof && st == MSD_OK; ++i) {
+            double x = 0.0;
+            for (int j = 0; j < dof; ++j) {
+                x += dM[i * dof + j] * V[j];
+            }
+            b[i] -= V[6 + k] * x;
+        }
+    }
+    if (st != MSD_OK) {
+        return st;
     }
     msd_stage_solve(&w, b, Vd);
     double oxd[3];
