@@ -284,11 +284,24 @@ msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *i
         return MSD_ERR_LINK_COUNT;
     }
     eig_mat H;
+    double amax = 0.0;
     for (int i = 0; i < n; ++i) {
         for (int j = 0; j < n; ++j) {
             H[i][j] = A[(size_t)i * (size_t)ld + (size_t)j];
             if (!isfinite(H[i][j])) {
                 return MSD_ERR_NONFINITE;
+            }
+            amax = fmax(amax, fabs(H[i][j]));
+        }
+    }
+    /* scale by a power of two (exact) to a largest entry near 1: no overflow or underflow in
+     * the norms and products below for any finite input */
+    int e = 0;
+    if (amax > 0.0) {
+        (void)frexp(amax, &e);
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < n; ++j) {
+                H[i][j] = ldexp(H[i][j], -e);
             }
         }
     }
@@ -299,6 +312,8 @@ msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *i
         return MSD_ERR_NONFINITE;
     }
     for (int i = 0; i < n; ++i) {
+        r[i] = ldexp(r[i], e);
+        m[i] = ldexp(m[i], e);
         if (!isfinite(r[i]) || !isfinite(m[i])) {
             return MSD_ERR_NONFINITE;
         }

@@ -227,6 +227,20 @@ static void eigenvalues_of_matrices_with_known_spectra(void)
         }
     }
     printf("  cyclic permutations n = 2..12 (roots of unity): %.2e\n", worst_cyc);
+    /* the companion matrix scaled by 1e300 and by 1e-300: eigenvalues scale exactly */
+    for (int sc = 0; sc < 2; ++sc) {
+        const double f = sc == 0 ? 1e300 : 1e-300;
+        double Cs[16];
+        for (int i = 0; i < 16; ++i) {
+            Cs[i] = C[i] * f;
+        }
+        CHECK_STATUS(msd_eigenvalues(Cs, 4, 4, re, im), MSD_OK);
+        for (int k = 0; k < 4; ++k) {
+            double d;
+            (void)nearest(re, im, 4, cre[k] * f, cim[k] * f, &d);
+            CHECK_MSG(d < 1e-13 * f, "scale %g: eigenvalue %d off by %g", f, k, d / f);
+        }
+    }
     CHECK(worst_cyc < 1e-12);
     memset(A, 0, sizeof(double) * 25);
     CHECK_STATUS(msd_eigenvalues(A, 5, 5, re, im), MSD_OK);
