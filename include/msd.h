@@ -98,6 +98,9 @@ int msd_capacity(void);
 /* A short fixed English name of a status, e.g. "MSD_ERR_MASS: body mass is not positive".
  * Never NULL; unknown values give "unknown msd_status". */
 const char *msd_status_str(msd_status s);
+/* The enum identifier of a status, e.g. "MSD_ERR_MASS" (for logs and CSV). Never NULL; unknown
+ * values give "MSD_STATUS_UNKNOWN". */
+const char *msd_status_name(msd_status s);
 
 /* A 3x3 matrix, row-major: m[row][col]. */
 typedef struct msd_mat3 {

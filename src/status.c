@@ -29,6 +29,20 @@ const char *msd_status_str(msd_status s)
     return "unknown msd_status";
 }
 
+const char *msd_status_name(msd_status s)
+{
+    /* characters, not pointers: read-only data even in a position-independent build */
+    static const char NAME[MSD_STATUS_COUNT][20] = {
+        "MSD_OK",           "MSD_ERR_NULL",        "MSD_ERR_LINK_COUNT", "MSD_ERR_MASS",
+        "MSD_ERR_INERTIA",  "MSD_ERR_AXIS",        "MSD_ERR_QUATERNION", "MSD_ERR_NONFINITE",
+        "MSD_ERR_SINGULAR", "MSD_ERR_DT",          "MSD_ERR_OPTION",     "MSD_ERR_MODEL",
+        "MSD_ERR_CALLBACK", "MSD_ERR_IO",          "MSD_ERR_PARSE",      "MSD_ERR_UNSUPPORTED",
+        "MSD_ERR_TOPOLOGY", "MSD_ERR_MISSING",     "MSD_ERR_CAPACITY",   "MSD_ERR_NOT_STEADY",
+    };
+    const int i = (int)s;
+    return i >= 0 && i < (int)MSD_STATUS_COUNT ? NAME[i] : "MSD_STATUS_UNKNOWN";
+}
+
 int msd_capacity(void)
 {
     return MSD_MAX_LINKS;

@@ -1611,6 +1611,13 @@ static void status_strings_are_distinct_and_named(void)
             CHECK_MSG(t != NULL && strcmp(s, t) != 0, "codes %d and %d share \"%s\"", i, j, s);
         }
     }
+    for (int i = 0; i < (int)MSD_STATUS_COUNT && i < STATUS_NAMES; ++i) {
+        CHECK_MSG(strcmp(msd_status_name((msd_status)i), STATUS_NAME[i]) == 0,
+                  "msd_status_name(%d) = \"%s\", expected %s", i,
+                  msd_status_name((msd_status)i), STATUS_NAME[i]);
+    }
+    CHECK(strcmp(msd_status_name(MSD_STATUS_COUNT), "MSD_STATUS_UNKNOWN") == 0);
+    CHECK(strcmp(msd_status_name((msd_status)-1), "MSD_STATUS_UNKNOWN") == 0);
     record_text("msd_status_str of each code 0..MSD_STATUS_COUNT-1", "msd_status_str",
                 "distinct, \"<enum name>: ...\"", before == tu_failures ? "as expected" : "NO",
                 before == tu_failures);

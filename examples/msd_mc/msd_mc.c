@@ -535,10 +535,7 @@ static msd_status finish(sim_core *c, const tracker *tr, const double ee[3], res
 
 static void error_name(msd_status st, char *buf, size_t size)
 {
-    const char *s = msd_status_str(st);
-    const char *colon = strchr(s, ':');
-    const size_t len = colon != NULL ? (size_t)(colon - s) : strlen(s);
-    snprintf(buf, size, "%.*s", (int)len, s);
+    snprintf(buf, size, "%s", msd_status_name(st));
 }
 
 /* Opens a trajectory file (its .tmp); NULL after a message on failure. */
