@@ -87,6 +87,8 @@ typedef enum msd_status {
     MSD_ERR_CAPACITY,        /* input larger than a documented fixed capacity (file size, names) */
     MSD_ERR_NOT_STEADY,      /* not a steady motion where one is required (second-order form:
                                 joint rates not zero) */
+    MSD_ERR_CONVERGENCE,     /* an iteration did not converge within its fixed bound (eigenvalues
+                                of a defective, nilpotent-like matrix) */
     MSD_STATUS_COUNT         /* number of codes (not a status) */
 } msd_status;
 

@@ -181,28 +181,34 @@ static void francis_step(eig_mat H, int lo, int hi, double s, double t)
     }
 }
 
-/* Eigenvalues of the 2 x 2 [a b; c d]. */
+/* Eigenvalues of the 2 x 2 [a b; c d]: d + p +- sqrt(p^2 + b c), p = (a - d) / 2. Real roots
+ * without cancellation (as LAPACK's dlanv2): z = p + sign(p) r, then d + z and d - b c / z. */
 static void eig2(double a, double b, double c, double d, double *re, double *im)
 {
     const double p = 0.5 * (a - d), disc = p * p + b * c;
-    const double mean = 0.5 * (a + d);
     if (disc >= 0.0) {
         const double r = sqrt(disc);
-        const double l1 = mean + (p >= 0.0 ? r : -r);
-        const double det = a * d - b * c;
-        re[0] = l1;
-        re[1] = l1 != 0.0 ? det / l1 : mean - (p >= 0.0 ? r : -r);
+        const double z = p + (p >= 0.0 ? r : -r);
+        if (z == 0.0) {
+            re[0] = re[1] = d;
+        } else {
+            re[0] = d + z;
+            re[1] = d - (b / z) * c;
+        }
         im[0] = im[1] = 0.0;
     } else {
         const double r = sqrt(-disc);
-        re[0] = re[1] = mean;
+        re[0] = re[1] = d + p;
         im[0] = r;
         im[1] = -r;
     }
 }
 
 /* Eigenvalues of the Hessenberg H (n x n) into re, im; 0 on success, -1 if an eigenvalue
- * needs more than 60 iterations. */
+ * needs more than ITS_MAX = 30 max(10, n) iterations (LAPACK dlahqr's bound). Every 10
+ * iterations without a deflation an exceptional shift (alternately from the bottom and from the
+ * top of the active block, as dlahqr) breaks the cycles the standard shifts can fall into; slow
+ * cases are nilpotent-like blocks, whose eigenvalues are ill-conditioned anyway. */
 static int hessenberg_qr(eig_mat H, int n, double *re, double *im)
 {
     double norm = 0.0;
@@ -211,8 +217,9 @@ static int hessenberg_qr(eig_mat H, int n, double *re, double *im)
             norm += fabs(H[i][j]);
         }
     }
+    const int its_max = 30 * (n > 10 ? n : 10);
     int hi = n - 1, its = 0;
-    for (int guard = 0; guard < 60 * n + n && hi >= 0; ++guard) {
+    for (int guard = 0; guard < its_max * n + n && hi >= 0; ++guard) {
         /* deflate: the lowest negligible subdiagonal entry in the active block */
         int lo = hi;
         while (lo > 0) {
@@ -237,14 +244,17 @@ static int hessenberg_qr(eig_mat H, int n, double *re, double *im)
             hi -= 2;
             its = 0;
         } else {
-            if (its >= 60) {
+            if (its >= its_max) {
                 return -1;
             }
             double s = H[hi - 1][hi - 1] + H[hi][hi];
             double t = H[hi - 1][hi - 1] * H[hi][hi] - H[hi - 1][hi] * H[hi][hi - 1];
-            if (its == 10 || its == 20) {
-                /* exceptional shift: breaks the cycles the standard shifts can fall into */
-                const double w = fabs(H[hi][hi - 1]) + fabs(H[hi - 1][hi - 2]), h = H[hi][hi];
+            if (its > 0 && its % 10 == 0) {
+                /* exceptional shift: roots of x^2 - (2 h + 1.5 w) x + h^2 + 1.5 w h + w^2 */
+                const int top = its % 20 == 0;
+                const double w = top ? fabs(H[lo + 1][lo]) + fabs(H[lo + 2][lo + 1])
+                                     : fabs(H[hi][hi - 1]) + fabs(H[hi - 1][hi - 2]);
+                const double h = top ? H[lo][lo] : H[hi][hi];
                 s = 2.0 * h + 1.5 * w;
                 t = h * h + 1.5 * w * h + w * w;
             }
@@ -255,15 +265,29 @@ static int hessenberg_qr(eig_mat H, int n, double *re, double *im)
     return hi < 0 ? 0 : -1;
 }
 
-/* Order: increasing modulus, a complex pair with the positive imaginary part first. */
+/* Whether (r1, i1) goes before (r2, i2): increasing modulus, then increasing real part, then
+ * decreasing imaginary part. The two members of a conjugate pair have the same modulus and
+ * real part (bit for bit, from eig2), so they stay adjacent, the positive one first. */
+static int eig_before(double r1, double i1, double r2, double i2)
+{
+    const double a1 = hypot(r1, i1), a2 = hypot(r2, i2);
+    if (a1 != a2) {
+        return a1 < a2;
+    }
+    if (r1 != r2) {
+        return r1 < r2;
+    }
+    return i1 > i2;
+}
+
+/* Insertion sort by eig_before (stable). */
 static void sort_eigenvalues(double *re, double *im, int n)
 {
     for (int i = 1; i < n; ++i) {
-        const double r = re[i], m = im[i], a = hypot(r, m);
+        const double r = re[i], m = im[i];
         int j = i - 1;
         while (j >= 0) {
-            const double aj = hypot(re[j], im[j]);
-            if (aj < a || (aj == a && im[j] >= m)) {
+            if (!eig_before(r, m, re[j], im[j])) {
                 break;
             }
             re[j + 1] = re[j];
@@ -309,7 +333,7 @@ msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *i
     hessenberg(H, n);
     double r[MSD_EIG_MAX], m[MSD_EIG_MAX];
     if (hessenberg_qr(H, n, r, m) != 0) {
-        return MSD_ERR_NONFINITE;
+        return MSD_ERR_CONVERGENCE;
     }
     for (int i = 0; i < n; ++i) {
         r[i] = ldexp(r[i], e);

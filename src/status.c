@@ -24,6 +24,7 @@ const char *msd_status_str(msd_status s)
     case MSD_ERR_MISSING: return "MSD_ERR_MISSING: a required element or attribute is missing";
     case MSD_ERR_CAPACITY: return "MSD_ERR_CAPACITY: input exceeds a fixed capacity";
     case MSD_ERR_NOT_STEADY: return "MSD_ERR_NOT_STEADY: not a steady motion (joint rates)";
+    case MSD_ERR_CONVERGENCE: return "MSD_ERR_CONVERGENCE: an iteration did not converge within its bound";
     case MSD_STATUS_COUNT: break;
     }
     return "unknown msd_status";
@@ -31,16 +32,31 @@ const char *msd_status_str(msd_status s)
 
 const char *msd_status_name(msd_status s)
 {
-    /* characters, not pointers: read-only data even in a position-independent build */
-    static const char NAME[MSD_STATUS_COUNT][20] = {
-        "MSD_OK",           "MSD_ERR_NULL",        "MSD_ERR_LINK_COUNT", "MSD_ERR_MASS",
-        "MSD_ERR_INERTIA",  "MSD_ERR_AXIS",        "MSD_ERR_QUATERNION", "MSD_ERR_NONFINITE",
-        "MSD_ERR_SINGULAR", "MSD_ERR_DT",          "MSD_ERR_OPTION",     "MSD_ERR_MODEL",
-        "MSD_ERR_CALLBACK", "MSD_ERR_IO",          "MSD_ERR_PARSE",      "MSD_ERR_UNSUPPORTED",
-        "MSD_ERR_TOPOLOGY", "MSD_ERR_MISSING",     "MSD_ERR_CAPACITY",   "MSD_ERR_NOT_STEADY",
-    };
-    const int i = (int)s;
-    return i >= 0 && i < (int)MSD_STATUS_COUNT ? NAME[i] : "MSD_STATUS_UNKNOWN";
+    switch (s) {
+    case MSD_OK: return "MSD_OK";
+    case MSD_ERR_NULL: return "MSD_ERR_NULL";
+    case MSD_ERR_LINK_COUNT: return "MSD_ERR_LINK_COUNT";
+    case MSD_ERR_MASS: return "MSD_ERR_MASS";
+    case MSD_ERR_INERTIA: return "MSD_ERR_INERTIA";
+    case MSD_ERR_AXIS: return "MSD_ERR_AXIS";
+    case MSD_ERR_QUATERNION: return "MSD_ERR_QUATERNION";
+    case MSD_ERR_NONFINITE: return "MSD_ERR_NONFINITE";
+    case MSD_ERR_SINGULAR: return "MSD_ERR_SINGULAR";
+    case MSD_ERR_DT: return "MSD_ERR_DT";
+    case MSD_ERR_OPTION: return "MSD_ERR_OPTION";
+    case MSD_ERR_MODEL: return "MSD_ERR_MODEL";
+    case MSD_ERR_CALLBACK: return "MSD_ERR_CALLBACK";
+    case MSD_ERR_IO: return "MSD_ERR_IO";
+    case MSD_ERR_PARSE: return "MSD_ERR_PARSE";
+    case MSD_ERR_UNSUPPORTED: return "MSD_ERR_UNSUPPORTED";
+    case MSD_ERR_TOPOLOGY: return "MSD_ERR_TOPOLOGY";
+    case MSD_ERR_MISSING: return "MSD_ERR_MISSING";
+    case MSD_ERR_CAPACITY: return "MSD_ERR_CAPACITY";
+    case MSD_ERR_NOT_STEADY: return "MSD_ERR_NOT_STEADY";
+    case MSD_ERR_CONVERGENCE: return "MSD_ERR_CONVERGENCE";
+    case MSD_STATUS_COUNT: break;
+    }
+    return "MSD_STATUS_UNKNOWN";
 }
 
 int msd_capacity(void)

@@ -21,6 +21,7 @@ static const char *const STATUS_NAME[] = {
     "MSD_ERR_SINGULAR", "MSD_ERR_DT",       "MSD_ERR_OPTION",     "MSD_ERR_MODEL",
     "MSD_ERR_CALLBACK", "MSD_ERR_IO",       "MSD_ERR_PARSE",      "MSD_ERR_UNSUPPORTED",
     "MSD_ERR_TOPOLOGY", "MSD_ERR_MISSING",  "MSD_ERR_CAPACITY", "MSD_ERR_NOT_STEADY",
+    "MSD_ERR_CONVERGENCE",
 };
 #define STATUS_NAMES ((int)(sizeof(STATUS_NAME) / sizeof(STATUS_NAME[0])))
 

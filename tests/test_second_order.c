@@ -227,6 +227,35 @@ static void eigenvalues_of_matrices_with_known_spectra(void)
         }
     }
     printf("  cyclic permutations n = 2..12 (roots of unity): %.2e\n", worst_cyc);
+    /* a real 2 x 2 block whose roots have opposite-sign mean and spread (found in review: the
+     * small root came out of a cancellation): eigenvalue -1 of this integer matrix exactly */
+    const double R5[25] = {-1, 0, 0, 1, 0, 1, -1, 0, -1, -1, 0, 0, -1, -1, 0,
+                           0, -1, -1, -1, -1, 1, -1, -1, -1, 1};
+    CHECK_STATUS(msd_eigenvalues(R5, 5, 5, re, im), MSD_OK);
+    {
+        double d;
+        (void)nearest(re, im, 5, -1.0, 0.0, &d);
+        CHECK_MSG(d < 1e-12, "eigenvalue -1 off by %.3g", d);
+    }
+    /* equal moduli: conjugate pairs stay adjacent, positive imaginary part first */
+    const double B4[16] = {1, 1, 0, 0, -1, 1, 0, 0, 0, 0, -1, 1, 0, 0, -1, -1};
+    CHECK_STATUS(msd_eigenvalues(B4, 4, 4, re, im), MSD_OK);
+    CHECK(re[0] == re[1] && im[0] == -im[1] && im[0] > 0.0);
+    CHECK(re[2] == re[3] && im[2] == -im[3] && im[2] > 0.0);
+    CHECK(fabs(fabs(re[0]) - 1.0) < 1e-14 && fabs(im[0] - 1.0) < 1e-14 && re[0] != re[2]);
+    /* a nilpotent matrix (a Jordan block of size 3 at 0 hidden in zeros; found by a random
+     * search): either eigenvalues near 0 (ill-conditioned: eps^(1/3)) or the specific status
+     * with the outputs untouched */
+    const double Z4[16] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -0.47901619896673253,
+                           0.66974552839953905, 0.66996837034395629, 0, 0};
+    for (int k = 0; k < 4; ++k) {
+        re[k] = im[k] = 7.0;
+    }
+    const msd_status zs = msd_eigenvalues(Z4, 4, 4, re, im);
+    CHECK(zs == MSD_OK || zs == MSD_ERR_CONVERGENCE);
+    for (int k = 0; k < 4; ++k) {
+        CHECK(zs == MSD_OK ? hypot(re[k], im[k]) < 1e-4 : (re[k] == 7.0 && im[k] == 7.0));
+    }
     /* the companion matrix scaled by 1e300 and by 1e-300: eigenvalues scale exactly */
     for (int sc = 0; sc < 2; ++sc) {
         const double f = sc == 0 ? 1e300 : 1e-300;
