@@ -423,6 +423,11 @@ static msd_status so_setup(const msd_model *model, const msd_state *state,
     if (st == MSD_OK) {
         st = msd_rates_get(model, &paper, &w, &rates);
     }
+    /* the composite first moment C_0 below: formed by the factorisation (the articulated rate
+     * path of msd_rates_get does not form it) */
+    if (st == MSD_OK) {
+        st = msd_factor_mass_matrix(model, paper.theta, &w);
+    }
     if (st != MSD_OK) {
         return st;
     }

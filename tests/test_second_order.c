@@ -4,6 +4,7 @@
  * Eq. 16), the NEWEUL note's nutation-damper listing (seed 002, Fig. 3), its eigenvalues
  * against a fit (Prony) of the nonlinear simulation, and hostile input. The independent
  * Lagrangian (NEWEUL-method) comparison on random chains is test_second_order_oracle.c. */
+#include "msd_gravity.h"
 #include "msd_robotics.h"
 #include "nutation_damper_model.h"
 #include "test_util.h"
@@ -608,6 +609,103 @@ static void nutation_damper_eigenvalues_match_the_nonlinear_response(void)
     }
 }
 
+/* ---- in orbit: gravity gradient, and either rate method ---- */
+
+/* A body in a 7000 km circular orbit held in the local-vertical frame (x radial, y along track,
+ * z orbit normal, turning at the orbit rate n about z) under point-mass gravity with its
+ * gravity-gradient couple: the classical linearisation (Hughes, ch. 9) is
+ *     K = diag(n^2 (Iz - Iy), 4 n^2 (Iz - Ix), 3 n^2 (Iy - Ix)),  G_xy = -n (Ix + Iy - Iz),
+ * the rotating-frame terms plus 3 n^2 (I_zz-ish differences) from the torque 3 n^2 r x I r. */
+static void gravity_gradient_in_the_local_vertical_frame(void)
+{
+    const double Ix = 300.0, Iy = 500.0, Iz = 400.0, R = 7000e3;
+    msd_body b;
+    memset(&b, 0, sizeof(b));
+    b.mass = 500.0;
+    b.inertia[0][0] = Ix;
+    b.inertia[1][1] = Iy;
+    b.inertia[2][2] = Iz;
+    msd_gravity g;
+    CHECK_STATUS(msd_gravity_earth(&g), MSD_OK);
+    const double n = sqrt(MSD_EARTH_MU / (R * R * R));
+    const double Kx[3] = {n * n * (Iz - Iy), 4.0 * n * n * (Iz - Ix), 3.0 * n * n * (Iy - Ix)};
+    for (int form = 0; form < 2; ++form) {
+        msd_model m;
+        CHECK_STATUS(msd_model_build(&m, &b, NULL, 0), MSD_OK);
+        CHECK_STATUS(msd_model_set_form(&m, form == 0 ? MSD_FORM_PAPER : MSD_FORM_ORBIT), MSD_OK);
+        msd_rates v;
+        memset(&v, 0, sizeof(v));
+        v.w_base[2] = n;
+        v.v_base[1] = n * R;
+        const double r0[3] = {R, 0.0, 0.0}, q0[4] = {1.0, 0.0, 0.0, 0.0};
+        msd_state s;
+        CHECK_STATUS(msd_state_set(&m, r0, q0, NULL, &v, 0.0, &s), MSD_OK);
+        msd_loads l;
+        CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
+        l.callback = msd_gravity_load_callback;
+        l.user = &g;
+        CHECK_STATUS(msd_second_order_form(&m, &s, &l, &so), MSD_OK);
+        const double scale = fmax(Kx[1], n * (Ix + Iy - Iz));
+        double e = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                e = fmax(e, fabs(so.K[i][j] - (i == j ? Kx[i] : 0.0)) / scale);
+                e = fmax(e, fabs(so.N[i][j]) / scale);
+                e = fmax(e, fabs(so.D[i][j]) / scale);
+            }
+            e = fmax(e, fabs(so.h0[i]) / scale);
+        }
+        e = fmax(e, fabs(so.G[0][1] + n * (Ix + Iy - Iz)) / scale);
+        printf("  %s form, local-vertical frame, gravity gradient: K, G vs the classical form %.1e "
+               "(of max |K|, n |G|)\n",
+               form == 0 ? "PAPER" : "ORBIT", e);
+        CHECK(e < 1e-8);
+    }
+}
+
+/* Twelve links (MSD_RATES_AUTO takes the articulated path there) on springs, with a load that
+ * depends on the position (gravity): the two rate methods give the same form (the articulated
+ * path once left the position of O_0 used by the perturbed states uninitialised: valgrind in
+ * .ci/run reports such a read). */
+static void second_order_form_is_the_same_with_either_rate_method(void)
+{
+    tu_rng r = {1212};
+    msd_model m;
+    msd_state s;
+    CHECK(tu_random_system(&r, 12, TU_AXES_RANDOM, 0.0, &m, &s));
+    for (int k = 0; k < m.n; ++k) {
+        m.link[k].spring_k = tu_uniform(&r, 10.0, 100.0);
+        m.link[k].spring_theta0 = s.theta[k] + tu_uniform(&r, -0.1, 0.1);
+    }
+    msd_gravity g;
+    CHECK_STATUS(msd_gravity_earth(&g), MSD_OK);
+    s.r_inertial[0] = 7e6; /* at rest 7000 km from the centre: not steady, h0 != 0 */
+    msd_loads l;
+    CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
+    l.callback = msd_gravity_load_callback;
+    l.user = &g;
+    static msd_second_order a, c;
+    CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_CHOLESKY), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, &l, &c), MSD_OK);
+    CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_ARTICULATED), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, &l, &a), MSD_OK);
+    double e = 0.0, km = 0.0;
+    for (int i = 0; i < a.f; ++i) {
+        for (int j = 0; j < a.f; ++j) {
+            km = fmax(km, fabs(c.K[i][j]));
+        }
+    }
+    for (int i = 0; i < a.f; ++i) {
+        for (int j = 0; j < a.f; ++j) {
+            e = fmax(e, fabs(a.K[i][j] - c.K[i][j]) / km);
+            e = fmax(e, fabs(a.M[i][j] - c.M[i][j]) / fabs(c.M[0][0]));
+        }
+        e = fmax(e, fabs(a.h0[i] - c.h0[i]) / km);
+    }
+    printf("  12 links under gravity: articulated vs Cholesky rate path %.1e\n", e);
+    CHECK(e < 1e-9);
+}
+
 /* ---- hostile input ---- */
 
 static void second_order_form_rejects_bad_input(void)
@@ -662,6 +760,8 @@ int main(void)
     RUN(rigid_spinner_has_euler_linearisation);
     RUN(nutation_damper_matches_the_note_listing);
     RUN(nutation_damper_eigenvalues_match_the_nonlinear_response);
+    RUN(gravity_gradient_in_the_local_vertical_frame);
+    RUN(second_order_form_is_the_same_with_either_rate_method);
     RUN(second_order_form_rejects_bad_input);
     return TU_RESULT();
 }
