@@ -15,22 +15,24 @@
  * with R_0 inertial <- base, r_j the inertial position of O_j, a_j joint j's axis (inertial).
  *
  * FREE FLOATING (no external loads): the first six rows of p = M V give
- *     [v_0; w_0] = M_b^{-1} (p_b - M_bm thetadot),  p_b = [P_0; H_0] (base frame)       (2)
+ *     [v_0; w_0] = M_b^{-1} (p_b - M_bm thetadot),  p_b = [P_0; H_0 - h_w] (base frame)  (2)
  * and with (1)   [v_p; w_k] = J_g thetadot + drift,
- *     J_g = J - J_b M_b^{-1} M_bm  (generalised Jacobian, Umetani-Yoshida),  drift = J_b M_b^{-1} p_b.
+ *     J_g = J - J_b M_b^{-1} M_bm  (generalised Jacobian, Umetani-Yoshida),
+ *     drift = J_b M_b^{-1} p_b.
  * The singular values of J_g (6 x n) reveal dynamic singularities (a small one: the point
  * cannot be moved in some direction by the joints alone).
  *
  * EQUATIONS OF MOTION in msd's coordinates (Boltzmann-Hamel form: the base velocities are
  * quasi-velocities in the moving base frame):
- *     M Vdot + C(theta, V) V = Q_motor + Q_ext + Q_spring                           (3)
+ *     M Vdot + C(theta, V) V + [0; sum_i dh_i/dt a_i; 0] = Q_motor + Q_ext + Q_spring   (3)
  * where Vdot = [dv_0/dt; dw_0/dt; thetaddot] are time derivatives of the components,
  * Q_motor = [F_0; G_0; u] is a force on the base at O_0 and a moment about O_0 (base frame;
  * exactly msd_loads.force[0], .moment[0]) and the joint motor torques (msd_loads.u), Q_ext the
- * generalised forces of other external loads and Q_spring the joint springs and dampers.
+ * generalised forces of other external loads and Q_spring the joint springs and dampers; the
+ * wheel term (dh_i/dt = u_wheel_i - friction_i Omega_i) is zero without wheels.
  * C is built as (docs in src/robotics.c)
  *     C = 1/2 Mdot + 1/2 (Y - Y^T) + S(V),   Y(:, j) = dM/dtheta_j V (0 for base columns),
- *     S = [ 0     -P_0^   0 ]   (base block; P_0, H_0 the momenta of p = M V)
+ *     S = [ 0     -P_0^   0 ]   (base block; P_0, H_0 the state's momenta, base frame)
  *         [ -P_0^ -H_0^   0 ]
  *         [ 0      0      0 ]
  * The Christoffel part gives Mdot V - 1/2 [V^T dM/dtheta_i V]_i; S V = [w_0 x P_0;
@@ -38,11 +40,11 @@
  *     C + C^T = Mdot, i.e. Mdot - 2 C is skew-symmetric (passivity, Ploen et al.).
  *
  * REACTION WHEELS (msd_model_add_wheel) are accepted everywhere. Their axial momenta h_i
- * (state.hw) are part of H_0 but not of M V: the generalised Jacobian holds them like stored
- * momentum (exact for free wheels: no motor torque, no friction); in Eq. (3) S uses the state's
- * H_0, so C V holds their gyroscopic term w_0 x h_w (h_w = sum h_i a_i), and the rate of their
- * momenta, sum (u_wheel_i - friction_i Omega_i) a_i, adds to the base moment row: inverse
- * dynamics accounts for it. States of either form are accepted.
+ * (state.hw; h_w = sum h_i a_i) are part of H_0 but not of M V: Eq. (2) subtracts them (the
+ * map is exact at the instant whatever the wheels do; using it to predict the motion over time
+ * assumes free wheels, whose h_i stay constant); H_0 in S includes them, so C V holds their
+ * gyroscopic term w_0 x h_w; the rate of their momenta is the extra term of Eq. (3), which the
+ * inverse dynamics includes. States of either form are accepted.
  * All functions are re-entrant, use no heap and leave outputs untouched on error.
  */
 #ifndef MSD_ROBOTICS_H
@@ -86,9 +88,10 @@ msd_status msd_point_jacobian(const msd_model *model, const msd_state *state, in
 typedef struct msd_free_floating {
     int n;                                   /* number of links (columns used) */
     double Jg[6][MSD_MAX_LINKS];             /* generalised Jacobian, rows [v_p; w_k] inertial */
-    double drift[6];                         /* J_b M_b^{-1} p_b: [v_p; w_k] at thetadot = 0 */
+    double drift[6];                         /* J_b M_b^{-1} p_b (Eq. 2): [v_p; w_k] at
+                                                thetadot = 0 */
     double base_map[6][MSD_MAX_LINKS];       /* -M_b^{-1} M_bm: [v_0; w_0] per unit thetadot */
-    double base_drift[6];                    /* M_b^{-1} p_b: [v_0; w_0] at thetadot = 0 */
+    double base_drift[6];                    /* M_b^{-1} p_b (Eq. 2): [v_0; w_0] at thetadot = 0 */
 } msd_free_floating;
 
 /* Generalised Jacobian, drift and momentum-conserving base motion at the state. */
@@ -162,11 +165,15 @@ msd_status msd_linearize(const msd_model *model, const msd_state *state, const m
  * skew-symmetric (gyroscopic; circulatory). u is msd_linearize's input (joint torques, base
  * force F_0, base moment G_0; not wheel torques) as a change from the loads given; h0 = M y''(0) is
  * the residual generalised force of the reference motion: zero (to round-off) when it is a
- * steady motion (a relative equilibrium), so check it. Wheels keep their axial momenta (a
- * dual-spin body); a wheel whose momentum would change (friction, motor torque) gives
- * MSD_ERR_UNSUPPORTED. The load callback sees PAPER-form states. Loads, springs, dampers and the load
- * callback (e.g. a controller, whose gains then appear in D and K) enter at the state's time;
- * loads that depend on attitude or joint angles (gravity gradient) give their stiffness. */
+ * steady motion (a relative equilibrium), so check it. Every coordinate is an angle: M in
+ * kg m^2, D and G in N m s/rad, K and N in N m/rad, h0 in N m; H is 1 for joint torques and
+ * base moments and m for base forces. Wheels keep their axial momenta (a dual-spin body); a
+ * wheel whose momentum would change (friction, motor torque) gives MSD_ERR_UNSUPPORTED. Loads,
+ * springs, dampers and the load callback (which sees PAPER-form states; e.g. a controller,
+ * whose gains then appear in D and K) enter at the state's time; loads that depend on attitude
+ * or joint angles (gravity gradient) give their stiffness. The form is a snapshot at that time:
+ * its eigenvalues describe the motion only where the linearisation does not change along the
+ * reference (a steady spin; a body held in the local-vertical frame of a circular orbit). */
 #define MSD_SO_MAX (3 + MSD_MAX_LINKS)
 typedef struct msd_second_order {
     int f;                                   /* number of coordinates, 3 + n */
@@ -184,26 +191,32 @@ typedef struct msd_second_order {
 /* The second-order form (4) about the state. The joint rates of the state must be zero (a
  * steady motion has none): |thetadot_k| > 1e-9 (1 + |Omega|) gives MSD_ERR_NOT_STEADY. By
  * fourth-order central differences of the generalised accelerations with steps 1e-3 rad,
- * 3e-3 (1 + |Omega|) rad/s and 1 + |u_0| (the accelerations are affine in u): M exact to
- * round-off, D, G, K, N, H within 2e-10 of each matrix's largest entry (measured against an
- * independent NEWEUL-method oracle on random chains; tested to 1e-8). Cost: 4 (3 f + 3)
- * evaluations of the accelerations, 0.2 ms at n = 4 and 2-3 ms at n = 16 (bench/RESULTS.md,
- * msd_design). out is written only on success. */
+ * 3e-3 (1 + |Omega|) rad/s and 1 + |u_0| (the accelerations are affine in u unless the load
+ * callback reads loads->u): M exact to round-off; D, G, K, N, H within 2e-10 of each matrix's
+ * largest entry for n <= 5 and 5e-8 at n = 16 (round-off of the differences; measured against
+ * an independent NEWEUL-method oracle on random chains, tested to 1e-8 and 1e-7). Cost:
+ * 4 (3 f + 3) + 1 evaluations of the accelerations (each about four mass-matrix
+ * factorisations), 0.2 ms at n = 4 and 2-3 ms at n = 16 (bench/RESULTS.md, msd_design); it
+ * needs up to 180 KB of stack (measured). out is written only on success. */
 msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
                                  const msd_loads *loads, msd_second_order *out);
 
 /* Eigenvalues of the first-order system of Eq. (4), x = [y; y'], A = [0 I; -M^-1 (K + N),
- * -M^-1 (D + G)]: 2 f values into re, im (each 2 * MSD_SO_MAX long), complex pairs adjacent
- * with the positive imaginary part first, sorted by increasing modulus. A mode
- * exp(s t) with s = sigma + i omega_d has damped frequency omega_d (rad/s) and damping ratio
- * -sigma / |s|. MSD_ERR_SINGULAR if M is not positive definite, MSD_ERR_NONFINITE if the QR
- * iteration does not converge. */
+ * -M^-1 (D + G)]: 2 f values into re, im (each 2 * MSD_SO_MAX long), ordered as
+ * msd_eigenvalues. A mode exp(s t) with s = sigma + i omega_d has damped frequency omega_d
+ * (rad/s) and damping ratio -sigma / |s|. MSD_ERR_LINK_COUNT if f is not 1..MSD_SO_MAX,
+ * MSD_ERR_SINGULAR if M is not positive definite (or holds a NaN), then as msd_eigenvalues. */
 msd_status msd_second_order_eigenvalues(const msd_second_order *so, double *re, double *im);
 
-/* Eigenvalues of a real n x n matrix A (row-major, row stride ld >= n; n 1..2 * MSD_SO_MAX):
- * Hessenberg reduction and Francis double-shift QR, at most 60 iterations per eigenvalue;
- * accurate to round-off relative to the norm of A (for well-conditioned eigenvalues). Ordered
- * as msd_second_order_eigenvalues. A is not modified. */
+/* Eigenvalues of a real n x n matrix A (row-major, row stride ld >= n; n 1..MSD_EIG_MAX):
+ * scaling by a power of two, balancing, Hessenberg reduction and Francis double-shift QR, at
+ * most 30 max(10, n) iterations per eigenvalue (LAPACK dlahqr's bound); backward stable, so
+ * a well-conditioned eigenvalue is accurate to round-off relative to the norm of A (defective
+ * ones, e.g. of a Jordan block, only to its root). Order: increasing modulus, then increasing
+ * real part; a complex pair adjacent with the positive imaginary part first. A is not
+ * modified. MSD_ERR_NULL, MSD_ERR_LINK_COUNT (n or ld out of range), MSD_ERR_NONFINITE (NaN or
+ * Inf in A), MSD_ERR_CONVERGENCE (the iteration bound reached: met about once in 4 million
+ * random sparse matrices, on nilpotent blocks); re and im are written only on success. */
 #define MSD_EIG_MAX (2 * MSD_SO_MAX)
 msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *im);
 

@@ -306,6 +306,10 @@ static void eigenvalues_reject_bad_input(void)
     CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_LINK_COUNT);
     bad.f = 1;
     CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_SINGULAR);
+    bad.M[0][0] = NAN;
+    CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_SINGULAR);
+    bad.f = MSD_SO_MAX + 1;
+    CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_LINK_COUNT);
     CHECK(re[0] == 7.0 && im[0] == 7.0);
 }
 
@@ -741,6 +745,14 @@ static void second_order_form_rejects_bad_input(void)
     CHECK_STATUS(msd_model_add_wheel(&mw, ax, 0.1, 0.01), MSD_OK);
     CHECK_STATUS(nutation_state(p, &mw, 0.0, &sb), MSD_OK);
     CHECK_STATUS(msd_second_order_form(&mw, &sb, NULL, &out), MSD_ERR_UNSUPPORTED);
+    /* a wheel without friction but with a motor torque: its momentum changes */
+    msd_model mt = m;
+    CHECK_STATUS(msd_model_add_wheel(&mt, ax, 0.1, 0.0), MSD_OK);
+    CHECK_STATUS(nutation_state(p, &mt, 0.0, &sb), MSD_OK);
+    msd_loads lw;
+    CHECK_STATUS(msd_loads_zero(&lw), MSD_OK);
+    lw.u_wheel[0] = 0.01;
+    CHECK_STATUS(msd_second_order_form(&mt, &sb, &lw, &out), MSD_ERR_UNSUPPORTED);
     /* a failing load callback */
     msd_loads l;
     CHECK_STATUS(msd_loads_zero(&l), MSD_OK);

@@ -29,10 +29,11 @@
 
 /* msd's D, G, K, N, H come from fourth-order central differences (documented: about 1e-10);
  * its M is documented as the Schur complement of its mass matrix and h0 as exact to round-off */
-#define TOL 1e-8
+static double TOL = 1e-8;
 #define TOL_M 1e-12
 #define TOL_H0 1e-11
-#define NMAX_TEST (MSD_MAX_LINKS < 5 ? MSD_MAX_LINKS : 5)
+/* chain lengths and tolerance of a pass: N <= 5 to 1e-8, then (long_chains) N <= 16 to 1e-7 */
+static int NMAX_TEST = MSD_MAX_LINKS < 5 ? MSD_MAX_LINKS : 5;
 
 /* ---- small helpers ---- */
 
@@ -916,7 +917,7 @@ static void test_at_rest_springs_dampers(void)
             CHECK_MSG(dd <= TOL, "n = %d: D - diag(c), G: %.3g", n, dd);
         }
     }
-    errs_print("Omega = 0, springs + dampers, N = 1..5", &w);
+    errs_print("Omega = 0, springs + dampers, N = 1..NMAX", &w);
 }
 
 /* (2) steady spin about each principal axis, random chains, springs */
@@ -946,7 +947,7 @@ static void test_steady_spin_springs(void)
             errs_max(&w, &e);
         }
     }
-    errs_print("steady spin 0.5..3 rad/s about each principal axis, springs, N = 0..5", &w);
+    errs_print("steady spin 0.5..3 rad/s about each principal axis, springs, N = 0..NMAX", &w);
 }
 
 /* (3) dampers, and a PD joint controller as an msd load callback: D = diag(c) + sym(Kd) in the
@@ -992,7 +993,7 @@ static void test_dampers_and_pd_callback(void)
     errs_print("dampers, PD controller (none / diagonal / full gains), Omega = 2", &w);
     printf("  D vs diag(c) + sym(Kd): max rel err msd %.2e, oracle %.2e\n", dmax, dmax_orc);
     CHECK(dmax <= TOL);
-    CHECK(dmax_orc <= 1e-13);
+    CHECK(dmax_orc <= 1e-12); /* the oracle's own complex steps: 2e-13 at N = 16 */
 }
 
 /* (4) body-fixed (follower) force and couple pairs that cancel only in the reference
@@ -1028,7 +1029,7 @@ static void test_follower_loads_circulatory(void)
             nrel_min = fmin(nrel_min, nrel);
         }
     }
-    errs_print("follower force and couple pairs (Omega = 0 and 1), N = 1..5", &w);
+    errs_print("follower force and couple pairs (Omega = 0 and 1), N = 1..NMAX", &w);
     printf("  smallest max|N| / max|K + N| of these cases: %.2e (N is not trivially zero)\n",
            nrel_min);
     CHECK(nrel_min > 1e-3);
@@ -1160,6 +1161,22 @@ static void test_orbit_form_and_drift(void)
     CHECK(paper_vs_orbit <= TOL);
 }
 
+/* The same cases on chains up to 16 links: the differences' round-off grows with N (measured
+ * at N = 16: D 1e-9, N 5e-8 of their scales), so the tolerance is 1e-7 here. */
+static void test_long_chains(void)
+{
+    NMAX_TEST = MSD_MAX_LINKS < 16 ? MSD_MAX_LINKS : 16;
+    TOL = 1e-7;
+    printf("  (N up to %d, tolerance %.0e)\n", NMAX_TEST, TOL);
+    test_steady_spin_springs();
+    test_dampers_and_pd_callback();
+    test_follower_loads_circulatory();
+    test_structure();
+    test_orbit_form_and_drift();
+    NMAX_TEST = MSD_MAX_LINKS < 5 ? MSD_MAX_LINKS : 5;
+    TOL = 1e-8;
+}
+
 int main(void)
 {
     RUN(test_oracle_mass_is_schur_complement);
@@ -1172,5 +1189,6 @@ int main(void)
     RUN(test_follower_loads_circulatory);
     RUN(test_structure);
     RUN(test_orbit_form_and_drift);
+    RUN(test_long_chains);
     return TU_RESULT();
 }
