@@ -139,14 +139,16 @@ int main(void)
     check(nutation_build(&minor, &m), "model");
     check(nutation_state(&minor, &m, 0.0, &s), "state");
     check(msd_second_order_form(&m, &s, NULL, &so), "second-order form");
-    double grow = -INFINITY;
+    double grow = -INFINITY, largest = 0.0;
     double mr[MSD_EIG_MAX], mi[MSD_EIG_MAX];
     check(msd_second_order_eigenvalues(&so, mr, mi), "eigenvalues");
     for (int k = 0; k < 2 * so.f; ++k) {
         grow = fmax(grow, mr[k]);
+        largest = fmax(largest, hypot(mr[k], mi[k]));
     }
-    fprintf(stderr, "minor-axis spinner (IZ1 = 60 kg m^2), same damper: largest real part %+.5f "
+    /* a real part above the eigenvalues' round-off (the spin-tilt pair sits on the axis) */
+    fprintf(stderr, "minor-axis spinner (IZ1 = 60 kg m^2), same damper: largest real part %+.3e "
                     "1/s (%s)\n",
-            grow, grow > 0.0 ? "unstable" : "stable");
+            grow, grow > 1e-9 * largest ? "unstable" : "stable");
     return 0;
 }

@@ -533,14 +533,15 @@ static void least_squares(double (*A)[8], double *b, int rows, int cols, double 
 #define PRONY_SAMPLES 1200
 static double wx[PRONY_SAMPLES], prony_A[PRONY_SAMPLES][8], prony_b[PRONY_SAMPLES];
 
-/* Simulate from a transverse rate dwx (RK4, 10 ms), sample w_x every 50 ms for 60 s and fit
+/* Simulate from a transverse rate dwx (RK4, sample / 5), sample w_x 1200 times and fit
  * four exponentials (Prony): w_x[i] = sum_j a_j w_x[i - j], j = 1..4, the roots z of
- * z^4 - a_1 z^3 - ... - a_4 are exp(s 0.05). sfit[k] = (Re, Im) of the root nearest the
+ * z^4 - a_1 z^3 - ... - a_4 are exp(s sample). sfit[k] = (Re, Im) of the root nearest the
  * linearisation's mode modes[k]. */
 static void prony_fit(const nutation_satellite *p, const msd_model *m, double dwx,
-                      const double *re, const double *im, const int *modes, double sfit[2][2])
+                      double sample, const double *re, const double *im, const int *modes,
+                      double sfit[2][2])
 {
-    const double dt = 0.01, sample = 0.05;
+    const double dt = sample / 5.0;
     msd_state s;
     CHECK_STATUS(nutation_state(p, m, dwx, &s), MSD_OK);
     msd_work w;
@@ -601,7 +602,7 @@ static void nutation_damper_eigenvalues_match_the_nonlinear_response(void)
     const double amplitude[2] = {2e-4, 2e-5}, tol_f[2] = {1e-6, 1e-8}, tol_d[2] = {1e-5, 1e-7};
     for (int run = 0; run < 2; ++run) {
         double sfit[2][2];
-        prony_fit(p, &m, amplitude[run], re, im, modes, sfit);
+        prony_fit(p, &m, amplitude[run], 0.05, re, im, modes, sfit);
         for (int k = 0; k < 2; ++k) {
             const double sr = re[modes[k]], si = im[modes[k]];
             const double ef = fabs(sfit[k][1] - si) / si, ed = fabs(sfit[k][0] - sr) / fabs(sr);
@@ -611,6 +612,54 @@ static void nutation_damper_eigenvalues_match_the_nonlinear_response(void)
             CHECK(ef < tol_f[run] && ed < tol_d[run]);
         }
     }
+}
+
+/* The same damper on a minor-axis spinner (IZ1 = 60 kg m^2): the energy sink destabilises the
+ * nutation; the linearisation's growth rate is what the nonlinear response shows. */
+static void nutation_damper_destabilises_a_minor_axis_spinner(void)
+{
+    nutation_satellite p = nutation_default;
+    msd_model m;
+    msd_state s;
+    double re[MSD_EIG_MAX], im[MSD_EIG_MAX];
+    /* the major-axis spinner: no mode grows (the spin-tilt pair is at +-i OM, Re = round-off) */
+    CHECK_STATUS(nutation_build(&p, &m), MSD_OK);
+    CHECK_STATUS(nutation_state(&p, &m, 0.0, &s), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &so), MSD_OK);
+    CHECK_STATUS(msd_second_order_eigenvalues(&so, re, im), MSD_OK);
+    double grow_major = -INFINITY;
+    for (int k = 0; k < 2 * so.f; ++k) {
+        grow_major = fmax(grow_major, re[k]);
+    }
+    CHECK_MSG(grow_major < 1e-9, "major axis: largest real part %.3g", grow_major);
+    p.IZ1 = 60.0;
+    CHECK_STATUS(nutation_build(&p, &m), MSD_OK);
+    CHECK_STATUS(nutation_state(&p, &m, 0.0, &s), MSD_OK);
+    CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &so), MSD_OK);
+    CHECK_STATUS(msd_second_order_eigenvalues(&so, re, im), MSD_OK);
+    /* the two oscillatory modes other than the spin-tilt pair at i OM */
+    int modes[2], nm = 0, growing = -1;
+    for (int k = 0; k < 2 * so.f && nm < 2; ++k) {
+        if (im[k] > 0.0 && fabs(im[k] - p.OM) > 1e-6) {
+            if (re[k] > 0.0) {
+                growing = nm;
+            }
+            modes[nm++] = k;
+        }
+    }
+    CHECK(nm == 2 && growing >= 0);
+    if (nm != 2 || growing < 0) {
+        return;
+    }
+    const double sr = re[modes[growing]], si = im[modes[growing]];
+    CHECK_MSG(sr > 1e-5, "minor axis: growth rate %.3g", sr);
+    double sfit[2][2];
+    prony_fit(&p, &m, 2e-5, 0.5, re, im, modes, sfit);
+    const double eg = fabs(sfit[growing][0] - sr) / sr, ef = fabs(sfit[growing][1] - si) / si;
+    printf("  minor-axis spinner: growing mode %.4e %+.6f i, nonlinear fit %.4e %+.6f i (growth "
+           "%.1e, frequency %.1e relative); major axis: largest real part %.1e\n",
+           sr, si, sfit[growing][0], sfit[growing][1], eg, ef, grow_major);
+    CHECK(eg < 2e-4 && ef < 1e-6);
 }
 
 /* ---- in orbit: gravity gradient, and either rate method ---- */
@@ -772,6 +821,7 @@ int main(void)
     RUN(rigid_spinner_has_euler_linearisation);
     RUN(nutation_damper_matches_the_note_listing);
     RUN(nutation_damper_eigenvalues_match_the_nonlinear_response);
+    RUN(nutation_damper_destabilises_a_minor_axis_spinner);
     RUN(gravity_gradient_in_the_local_vertical_frame);
     RUN(second_order_form_is_the_same_with_either_rate_method);
     RUN(second_order_form_rejects_bad_input);
