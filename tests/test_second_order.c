@@ -533,6 +533,40 @@ static void least_squares(double (*A)[8], double *b, int rows, int cols, double 
 #define PRONY_SAMPLES 1200
 static double wx[PRONY_SAMPLES], prony_A[PRONY_SAMPLES][8], prony_b[PRONY_SAMPLES];
 
+/* Roots of z^4 - a0 z^3 - a1 z^2 - a2 z - a3 by Durand-Kerner (Weierstrass) iteration, then
+ * Newton polishing: the test's own root finder, so the fit does not use msd_eigenvalues. */
+static void quartic_roots(const double *a, double *zr, double *zi)
+{
+    double complex z[4];
+    for (int k = 0; k < 4; ++k) {
+        z[k] = cpow(0.4 + 0.9 * I, k);
+    }
+    for (int it = 0; it < 500; ++it) {
+        for (int k = 0; k < 4; ++k) {
+            const double complex x = z[k];
+            double complex p = (((x - a[0]) * x - a[1]) * x - a[2]) * x - a[3], q = 1.0;
+            for (int j = 0; j < 4; ++j) {
+                if (j != k) {
+                    q *= x - z[j];
+                }
+            }
+            z[k] = x - p / q;
+        }
+    }
+    for (int k = 0; k < 4; ++k) {
+        for (int it = 0; it < 3; ++it) {
+            const double complex x = z[k];
+            const double complex p = (((x - a[0]) * x - a[1]) * x - a[2]) * x - a[3];
+            const double complex dp = ((4.0 * x - 3.0 * a[0]) * x - 2.0 * a[1]) * x - a[2];
+            if (cabs(dp) > 0.0) {
+                z[k] = x - p / dp;
+            }
+        }
+        zr[k] = creal(z[k]);
+        zi[k] = cimag(z[k]);
+    }
+}
+
 /* Simulate from a transverse rate dwx (RK4, sample / 5), sample w_x 1200 times and fit
  * four exponentials (Prony): w_x[i] = sum_j a_j w_x[i - j], j = 1..4, the roots z of
  * z^4 - a_1 z^3 - ... - a_4 are exp(s sample). sfit[k] = (Re, Im) of the root nearest the
@@ -562,9 +596,8 @@ static void prony_fit(const nutation_satellite *p, const msd_model *m, double dw
     }
     double a[8];
     least_squares(prony_A, prony_b, rows, order, a);
-    const double comp[16] = {a[0], a[1], a[2], a[3], 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
     double zr[4], zi[4];
-    CHECK_STATUS(msd_eigenvalues(comp, 4, 4, zr, zi), MSD_OK);
+    quartic_roots(a, zr, zi);
     for (int k = 0; k < 2; ++k) {
         const double complex zpred = cexp((re[modes[k]] + I * im[modes[k]]) * sample);
         double d;
