@@ -45,6 +45,7 @@ set(MSD_SOURCES
   src/gravity.c
   src/robotics.c
   src/linearize.c
+  src/second_order.c
   src/eigen.c)
 
 function(msd_add_library name type)
