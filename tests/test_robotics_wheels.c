@@ -4,9 +4,7 @@
  * the Coriolis matrix (passivity and consistency), and the second-order form of a dual-spin
  * body against the closed form of Euler's equations with a constant internal momentum. */
 #include "msd_robotics.h"
-#include "test_util.h"
-
-#define DOFMAX MSD_MAX_DOF
+#include "test_dynamics.h"
 
 static const int AXES[4] = {TU_AXES_RANDOM, TU_AXES_COORDINATE, TU_AXES_MIXED, TU_AXES_ALIGNED};
 
@@ -114,54 +112,6 @@ static void generalized_jacobian_with_wheels_predicts_free_floating_motion(void)
         }
     }
     printf("  J_g thetadot + drift vs differences of a simulated pose (1-3 wheels): %.2e\n", worst);
-}
-
-static void vec_of(const msd_rates *V, int n, double *x)
-{
-    for (int i = 0; i < 3; ++i) {
-        x[i] = V->v_base[i];
-        x[3 + i] = V->w_base[i];
-    }
-    for (int k = 0; k < n; ++k) {
-        x[6 + k] = V->thetadot[k];
-    }
-}
-
-/* Mdot V by a sixth-order central difference of msd_mass_matrix along thetadot. */
-static void mdot_v_fd(const msd_model *m, const msd_state *s, const double *V, double *out)
-{
-    const int n = m->n, dof = 6 + n;
-    const double h = 2e-3;
-    static const double c[3] = {45.0 / 60.0, -9.0 / 60.0, 1.0 / 60.0};
-    double M[DOFMAX * DOFMAX];
-    for (int i = 0; i < dof; ++i) {
-        out[i] = 0.0;
-    }
-    for (int l = 1; l <= 3; ++l) {
-        for (int sg = -1; sg <= 1; sg += 2) {
-            msd_state p = *s;
-            for (int k = 0; k < n; ++k) {
-                p.theta[k] += (double)(sg * l) * h * V[6 + k];
-            }
-            CHECK_STATUS(msd_mass_matrix(m, &p, NULL, M), MSD_OK);
-            for (int i = 0; i < dof; ++i) {
-                double x = 0.0;
-                for (int j = 0; j < dof; ++j) {
-                    x += M[i * dof + j] * V[j];
-                }
-                out[i] += (double)sg * c[l - 1] * x / h;
-            }
-        }
-    }
-}
-
-static double max_abs(const double *x, int n)
-{
-    double s = 0.0;
-    for (int i = 0; i < n; ++i) {
-        s = fmax(s, fabs(x[i]));
-    }
-    return s;
 }
 
 /* The state derivative's momentum rates p' = [P0'; H0'; Ha'] (PAPER form). */
