@@ -266,8 +266,7 @@ static int hessenberg_qr(eig_mat H, int n, double *re, double *im)
 }
 
 /* Whether (r1, i1) goes before (r2, i2): increasing modulus, then increasing real part, then
- * decreasing imaginary part. The two members of a conjugate pair have the same modulus and
- * real part (bit for bit, from eig2), so they stay adjacent, the positive one first. */
+ * decreasing imaginary part. */
 static int eig_before(double r1, double i1, double r2, double i2)
 {
     const double a1 = hypot(r1, i1), a2 = hypot(r2, i2);
@@ -280,22 +279,47 @@ static int eig_before(double r1, double i1, double r2, double i2)
     return i1 > i2;
 }
 
-/* Insertion sort by eig_before (stable). */
+/* Sort by eig_before with each complex pair moved as a unit: hessenberg_qr leaves a pair
+ * adjacent with the positive imaginary part first, and so does the result, also when the same
+ * pair is repeated (insertion sort of the units, stable). */
 static void sort_eigenvalues(double *re, double *im, int n)
 {
-    for (int i = 1; i < n; ++i) {
-        const double r = re[i], m = im[i];
-        int j = i - 1;
-        while (j >= 0) {
-            if (!eig_before(r, m, re[j], im[j])) {
-                break;
-            }
-            re[j + 1] = re[j];
-            im[j + 1] = im[j];
-            --j;
+    int first[MSD_EIG_MAX], size[MSD_EIG_MAX], units = 0;
+    for (int i = 0; i < n; ++i) {
+        first[units] = i;
+        size[units] = (im[i] > 0.0 && i + 1 < n && im[i + 1] == -im[i]) ? 2 : 1;
+        i += size[units] - 1;
+        ++units;
+    }
+    for (int u = 1; u < units; ++u) {
+        const int f = first[u], z = size[u];
+        int v = u - 1;
+        while (v >= 0 && eig_before(re[f], im[f], re[first[v]], im[first[v]])) {
+            --v;
         }
-        re[j + 1] = r;
-        im[j + 1] = m;
+        /* unit u goes after unit v: rotate the values of units v+1..u */
+        if (v + 1 < u) {
+            const double r0 = re[f], i0 = im[f], r1 = z == 2 ? re[f + 1] : 0.0,
+                         i1 = z == 2 ? im[f + 1] : 0.0;
+            const int dst = first[v + 1];
+            for (int k = f - 1; k >= dst; --k) {
+                re[k + z] = re[k];
+                im[k + z] = im[k];
+            }
+            re[dst] = r0;
+            im[dst] = i0;
+            if (z == 2) {
+                re[dst + 1] = r1;
+                im[dst + 1] = i1;
+            }
+            for (int w = u; w > v + 1; --w) {
+                size[w] = size[w - 1];
+            }
+            size[v + 1] = z;
+            for (int w = v + 2; w <= u; ++w) {
+                first[w] = first[w - 1] + size[w - 1];
+            }
+        }
     }
 }
 

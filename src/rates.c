@@ -390,5 +390,31 @@ msd_status msd_state_convert(const msd_model *model, msd_state *state, msd_form 
     }
     msd_model target = *model;
     target.form = (int)form;
-    return msd_state_set(&target, r0, state->q_base, state->theta, &v, state->t, state);
+    msd_state out;
+    st = msd_state_set(&target, r0, state->q_base, state->theta, &v, state->t, &out);
+    if (st != MSD_OK) {
+        return st;
+    }
+    /* the wheel momenta are the same in both forms: keep them (the round trip through the
+     * wheel rates loses them when J_i |a_i . w_0| >> |h_i|) and move H0 by what changed */
+    double dh[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < model->n_wheels; ++i) {
+        v3_add_scaled(dh, state->hw[i] - out.hw[i], model->wheel_axis[i]);
+        out.hw[i] = state->hw[i];
+    }
+    if (form == MSD_FORM_ORBIT) {
+        msd_mat3 R;
+        double d[3];
+        msd_quat_to_matrix_any(out.q_base, &R);
+        m3_mul_v(d, &R, dh);
+        v3_copy(dh, d);
+    }
+    for (int i = 0; i < 3; ++i) {
+        out.H0[i] += dh[i];
+    }
+    if (!v3_finite(out.H0)) {
+        return MSD_ERR_NONFINITE;
+    }
+    *state = out;
+    return MSD_OK;
 }

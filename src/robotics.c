@@ -185,8 +185,13 @@ msd_status msd_point_pose(const msd_model *model, const msd_state *state, int bo
     if (st != MSD_OK) {
         return st;
     }
+    double rp[3];
+    point_position(&K, body, point, rp);
+    if (!all_finite(rp, 3)) {
+        return MSD_ERR_NONFINITE; /* a finite point so far out that its position overflows */
+    }
     if (r_inertial != NULL) {
-        point_position(&K, body, point, r_inertial);
+        memcpy(r_inertial, rp, sizeof(rp));
     }
     if (R != NULL) {
         memcpy(R, K.R[body].m, sizeof(K.R[body].m));
@@ -241,6 +246,11 @@ msd_status msd_point_jacobian(const msd_model *model, const msd_state *state, in
     }
     double jb[6][6], jm[6][MSD_MAX_LINKS];
     jacobians(&K, body, point, jb, jm);
+    for (int i = 0; i < 6; ++i) {
+        if (!all_finite(jb[i], 6) || !all_finite(jm[i], model->n)) {
+            return MSD_ERR_NONFINITE; /* offsets so large that r_p - r_j overflows */
+        }
+    }
     if (Jb != NULL) {
         memcpy(Jb, jb, sizeof(jb));
     }
@@ -439,6 +449,23 @@ msd_status msd_singular_values(const double *A, int rows, int cols, int ld, doub
             return MSD_ERR_NONFINITE;
         }
     }
+    /* scale by a power of two (exact) to a largest entry near 1: the squares below neither
+     * overflow nor underflow for any finite input; sigma is scaled back at the end */
+    double amax = 0.0;
+    for (int j = 0; j < c; ++j) {
+        for (int i = 0; i < len; ++i) {
+            amax = fmax(amax, fabs(W[j][i]));
+        }
+    }
+    int e = 0;
+    if (amax > 0.0) {
+        (void)frexp(amax, &e);
+        for (int j = 0; j < c; ++j) {
+            for (int i = 0; i < len; ++i) {
+                W[j][i] = ldexp(W[j][i], -e);
+            }
+        }
+    }
     for (int sweep = 0; sweep < JACOBI_MAX_SWEEPS; ++sweep) {
         int rotated = 0;
         for (int p = 0; p < c - 1; ++p) {
@@ -475,7 +502,10 @@ msd_status msd_singular_values(const double *A, int rows, int cols, int ld, doub
         for (int i = 0; i < len; ++i) {
             acc += W[j][i] * W[j][i];
         }
-        s[j] = sqrt(acc);
+        s[j] = ldexp(sqrt(acc), e);
+    }
+    if (!all_finite(s, c)) {
+        return MSD_ERR_NONFINITE; /* a singular value beyond DBL_MAX */
     }
     /* insertion sort, descending */
     for (int i = 1; i < c; ++i) {

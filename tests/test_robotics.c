@@ -2,6 +2,8 @@
  * Coriolis matrix (src/robotics.c) against finite differences, simulation and msd's
  * forward dynamics. */
 #include "msd_robotics.h"
+
+#include <float.h>
 #include "test_dynamics.h"
 
 static const int AXES[4] = {TU_AXES_RANDOM, TU_AXES_COORDINATE, TU_AXES_MIXED, TU_AXES_ALIGNED};
@@ -150,6 +152,13 @@ static void bad_arguments_are_rejected_and_outputs_untouched(void)
     CHECK_STATUS(msd_point_pose(NULL, &s, 0, NULL, rp, NULL), MSD_ERR_NULL);
     const double nanpt[3] = {NAN, 0.0, 0.0};
     CHECK_STATUS(msd_point_pose(&m, &s, 1, nanpt, rp, NULL), MSD_ERR_NONFINITE);
+    /* a finite point whose inertial position overflows (fuzz finding) */
+    const double farpt[3] = {DBL_MAX, DBL_MAX, DBL_MAX};
+    CHECK_STATUS(msd_point_pose(&m, &s, 1, farpt, rp, NULL), MSD_ERR_NONFINITE);
+    double jbf[6][6], jmf[6][MSD_MAX_LINKS];
+    jbf[0][0] = 42.0;
+    CHECK_STATUS(msd_point_jacobian(&m, &s, 1, farpt, jbf, jmf), MSD_ERR_NONFINITE);
+    CHECK(jbf[0][0] == 42.0);
     msd_state bad = s;
     bad.q_base[0] = 3.0;
     CHECK_STATUS(msd_point_pose(&m, &bad, 1, NULL, rp, NULL), MSD_ERR_QUATERNION);
@@ -308,6 +317,21 @@ static void singular_values_of_a_known_matrix(void)
         CHECK(i == 0 || s3[i] <= s3[i - 1]);
     }
     CHECK_CLOSE(f, g, 1e-13, 1.0);
+    /* far from 1: scaled exactly (fuzz finding: the squares overflowed or underflowed, or no
+     * rotation was made, with MSD_OK); [1 1; 0 1] has singular values phi and 1 / phi */
+    const double golden = 0.5 * (1.0 + sqrt(5.0));
+    const double scales[4] = {1e80, 1e-160, 1e200, 1e-200};
+    for (int k = 0; k < 4; ++k) {
+        const double B[4] = {scales[k], scales[k], 0.0, scales[k]};
+        double sb[2];
+        CHECK_STATUS(msd_singular_values(B, 2, 2, 2, sb), MSD_OK);
+        CHECK_CLOSE(sb[0], golden * scales[k], 1e-14, 0.0);
+        CHECK_CLOSE(sb[1], scales[k] / golden, 1e-14, 0.0);
+    }
+    const double big[4] = {DBL_MAX, DBL_MAX, DBL_MAX, DBL_MAX};
+    double sbig[2] = {7.0, 7.0};
+    CHECK_STATUS(msd_singular_values(big, 2, 2, 2, sbig), MSD_ERR_NONFINITE); /* 2 DBL_MAX */
+    CHECK(sbig[0] == 7.0 && sbig[1] == 7.0);
 }
 
 static void generalized_jacobian_singular_values_are_consistent(void)

@@ -244,6 +244,14 @@ static void eigenvalues_of_matrices_with_known_spectra(void)
     CHECK(re[0] == re[1] && im[0] == -im[1] && im[0] > 0.0);
     CHECK(re[2] == re[3] && im[2] == -im[3] && im[2] > 0.0);
     CHECK(fabs(fabs(re[0]) - 1.0) < 1e-14 && fabs(im[0] - 1.0) < 1e-14 && re[0] != re[2]);
+    /* a repeated pair diag(R, R), R = [1 -2; 2 1], and two quarter turns: pairs adjacent
+     * (fuzz finding) */
+    const double RR[16] = {1, -2, 0, 0, 2, 1, 0, 0, 0, 0, 1, -2, 0, 0, 2, 1};
+    CHECK_STATUS(msd_eigenvalues(RR, 4, 4, re, im), MSD_OK);
+    for (int k = 0; k < 4; k += 2) {
+        CHECK(re[k] == re[k + 1] && im[k] == -im[k + 1] && im[k] > 0.0);
+        CHECK(fabs(re[k] - 1.0) < 1e-7 && fabs(im[k] - 2.0) < 1e-7);
+    }
     /* a nilpotent matrix (a Jordan block of size 3 at 0 hidden in zeros; found by a random
      * search): either eigenvalues near 0 (ill-conditioned: eps^(1/3)) or the specific status
      * with the outputs untouched */

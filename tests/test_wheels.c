@@ -192,6 +192,35 @@ static void wheel_states_are_consistent_in_both_forms(void)
         }
     }
     CHECK_CLOSE(T[0], T[1], 1e-12, 1.0);
+    /* converting keeps the wheel momenta bit for bit, even where the base turns so fast that
+     * J |a . w_0| dwarfs them (fuzz finding: they came back 0) */
+    msd_rates fast = v;
+    fast.w_base[1] = 3e24;
+    fast.wheel_rate[0] = -3e24; /* h_1 = J (a_1 . w_0 + Omega_1) = 0 */
+    for (int form = 0; form < 2; ++form) {
+        CHECK_STATUS(msd_model_set_form(&m, (msd_form)form), MSD_OK);
+        msd_state s;
+        CHECK_STATUS(msd_state_set(&m, r0, q0, th, &v, 0.0, &s), MSD_OK);
+        const msd_state before = s;
+        CHECK_STATUS(msd_state_convert(&m, &s, (msd_form)(1 - form)), MSD_OK);
+        CHECK(s.hw[0] == before.hw[0] && s.hw[1] == before.hw[1]);
+        CHECK_STATUS(msd_state_convert(&m, &s, (msd_form)form), MSD_OK);
+        CHECK(s.hw[0] == before.hw[0] && s.hw[1] == before.hw[1]);
+        for (int i = 0; i < 3; ++i) {
+            CHECK_CLOSE(s.H0[i], before.H0[i], 1e-12, 1.0);
+        }
+    }
+    /* a PAPER state whose wheel 1 holds 1 N m s more than the rates say (a1 is the base y axis) */
+    CHECK_STATUS(msd_model_set_form(&m, MSD_FORM_PAPER), MSD_OK);
+    msd_state sf;
+    CHECK_STATUS(msd_state_set(&m, r0, q0, th, &fast, 0.0, &sf), MSD_OK);
+    sf.hw[0] += 1.0;
+    sf.H0[1] += 1.0;
+    const double h0 = sf.hw[0];
+    CHECK_STATUS(msd_state_convert(&m, &sf, MSD_FORM_ORBIT), MSD_OK);
+    CHECK_MSG(sf.hw[0] == h0, "h_1 %.17g, was %.17g", sf.hw[0], h0);
+    CHECK_STATUS(msd_state_convert(&m, &sf, MSD_FORM_PAPER), MSD_OK);
+    CHECK_MSG(sf.hw[0] == h0, "h_1 %.17g, was %.17g", sf.hw[0], h0);
 }
 
 static void bad_wheels_are_rejected_and_the_model_untouched(void)
