@@ -9,7 +9,9 @@
 #   .ci/fuzz.sh fuzz_urdf          one target
 # Environment: FUZZ_TIME (s per target), FUZZ_BUILD (build dir, default build-fuzz),
 #   FUZZ_TIMEOUT (s allowed per input, default 10), MSD_FUZZ_TOLERATE_KNOWN=1 (known library
-#   bugs are noted instead of failing; see tests/fuzz/README.md).
+#   bugs are noted instead of failing; see tests/fuzz/README.md). Until the findings in
+#   tests/fuzz/findings/README.md are fixed, fuzz_robotics tolerates its known ones by default
+#   (the notes are printed below); MSD_FUZZ_TOLERATE_KNOWN=0 makes it strict.
 # New corpus entries go to <build>/corpus/<target> (kept between runs, so coverage
 # accumulates); crashes to <build>/artifacts/. Reproduce one with
 #   <build>/fuzz_numeric <build>/artifacts/fuzz_numeric-crash-...   (MSD_FUZZ_DUMP=1: the model)
@@ -20,7 +22,7 @@ bdir=${FUZZ_BUILD:-build-fuzz}
 time_per=${FUZZ_TIME:-60}
 timeout_per=${FUZZ_TIMEOUT:-10}
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_numeric fuzz_urdf fuzz_scenario)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_numeric fuzz_robotics fuzz_urdf fuzz_scenario)
 
 command -v clang >/dev/null || { echo ".ci/fuzz.sh: clang not found (apt-get install clang)" >&2; exit 1; }
 
@@ -33,8 +35,11 @@ mkdir -p "$bdir/artifacts"
 status=0
 summary=()
 for t in "${targets[@]}"; do
+  tolerate=0
   case "$t" in
     fuzz_numeric) seeds=tests/fuzz/corpus_numeric; extra=(-max_len=4096) ;;
+    fuzz_robotics) seeds=tests/fuzz/corpus_robotics; extra=(-max_len=4096)
+      tolerate=1 ;; # open findings: tests/fuzz/findings/README.md (set 0 once they are fixed)
     fuzz_urdf) seeds=tests/fuzz/corpus_urdf; extra=(-max_len=16384 -dict=tests/fuzz/urdf.dict) ;;
     fuzz_scenario) seeds=tests/fuzz/corpus_scenario; extra=(-max_len=4096) ;;
     *) echo ".ci/fuzz.sh: unknown target $t" >&2; exit 2 ;;
@@ -44,6 +49,7 @@ for t in "${targets[@]}"; do
   log="$bdir/$t.log"
   echo "=== $t: ${time_per} s (log: $log)"
   rc=0
+  MSD_FUZZ_TOLERATE_KNOWN=${MSD_FUZZ_TOLERATE_KNOWN:-$tolerate} \
   "$bdir/$t" -max_total_time="$time_per" -timeout="$timeout_per" -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$bdir/artifacts/$t-" "${extra[@]}" \
     "$work" "$seeds" >"$log" 2>&1 || rc=$?

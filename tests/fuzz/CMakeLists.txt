@@ -1,5 +1,7 @@
 # libFuzzer targets (clang only): fuzz_numeric (bytes -> models, states, loads, options),
-# fuzz_urdf (bytes -> a URDF document) and fuzz_scenario (bytes -> an msd-sim scenario). Built only with MSD_FUZZ=ON and a clang C compiler.
+# fuzz_robotics (bytes -> models, states, loads for msd_robotics.h, or raw matrices for its
+# eigenvalues and singular values), fuzz_urdf (bytes -> a URDF document) and fuzz_scenario
+# (bytes -> an msd-sim scenario). Built only with MSD_FUZZ=ON and a clang C compiler.
 #
 # Two ways in:
 #  - from the top-level project:  option(MSD_FUZZ ...) + add_subdirectory(tests/fuzz);
@@ -60,7 +62,7 @@ target_compile_options(msd_fuzz_lib PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAG
                                             -fsanitize=fuzzer-no-link)
 target_link_libraries(msd_fuzz_lib PUBLIC m)
 
-foreach(name fuzz_numeric fuzz_urdf)
+foreach(name fuzz_numeric fuzz_robotics fuzz_urdf)
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAGS}
                                          -fsanitize=fuzzer)
@@ -79,6 +81,9 @@ target_link_libraries(fuzz_scenario PRIVATE msd_fuzz_lib)
 # Seeds for corpus_numeric/ (a few structured inputs; fuzz_numeric reads any bytes).
 add_executable(fuzz_numeric_seeds gen_numeric_seeds.c)
 target_compile_options(fuzz_numeric_seeds PRIVATE ${MSD_FUZZ_WARNINGS})
+# Seeds for corpus_robotics/ (the same idea: fuzz_robotics reads any bytes).
+add_executable(fuzz_robotics_seeds gen_robotics_seeds.c)
+target_compile_options(fuzz_robotics_seeds PRIVATE ${MSD_FUZZ_WARNINGS})
 
 # The library bugs fuzz_numeric found, as checks that fail until fixed (not a ctest yet).
 add_executable(repro_findings repro_findings.c)
