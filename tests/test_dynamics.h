@@ -1,5 +1,6 @@
 /* test_dynamics.h - what the dynamics tests share (test_robotics.c, test_robotics_wheels.c):
- * V as a vector, Mdot V by differences of msd_mass_matrix (a test-side oracle), max |x|. */
+ * V as a vector, Mdot V by differences of msd_mass_matrix (a test-side oracle), max |x|, a
+ * smooth joint-torque callback. */
 #ifndef MSD_TEST_DYNAMICS_H
 #define MSD_TEST_DYNAMICS_H
 
@@ -53,6 +54,18 @@ static double max_abs(const double *x, int n)
         s = fmax(s, fabs(x[i]));
     }
     return s;
+}
+
+/* A smooth joint-torque history for free-floating runs (load callback). */
+static int smooth_torques(const msd_model *model, const msd_state *state, const msd_rates *rates,
+                          msd_loads *loads, void *user)
+{
+    (void)rates;
+    (void)user;
+    for (int k = 0; k < model->n; ++k) {
+        loads->u[k] += 20.0 * sin(1.5 * state->t + 0.7 * (double)k);
+    }
+    return 0;
 }
 
 #endif /* MSD_TEST_DYNAMICS_H */

@@ -184,17 +184,6 @@ static void bad_arguments_are_rejected_and_outputs_untouched(void)
 
 /* ---- priority 2: generalised Jacobian ---- */
 
-static int smooth_torques(const msd_model *model, const msd_state *state, const msd_rates *rates,
-                          msd_loads *loads, void *user)
-{
-    (void)rates;
-    (void)user;
-    for (int k = 0; k < model->n; ++k) {
-        loads->u[k] += 20.0 * sin(1.5 * state->t + 0.7 * (double)k);
-    }
-    return 0;
-}
-
 static void generalized_jacobian_predicts_free_floating_motion(void)
 {
     tu_rng r = {2024};

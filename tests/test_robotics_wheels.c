@@ -44,17 +44,6 @@ static int random_system_with_wheels(tu_rng *r, int n, int axes, int nw, double 
     return msd_state_set(m, pos, q, theta, &v, 0.0, s) == MSD_OK;
 }
 
-static int smooth_torques(const msd_model *model, const msd_state *state, const msd_rates *rates,
-                          msd_loads *loads, void *user)
-{
-    (void)rates;
-    (void)user;
-    for (int k = 0; k < model->n; ++k) {
-        loads->u[k] += 20.0 * sin(1.5 * state->t + 0.7 * (double)k);
-    }
-    return 0;
-}
-
 static void generalized_jacobian_with_wheels_predicts_free_floating_motion(void)
 {
     tu_rng r = {777};
