@@ -67,7 +67,7 @@ set(MSD_SOURCES
   src/integrate.c
   src/diagnostics.c
   src/capture.c
-  src/urdf.c
+  src/urdf/reader.c
   src/out_file.c
   src/control.c
   src/gravity.c
