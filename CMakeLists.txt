@@ -67,7 +67,16 @@ set(MSD_SOURCES
   src/integrate.c
   src/diagnostics.c
   src/capture.c
+  src/urdf/load.c
+  src/urdf/xml.c
+  src/urdf/attribute.c
+  src/urdf/number.c
   src/urdf/reader.c
+  src/urdf/chain.c
+  src/urdf/merge.c
+  src/urdf/rpy.c
+  src/urdf/message.c
+  src/urdf/writer.c
   src/out_file.c
   src/control.c
   src/gravity.c
@@ -90,7 +99,7 @@ function(msd_add_library name type)
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME msd POSITION_INDEPENDENT_CODE ON
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h")
+    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h;include/msd_urdf_storage.h")
 endfunction()
 
 msd_add_library(msd_static STATIC)

@@ -24,7 +24,7 @@
   <!-- robotics.c quat_matrix(q, &R0): R0 is the output; taking M->m as a row pointer is not a
        read (whole-program check; it carries no symbol, so it is matched by file). -->
   <suppress><id>ctuuninitvar</id><fileName>src/robotics.c</fileName></suppress>
-  <!-- urdf.c put_escaped: style only (the buffer could move into the branch that uses it);
+  <!-- urdf/writer.c put_escaped: style only (the buffer could move into the branch that uses it);
        reported to the URDF owner, harmless. -->
-  <suppress><id>variableScope</id><fileName>src/urdf.c</fileName><symbolName>ref</symbolName></suppress>
+  <suppress><id>variableScope</id><fileName>src/urdf/writer.c</fileName><symbolName>ref</symbolName></suppress>
 </suppressions>

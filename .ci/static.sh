@@ -20,12 +20,18 @@ cmake -S . -B "$bdir" -DCMAKE_C_COMPILER=clang -DCMAKE_EXPORT_COMPILE_COMMANDS=O
 status=0
 
 # ---- clang-tidy: one run per translation unit, two at a time ----
-echo "=== clang-tidy (src/*.c)"
+echo "=== clang-tidy (src/*.c, src/*/*.c)"
 out="$bdir/clang-tidy"
 rm -rf "$out"
 mkdir -p "$out"
 export bdir out
-ls src/*.c | xargs -P 2 -I{} sh -c \
+shopt -s nullglob
+tus=(src/*.c src/*/*.c)
+shopt -u nullglob
+# results are kept (and suppressions matched) by basename: two TUs may not share one
+dups=$(printf '%s\n' "${tus[@]}" | xargs -n 1 basename | sort | uniq -d)
+[ -z "$dups" ] || { echo ".ci/static.sh: translation units with the same name: $dups" >&2; exit 1; }
+printf '%s\n' "${tus[@]}" | xargs -P 2 -I{} sh -c \
   'clang-tidy -p "$bdir" --quiet "$1" >"$out/$(basename "$1").txt" 2>"$out/$(basename "$1").err"; echo $? >"$out/$(basename "$1").rc"' _ {}
 
 # Suppression entries: check | file | fragment | tu | why

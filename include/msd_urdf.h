@@ -126,65 +126,16 @@ typedef struct msd_urdf_error {
     char message[MSD_URDF_MESSAGE_MAX];  /* one line, NUL-terminated; "" on success */
 } msd_urdf_error;
 
-/* ---- the parser's workspace: the types below are private; only their size matters ---- */
-
-/* One <link> as read. */
-typedef struct msd_urdf_link_rec {
-    char name[MSD_NAME_MAX];      /* URDF name */
-    char body_name[MSD_NAME_MAX]; /* name for msd_body.name (msd_name, else name) */
-    int line, inertial_line, origin_line, mass_line, inertia_line; /* 0 = element absent */
-    double mass;                  /* kg */
-    double com[3];                /* inertial origin xyz, link frame, m */
-    double rpy[3];                /* inertial origin rpy, rad */
-    double inertia[3][3];         /* about the centre of mass, inertial frame, kg m^2 */
-} msd_urdf_link_rec;
-
-/* One <joint> as read. */
-typedef struct msd_urdf_joint_rec {
-    char name[MSD_NAME_MAX];      /* URDF name */
-    char joint_name[MSD_NAME_MAX];/* name for msd_link.joint_name (msd_name, else name) */
-    char parent[MSD_NAME_MAX], child[MSD_NAME_MAX]; /* link names */
-    int type;                     /* private code */
-    int line, parent_line, child_line, origin_line, axis_line, dynamics_line;
-    int parent_link, child_link;  /* indices into the link records */
-    int has_quat;                 /* msd_quat given */
-    double xyz[3], rpy[3], quat[4], axis[3];
-    double damping, spring_k, spring_theta0;
-} msd_urdf_joint_rec;
-
-typedef struct msd_urdf_attr_rec {
-    size_t name, name_len, value, value_len; /* offsets into the input */
-    int line;
-} msd_urdf_attr_rec;
-
-typedef struct msd_urdf_open_rec {
-    size_t name, name_len;        /* offsets into the input */
-    int kind, line;
-} msd_urdf_open_rec;
-
-/* The loaders' workspace. Allocate it (static storage is fine), pass it, never look inside.
- * One per thread; it holds nothing between calls. */
-typedef struct msd_urdf_parser {
-    char text[MSD_URDF_MAX_BYTES];                   /* file contents (msd_urdf_load_file) */
-    /* everything below is private */
-    const char *src;
-    size_t len, pos, doc_start;
-    int line, depth, root_done, n_links, n_joints;
-    msd_urdf_open_rec open[MSD_URDF_MAX_DEPTH];
-    size_t tag_name, tag_name_len;
-    int tag_line, tag_empty, n_attr;
-    msd_urdf_attr_rec attr[MSD_URDF_MAX_ATTRS];
-    msd_urdf_link_rec link[MSD_URDF_MAX_ELEMENTS];
-    msd_urdf_joint_rec joint[MSD_URDF_MAX_ELEMENTS];
-    int parent_joint[MSD_URDF_MAX_ELEMENTS], order[MSD_URDF_MAX_ELEMENTS];
-    int head[MSD_URDF_MAX_ELEMENTS], out_joint[MSD_URDF_MAX_ELEMENTS];
-    double pose_pos[MSD_URDF_MAX_ELEMENTS][3], pose_quat[MSD_URDF_MAX_ELEMENTS][4];
-    msd_body base;
-    msd_link links[MSD_MAX_LINKS];
-    msd_model scratch;
-    char decimal_point[8], context[64 + 2 * MSD_NAME_MAX], label[72];
-    msd_urdf_error err;
-} msd_urdf_parser;
+/* ---- the loaders' workspace ----
+ *
+ * msd_urdf_parser: allocate one (about 0.3 MB with the defaults: static storage), pass it to
+ * the loaders, read nothing in it; one per thread; it holds nothing between calls. Its layout
+ * is in msd_urdf_storage.h (storage, not API: it may change in any release). The one field
+ * of use is
+ *     char text[MSD_URDF_MAX_BYTES];
+ * where msd_urdf_load_file reads the file, and where you may put the text you then give to
+ * msd_urdf_load_string (the only place in the parser an argument may lie). */
+#include "msd_urdf_storage.h"
 
 /* MSD_OK when parser_size is sizeof(msd_urdf_parser) as the library was compiled (same
  * capacities), MSD_ERR_CAPACITY otherwise. */

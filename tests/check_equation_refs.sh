@@ -1,7 +1,8 @@
 #!/bin/sh
 # Every equation citation in the code resolves to a stated equation (issue 13).
 #   check_equation_refs.sh SOURCE_DIR [--list]
-# Scans src/*.c, src/*.h, include/*.h and README.md (in practice their comments and prose) for
+# Scans src/*.c, src/*.h, src/urdf/*.[ch], include/*.h and README.md (in practice their
+# comments and prose) for
 # citations  Eq. N | Eq. (N) | Eqs. N-M | Eqs. N, M | Eqs. N and M  (a range cites N..M),
 # qualified by the one word just before "Eq."/"Eqs." on the same line (docs/equations.md, "How
 # equations are labelled and cited"):
@@ -18,7 +19,7 @@ root=${1:?usage: check_equation_refs.sh SOURCE_DIR [--list]}
 list=${2:-}
 cd "$root"
 doc=docs/equations.md
-set -- src/*.c src/*.h include/*.h README.md
+set -- src/*.c src/*.h src/urdf/*.c src/urdf/*.h include/*.h README.md
 if [ ! -f "$doc" ]; then
   echo "FAIL: $doc is missing" >&2
   exit 1

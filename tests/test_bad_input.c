@@ -2163,26 +2163,35 @@ static void arguments_overlapping_the_workspace_are_rejected_and_untouched(void)
     double x[MSD_MAX_LINKS];
     EXPECT("NULL required pointer", "msd_axial_inertias", msd_axial_inertias(NULL, &s, NULL, x),
            MSD_ERR_NULL);
-    /* the URDF parser is the loaders' workspace: the model, err or text elsewhere in it */
-    static msd_urdf_parser p;
+    /* the URDF parser is the loaders' workspace: the model, err or text elsewhere in it. Only
+     * what msd_urdf.h documents is used: p.text, and the parser's bytes after it (its last 40
+     * bytes lie outside text; a model or an error record laid over the parser overlaps it). */
+    static union {
+        msd_urdf_parser p;
+        msd_model model;
+        msd_urdf_error err;
+    } pu;
+    msd_urdf_parser *const pp = &pu.p;
+    char *const p_tail = (char *)(void *)pp + sizeof(*pp) - 40;
     static msd_model um;
     msd_urdf_error err;
     const char *xml = "<robot name=\"r\"><link name=\"b\"><inertial><mass value=\"1\"/>"
                       "<inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" "
                       "iyz=\"0\"/></inertial></link></robot>";
     const size_t len = strlen(xml);
-    memcpy(p.text, xml, len);
+    CHECK(sizeof(*pp) - 40 >= sizeof(pp->text));
+    memcpy(pp->text, xml, len);
     EXPECT("URDF text in the parser's own text buffer (valid)", "msd_urdf_load_string",
-           msd_urdf_load_string(&p, p.text, len, &um, &err), MSD_OK);
-    memcpy(p.context, xml, 40);
-    EXPECT(ALIAS_CLS, "msd_urdf_load_string", msd_urdf_load_string(&p, p.context, 40, &um, &err),
+           msd_urdf_load_string(pp, pp->text, len, &um, &err), MSD_OK);
+    memcpy(p_tail, xml, 40);
+    EXPECT(ALIAS_CLS, "msd_urdf_load_string", msd_urdf_load_string(pp, p_tail, 40, &um, &err),
            MSD_ERR_ALIAS);
     CHECK(err.status == MSD_ERR_ALIAS);
     EXPECT(ALIAS_CLS, "msd_urdf_load_string",
-           msd_urdf_load_string(&p, xml, len, &p.scratch, &err), MSD_ERR_ALIAS);
-    EXPECT(ALIAS_CLS, "msd_urdf_load_string", msd_urdf_load_string(&p, xml, len, &um, &p.err),
+           msd_urdf_load_string(pp, xml, len, &pu.model, &err), MSD_ERR_ALIAS);
+    EXPECT(ALIAS_CLS, "msd_urdf_load_string", msd_urdf_load_string(pp, xml, len, &um, &pu.err),
            MSD_ERR_ALIAS);
-    EXPECT(ALIAS_CLS, "msd_urdf_load_file", msd_urdf_load_file(&p, "x.urdf", &p.scratch, NULL),
+    EXPECT(ALIAS_CLS, "msd_urdf_load_file", msd_urdf_load_file(pp, "x.urdf", &pu.model, NULL),
            MSD_ERR_ALIAS);
     char name[600] = "arm";
     EXPECT("URDF text written over its own robot name or model", "msd_urdf_write_string",

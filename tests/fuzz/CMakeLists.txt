@@ -23,7 +23,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   option(MSD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
   set(MSD_MAX_LINKS 16 CACHE STRING "Largest number of links of a model")
   get_filename_component(MSD_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-  # the library's source list, read from the top-level set(MSD_SOURCES ...); all of src/*.c
+  # the library's source list, read from the top-level set(MSD_SOURCES ...); all of src/*.c and src/urdf/*.c
   # if it cannot be found
   file(READ ${MSD_ROOT}/CMakeLists.txt MSD_TOP)
   string(REGEX MATCH "set\\(MSD_SOURCES([^)]*)\\)" MSD_MATCH "${MSD_TOP}")
@@ -37,7 +37,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
     endforeach()
   endif()
   if(NOT MSD_FUZZ_LIB_SOURCES)
-    file(GLOB MSD_FUZZ_LIB_SOURCES ${MSD_ROOT}/src/*.c)
+    file(GLOB MSD_FUZZ_LIB_SOURCES ${MSD_ROOT}/src/*.c ${MSD_ROOT}/src/urdf/*.c)
   endif()
   set(MSD_FUZZ_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wshadow)
 else()
