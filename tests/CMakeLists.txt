@@ -1,5 +1,7 @@
-# Tests: every tests/test_*.c is one ctest executable linked with the static library and,
-# when present, the independent oracle (tests/oracle/, which shares no code with src/).
+# Tests: unit/ (one suite per room of src/), system/ (the whole library), tools/ (the
+# programs); each suite is one ctest executable linked with the static library and, when
+# present, the independent oracle (tests/oracle/, which shares no code with src/); support/
+# is the test harness they share.
 find_package(Threads REQUIRED)
 
 set(MSD_TEST_FLAGS ${MSD_WARNINGS} ${MSD_FP_FLAGS})
@@ -24,16 +26,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/oracle.c)
   endif()
 endif()
 
-file(GLOB MSD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
-if(NOT MSD_BUILD_EXAMPLES)
-  # these drive the example programs (msd-sim, msd-mc)
-  list(FILTER MSD_TEST_SOURCES EXCLUDE REGEX "test_(msd_sim|msd_mc)\\.c$")
-endif()
-foreach(src ${MSD_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  # src/ is visible so that a room's unit test may check its internals (test_model.c)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+# msd_test_suite(<ctest name> <sources>): one executable, one ctest of the same name.
+# src/ is visible so that a room's unit test may check its internals (unit_model).
+function(msd_test_suite name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+                                             ${CMAKE_CURRENT_SOURCE_DIR}
                                              ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${name} PRIVATE ${MSD_TEST_FLAGS})
   target_compile_definitions(${name} PRIVATE
@@ -43,39 +41,81 @@ foreach(src ${MSD_TEST_SOURCES})
     target_link_libraries(${name} PRIVATE msd_oracle)
   endif()
   add_test(NAME ${name} COMMAND ${name})
-endforeach()
-# The nutation-damper example runs to its end (its physics: test_second_order).
+endfunction()
+
+# ---- unit/: one suite per room of src/ ----
+msd_test_suite(unit_model unit/test_model.c)
+msd_test_suite(unit_capture unit/test_capture.c)
+msd_test_suite(unit_control unit/test_control.c)
+msd_test_suite(unit_gravity unit/test_gravity.c)
+msd_test_suite(unit_integrators unit/test_integrators.c)
+msd_test_suite(unit_step_failures unit/test_step_failures.c)
+msd_test_suite(unit_linearize unit/test_linearize.c)
+msd_test_suite(unit_out_file unit/test_out_file.c)
+msd_test_suite(unit_rates_methods unit/test_rates_methods.c)
+msd_test_suite(unit_robotics unit/test_robotics.c)
+msd_test_suite(unit_robotics_wheels unit/test_robotics_wheels.c)
+msd_test_suite(unit_second_order unit/test_second_order.c)
+msd_test_suite(unit_urdf unit/test_urdf.c)
+msd_test_suite(unit_coverage_urdf unit/test_coverage_urdf.c)
+msd_test_suite(unit_coverage_core unit/test_coverage_core.c)
+msd_test_suite(unit_wheels unit/test_wheels.c)
+
+# ---- system/: the whole library against oracles, laws, references and hostile input ----
+msd_test_suite(system_aliasing system/test_aliasing.c)
+msd_test_suite(system_bad_input system/test_bad_input.c)
+msd_test_suite(system_closed_form system/test_closed_form.c)
+msd_test_suite(system_conservation system/test_conservation.c)
+msd_test_suite(system_extreme system/test_extreme.c)
+msd_test_suite(system_four_body_regression system/test_four_body_regression.c)
+msd_test_suite(system_no_heap system/test_no_heap.c)
+msd_test_suite(system_oracle system/test_oracle.c)
+msd_test_suite(system_orbit_form system/test_orbit_form.c)
+msd_test_suite(system_resolved_rate system/test_resolved_rate.c)
+msd_test_suite(system_second_order_oracle system/test_second_order_oracle.c)
+msd_test_suite(system_threads system/test_threads.c)
+
+# ---- tools/: the installed programs (msd-sim, msd-mc, msd-mc-merge) and their output ----
+msd_test_suite(tools_msd_mc_dispersion tools/test_msd_mc_dispersion.c)
+msd_test_suite(tools_output_files tools/test_output_files.c)
+if(MSD_BUILD_EXAMPLES)
+  # these drive the example programs (msd-sim, msd-mc)
+  msd_test_suite(tools_msd_sim tools/test_msd_sim.c)
+  msd_test_suite(tools_msd_mc tools/test_msd_mc.c)
+endif()
+
+# The nutation-damper example runs to its end (its physics: unit_second_order).
 if(TARGET nutation_damper)
   add_test(NAME example_nutation_damper_runs COMMAND nutation_damper)
   set_tests_properties(example_nutation_damper_runs PROPERTIES
     PASS_REGULAR_EXPRESSION "minor-axis spinner [^\n]*[(]unstable[)]" FAIL_REGULAR_EXPRESSION "failed")
 endif()
-if(TARGET msd-sim AND TARGET test_msd_sim)
-  target_compile_definitions(test_msd_sim PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>")
-  add_dependencies(test_msd_sim msd-sim)
-  set_tests_properties(test_msd_sim PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+if(TARGET msd-sim AND TARGET tools_msd_sim)
+  target_compile_definitions(tools_msd_sim PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>")
+  add_dependencies(tools_msd_sim msd-sim)
+  set_tests_properties(tools_msd_sim PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
-# Output files: every kind of target (test_output_files), and device nodes made with mknod
+# Output files: every kind of target (tools_output_files), and device nodes made with mknod
 # (root only; skipped otherwise), each in its own directory under the build tree.
-if(TARGET test_output_files)
-  set_tests_properties(test_output_files PROPERTIES SKIP_RETURN_CODE 77)
-  add_test(NAME test_output_files_devices COMMAND test_output_files devices)
-  set_tests_properties(test_output_files_devices PROPERTIES SKIP_RETURN_CODE 77)
+if(TARGET tools_output_files)
+  set_tests_properties(tools_output_files PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME tools_output_files_devices COMMAND tools_output_files devices)
+  set_tests_properties(tools_output_files_devices PROPERTIES SKIP_RETURN_CODE 77)
   if(TARGET msd-sim AND TARGET msd-mc AND TARGET msd-mc-merge)
-    target_compile_definitions(test_output_files PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>"
+    target_compile_definitions(tools_output_files PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>"
       MSD_MC_EXE="$<TARGET_FILE:msd-mc>" MSD_MC_MERGE_EXE="$<TARGET_FILE:msd-mc-merge>"
       MSD_OUT_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/output_files_work")
-    add_dependencies(test_output_files msd-sim msd-mc msd-mc-merge)
+    add_dependencies(tools_output_files msd-sim msd-mc msd-mc-merge)
   endif()
 endif()
-if(TARGET test_out_file)
-  target_compile_definitions(test_out_file PRIVATE
+if(TARGET unit_out_file)
+  target_compile_definitions(unit_out_file PRIVATE
     MSD_OUT_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/out_file_work")
   # the test watches the temporary's mode at the moment it is given the old file's (GNU ld)
   if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-    target_link_options(test_out_file PRIVATE "-Wl,--wrap=fchmod")
-    target_compile_definitions(test_out_file PRIVATE MSD_TEST_WRAP_FCHMOD=1)
+    target_link_options(unit_out_file PRIVATE "-Wl,--wrap=fchmod")
+    target_compile_definitions(unit_out_file PRIVATE MSD_TEST_WRAP_FCHMOD=1)
   endif()
 endif()
 
@@ -131,36 +171,37 @@ set_tests_properties(results_are_identical_at_march_native PROPERTIES SKIP_RETUR
   TIMEOUT 300)
 
 # msd-mc: the sampler's unit test links its sources; the end-to-end tests run the programs.
-if(TARGET test_msd_mc_dispersion)
-  target_sources(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_mc/dispersion.c
+if(TARGET tools_msd_mc_dispersion)
+  target_sources(tools_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_mc/dispersion.c
                                                 ${PROJECT_SOURCE_DIR}/examples/msd_sim/scenario.c)
-  target_include_directories(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_sim
+  target_include_directories(tools_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_sim
                                                             ${PROJECT_SOURCE_DIR}/examples/msd_mc)
 endif()
-if(TARGET test_msd_mc)
-  set_tests_properties(test_msd_mc PROPERTIES SKIP_RETURN_CODE 77)
+if(TARGET tools_msd_mc)
+  set_tests_properties(tools_msd_mc PROPERTIES SKIP_RETURN_CODE 77)
 endif()
-if(TARGET msd-mc AND TARGET msd-mc-merge AND TARGET msd-sim AND TARGET test_msd_mc)
-  target_compile_definitions(test_msd_mc PRIVATE MSD_MC_EXE="$<TARGET_FILE:msd-mc>"
+if(TARGET msd-mc AND TARGET msd-mc-merge AND TARGET msd-sim AND TARGET tools_msd_mc)
+  target_compile_definitions(tools_msd_mc PRIVATE MSD_MC_EXE="$<TARGET_FILE:msd-mc>"
     MSD_MC_MERGE_EXE="$<TARGET_FILE:msd-mc-merge>" MSD_SIM_EXE="$<TARGET_FILE:msd-sim>"
     MSD_MC_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/msd_mc_work")
-  add_dependencies(test_msd_mc msd-mc msd-mc-merge msd-sim)
+  add_dependencies(tools_msd_mc msd-mc msd-mc-merge msd-sim)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/msd_mc_work)
 endif()
 if(TARGET msd-mc AND TARGET msd-mc-merge)
   # GNU parallel for real (skipped when it is not installed) and the Slurm array mapping
   add_test(NAME msd_mc_gnu_parallel_equals_serial
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc_parallel.sh $<TARGET_FILE:msd-mc>
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/msd_mc_parallel.sh $<TARGET_FILE:msd-mc>
             $<TARGET_FILE:msd-mc-merge> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/msd_mc_parallel)
   set_tests_properties(msd_mc_gnu_parallel_equals_serial PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME msd_mc_slurm_array_maps_tasks_to_shards
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc_slurm.sh $<TARGET_FILE:msd-mc>
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/msd_mc_slurm.sh $<TARGET_FILE:msd-mc>
             $<TARGET_FILE:msd-mc-merge> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/msd_mc_slurm)
 endif()
 
 # The fuzzers' findings, fixed: each must now hold (tests/fuzz/repro_findings.c).
 add_executable(fuzz_findings_stay_fixed fuzz/repro_findings.c)
-target_include_directories(fuzz_findings_stay_fixed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fuzz_findings_stay_fixed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+                                                           ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(fuzz_findings_stay_fixed PRIVATE ${MSD_TEST_FLAGS})
 target_link_libraries(fuzz_findings_stay_fixed PRIVATE msd_static m)
 add_test(NAME fuzz_findings_stay_fixed COMMAND fuzz_findings_stay_fixed)

@@ -116,7 +116,8 @@ target_compile_options(fuzz_robotics_seeds PRIVATE ${MSD_FUZZ_WARNINGS})
 # The library bugs the fuzzers found before, fixed: the checks of the ctest
 # fuzz_findings_stay_fixed, here with the sanitizers.
 add_executable(repro_findings repro_findings.c)
-target_include_directories(repro_findings PRIVATE ${MSD_ROOT}/tests ${MSD_ROOT}/src)
+target_include_directories(repro_findings PRIVATE ${MSD_ROOT}/tests/support ${MSD_ROOT}/tests
+                                                  ${MSD_ROOT}/src)
 target_compile_options(repro_findings PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAGS})
 target_link_options(repro_findings PRIVATE ${MSD_FUZZ_SANITIZE})
 target_link_libraries(repro_findings PRIVATE msd_fuzz_lib)
