@@ -12,10 +12,12 @@
 #include <string.h>
 
 static int tu_failures = 0;
+static long tu_checks = 0; /* checks evaluated, reported by TU_RESULT */
 static const char *tu_current = "";
 
 #define CHECK(cond)                                                                            \
     do {                                                                                       \
+        ++tu_checks;                                                                           \
         if (!(cond)) {                                                                         \
             ++tu_failures;                                                                     \
             fprintf(stderr, "%s:%d: [%s] check failed: %s\n", __FILE__, __LINE__, tu_current,  \
@@ -25,6 +27,7 @@ static const char *tu_current = "";
 
 #define CHECK_MSG(cond, ...)                                                                   \
     do {                                                                                       \
+        ++tu_checks;                                                                           \
         if (!(cond)) {                                                                         \
             ++tu_failures;                                                                     \
             fprintf(stderr, "%s:%d: [%s] check failed: %s: ", __FILE__, __LINE__, tu_current,  \
@@ -36,6 +39,7 @@ static const char *tu_current = "";
 
 #define CHECK_STATUS(expr, expected)                                                           \
     do {                                                                                       \
+        ++tu_checks;                                                                           \
         msd_status tu_s_ = (expr);                                                             \
         if (tu_s_ != (expected)) {                                                             \
             ++tu_failures;                                                                     \
@@ -47,6 +51,7 @@ static const char *tu_current = "";
 /* |a - b| <= tol * max(scale, |a|, |b|) */
 #define CHECK_CLOSE(a, b, tol, scale)                                                          \
     do {                                                                                       \
+        ++tu_checks;                                                                           \
         const double tu_a_ = (a), tu_b_ = (b);                                                 \
         const double tu_ref_ = fmax((scale), fmax(fabs(tu_a_), fabs(tu_b_)));                  \
         if (!(fabs(tu_a_ - tu_b_) <= (tol) * tu_ref_)) {                                       \
@@ -65,6 +70,12 @@ static const char *tu_current = "";
         printf("%-60s %s\n", #fn, tu_failures == tu_before_ ? "ok" : "FAILED");                \
     } while (0)
 
-#define TU_RESULT() (tu_failures == 0 ? 0 : 1)
+/* the exit status of a suite; prints how many checks ran and failed */
+static inline int tu_result(void)
+{
+    printf("%ld checks, %d failed\n", tu_checks, tu_failures);
+    return tu_failures == 0 ? 0 : 1;
+}
+#define TU_RESULT() tu_result()
 
 #endif /* MSD_TEST_UTIL_H */
