@@ -44,6 +44,14 @@ function(msd_test_suite name)
 endfunction()
 
 # ---- unit/: one suite per room of src/ ----
+msd_test_suite(unit_rotation unit/test_rotation.c)
+msd_test_suite(unit_frames unit/test_frames.c)
+msd_test_suite(unit_mass_properties unit/test_mass_properties.c)
+msd_test_suite(unit_mass_matrix unit/test_mass_matrix.c)
+msd_test_suite(unit_loads unit/test_loads.c)
+msd_test_suite(unit_rates unit/test_rates.c)
+msd_test_suite(unit_derivatives unit/test_derivatives.c)
+msd_test_suite(unit_eigen unit/test_eigen.c)
 msd_test_suite(unit_model unit/test_model.c)
 msd_test_suite(unit_capture unit/test_capture.c)
 msd_test_suite(unit_control unit/test_control.c)
@@ -58,7 +66,6 @@ msd_test_suite(unit_robotics_wheels unit/test_robotics_wheels.c)
 msd_test_suite(unit_second_order unit/test_second_order.c)
 msd_test_suite(unit_urdf unit/test_urdf.c)
 msd_test_suite(unit_coverage_urdf unit/test_coverage_urdf.c)
-msd_test_suite(unit_coverage_core unit/test_coverage_core.c)
 msd_test_suite(unit_wheels unit/test_wheels.c)
 
 # ---- system/: the whole library against oracles, laws, references and hostile input ----

@@ -1,7 +1,12 @@
 /* test_integrators.c - msd_step: RK4 and Dormand-Prince RK5(4): order, error estimate, adaptive
  * sub-stepping to a tolerance, the sub-step cap, the callback at every stage, exact end time,
- * quaternion renormalisation. */
-#include "test_util.h"
+ * quaternion renormalisation; the adaptive step's recovery after a rejection (an error
+ * estimate of exactly zero), an end time that overflows, each option out of range. */
+#include "test_frames.h"
+
+#include <float.h>
+
+static msd_work work;
 
 static msd_step_options rk45(int adaptive, double tol, int cap)
 {
@@ -256,6 +261,127 @@ static void rk4_and_rk45_agree(void)
     CHECK_MSG(d < 1e-8, "RK4 vs RK45: %.3g", d); /* RK4 error at h = 2 ms */
 }
 
+/* ---- the integrator ---- */
+
+/* A force that switches on half-way through the step (a function of the stage time). */
+static int late_push(const msd_model *model, const msd_state *state, const msd_rates *rates,
+                     msd_loads *loads, void *user)
+{
+    (void)model;
+    (void)rates;
+    const double t_on = *(const double *)user;
+    if (state->t >= t_on) {
+        loads->force[0][0] += 2.0;
+    }
+    return 0;
+}
+
+/* A body at rest whose push starts at t = 0.5: the first attempt over [0, 1] straddles the
+ * switch and is rejected; an attempt inside [0, 0.5) sees no force at all, so its error
+ * estimate is exactly zero and the next attempt may grow by the largest factor. The step still
+ * ends at t = 1 exactly with the impulse of the push (2 N over 0.5 s). */
+static void adaptive_step_recovers_after_a_rejection(void)
+{
+    msd_body base;
+    memset(&base, 0, sizeof(base));
+    base.mass = 4.0;
+    diag(base.inertia, 1.0, 2.0, 2.5);
+    msd_model m;
+    CHECK_STATUS(msd_model_build(&m, &base, NULL, 0), MSD_OK);
+    msd_state s;
+    const double r0[3] = {0.0, 0.0, 0.0}, q0[4] = {1.0, 0.0, 0.0, 0.0};
+    CHECK_STATUS(msd_state_set(&m, r0, q0, NULL, NULL, 0.0, &s), MSD_OK);
+    double t_on = 0.5;
+    msd_loads ld;
+    CHECK_STATUS(msd_loads_zero(&ld), MSD_OK);
+    ld.callback = late_push;
+    ld.user = &t_on;
+    msd_step_options o = msd_step_options_default();
+    o.method = MSD_RK45;
+    o.adaptive = 1;
+    o.tol = 1e-8;
+    o.max_substeps = MSD_MAX_SUBSTEPS_LIMIT;
+    msd_step_info info;
+    CHECK_STATUS(msd_step(&m, &s, &ld, 1.0, &o, &work, &info), MSD_OK);
+    CHECK(s.t == 1.0);
+    CHECK(info.rejected >= 1);
+    CHECK(info.substeps >= 2);
+    CHECK(info.evaluations == 1 + 6 * (info.substeps + info.rejected));
+    CHECK(info.substeps + info.rejected <= o.max_substeps);
+    CHECK(info.cap_hit == 0 && info.err_norm <= 1.0);
+    /* the embedded error estimate is not made for a discontinuous force: 1e-4, not tol */
+    CHECK_MSG(fabs(s.P0[0] - 1.0) < 1e-4, "P0 = %.17g (impulse 1)", s.P0[0]);
+    CHECK(s.P0[1] == 0.0 && s.P0[2] == 0.0);
+    printf("  late push: %d sub-steps, %d rejected, %d evaluations, P0 %.12f (impulse 1)\n",
+           info.substeps, info.rejected, info.evaluations, s.P0[0]);
+}
+
+/* At rest (every derivative zero) from t = DBL_MAX: the stages are harmless but the end time
+ * t + dt overflows; every method refuses the step and leaves the state untouched. */
+static void step_whose_end_time_overflows_at_rest_is_refused(void)
+{
+    msd_model m;
+    msd_state s;
+    random_system(700, 3, TU_AXES_RANDOM, &m, &s);
+    const double r0[3] = {0.0, 0.0, 0.0}, q0[4] = {1.0, 0.0, 0.0, 0.0};
+    CHECK_STATUS(msd_state_set(&m, r0, q0, s.theta, NULL, DBL_MAX, &s), MSD_OK);
+    msd_step_options o[3];
+    o[0] = msd_step_options_default();
+    o[1] = o[0];
+    o[1].method = MSD_RK45;
+    o[2] = o[1];
+    o[2].adaptive = 1;
+    for (int i = 0; i < 3; ++i) {
+        msd_state st = s;
+        msd_step_info info;
+        fill(&info, sizeof(info));
+        CHECK_STATUS(msd_step(&m, &st, NULL, 1e300, &o[i], &work, &info), MSD_ERR_NONFINITE);
+        CHECK(memcmp(&st, &s, sizeof(st)) == 0);
+        CHECK(untouched(&info, sizeof(info)));
+        /* a step that does not reach the overflow is fine: t + dt rounds to t */
+        CHECK_STATUS(msd_step(&m, &st, NULL, 1.0, &o[i], &work, &info), MSD_OK);
+        CHECK(st.t == DBL_MAX);
+    }
+}
+
+/* Each option out of range on its own, for every method (the options are checked whatever
+ * the method), and the zero tolerance accepted where it is not used. */
+static void each_step_option_out_of_range_is_refused(void)
+{
+    msd_model m;
+    msd_state s;
+    random_system(800, 2, TU_AXES_COORDINATE, &m, &s);
+    for (int meth = 0; meth < 3; ++meth) {
+        msd_step_options base = msd_step_options_default();
+        if (meth > 0) {
+            base.method = MSD_RK45;
+            base.adaptive = meth == 2;
+        }
+        const double bad_tol[6] = {1.0, 2.0, -DBL_TRUE_MIN, NAN, INFINITY, -INFINITY};
+        for (int i = 0; i < 6; ++i) {
+            msd_step_options o = base;
+            o.tol = bad_tol[i];
+            msd_state st = s;
+            CHECK_STATUS(msd_step(&m, &st, NULL, 0.01, &o, &work, NULL), MSD_ERR_OPTION);
+            CHECK(memcmp(&st, &s, sizeof(st)) == 0);
+        }
+        const int bad_cap[3] = {-1, MSD_MAX_SUBSTEPS_LIMIT + 1, -1000000};
+        for (int i = 0; i < 3; ++i) {
+            msd_step_options o = base;
+            o.max_substeps = bad_cap[i];
+            msd_state st = s;
+            CHECK_STATUS(msd_step(&m, &st, NULL, 0.01, &o, &work, NULL), MSD_ERR_OPTION);
+            CHECK(memcmp(&st, &s, sizeof(st)) == 0);
+        }
+        msd_step_options o = base;
+        o.tol = 0.0;
+        o.max_substeps = MSD_MAX_SUBSTEPS_LIMIT;
+        msd_state st = s;
+        CHECK_STATUS(msd_step(&m, &st, NULL, 0.01, &o, &work, NULL),
+                     meth == 2 ? MSD_ERR_OPTION : MSD_OK);
+    }
+}
+
 int main(void)
 {
     RUN(rk45_is_fifth_order_and_estimates_its_error);
@@ -265,5 +391,8 @@ int main(void)
     RUN(callback_loads_add_to_constant_loads);
     RUN(quaternion_is_renormalised);
     RUN(rk4_and_rk45_agree);
+    RUN(adaptive_step_recovers_after_a_rejection);
+    RUN(step_whose_end_time_overflows_at_rest_is_refused);
+    RUN(each_step_option_out_of_range_is_refused);
     return TU_RESULT();
 }

@@ -1,9 +1,10 @@
 /* test_model.c - model building (src/model.c, src/frames.c): rebuilding a model from its own
  * fields gives the same model bit for bit; the internal joint frames reproduce the user's joint
  * rotations, U_{k-1}^T A_k U_k = Rz(gamma) Rx(alpha) Rz(theta + offset), for random, coordinate
- * and 90-degree-aligned geometries. */
+ * and 90-degree-aligned geometries; axisymmetric inertias are accepted in any orientation; the
+ * setters refuse a model that was not built. */
 #include "msd_internal.h"
-#include "test_util.h"
+#include "test_frames.h"
 
 static void rebuilding_a_model_from_its_fields_is_bit_identical(void)
 {
@@ -101,10 +102,60 @@ static void aligned_geometry_gives_exact_turns(void)
     CHECK_MSG(general == 0, "%d of %d turns are general", general, total);
 }
 
+/* ---- model validation ---- */
+
+/* Axisymmetric bodies (two equal principal moments: cylinders, discs, a slender rod) and
+ * laminae in any orientation are valid: the closed-form eigenvalues meet the edge of acos's
+ * domain there. (A rod more slender than about 1e-8 is wrongly refused in most orientations:
+ * tests/fuzz/repro_findings.c.) */
+static void axisymmetric_inertias_in_any_orientation_are_accepted(void)
+{
+    const double principal[4][3] = {
+        {1.0, 1.0, 1.5}, {1.5, 1.0, 1.0}, {1.0, 1.0, 2.0}, {0.3, 0.3, 3e-7}};
+    tu_rng r = {900};
+    int accepted = 0, tried = 0;
+    for (int p = 0; p < 4; ++p) {
+        for (int t = 0; t < 50; ++t) {
+            double q[4], R[3][3];
+            tu_random_quat(&r, q);
+            tu_quat_matrix(q, R);
+            msd_body b;
+            memset(&b, 0, sizeof(b));
+            b.mass = 2.0;
+            for (int i = 0; i < 3; ++i) {
+                for (int j = i; j < 3; ++j) {
+                    double acc = 0.0;
+                    for (int k = 0; k < 3; ++k) {
+                        acc += R[i][k] * principal[p][k] * R[j][k];
+                    }
+                    b.inertia[i][j] = b.inertia[j][i] = acc;
+                }
+            }
+            msd_model m;
+            ++tried;
+            accepted += msd_model_build(&m, &b, NULL, 0) == MSD_OK;
+        }
+    }
+    CHECK_MSG(accepted == tried, "%d of %d rotated axisymmetric inertias accepted", accepted,
+              tried);
+}
+
+static void setters_refuse_a_model_that_was_not_built(void)
+{
+    msd_model m;
+    fill(&m, sizeof(m));
+    CHECK_STATUS(msd_model_set_form(&m, MSD_FORM_ORBIT), MSD_ERR_MODEL);
+    CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_ARTICULATED), MSD_ERR_MODEL);
+    CHECK_STATUS(msd_model_set_form(NULL, MSD_FORM_ORBIT), MSD_ERR_NULL);
+    CHECK(untouched(&m, sizeof(m)));
+}
+
 int main(void)
 {
     RUN(rebuilding_a_model_from_its_fields_is_bit_identical);
     RUN(internal_frames_reproduce_the_joint_rotations);
     RUN(aligned_geometry_gives_exact_turns);
+    RUN(axisymmetric_inertias_in_any_orientation_are_accepted);
+    RUN(setters_refuse_a_model_that_was_not_built);
     return TU_RESULT();
 }

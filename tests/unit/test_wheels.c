@@ -1,8 +1,11 @@
 /* test_wheels.c - reaction wheels on the base: spinning a wheel up turns the base by what the
  * angular momentum dictates; a three-wheel eigen-axis slew matches the closed-form
  * rigid-body-plus-wheels solution; friction moves momentum from wheel to base but never
- * changes the total; both momentum forms agree; bad wheel parameters are rejected. */
-#include "test_util.h"
+ * changes the total; both momentum forms agree; bad wheel parameters are rejected (each with
+ * its status) and the wheel rates come back from the momenta. */
+#include "test_frames.h"
+
+static msd_work work;
 
 static void base_body(msd_body *b, double jx, double jy, double jz)
 {
@@ -355,6 +358,65 @@ static void wheels_survive_a_mass_change_and_a_rebuild(void)
     }
 }
 
+/* ---- reaction wheels ---- */
+
+/* msd_model_add_wheel refuses each bad argument with its status and leaves the model; a wheel
+ * rate that is not finite is refused by msd_state_set; a good one comes back from the
+ * momenta: h_i = J_i (a_i . w_0 + Omega_i). */
+static void wheels_refuse_bad_arguments_and_return_their_rates(void)
+{
+    msd_model m, zero, before;
+    msd_state s;
+    random_system(1200, 3, TU_AXES_RANDOM, &m, &s);
+    memset(&zero, 0, sizeof(zero));
+    const double ax[3] = {0.0, 2.0, 0.0}, nan_ax[3] = {NAN, 0.0, 1.0}, tiny[3] = {1e-12, 0.0, 0.0};
+    CHECK_STATUS(msd_model_add_wheel(&zero, ax, 0.1, 0.0), MSD_ERR_MODEL);
+    before = m;
+    CHECK_STATUS(msd_model_add_wheel(&m, NULL, 0.1, 0.0), MSD_ERR_NULL);
+    CHECK_STATUS(msd_model_add_wheel(&m, nan_ax, 0.1, 0.0), MSD_ERR_NONFINITE);
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, INFINITY, 0.0), MSD_ERR_NONFINITE);
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, 0.1, NAN), MSD_ERR_NONFINITE);
+    CHECK_STATUS(msd_model_add_wheel(&m, tiny, 0.1, 0.0), MSD_ERR_AXIS);
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, 0.0, 0.0), MSD_ERR_INERTIA);
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, -1.0, 0.0), MSD_ERR_INERTIA);
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, 0.1, -1e-9), MSD_ERR_OPTION);
+    CHECK(memcmp(&m, &before, sizeof(m)) == 0);
+    for (int i = 0; i < MSD_MAX_WHEELS; ++i) {
+        const double a[3] = {i % 3 == 0 ? 1.0 : 0.0, i % 3 == 1 ? 3.0 : 0.0,
+                             i % 3 == 2 ? 1e-3 : 0.5};
+        CHECK_STATUS(msd_model_add_wheel(&m, a, 0.05 * (i + 1), 0.01), MSD_OK);
+    }
+    before = m;
+    CHECK_STATUS(msd_model_add_wheel(&m, ax, 0.1, 0.0), MSD_ERR_CAPACITY);
+    CHECK(memcmp(&m, &before, sizeof(m)) == 0);
+
+    msd_rates v;
+    memset(&v, 0, sizeof(v));
+    v.w_base[0] = 0.02;
+    v.w_base[2] = -0.01;
+    v.thetadot[1] = 0.1;
+    for (int i = 0; i < MSD_MAX_WHEELS; ++i) {
+        v.wheel_rate[i] = 10.0 * (i + 1);
+    }
+    const double r0[3] = {0.0, 0.0, 0.0}, q0[4] = {1.0, 0.0, 0.0, 0.0};
+    msd_state out;
+    fill(&out, sizeof(out));
+    msd_rates bad = v;
+    bad.wheel_rate[MSD_MAX_WHEELS - 1] = NAN;
+    CHECK_STATUS(msd_state_set(&m, r0, q0, s.theta, &bad, 0.0, &out), MSD_ERR_NONFINITE);
+    CHECK(untouched(&out, sizeof(out)));
+    CHECK_STATUS(msd_state_set(&m, r0, q0, s.theta, &v, 0.0, &out), MSD_OK);
+    msd_rates back;
+    CHECK_STATUS(msd_rates_get(&m, &out, &work, &back), MSD_OK);
+    for (int i = 0; i < MSD_MAX_WHEELS; ++i) {
+        const double *a = m.wheel_axis[i];
+        const double aw = a[0] * v.w_base[0] + a[1] * v.w_base[1] + a[2] * v.w_base[2];
+        const double h = m.wheel_inertia[i] * (aw + v.wheel_rate[i]);
+        CHECK_CLOSE(out.hw[i], h, 1e-14, 1.0);
+        CHECK_CLOSE(back.wheel_rate[i], v.wheel_rate[i], 1e-12, 1.0);
+    }
+}
+
 int main(void)
 {
     RUN(spinning_a_wheel_up_turns_the_base);
@@ -363,5 +425,6 @@ int main(void)
     RUN(wheel_states_are_consistent_in_both_forms);
     RUN(bad_wheels_are_rejected_and_the_model_untouched);
     RUN(wheels_survive_a_mass_change_and_a_rebuild);
+    RUN(wheels_refuse_bad_arguments_and_return_their_rates);
     return TU_RESULT();
 }
