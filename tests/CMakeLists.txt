@@ -64,8 +64,9 @@ msd_test_suite(unit_rates_methods unit/test_rates_methods.c)
 msd_test_suite(unit_robotics unit/test_robotics.c)
 msd_test_suite(unit_robotics_wheels unit/test_robotics_wheels.c)
 msd_test_suite(unit_second_order unit/test_second_order.c)
-msd_test_suite(unit_urdf unit/test_urdf.c)
-msd_test_suite(unit_coverage_urdf unit/test_coverage_urdf.c)
+msd_test_suite(unit_urdf_reader unit/test_urdf_reader.c)
+msd_test_suite(unit_urdf_writer unit/test_urdf_writer.c)
+msd_test_suite(unit_urdf_errors unit/test_urdf_errors.c)
 msd_test_suite(unit_wheels unit/test_wheels.c)
 
 # ---- system/: the whole library against oracles, laws, references and hostile input ----

@@ -11,6 +11,13 @@
 #include <stdio.h>
 #include <string.h>
 
+/* for helpers of a shared test header that a suite may not use */
+#if defined(__GNUC__) || defined(__clang__)
+#define TU_UNUSED __attribute__((unused))
+#else
+#define TU_UNUSED
+#endif
+
 static int tu_failures = 0;
 static long tu_checks = 0; /* checks evaluated, reported by TU_RESULT */
 static const char *tu_current = "";
