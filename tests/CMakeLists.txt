@@ -71,7 +71,11 @@ msd_test_suite(unit_wheels unit/test_wheels.c)
 
 # ---- system/: the whole library against oracles, laws, references and hostile input ----
 msd_test_suite(system_aliasing system/test_aliasing.c)
-msd_test_suite(system_bad_input system/test_bad_input.c)
+msd_test_suite(system_bad_input_model system/test_bad_input_model.c)
+msd_test_suite(system_bad_input_calls system/test_bad_input_calls.c)
+msd_test_suite(system_bad_input_state system/test_bad_input_state.c)
+msd_test_suite(system_bad_input_step system/test_bad_input_step.c)
+msd_test_suite(system_bad_input_limits system/test_bad_input_limits.c)
 msd_test_suite(system_closed_form system/test_closed_form.c)
 msd_test_suite(system_conservation system/test_conservation.c)
 msd_test_suite(system_extreme system/test_extreme.c)
