@@ -85,4 +85,27 @@ static inline int tu_result(void)
 }
 #define TU_RESULT() tu_result()
 
+/* ---- msd_step helpers ---- */
+
+/* RK45 options: adaptive (0 or 1), tolerance, sub-step cap */
+static inline msd_step_options tu_rk45(int adaptive, double tol, int cap)
+{
+    msd_step_options o = msd_step_options_default();
+    o.method = MSD_RK45;
+    o.adaptive = adaptive;
+    o.tol = tol;
+    o.max_substeps = cap;
+    return o;
+}
+
+/* steps steps of h without loads, each checked MSD_OK */
+static inline void tu_run(const msd_model *m, msd_state *s, double h, int steps,
+                          const msd_step_options *o)
+{
+    static msd_work w;
+    for (int i = 0; i < steps; ++i) {
+        CHECK_STATUS(msd_step(m, s, NULL, h, o, &w, NULL), MSD_OK);
+    }
+}
+
 #endif /* MSD_TEST_UTIL_H */

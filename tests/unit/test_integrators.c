@@ -8,16 +8,6 @@
 
 static msd_work work;
 
-static msd_step_options rk45(int adaptive, double tol, int cap)
-{
-    msd_step_options o = msd_step_options_default();
-    o.method = MSD_RK45;
-    o.adaptive = adaptive;
-    o.tol = tol;
-    o.max_substeps = cap;
-    return o;
-}
-
 static double state_diff(const msd_state *a, const msd_state *b, int n)
 {
     double e = 0.0;
@@ -34,14 +24,6 @@ static double state_diff(const msd_state *a, const msd_state *b, int n)
         e = fmax(e, fabs(a->theta[k] - b->theta[k]));
     }
     return e;
-}
-
-static void run(const msd_model *m, msd_state *s, double h, int steps, const msd_step_options *o)
-{
-    msd_work w;
-    for (int i = 0; i < steps; ++i) {
-        CHECK_STATUS(msd_step(m, s, NULL, h, o, &w, NULL), MSD_OK);
-    }
 }
 
 static double slope(const double *h, const double *e, int count)
@@ -64,14 +46,14 @@ static void rk45_is_fifth_order_and_estimates_its_error(void)
     msd_model m;
     msd_state s0;
     CHECK(tu_random_system(&r, 4, TU_AXES_MIXED, 0.6, &m, &s0));
-    const msd_step_options o = rk45(0, 0.0, 0);
+    const msd_step_options o = tu_rk45(0, 0.0, 0);
     msd_state ref = s0;
-    run(&m, &ref, 0.0025, 1600, &o); /* T = 4 s */
+    tu_run(&m, &ref, 0.0025, 1600, &o); /* T = 4 s */
     const double hs[3] = {0.16, 0.08, 0.04};
     double e[3], est[3];
     for (int i = 0; i < 3; ++i) {
         msd_state s = s0;
-        run(&m, &s, hs[i], (int)lround(4.0 / hs[i]), &o);
+        tu_run(&m, &s, hs[i], (int)lround(4.0 / hs[i]), &o);
         e[i] = state_diff(&s, &ref, m.n);
         msd_state one = s0;
         msd_work w;
@@ -96,15 +78,15 @@ static void adaptive_rk45_meets_tolerance_inside_dt(void)
     msd_state s0;
     CHECK(tu_random_system(&r, 6, TU_AXES_RANDOM, 1.0, &m, &s0));
     msd_state ref = s0;
-    const msd_step_options fine = rk45(0, 0.0, 0);
-    run(&m, &ref, 0.001, 2000, &fine); /* 2 s */
+    const msd_step_options fine = tu_rk45(0, 0.0, 0);
+    tu_run(&m, &ref, 0.001, 2000, &fine); /* 2 s */
     const double tols[3] = {1e-6, 1e-8, 1e-10};
     double err[3];
     for (int i = 0; i < 3; ++i) {
         msd_state s = s0;
         msd_work w;
         msd_step_info info;
-        const msd_step_options o = rk45(1, tols[i], 1000);
+        const msd_step_options o = tu_rk45(1, tols[i], 1000);
         CHECK_STATUS(msd_step(&m, &s, NULL, 1.0, &o, &w, &info), MSD_OK);
         CHECK(info.cap_hit == 0);
         CHECK(info.substeps >= 2);
@@ -131,7 +113,7 @@ static void substep_cap_bounds_cost_and_is_reported(void)
     msd_model m;
     msd_state s;
     CHECK(tu_random_system(&r, 6, TU_AXES_RANDOM, 1.0, &m, &s));
-    const msd_step_options o = rk45(1, 1e-12, 3);
+    const msd_step_options o = tu_rk45(1, 1e-12, 3);
     msd_work w;
     msd_step_info info;
     CHECK_STATUS(msd_step(&m, &s, NULL, 2.0, &o, &w, &info), MSD_OK);
@@ -142,7 +124,7 @@ static void substep_cap_bounds_cost_and_is_reported(void)
     CHECK(s.t == 2.0);
     /* the default cap applies when max_substeps is 0 */
     CHECK(tu_random_system(&r, 6, TU_AXES_RANDOM, 1.0, &m, &s));
-    const msd_step_options od = rk45(1, 1e-14, 0);
+    const msd_step_options od = tu_rk45(1, 1e-14, 0);
     CHECK_STATUS(msd_step(&m, &s, NULL, 0.5, &od, &w, &info), MSD_OK);
     CHECK(info.substeps + info.rejected == MSD_DEFAULT_MAX_SUBSTEPS);
 }
@@ -185,7 +167,7 @@ static void callback_runs_at_every_stage(void)
     CHECK(lg.calls == 4 && info.evaluations == 4);
     CHECK(lg.t[0] == 0.0 && lg.t[1] == 0.05 && lg.t[2] == 0.05 && fabs(lg.t[3] - 0.1) < 1e-16);
     lg.calls = 0;
-    const msd_step_options o = rk45(0, 0.0, 0);
+    const msd_step_options o = tu_rk45(0, 0.0, 0);
     CHECK_STATUS(msd_step(&m, &s, &ld, 0.1, &o, &w, &info), MSD_OK);
     CHECK(lg.calls == 7 && info.evaluations == 7);
     const double c[7] = {0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0};
@@ -254,9 +236,9 @@ static void rk4_and_rk45_agree(void)
     msd_state a, b;
     CHECK(tu_random_system(&r, 8, TU_AXES_MIXED, 0.5, &m, &a));
     b = a;
-    run(&m, &a, 0.002, 1000, NULL);
-    const msd_step_options o = rk45(0, 0.0, 0);
-    run(&m, &b, 0.002, 1000, &o);
+    tu_run(&m, &a, 0.002, 1000, NULL);
+    const msd_step_options o = tu_rk45(0, 0.0, 0);
+    tu_run(&m, &b, 0.002, 1000, &o);
     const double d = state_diff(&a, &b, m.n);
     CHECK_MSG(d < 1e-8, "RK4 vs RK45: %.3g", d); /* RK4 error at h = 2 ms */
 }

@@ -41,16 +41,6 @@ static void benign_chain(double scale, msd_model *m, msd_state *s)
     CHECK_STATUS(msd_state_set(m, pos, q, theta, &v, 0.0, s), MSD_OK);
 }
 
-static msd_step_options rk45(int adaptive, double tol, int cap)
-{
-    msd_step_options o = msd_step_options_default();
-    o.method = MSD_RK45;
-    o.adaptive = adaptive;
-    o.tol = tol;
-    o.max_substeps = cap;
-    return o;
-}
-
 /* Loads whose callback counts its calls and, on call number huge_at (0: never), adds a
  * huge but finite force on the base at O_0. */
 typedef struct counter {
@@ -110,14 +100,6 @@ static double max_diff(const msd_state *a, const msd_state *b)
     return e;
 }
 
-static void run(const msd_model *m, msd_state *s, double h, int steps, const msd_step_options *o)
-{
-    static msd_work w;
-    for (int i = 0; i < steps; ++i) {
-        CHECK_STATUS(msd_step(m, s, NULL, h, o, &w, NULL), MSD_OK);
-    }
-}
-
 /* dt = 1e4 s in one adaptive call: its first trial (the whole 1e4 s) overflows, which used to
  * fail the call with MSD_ERR_NONFINITE although 1000 RK4 or RK45 steps of 10 s succeed. Now
  * the trial is rejected, the call succeeds within the cap, and its result is right:
@@ -141,13 +123,13 @@ static void adaptive_rk45_retries_a_trial_that_overflows(void)
     msd_step_info info;
     /* the whole 1e4 s in one trial overflows */
     msd_state one = s0;
-    const msd_step_options fixed = rk45(0, 0.0, 0);
+    const msd_step_options fixed = tu_rk45(0, 0.0, 0);
     CHECK_STATUS(msd_step(&m, &one, NULL, 1e4, &fixed, &w, &info), MSD_ERR_NONFINITE);
     CHECK(memcmp(&one, &s0, sizeof(one)) == 0);
     /* one adaptive call */
     const double tol = 1e-4;
     const int cap = MSD_MAX_SUBSTEPS_LIMIT;
-    const msd_step_options o = rk45(1, tol, cap);
+    const msd_step_options o = tu_rk45(1, tol, cap);
     counter c = {0, 0};
     const msd_loads ld = counting_loads(&c);
     msd_state a = s0;
@@ -158,8 +140,8 @@ static void adaptive_rk45_retries_a_trial_that_overflows(void)
     CHECK(info.evaluations == c.calls && info.evaluations <= 1 + 6 * cap);
     /* the reference, and its convergence */
     msd_state ref = s0, coarse = s0, f4 = s0, f5 = s0;
-    run(&m, &ref, 0.5, 20000, &fixed);
-    run(&m, &coarse, 1.0, 10000, &fixed);
+    tu_run(&m, &ref, 0.5, 20000, &fixed);
+    tu_run(&m, &coarse, 1.0, 10000, &fixed);
     double fr[NFIELDS], fa[NFIELDS];
     fields(&ref, fr);
     fields(&a, fa);
@@ -170,8 +152,8 @@ static void adaptive_rk45_retries_a_trial_that_overflows(void)
     CHECK_MSG(max_diff(&ref, &coarse) <= 1e-7 * scale, "reference not converged: %.3g",
               max_diff(&ref, &coarse));
     /* 1000 steps of dt/1000 */
-    run(&m, &f4, 10.0, 1000, NULL);
-    run(&m, &f5, 10.0, 1000, &fixed);
+    tu_run(&m, &f4, 10.0, 1000, NULL);
+    tu_run(&m, &f5, 10.0, 1000, &fixed);
     const double e_a = max_diff(&a, &ref), e_4 = max_diff(&f4, &ref), e_5 = max_diff(&f5, &ref);
     const double budget = sqrt((double)NFIELDS) * info.substeps * tol;
     for (int i = 0; i < NFIELDS; ++i) {
@@ -202,13 +184,13 @@ static void overflow_at_the_shortest_allowed_sub_step_fails_with_its_cost(void)
         int cap_hit, huge_at;
     } cases[4] = {
         /* 1e7 s in 1000 sub-steps needs one of 1e4 s at least, which overflows */
-        {1e7, rk45(1, 1e-4, MSD_MAX_SUBSTEPS_LIMIT), 1, 0},
+        {1e7, tu_rk45(1, 1e-4, MSD_MAX_SUBSTEPS_LIMIT), 1, 0},
         /* a single attempt must cover dt */
-        {1e4, rk45(1, 1e-4, 1), 1, 0},
+        {1e4, tu_rk45(1, 1e-4, 1), 1, 0},
         /* fixed-step RK45 and RK4 make no retry (RK4's 4 stages do not overflow at 1e4 s by
          * themselves: a huge force at the third makes the fourth stage state overflow, which
          * is not evaluated) */
-        {1e4, rk45(0, 0.0, 0), 0, 0},
+        {1e4, tu_rk45(0, 0.0, 0), 0, 0},
         {1e4, msd_step_options_default(), 0, 3},
     };
     for (int i = 0; i < 4; ++i) {
@@ -254,7 +236,7 @@ static void cost_cap_holds_when_trials_overflow(void)
         for (size_t j = 0; j < sizeof(dts) / sizeof(dts[0]); ++j) {
             counter c = {0, 0};
             const msd_loads ld = counting_loads(&c);
-            const msd_step_options o = rk45(1, 1e-3, caps[i]);
+            const msd_step_options o = tu_rk45(1, 1e-3, caps[i]);
             msd_state s = s0;
             msd_step_info info;
             const msd_status st = msd_step(&m, &s, &ld, dts[j], &o, &w, &info);
@@ -288,7 +270,7 @@ static void overflowing_error_estimate_is_a_rejected_trial(void)
     for (int cap = 1; cap <= 16; cap += 15) {
         counter c = {0, 7};
         const msd_loads ld = counting_loads(&c);
-        const msd_step_options o = rk45(1, 1e-6, cap);
+        const msd_step_options o = tu_rk45(1, 1e-6, cap);
         msd_state s = s0;
         msd_step_info info;
         const msd_status st = msd_step(&m, &s, &ld, 1000.0, &o, &w, &info);
@@ -313,7 +295,7 @@ static void bad_state_or_its_derivative_fails_without_retry(void)
     msd_state s0;
     benign_chain(0.06, &m, &s0);
     static msd_work w;
-    const msd_step_options o = rk45(1, 1e-6, MSD_MAX_SUBSTEPS_LIMIT);
+    const msd_step_options o = tu_rk45(1, 1e-6, MSD_MAX_SUBSTEPS_LIMIT);
     counter c = {0, 0};
     msd_loads ld = counting_loads(&c);
     msd_state s = s0;
