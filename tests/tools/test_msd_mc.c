@@ -5,7 +5,7 @@
  * output; the merge tool sorts, checks and summarises. Runs the built programs (MSD_MC_EXE,
  * MSD_MC_MERGE_EXE, MSD_SIM_EXE) in its own scratch directory (MSD_MC_WORK_DIR). */
 #define _POSIX_C_SOURCE 200809L
-#include "test_util.h"
+#include "test_files.h"
 
 #include <stdlib.h>
 #include <unistd.h>
@@ -30,18 +30,7 @@ int main(void)
 /* Runs a command line; returns the exit status, the first line of stderr in err. */
 static int run(const char *cmd, char *err, size_t size)
 {
-    char full[8192];
-    snprintf(full, sizeof(full), "%s 2> mc_stderr.txt", cmd);
-    const int rc = system(full);
-    err[0] = '\0';
-    FILE *f = fopen("mc_stderr.txt", "r");
-    if (f != NULL) {
-        if (fgets(err, (int)size, f) == NULL) {
-            err[0] = '\0';
-        }
-        fclose(f);
-    }
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    return tu_run_tool(cmd, NULL, "mc_stderr.txt", err, size);
 }
 
 static int mc(const char *args, char *err, size_t size)
@@ -49,26 +38,6 @@ static int mc(const char *args, char *err, size_t size)
     char cmd[4096];
     snprintf(cmd, sizeof(cmd), "%s %s", MSD_MC_EXE, args);
     return run(cmd, err, size);
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    CHECK(f != NULL);
-    if (f != NULL) {
-        fputs(text, f);
-        fclose(f);
-    }
-}
-
-static int file_exists(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (f != NULL) {
-        fclose(f);
-        return 1;
-    }
-    return 0;
 }
 
 /* The data rows of a summary (header skipped for CSV), sorted by run index. */
@@ -157,7 +126,7 @@ static int column(const char *header, const char *name)
 
 static void setup(void)
 {
-    write_text("mc_base.scn",
+    tu_write_text("mc_base.scn",
                "# the free-floating arm: a move under its joint controller, a push on the hand\n"
                "angular_velocity 0.01 -0.02 0.005\n"
                "thetadot 0.05 0 0 0 0 0 0.02\n"
@@ -165,7 +134,7 @@ static void setup(void)
                "control limits 50 0.2 0.1\n"
                "control point 0.5 move 0.3 -0.2 0.1 0.4 0 0.2 -0.1\n"
                "force 7 0.2 1.0  0.1 0 0  0 5 0\n");
-    write_text("mc_disp.txt",
+    tu_write_text("mc_disp.txt",
                "# every kind of parameter\n"
                "seed 20261213\nruns 24\n"
                "mass.* rel uniform -0.05 0.05\n"
@@ -249,7 +218,7 @@ static void shards_and_ranges_together_equal_the_serial_campaign_bit_for_bit(voi
     CHECK(run(cmd, err, sizeof(err)) == 0);
     snprintf(cmd, sizeof(cmd), "cmp -s mc_merged.csv mc_serial.csv");
     CHECK_MSG(run(cmd, err, sizeof(err)) == 0, "merged table differs from the serial one");
-    CHECK(!file_exists("mc_merged.csv.tmp") && !file_exists("mc_serial.csv.tmp"));
+    CHECK(!tu_file_exists("mc_merged.csv.tmp") && !tu_file_exists("mc_serial.csv.tmp"));
 }
 
 static void run_k_alone_reproduces_its_row(void)
@@ -285,7 +254,7 @@ static void run_k_alone_reproduces_its_row(void)
 
 static void without_dispersions_a_run_is_exactly_msd_sim(void)
 {
-    write_text("mc_none.txt", "seed 1\nruns 1\n# zero-width dispersions change nothing\n"
+    tu_write_text("mc_none.txt", "seed 1\nruns 1\n# zero-width dispersions change nothing\n"
                               "mass.* rel normal 0 0\ncontrol.wn.* rel normal 0 0\n"
                               "inertia.0.p1 rel normal 0 0\n");
     char err[512], cmd[2048];
@@ -309,7 +278,7 @@ static void without_dispersions_a_run_is_exactly_msd_sim(void)
     CHECK(run(cmd, err, sizeof(err)) == 0);
     CHECK_MSG(run("cmp -s mc_traj/run_000000.csv mc_sim.csv", err, sizeof(err)) == 0,
               "the rk45 trajectory is not msd-sim's");
-    CHECK(!file_exists("mc_traj/run_000000.csv.tmp"));
+    CHECK(!tu_file_exists("mc_traj/run_000000.csv.tmp"));
     /* a trajectory per run */
     CHECK(mc(CAMPAIGN " --runs 3:6 --traj mc_traj --traj-every 0.5 --out mc_t.csv", err,
              sizeof(err)) == 0);
@@ -323,7 +292,7 @@ static void without_dispersions_a_run_is_exactly_msd_sim(void)
 
 static void unphysical_samples_and_failures_are_rows_with_their_status(void)
 {
-    write_text("mc_invalid.txt",
+    tu_write_text("mc_invalid.txt",
                "seed 5\nruns 40\n"
                "mass.2 rel uniform -1.2 0.5\n"          /* some masses <= 0 */
                "inertia.3.p3 rel uniform -0.05 0.1\n"   /* p3 > p1 + p2 sometimes */
@@ -420,7 +389,7 @@ static void bad_dispersion_files_exit_2_with_a_located_line_and_no_output(void)
         {"seed 1\nmass.1 set truncnormal 0 1e307 -inf -1e308\n", "2: 'mass.1': the sampled values can overflow"},
     };
     for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); ++i) {
-        write_text("mc_bad.txt", cases[i].text);
+        tu_write_text("mc_bad.txt", cases[i].text);
         remove("mc_bad_out.csv");
         char err[512], want[256];
         const int rc = mc(ARM " --scenario mc_base.scn --dispersions mc_bad.txt --out mc_bad_out.csv",
@@ -440,16 +409,16 @@ static void bad_dispersion_files_exit_2_with_a_located_line_and_no_output(void)
             fclose(f);
         }
         CHECK_MSG(lines == 1, "case %zu: %d lines on stderr", i, lines);
-        CHECK_MSG(!file_exists("mc_bad_out.csv") && !file_exists("mc_bad_out.csv.tmp"),
+        CHECK_MSG(!tu_file_exists("mc_bad_out.csv") && !tu_file_exists("mc_bad_out.csv.tmp"),
                   "case %zu: an output file was left", i);
     }
     /* the scenario's own controller is needed to disperse it; an infinite limit only 'set' */
-    write_text("mc_bad.txt", "seed 1\ncontrol.wn.1 rel uniform 0 1\n");
+    tu_write_text("mc_bad.txt", "seed 1\ncontrol.wn.1 rel uniform 0 1\n");
     char err[512];
     CHECK(mc(ARM " --dispersions mc_bad.txt --runs 0:2 --out mc_bad_out.csv", err, sizeof(err)) == 2);
     CHECK(strstr(err, "mc_bad.txt:2: 'control.wn.1': the scenario has no joint controller") == err);
-    write_text("mc_nolimit.scn", "control natural 1 1\n");
-    write_text("mc_bad.txt", "seed 1\ncontrol.u_max.2 rel uniform 0 1\n");
+    tu_write_text("mc_nolimit.scn", "control natural 1 1\n");
+    tu_write_text("mc_bad.txt", "seed 1\ncontrol.u_max.2 rel uniform 0 1\n");
     CHECK(mc(ARM " --scenario mc_nolimit.scn --dispersions mc_bad.txt --runs 0:2", err, sizeof(err)) == 2);
     CHECK(strstr(err, "mc_bad.txt:2: 'control.u_max.2': the nominal value is infinite") == err);
     /* bad command lines */
@@ -461,20 +430,20 @@ static void bad_dispersion_files_exit_2_with_a_located_line_and_no_output(void)
         "--dt 1e-9 --t-end 1e10", "--dt 1e-300 --t-end 1e300", "--dt 1 --t-end 1000000001",
         "--traj mc_no_such_dir", "--traj mc_disp.txt",
     };
-    write_text("mc_bad.txt", "seed 1\nruns 3\n");
+    tu_write_text("mc_bad.txt", "seed 1\nruns 3\n");
     for (size_t i = 0; i < sizeof(args) / sizeof(args[0]); ++i) {
         char a[1024];
         snprintf(a, sizeof(a), ARM " --dispersions mc_bad.txt --out mc_bad_out.csv %s", args[i]);
         remove("mc_bad_out.csv");
         CHECK_MSG(mc(a, err, sizeof(err)) == 2, "'%s'", args[i]);
         CHECK_MSG(strncmp(err, "msd-mc: ", 8) == 0, "'%s': %s", args[i], err);
-        CHECK(!file_exists("mc_bad_out.csv"));
+        CHECK(!tu_file_exists("mc_bad_out.csv"));
     }
-    write_text("mc_bad.txt", "seed 1\n");
+    tu_write_text("mc_bad.txt", "seed 1\n");
     CHECK(mc(ARM " --dispersions mc_bad.txt --out mc_bad_out.csv", err, sizeof(err)) == 2);
-    CHECK(strstr(err, "no runs") != NULL && !file_exists("mc_bad_out.csv"));
+    CHECK(strstr(err, "no runs") != NULL && !tu_file_exists("mc_bad_out.csv"));
     /* the messages of the step count, --max-substeps and --traj say what is wrong */
-    write_text("mc_bad.txt", "seed 1\nruns 3\n");
+    tu_write_text("mc_bad.txt", "seed 1\nruns 3\n");
     const char *const said[][2] = {
         {"--dt 1e-9 --t-end 1e10", "msd-mc: --t-end / --dt = 1e+19 steps: more than the maximum of 1000000000"},
         {"--max-substeps 4", "msd-mc: --max-substeps needs --integrator rk45 --tol X"},
@@ -493,7 +462,7 @@ static void bad_dispersion_files_exit_2_with_a_located_line_and_no_output(void)
         CHECK(mc(ARM " --dispersions mc_bad.txt --traj mc_ro_dir --out mc_bad_out.csv", err,
                  sizeof(err)) == 2);
         CHECK_MSG(strstr(err, "msd-mc: --traj mc_ro_dir: cannot create files in it") == err, "%s", err);
-        CHECK(!file_exists("mc_bad_out.csv"));
+        CHECK(!tu_file_exists("mc_bad_out.csv"));
     }
 }
 
@@ -501,7 +470,7 @@ static void bad_dispersion_files_exit_2_with_a_located_line_and_no_output(void)
  * for bit): the range check only refuses. */
 static void wide_finite_dispersions_run(void)
 {
-    write_text("mc_wide.txt", "seed 3\nruns 2\ndamping.1 set uniform -1e307 1e307\n"
+    tu_write_text("mc_wide.txt", "seed 3\nruns 2\ndamping.1 set uniform -1e307 1e307\n"
                               "spring_theta0.1 set normal 0 1e306\n");
     char err[512];
     CHECK_MSG(mc(ARM " --dispersions mc_wide.txt --sample-only --out mc_wide.csv", err, sizeof(err)) == 0,
@@ -518,7 +487,7 @@ static void wide_finite_dispersions_run(void)
  * the file; the old file stays. */
 static void output_failure_is_one_line_and_keeps_the_old_file(void)
 {
-    write_text("mc_big.csv", "old\n");
+    tu_write_text("mc_big.csv", "old\n");
     char cmd[4096], err[512];
     snprintf(cmd, sizeof(cmd),
              "GCOV_PREFIX=$PWD/gcov_scratch sh -c \"trap '' XFSZ; ulimit -f 2; exec %s " CAMPAIGN
@@ -537,13 +506,13 @@ static void output_failure_is_one_line_and_keeps_the_old_file(void)
     CHECK_MSG(lines == 1, "%d lines", lines);
     memset(&other, 0, sizeof(other));
     CHECK(read_rows("mc_big.csv", &other) && other.rows == 0 && strcmp(other.header, "old\n") == 0);
-    CHECK(!file_exists("mc_big.csv.tmp"));
+    CHECK(!tu_file_exists("mc_big.csv.tmp"));
     snprintf(cmd, sizeof(cmd),
              "GCOV_PREFIX=$PWD/gcov_scratch sh -c \"trap '' XFSZ; ulimit -f 2; exec %s -o mc_big.csv "
              "mc_serial.csv\"", MSD_MC_MERGE_EXE);
     CHECK(run(cmd, err, sizeof(err)) == 1);
     CHECK_MSG(strstr(err, "msd-mc-merge: mc_big.csv: cannot write: File too large") == err, "'%s'", err);
-    CHECK(!file_exists("mc_big.csv.tmp"));
+    CHECK(!tu_file_exists("mc_big.csv.tmp"));
     CHECK(system("rm -rf gcov_scratch") == 0); /* lcov must not find those counters */
 }
 
@@ -643,7 +612,7 @@ static void merge_tool_checks_sorts_and_summarises(void)
         snprintf(cmd, sizeof(cmd), "%s -o mc_m.csv %s > mc_summary.txt", MSD_MC_MERGE_EXE, bad[i][0]);
         CHECK_MSG(run(cmd, err, sizeof(err)) == 2, "%s", bad[i][0]);
         CHECK_MSG(strstr(err, bad[i][1]) != NULL, "'%s' lacks '%s'", err, bad[i][1]);
-        CHECK(!file_exists("mc_m.csv"));
+        CHECK(!tu_file_exists("mc_m.csv"));
     }
     /* --stat of a dispersed parameter */
     snprintf(cmd, sizeof(cmd), "%s --stat mass.1 mc_serial.csv > mc_summary.txt", MSD_MC_MERGE_EXE);
@@ -670,8 +639,7 @@ static void sample_only_writes_the_design(void)
 int main(void)
 {
     /* its files go to its own directory, wherever it is started from */
-    if (chdir(MSD_MC_WORK_DIR) != 0) {
-        fprintf(stderr, "cannot enter %s\n", MSD_MC_WORK_DIR);
+    if (tu_enter_work_dir(MSD_MC_WORK_DIR, 0) != 0) {
         return 1;
     }
     setup();

@@ -2,7 +2,7 @@
  * under internal torques only, every class of bad input with a one-line message naming the
  * file and line, and no half-written output file. Runs the built program (MSD_SIM_EXE). */
 #define _POSIX_C_SOURCE 200809L
-#include "test_util.h"
+#include "test_files.h"
 
 #include <stdlib.h>
 #include <sys/wait.h>
@@ -12,41 +12,12 @@
 #endif
 #define MODELS MSD_TEST_DATA_DIR "/../examples/models"
 
-/* Runs a command line; returns the exit status, stderr in err (first line kept). */
+/* Runs msd-sim with args; returns the exit status, stderr in err (first line kept). */
 static int run(const char *args, char *err, size_t size)
 {
     char cmd[4096];
-    snprintf(cmd, sizeof(cmd), "%s %s 2> sim_stderr.txt > sim_stdout.txt", MSD_SIM_EXE, args);
-    const int rc = system(cmd);
-    err[0] = '\0';
-    FILE *f = fopen("sim_stderr.txt", "r");
-    if (f != NULL) {
-        if (fgets(err, (int)size, f) == NULL) {
-            err[0] = '\0';
-        }
-        fclose(f);
-    }
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    CHECK(f != NULL);
-    if (f != NULL) {
-        fputs(text, f);
-        fclose(f);
-    }
-}
-
-static int file_exists(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (f != NULL) {
-        fclose(f);
-        return 1;
-    }
-    return 0;
+    snprintf(cmd, sizeof(cmd), "%s %s", MSD_SIM_EXE, args);
+    return tu_run_tool(cmd, "sim_stdout.txt", "sim_stderr.txt", err, size);
 }
 
 /* Reads a CSV: the number of columns of the header, the data rows, and the values of the first
@@ -100,7 +71,7 @@ static void help_and_usage(void)
 
 static void free_floating_arm_runs_and_conserves_momentum(void)
 {
-    write_text("sim_scenario.txt",
+    tu_write_text("sim_scenario.txt",
                "# a free-floating arm moved by its joint controller\n"
                "angular_velocity 0.01 -0.02 0.005\n"
                "thetadot 0.05 0 0 0 0 0 0.02\n"
@@ -129,7 +100,7 @@ static void free_floating_arm_runs_and_conserves_momentum(void)
     }
     /* the arm moved toward the set point: joint 4 from 0 to near 0.4 */
     CHECK(last[14 + 3] > 0.2);
-    CHECK(!file_exists("sim_out.csv.tmp"));
+    CHECK(!tu_file_exists("sim_out.csv.tmp"));
 }
 
 static void example_models_run_with_rk45(void)
@@ -207,7 +178,7 @@ static void bad_input_gets_exit_2_a_located_message_and_no_output(void)
         const bad_case *c = &cases[i];
         char args[2048], err[512];
         if (c->scenario != NULL) {
-            write_text("sim_bad.txt", c->scenario);
+            tu_write_text("sim_bad.txt", c->scenario);
         }
         snprintf(args, sizeof(args), "%s/%s.urdf %s %s --out sim_bad.csv", MODELS, c->model,
                  c->scenario != NULL ? "--scenario sim_bad.txt" : "", c->args);
@@ -217,22 +188,22 @@ static void bad_input_gets_exit_2_a_located_message_and_no_output(void)
         CHECK_MSG(strstr(err, c->expect) != NULL, "case %zu: message '%s' lacks '%s'", i, err,
                   c->expect);
         CHECK_MSG(strchr(err, '\n') == NULL || strchr(err, '\n')[1] == '\0', "case %zu: not one line", i);
-        CHECK_MSG(!file_exists("sim_bad.csv") && !file_exists("sim_bad.csv.tmp"),
+        CHECK_MSG(!tu_file_exists("sim_bad.csv") && !tu_file_exists("sim_bad.csv.tmp"),
                   "case %zu: an output file was left", i);
     }
     /* a malformed URDF: the parser's message names the file and the line */
-    write_text("sim_bad.urdf", "<robot name=\"r\">\n  <link name=\"base\">\n    <inertial>\n"
+    tu_write_text("sim_bad.urdf", "<robot name=\"r\">\n  <link name=\"base\">\n    <inertial>\n"
                                "      <mass value=\"-1\"/>\n");
     char err[512];
     CHECK(run("sim_bad.urdf --out sim_bad.csv", err, sizeof(err)) == 2);
     CHECK_MSG(strstr(err, "sim_bad.urdf:") != NULL, "message '%s'", err);
-    CHECK(!file_exists("sim_bad.csv"));
+    CHECK(!tu_file_exists("sim_bad.csv"));
 }
 
 /* A run that fails part-way (a step so large the motion diverges) exits 1 and leaves no file. */
 static void failed_run_leaves_no_output(void)
 {
-    write_text("sim_spin.txt", "angular_velocity 0 0 50\nthetadot 40 -40 40 -40 40 -40 40\n");
+    tu_write_text("sim_spin.txt", "angular_velocity 0 0 50\nthetadot 40 -40 40 -40 40 -40 40\n");
     remove("sim_fail.csv");
     char err[512];
     const int rc = run(MODELS "/free_floating_7dof.urdf --scenario sim_spin.txt --dt 5 "
@@ -240,7 +211,7 @@ static void failed_run_leaves_no_output(void)
                        err, sizeof(err));
     CHECK_MSG(rc == 1, "exit %d", rc);
     CHECK(strstr(err, "failed") != NULL);
-    CHECK(!file_exists("sim_fail.csv") && !file_exists("sim_fail.csv.tmp"));
+    CHECK(!tu_file_exists("sim_fail.csv") && !tu_file_exists("sim_fail.csv.tmp"));
 }
 
 /* The first data row of a CSV file into v (up to 128 columns); the number of data rows. */
@@ -261,14 +232,14 @@ static void extreme_attitudes_and_schedules_run(void)
 {
     char err[512];
     static double v[128];
-    write_text("sim_att.txt", "attitude 1e300 1e300 0 0\n");
+    tu_write_text("sim_att.txt", "attitude 1e300 1e300 0 0\n");
     CHECK_MSG(run(MODELS "/four_body.urdf --scenario sim_att.txt --t-end 0.01 --out sim_att.csv",
                   err, sizeof(err)) == 0, "%s", err);
     CHECK(first_row("sim_att.csv", v) == 2);
     CHECK_CLOSE(v[4], sqrt(0.5), 1e-14, 1.0);
     CHECK_CLOSE(v[5], sqrt(0.5), 1e-14, 1.0);
     CHECK(v[6] == 0.0 && v[7] == 0.0);
-    write_text("sim_att.txt", "attitude -1e-300 0 0 0\n");
+    tu_write_text("sim_att.txt", "attitude -1e-300 0 0 0\n");
     CHECK(run(MODELS "/four_body.urdf --scenario sim_att.txt --t-end 0.01 --out sim_att.csv", err,
               sizeof(err)) == 0);
     CHECK(first_row("sim_att.csv", v) == 2 && v[4] == -1.0 && v[5] == 0.0);
@@ -310,13 +281,13 @@ static int count_lines(const char *path)
 static void failures_are_one_line_on_stderr(void)
 {
     char err[512];
-    write_text("sim_vel.txt", "velocity 1e200 0 0\n");
+    tu_write_text("sim_vel.txt", "velocity 1e200 0 0\n");
     remove("sim_vel.csv");
     CHECK(run(MODELS "/four_body.urdf --scenario sim_vel.txt --out sim_vel.csv", err, sizeof(err)) == 1);
     CHECK_MSG(strstr(err, "the row at t = 0 s cannot be computed: MSD_ERR_NONFINITE") != NULL, "'%s'", err);
     CHECK(count_lines("sim_stderr.txt") == 1);
-    CHECK(!file_exists("sim_vel.csv") && !file_exists("sim_vel.csv.tmp"));
-    write_text("sim_big.csv", "old\n");
+    CHECK(!tu_file_exists("sim_vel.csv") && !tu_file_exists("sim_vel.csv.tmp"));
+    tu_write_text("sim_big.csv", "old\n");
     char cmd[2048];
     snprintf(cmd, sizeof(cmd),
              /* (a coverage build's counters, cut by the limit too, go to a scratch directory) */
@@ -336,7 +307,7 @@ static void failures_are_one_line_on_stderr(void)
     }
     CHECK_MSG(strstr(err, "msd-sim: sim_big.csv: cannot write: File too large") == err, "'%s'", err);
     CHECK(count_lines("sim_stderr.txt") == 1);
-    CHECK(count_lines("sim_big.csv") == 1 && !file_exists("sim_big.csv.tmp"));
+    CHECK(count_lines("sim_big.csv") == 1 && !tu_file_exists("sim_big.csv.tmp"));
 }
 
 int main(void)

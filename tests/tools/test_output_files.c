@@ -13,7 +13,7 @@
  * Everything happens in its own directory under the build tree (MSD_OUT_WORK_DIR); no real
  * device is ever written. */
 #define _XOPEN_SOURCE 700
-#include "test_util.h"
+#include "test_files.h"
 
 #include "msd_urdf.h"
 
@@ -43,33 +43,10 @@ int main(void)
 
 /* ---- files ---- */
 
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    CHECK(f != NULL);
-    if (f != NULL) {
-        fputs(text, f);
-        fclose(f);
-    }
-}
-
-/* The whole file into buf (NUL-terminated); its length, -1 when unreadable. */
-static long read_all(const char *path, char *buf, size_t size)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return -1;
-    }
-    const size_t n = fread(buf, 1, size - 1, f);
-    buf[n] = '\0';
-    fclose(f);
-    return (long)n;
-}
-
 static int same_file_content(const char *a, const char *b)
 {
     static char x[1 << 20], y[1 << 20];
-    const long nx = read_all(a, x, sizeof(x)), ny = read_all(b, y, sizeof(y));
+    const long nx = tu_read_all(a, x, sizeof(x)), ny = tu_read_all(b, y, sizeof(y));
     return nx > 0 && nx == ny && memcmp(x, y, (size_t)nx) == 0;
 }
 
@@ -202,7 +179,7 @@ static int write_with(size_t w, const char *path)
 static void make_references(void)
 {
     CHECK_STATUS(msd_urdf_load_file(&parser, MODEL, &model, NULL), MSD_OK);
-    write_text("of_disp.txt", "seed 5\nruns 3\nmass.* rel uniform -0.01 0.01\n");
+    tu_write_text("of_disp.txt", "seed 5\nruns 3\nmass.* rel uniform -0.01 0.01\n");
     char cmd[4096];
     snprintf(cmd, sizeof(cmd), "%s %s --dispersions of_disp.txt --t-end 0.2 --quiet --out of_merge_in.csv",
              MSD_MC_EXE, MODEL);
@@ -215,7 +192,7 @@ static void make_references(void)
         CHECK_MSG(write_with(w, path) == 0, "%s: %s", WRITERS[w].name, err_line);
         CHECK(rename(path, WRITERS[w].ref) == 0);
         char buf[64];
-        CHECK_MSG(read_all(WRITERS[w].ref, buf, sizeof(buf)) > 20, "%s wrote nothing", WRITERS[w].name);
+        CHECK_MSG(tu_read_all(WRITERS[w].ref, buf, sizeof(buf)) > 20, "%s wrote nothing", WRITERS[w].name);
     }
 }
 
@@ -257,7 +234,7 @@ static void regular_files_are_replaced_whole_with_their_mode(void)
         CHECK(tmp_files(dir) == 0);
         /* an existing file of mode 0640 keeps it */
         case_dir(w, "mode", dir, path);
-        write_text(path, "old text\n");
+        tu_write_text(path, "old text\n");
         CHECK(chmod(path, 0640) == 0);
         CHECK_MSG(write_with(w, path) == 0, "%s: %s", WRITERS[w].name, err_line);
         CHECK_MSG(stat(path, &st) == 0 && (st.st_mode & 0777) == 0640, "%s: mode %o",
@@ -265,14 +242,14 @@ static void regular_files_are_replaced_whole_with_their_mode(void)
         CHECK(same_file_content(path, WRITERS[w].ref) && tmp_files(dir) == 0);
         /* a leftover TARGET.tmp of a killed run is replaced */
         case_dir(w, "stale", dir, path);
-        write_text(path, "old text\n");
+        tu_write_text(path, "old text\n");
         at(p, dir, TARGET ".tmp");
-        write_text(p, "a killed run's partial text\n");
+        tu_write_text(p, "a killed run's partial text\n");
         CHECK_MSG(write_with(w, path) == 0, "%s: %s", WRITERS[w].name, err_line);
         CHECK(same_file_content(path, WRITERS[w].ref) && tmp_files(dir) == 0);
         /* a TARGET.tmp that is not a regular file is an error that changes nothing */
         case_dir(w, "tmpdir", dir, path);
-        write_text(path, "old text\n");
+        tu_write_text(path, "old text\n");
         at(p, dir, TARGET ".tmp");
         CHECK(mkdir(p, 0755) == 0);
         const int rc = write_with(w, path);
@@ -280,14 +257,14 @@ static void regular_files_are_replaced_whole_with_their_mode(void)
         CHECK_MSG(w == 4 || strstr(err_line, ".tmp exists and is not a regular file") != NULL, "%s: '%s'",
                   WRITERS[w].name, err_line);
         char buf[64];
-        CHECK(read_all(path, buf, sizeof(buf)) == 9 && type_of(p) == S_IFDIR);
+        CHECK(tu_read_all(path, buf, sizeof(buf)) == 9 && type_of(p) == S_IFDIR);
         /* a file the user may not write is refused (root may) */
         if (geteuid() != 0) {
             case_dir(w, "ro", dir, path);
-            write_text(path, "old text\n");
+            tu_write_text(path, "old text\n");
             CHECK(chmod(path, 0444) == 0);
             CHECK(write_with(w, path) != 0);
-            CHECK(read_all(path, buf, sizeof(buf)) == 9 && tmp_files(dir) == 0);
+            CHECK(tu_read_all(path, buf, sizeof(buf)) == 9 && tmp_files(dir) == 0);
         }
     }
 }
@@ -299,7 +276,7 @@ static void symbolic_links_stay_and_their_targets_get_the_text(void)
         /* a link to an existing file */
         case_dir(w, "link", dir, path);
         at(p, dir, "real.csv");
-        write_text(p, "old\n");
+        tu_write_text(p, "old\n");
         CHECK(symlink("real.csv", path) == 0);
         CHECK_MSG(write_with(w, path) == 0, "%s: %s", WRITERS[w].name, err_line);
         CHECK(type_of(path) == S_IFLNK && link_is(path, "real.csv"));
@@ -454,7 +431,7 @@ static void killed_runs_leave_no_temporary(void)
     const int sigs[3] = {SIGTERM, SIGINT, SIGHUP};
     for (int i = 0; i < 3; ++i) {
         CHECK(shell("rm -rf killed && mkdir killed") == 0);
-        write_text("killed/sim.csv", "old\n");
+        tu_write_text("killed/sim.csv", "old\n");
         char mdl[] = MODEL, out[] = "killed/sim.csv";
         char exe[] = MSD_SIM_EXE, a1[] = "--dt", a2[] = "1e-4", a3[] = "--t-end", a4[] = "1e4",
              a5[] = "--out";
@@ -469,11 +446,11 @@ static void killed_runs_leave_no_temporary(void)
                   status);
         CHECK_MSG(tmp_files("killed") == 0, "signal %d: a temporary was left", sigs[i]);
         char buf[16];
-        CHECK(read_all("killed/sim.csv", buf, sizeof(buf)) == 4); /* the old file, untouched */
+        CHECK(tu_read_all("killed/sim.csv", buf, sizeof(buf)) == 4); /* the old file, untouched */
     }
     /* msd-mc: the summary's and a trajectory's temporaries at once */
     CHECK(shell("rm -rf killed && mkdir -p killed/traj") == 0);
-    write_text("killed/long.disp", "seed 1\nruns 2\nmass.* rel uniform -0.01 0.01\n");
+    tu_write_text("killed/long.disp", "seed 1\nruns 2\nmass.* rel uniform -0.01 0.01\n");
     char exe[] = MSD_MC_EXE, mdl[] = MODEL, d[] = "--dispersions", dv[] = "killed/long.disp",
          a1[] = "--dt", a2[] = "1e-4", a3[] = "--t-end", a4[] = "1e4", t[] = "--traj",
          tv[] = "killed/traj", o[] = "--out", ov[] = "killed/summary.csv", q[] = "--quiet";
@@ -616,10 +593,7 @@ int main(int argc, char **argv)
         return 77;
     }
     const char *work = devices ? MSD_OUT_WORK_DIR "_devices" : MSD_OUT_WORK_DIR;
-    char cmd[4096];
-    snprintf(cmd, sizeof(cmd), "rm -rf '%s' && mkdir -p '%s'", work, work);
-    if (system(cmd) != 0 || chdir(work) != 0) {
-        fprintf(stderr, "cannot make %s\n", work);
+    if (tu_enter_work_dir(work, 1) != 0) {
         return 1;
     }
     umask(022);

@@ -5,7 +5,7 @@
  * fail (the file-size limit, EFBIG) leaving the old file and no temporary, permission bits
  * and owner kept, and msd_urdf_write_file through it. Works in MSD_OUT_WORK_DIR. */
 #define _XOPEN_SOURCE 700
-#include "test_util.h"
+#include "test_files.h"
 
 #include "msd_urdf.h"
 #include "out_file.h"
@@ -32,34 +32,6 @@
 static msd_out_file o;
 static msd_urdf_parser parser;
 static msd_model model;
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    CHECK(f != NULL);
-    if (f != NULL) {
-        fputs(text, f);
-        fclose(f);
-    }
-}
-
-static long read_all(const char *path, char *buf, size_t size)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return -1;
-    }
-    const size_t n = fread(buf, 1, size - 1, f);
-    buf[n] = '\0';
-    fclose(f);
-    return (long)n;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return lstat(path, &st) == 0;
-}
 
 /* A character major with no driver: among 60-63 and 120-127 (LOCAL/EXPERIMENTAL USE, never
  * allocated dynamically), one that /proc/devices does not list; 0 when none or no list. */
@@ -135,7 +107,7 @@ static void errors_change_nothing_and_say_why(void)
     }
     CHECK(msd_out_open(&o, "hop1") == 0 && fputs("hops\n", o.f) >= 0 && msd_out_commit(&o) == 0);
     char buf[64];
-    CHECK(read_all("hop_end.txt", buf, sizeof(buf)) == 5);
+    CHECK(tu_read_all("hop_end.txt", buf, sizeof(buf)) == 5);
     CHECK(msd_out_open(&o, "hop0") == -1 && o.error == MSD_OUT_LOOP);
     /* a directory, a socket */
     CHECK(msd_out_open(&o, ".") == -1 && o.error == MSD_OUT_NOT_FILE);
@@ -146,10 +118,10 @@ static void errors_change_nothing_and_say_why(void)
     addr.sun_family = AF_UNIX;
     snprintf(addr.sun_path, sizeof(addr.sun_path), "sock");
     CHECK(sock >= 0 && bind(sock, (const struct sockaddr *)&addr, sizeof(addr)) == 0);
-    CHECK(msd_out_open(&o, "sock") == -1 && o.error == MSD_OUT_NOT_FILE && !exists("sock.tmp"));
+    CHECK(msd_out_open(&o, "sock") == -1 && o.error == MSD_OUT_NOT_FILE && !tu_exists("sock.tmp"));
     close(sock);
     /* a path through a regular file: the system's reason */
-    write_text("plain", "x\n");
+    tu_write_text("plain", "x\n");
     CHECK(msd_out_open(&o, "plain/x") == -1 && o.error == MSD_OUT_SYSTEM && o.sys_errno == ENOTDIR);
     describes("cannot stat: Not a directory");
     CHECK(msd_out_open(&o, "no_such_dir/x") == -1 && o.sys_errno == ENOENT);
@@ -163,15 +135,15 @@ static void errors_change_nothing_and_say_why(void)
         CHECK(msd_out_open(&o, "nodriver") == -1 && o.error == MSD_OUT_SYSTEM && o.sys_errno == ENXIO);
         describes("cannot open: No such device or address");
         struct stat st;
-        CHECK(lstat("nodriver", &st) == 0 && S_ISCHR(st.st_mode) && !exists("nodriver.tmp"));
+        CHECK(lstat("nodriver", &st) == 0 && S_ISCHR(st.st_mode) && !tu_exists("nodriver.tmp"));
     }
     /* a temporary that is a symbolic link is not followed, not removed */
-    write_text("target.txt", "old\n");
+    tu_write_text("target.txt", "old\n");
     CHECK(symlink("victim.txt", "target.txt.tmp") == 0);
-    write_text("victim.txt", "victim\n");
+    tu_write_text("victim.txt", "victim\n");
     CHECK(msd_out_open(&o, "target.txt") == -1 && o.error == MSD_OUT_TMP_NOT_FILE);
     describes("target.txt.tmp exists and is not a regular file");
-    CHECK(read_all("target.txt", buf, sizeof(buf)) == 4 && read_all("victim.txt", buf, sizeof(buf)) == 7);
+    CHECK(tu_read_all("target.txt", buf, sizeof(buf)) == 4 && tu_read_all("victim.txt", buf, sizeof(buf)) == 7);
     CHECK(unlink("target.txt.tmp") == 0);
     /* no error: described as such; commit of a closed file after an error stays an error */
     msd_out_open_stdout(&o);
@@ -185,12 +157,12 @@ static void errors_change_nothing_and_say_why(void)
 static void discard_and_failed_rename_leave_the_old_file(void)
 {
     char buf[64];
-    write_text("keep.txt", "old\n");
+    tu_write_text("keep.txt", "old\n");
     CHECK(msd_out_open(&o, "keep.txt") == 0 && o.kind == MSD_OUT_ATOMIC);
-    CHECK(strcmp(o.tmp, "keep.txt.tmp") == 0 && exists("keep.txt.tmp"));
+    CHECK(strcmp(o.tmp, "keep.txt.tmp") == 0 && tu_exists("keep.txt.tmp"));
     fputs("new text\n", o.f);
     msd_out_discard(&o);
-    CHECK(!exists("keep.txt.tmp") && read_all("keep.txt", buf, sizeof(buf)) == 4 && o.f == NULL);
+    CHECK(!tu_exists("keep.txt.tmp") && tu_read_all("keep.txt", buf, sizeof(buf)) == 4 && o.f == NULL);
     msd_out_discard(&o); /* twice: nothing */
     /* the target turns into a directory before the rename: not replaced */
     CHECK(msd_out_open(&o, "becomes_dir") == 0);
@@ -198,36 +170,36 @@ static void discard_and_failed_rename_leave_the_old_file(void)
     CHECK(mkdir("becomes_dir", 0755) == 0 && mkdir("becomes_dir/x", 0755) == 0);
     CHECK(msd_out_commit(&o) == -1 && o.error == MSD_OUT_CHANGED);
     describes("changed while being written (no longer a regular file): not replaced");
-    CHECK(!exists("becomes_dir.tmp") && o.kind == MSD_OUT_CLOSED && exists("becomes_dir/x"));
+    CHECK(!tu_exists("becomes_dir.tmp") && o.kind == MSD_OUT_CLOSED && tu_exists("becomes_dir/x"));
     /* absent at open, a symbolic link at commit (a long run): the link is not replaced */
-    write_text("victim2.txt", "victim\n");
+    tu_write_text("victim2.txt", "victim\n");
     CHECK(msd_out_open(&o, "becomes_link") == 0);
     fputs("text\n", o.f);
     CHECK(symlink("victim2.txt", "becomes_link") == 0);
     CHECK(msd_out_commit(&o) == -1 && o.error == MSD_OUT_CHANGED);
     struct stat st;
-    CHECK(lstat("becomes_link", &st) == 0 && S_ISLNK(st.st_mode) && !exists("becomes_link.tmp"));
-    CHECK(read_all("victim2.txt", buf, sizeof(buf)) == 7);
+    CHECK(lstat("becomes_link", &st) == 0 && S_ISLNK(st.st_mode) && !tu_exists("becomes_link.tmp"));
+    CHECK(tu_read_all("victim2.txt", buf, sizeof(buf)) == 7);
     /* a regular file at open, a FIFO at commit: it stays a FIFO */
-    write_text("becomes_fifo", "old\n");
+    tu_write_text("becomes_fifo", "old\n");
     CHECK(msd_out_open(&o, "becomes_fifo") == 0);
     fputs("text\n", o.f);
     CHECK(unlink("becomes_fifo") == 0 && mkfifo("becomes_fifo", 0644) == 0);
     CHECK(msd_out_commit(&o) == -1 && o.error == MSD_OUT_CHANGED);
-    CHECK(lstat("becomes_fifo", &st) == 0 && S_ISFIFO(st.st_mode) && !exists("becomes_fifo.tmp"));
+    CHECK(lstat("becomes_fifo", &st) == 0 && S_ISFIFO(st.st_mode) && !tu_exists("becomes_fifo.tmp"));
     /* its directory replaced by a file: the check's own failure */
     CHECK(mkdir("moved", 0755) == 0);
     CHECK(msd_out_open(&o, "moved/x") == 0);
     CHECK(rename("moved", "moved_away") == 0);
-    write_text("moved", "a file\n");
+    tu_write_text("moved", "a file\n");
     CHECK(msd_out_commit(&o) == -1 && o.error == MSD_OUT_SYSTEM && o.sys_errno == ENOTDIR);
     describes("cannot stat: Not a directory");
     /* the temporary removed by someone else: the rename fails, the target stays */
-    write_text("lost_tmp", "old\n");
+    tu_write_text("lost_tmp", "old\n");
     CHECK(msd_out_open(&o, "lost_tmp") == 0 && unlink(o.tmp) == 0);
     CHECK(msd_out_commit(&o) == -1 && o.error == MSD_OUT_SYSTEM && o.sys_errno == ENOENT);
     describes("cannot rename the temporary file onto it");
-    CHECK(read_all("lost_tmp", buf, sizeof(buf)) == 4);
+    CHECK(tu_read_all("lost_tmp", buf, sizeof(buf)) == 4);
     /* a FIFO is opened in place and dropped without a trace */
     CHECK(mkfifo("fifo", 0644) == 0);
     const int rd = open("fifo", O_RDONLY | O_NONBLOCK);
@@ -235,7 +207,7 @@ static void discard_and_failed_rename_leave_the_old_file(void)
     CHECK(msd_out_open(&o, "fifo") == 0 && o.kind == MSD_OUT_DIRECT && o.tmp[0] == '\0');
     msd_out_discard(&o);
     close(rd);
-    CHECK(lstat("fifo", &st) == 0 && S_ISFIFO(st.st_mode) && !exists("fifo.tmp"));
+    CHECK(lstat("fifo", &st) == 0 && S_ISFIFO(st.st_mode) && !tu_exists("fifo.tmp"));
 }
 
 /* In a child: the file-size limit makes every write past 4 KiB fail (EFBIG, SIGXFSZ ignored).
@@ -278,25 +250,25 @@ static void fill(FILE *f)
 static void big_writes(void)
 {
     char buf[64];
-    write_text("big.txt", "old\n");
+    tu_write_text("big.txt", "old\n");
     /* found by msd_out_check during the writes */
     CHECK(msd_out_open(&o, "big.txt") == 0);
     fill(o.f);
     CHECK(msd_out_check(&o) == -1 && o.sys_errno == EFBIG);
-    CHECK(msd_out_commit(&o) == -1 && !exists("big.txt.tmp"));
-    CHECK(read_all("big.txt", buf, sizeof(buf)) == 4);
+    CHECK(msd_out_commit(&o) == -1 && !tu_exists("big.txt.tmp"));
+    CHECK(tu_read_all("big.txt", buf, sizeof(buf)) == 4);
     /* found by commit alone */
     CHECK(msd_out_open(&o, "big.txt") == 0);
     fill(o.f);
     CHECK(msd_out_commit(&o) == -1 && o.error == MSD_OUT_SYSTEM);
     describes("cannot write: File too large");
-    CHECK(!exists("big.txt.tmp") && read_all("big.txt", buf, sizeof(buf)) == 4);
+    CHECK(!tu_exists("big.txt.tmp") && tu_read_all("big.txt", buf, sizeof(buf)) == 4);
     /* the tail in the buffer only: fflush fails at commit */
     CHECK(msd_out_open(&o, "big.txt") == 0);
     for (int i = 0; i < 4096 + 100; ++i) {
         fputc(i % 2 ? 'a' : '\n', o.f);
     }
-    CHECK(msd_out_commit(&o) == -1 && o.sys_errno == EFBIG && !exists("big.txt.tmp"));
+    CHECK(msd_out_commit(&o) == -1 && o.sys_errno == EFBIG && !tu_exists("big.txt.tmp"));
     /* the library's writer: MSD_ERR_IO, the file untouched (the limit lowered below the
      * URDF's length) */
     struct rlimit lim;
@@ -304,7 +276,7 @@ static void big_writes(void)
     lim.rlim_cur = 512;
     CHECK(setrlimit(RLIMIT_FSIZE, &lim) == 0);
     CHECK_STATUS(msd_urdf_write_file(&model, "big", "big.txt"), MSD_ERR_IO);
-    CHECK(!exists("big.txt.tmp") && read_all("big.txt", buf, sizeof(buf)) == 4);
+    CHECK(!tu_exists("big.txt.tmp") && tu_read_all("big.txt", buf, sizeof(buf)) == 4);
 }
 
 static void failed_writes_leave_the_old_file(void)
@@ -333,14 +305,14 @@ static void modes_and_owners_are_kept(void)
     CHECK(msd_out_open(&o, "new600.txt") == 0 && msd_out_commit(&o) == 0);
     CHECK(stat("new600.txt", &st) == 0 && (st.st_mode & 0777) == 0600);
     umask(022);
-    write_text("m755.txt", "old\n");
+    tu_write_text("m755.txt", "old\n");
     CHECK(chmod("m755.txt", 04755) == 0);
     CHECK(msd_out_open(&o, "m755.txt") == 0 && fputs("new\n", o.f) >= 0 && msd_out_commit(&o) == 0);
     CHECK_MSG(stat("m755.txt", &st) == 0 && (st.st_mode & 07777) == 0755, "mode %o",
               (unsigned)(st.st_mode & 07777)); /* the permission bits, not set-user-ID */
 #ifdef MSD_TEST_WRAP_FCHMOD
     /* the temporary replacing a private file is never readable by others, not even empty */
-    write_text("private.txt", "secret\n");
+    tu_write_text("private.txt", "secret\n");
     CHECK(chmod("private.txt", 0600) == 0);
     mode_before_fchmod = 07777;
     CHECK(msd_out_open(&o, "private.txt") == 0);
@@ -350,15 +322,15 @@ static void modes_and_owners_are_kept(void)
     CHECK(stat("private.txt", &st) == 0 && (st.st_mode & 07777) == 0600);
 #endif
     if (geteuid() == 0) {
-        write_text("owned.txt", "old\n");
+        tu_write_text("owned.txt", "old\n");
         CHECK(chown("owned.txt", 1234, 5678) == 0);
         CHECK(msd_out_open(&o, "owned.txt") == 0 && msd_out_commit(&o) == 0);
         CHECK(stat("owned.txt", &st) == 0 && st.st_uid == 1234 && st.st_gid == 5678);
     } else {
         /* a file the user may not write is refused, as a shell would */
-        write_text("ro.txt", "old\n");
+        tu_write_text("ro.txt", "old\n");
         CHECK(chmod("ro.txt", 0444) == 0);
-        CHECK(msd_out_open(&o, "ro.txt") == -1 && o.sys_errno == EACCES && !exists("ro.txt.tmp"));
+        CHECK(msd_out_open(&o, "ro.txt") == -1 && o.sys_errno == EACCES && !tu_exists("ro.txt.tmp"));
         describes("cannot write: Permission denied");
     }
 }
@@ -377,14 +349,12 @@ static void urdf_writer_uses_it(void)
     CHECK_STATUS(msd_urdf_write_file(&model, "r", "loop_a"), MSD_ERR_IO);
     CHECK_STATUS(msd_urdf_write_file(&model, "r", "lt/link"), MSD_ERR_CAPACITY);
     CHECK_STATUS(msd_urdf_write_file(&model, "r", "u"), MSD_ERR_IO);
-    CHECK(!exists("u.tmp"));
+    CHECK(!tu_exists("u.tmp"));
 }
 
 int main(void)
 {
-    if (system("rm -rf '" MSD_OUT_WORK_DIR "' && mkdir -p '" MSD_OUT_WORK_DIR "'") != 0 ||
-        chdir(MSD_OUT_WORK_DIR) != 0) {
-        fprintf(stderr, "cannot make %s\n", MSD_OUT_WORK_DIR);
+    if (tu_enter_work_dir(MSD_OUT_WORK_DIR, 1) != 0) {
         return 1;
     }
     umask(022);
