@@ -1,6 +1,6 @@
 /* long_run.c - 10^7 RK4 steps of a 13-link model with no loads: no NaN or Inf, the attitude
  * quaternion's norm error, and the drift of the inertial momenta and the kinetic energy.
- * Never run by ctest (about a minute); tests/test_conservation covers shorter runs.
+ * Never run by ctest (about a minute); tests/system/test_conservation.c covers shorter runs.
  *   msd_long_run [--steps S] [--dt DT]
  */
 #include "msd.h"

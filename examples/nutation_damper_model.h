@@ -4,7 +4,7 @@
  * centre of mass on the hinge, inertia (IX2, IX2, ~0) (a slender rod along z1), with a hinge
  * spring C1 and damper D1. The note's two particles K3, K4 on flexible beams are left out: msd
  * has revolute joints in a serial chain, and they are translational branches off the base.
- * Shared by examples/nutation_damper.c and tests/test_second_order.c. */
+ * Shared by examples/nutation_damper.c and tests/unit/test_second_order.c. */
 #ifndef NUTATION_DAMPER_MODEL_H
 #define NUTATION_DAMPER_MODEL_H
 

@@ -1,5 +1,5 @@
 /* resolved_rate.h - the resolved-rate case shared by examples/resolved_rate.c and
- * tests/test_resolved_rate.c: the end effector of the 7-joint arm of free_floating_7dof.urdf
+ * tests/system/test_resolved_rate.c: the end effector of the 7-joint arm of free_floating_7dof.urdf
  * follows a straight line in inertial space while the 1000 kg base floats (no base actuation,
  * zero momentum, ORBIT form).
  *

@@ -25,7 +25,7 @@
  * rates. With a free base the effective inertia of a joint is below J^a, so the closed loop is
  * stiffer than designed and, for zeta > 0.7, over-damped: the slowest error pole tends to
  * K_theta/K_w = wn/(2 zeta), and an error e0 settles to tol in about (2 zeta/wn) ln(e0/tol).
- * Measured on a 6-link random arm on a 1000 kg base (tests/test_control.c), wn = 0.5 rad/s,
+ * Measured on a 6-link random arm on a 1000 kg base (tests/unit/test_control.c), wn = 0.5 rad/s,
  * zeta = 0.9: every joint stepping at once overshoots 8 % (one joint alone: 0.003 %); a move
  * disturbs the other joints, and moves are tracked, to about 5 accel_max / wn^2; a tumbling
  * base leaves a steady error of about |w_base|^2 / K_theta (no integral action). A joint that

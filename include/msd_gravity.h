@@ -30,7 +30,7 @@
  * large accelerations without cancellation: dg_k has full relative precision.
  * R is O_0 + R(q0) r_cm in the PAPER form, r_inertial itself in the ORBIT form.
  *
- * PRECISION, AND WHAT SURVIVES IT (measured in tests/test_gravity.c on a 1e4 kg base with a
+ * PRECISION, AND WHAT SURVIVES IT (measured in tests/unit/test_gravity_*.c on a 1e4 kg base with a
  * 10 m, 300 kg arm at 7000 km, gradient torque 0.02 N m, against a __float128 reference):
  *  - msd_gravity_torque_about_com, built from the dg_k and the couples: 1e-17 N m (the naive
  *    -mu r_k/|r_k|^3 form: 8e-12 N m);

@@ -75,6 +75,24 @@ static inline msd_status fz_status(msd_status s, const char *file, int line)
 }
 #define FZ_STATUS(expr) fz_status((expr), __FILE__, __LINE__)
 
+/* |got - want| <= tol, or print the three and abort. Where a value or the bound overflowed in
+ * the check's own arithmetic (sums of magnitudes, differences near DBL_MAX) there is nothing to
+ * compare; the finiteness of the library's outputs is required separately. */
+static inline void fz_near(double got, double want, double tol, const char *file, int line,
+                    const char *what)
+{
+    if (!isfinite(got) || !isfinite(want) || !isfinite(tol)) {
+        return;
+    }
+    if (!(fabs(got - want) <= tol)) {
+        fprintf(stderr, "%s:%d: %s: got %.17g, want %.17g, |diff| %.3g > tol %.3g\n", file,
+                line, what, got, want, fabs(got - want), tol);
+        fz_fail(file, line, what);
+    }
+}
+#define FZ_NEAR(got, want, tol)                                                               \
+    fz_near((got), (want), (tol), __FILE__, __LINE__, #got " ~ " #want)
+
 /* unchanged bytes (outputs on error, const inputs always) */
 #define FZ_SAME(a, b, size) FZ_REQUIRE(memcmp((a), (b), (size)) == 0)
 

@@ -42,6 +42,7 @@
  *  - and no sanitizer report (ASan + UBSan), no timeout (bounded work per call).
  */
 #include "fuzz_common.h"
+#include "fuzz_targets.h"
 
 /* fz_n_small: the fast targets' n is 0..SMALL_N-1 for most bytes */
 #define SMALL_N 5
@@ -619,14 +620,7 @@ static int fast_target(const uint8_t *data, size_t size, int parts)
     return 0;
 }
 
-/* ---- the entry points (fuzz_entry.c) ---- */
-
-int fz_numeric(const uint8_t *data, size_t size);
-int fz_model(const uint8_t *data, size_t size);
-int fz_state(const uint8_t *data, size_t size);
-int fz_diagnostics(const uint8_t *data, size_t size);
-int fz_derivatives(const uint8_t *data, size_t size);
-int fz_step(const uint8_t *data, size_t size);
+/* ---- the entry points (fuzz_targets.h, fuzz_entry.c) ---- */
 
 /* fuzz_numeric: every call, the same scenario (same bytes) with both rate methods */
 int fz_numeric(const uint8_t *data, size_t size)

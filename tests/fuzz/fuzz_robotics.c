@@ -83,6 +83,7 @@
  * known bug whose id contains <text> aborts: one finding at a time), MSD_FUZZ_DUMP=1 (print the
  * model, state, raw matrix and the status of each call). */
 #include "fuzz_common.h"
+#include "fuzz_targets.h"
 #include "msd_robotics.h"
 
 #include <limits.h>
@@ -121,23 +122,6 @@ static void rb_known(int ok, const char *id, const char *file, int line)
 }
 #undef FZ_KNOWN
 #define FZ_KNOWN(cond, id) rb_known((cond) != 0, (id), __FILE__, __LINE__)
-
-/* |got - want| <= tol, or print the three and abort. Where a value or the bound overflowed in
- * the check's own arithmetic (sums of magnitudes, differences near DBL_MAX) there is nothing to
- * compare; the finiteness of the library's outputs is required separately. */
-static void fz_near(double got, double want, double tol, const char *file, int line,
-                    const char *what)
-{
-    if (!isfinite(got) || !isfinite(want) || !isfinite(tol)) {
-        return;
-    }
-    if (!(fabs(got - want) <= tol)) {
-        fprintf(stderr, "%s:%d: %s: got %.17g, want %.17g, |diff| %.3g > tol %.3g\n", file,
-                line, what, got, want, fabs(got - want), tol);
-        fz_fail(file, line, what);
-    }
-}
-#define FZ_NEAR(got, want, tol) fz_near((got), (want), (tol), __FILE__, __LINE__, #got " ~ " #want)
 
 /* MSD_FUZZ_DUMP=1: the status of each call */
 static msd_status note(const char *fn, msd_status st)
@@ -2099,17 +2083,7 @@ static void matrix_path(fz_reader *r, const uint8_t hdr[4], int small)
     }
 }
 
-/* ---- the entry points ---- */
-
-int fz_robotics(const uint8_t *data, size_t size);
-int fz_kinematics(const uint8_t *data, size_t size);
-int fz_jacobian(const uint8_t *data, size_t size);
-int fz_mass_derivative(const uint8_t *data, size_t size);
-int fz_coriolis(const uint8_t *data, size_t size);
-int fz_inverse_dynamics(const uint8_t *data, size_t size);
-int fz_linearize(const uint8_t *data, size_t size);
-int fz_second_order(const uint8_t *data, size_t size);
-int fz_matrix(const uint8_t *data, size_t size);
+/* ---- the entry points (fuzz_targets.h, fuzz_entry.c) ---- */
 
 /* fuzz_robotics: the model path with every function (flags bits 6, 7: msd_linearize, the
  * second-order form), or the matrix path (header byte 0 & 3 == 3) */

@@ -18,7 +18,7 @@
  * 3. msd_base_position (rates.c), ORBIT form: MSD_OK with NaN (reached through 1).
  * 4. msd_link_vector (rotation.c) returns MSD_OK for a NaN x_internal and writes NaN: no input
  *    check, unlike every other entry point (NaN or Inf in an input -> MSD_ERR_NONFINITE).
- * Found while writing tests/test_coverage_core.c:
+ * Found while writing tests/test_coverage_core.c (its cases are now in the room suites of tests/unit/):
  * 5. msd_model_build refuses valid slender rods in most orientations (model.c
  *    sym3_eigenvalues + check_body): principal moments (0.3, 0.3, 3e-10) kg m^2 rotated by a
  *    random quaternion give MSD_ERR_INERTIA in ~40 % of orientations (ratio below ~1e-8; the

@@ -178,7 +178,7 @@ static void bad_arguments_are_rejected_and_outputs_untouched(void)
     msd_state sw;
     CHECK_STATUS(msd_state_set(&wheels, s.r_inertial, s.q_base, s.theta, NULL, 0.0, &sw),
                  MSD_OK);
-    /* wheels are supported (tests/test_robotics_wheels.c) */
+    /* wheels are supported (tests/unit/test_robotics_wheels.c) */
     CHECK_STATUS(msd_coriolis_matrix(&wheels, &sw, C, NULL), MSD_OK);
     double sigma[6];
     CHECK_STATUS(msd_singular_values(C, 6, 3, 2, sigma), MSD_ERR_OPTION);
