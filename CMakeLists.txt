@@ -71,10 +71,10 @@ set(MSD_SOURCES
   src/out_file.c
   src/control.c
   src/gravity.c
-  src/robotics.c
+  src/kinematics.c
   src/linearize.c
   src/second_order.c
-  src/eigen.c)
+  src/linalg.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})
