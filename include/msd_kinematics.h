@@ -48,8 +48,8 @@
  * either form are accepted.
  * All functions are re-entrant, use no heap and leave outputs untouched on error.
  */
-#ifndef MSD_ROBOTICS_H
-#define MSD_ROBOTICS_H
+#ifndef MSD_KINEMATICS_H
+#define MSD_KINEMATICS_H
 
 #include "msd.h"
 
@@ -227,4 +227,4 @@ msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *i
 #ifdef __cplusplus
 }
 #endif
-#endif /* MSD_ROBOTICS_H */
+#endif /* MSD_KINEMATICS_H */
