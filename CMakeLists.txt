@@ -90,7 +90,7 @@ function(msd_add_library name type)
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME msd POSITION_INDEPENDENT_CODE ON
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h;include/msd_kinematics.h")
+    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h;include/msd_kinematics.h;include/msd_linearize.h;include/msd_second_order.h;include/msd_linalg.h")
 endfunction()
 
 msd_add_library(msd_static STATIC)

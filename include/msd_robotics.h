@@ -11,5 +11,8 @@
 #define MSD_ROBOTICS_H
 
 #include "msd_kinematics.h"
+#include "msd_linalg.h"
+#include "msd_linearize.h"
+#include "msd_second_order.h"
 
 #endif /* MSD_ROBOTICS_H */

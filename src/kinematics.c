@@ -2,7 +2,8 @@
  * the free-floating robot (Umetani and Yoshida), Newton-Euler inverse dynamics, and the
  * analytic dM/dtheta and Coriolis matrix with Mdot - 2C skew-symmetric (Ploen et al.).
  * Uses only the public API of msd.h (the model's link data and msd_joint_rotation). */
-#include "msd_robotics.h"
+#include "msd_kinematics.h"
+#include "msd_linalg.h"
 
 #include <math.h>
 #include <string.h>
@@ -202,7 +203,7 @@ msd_status msd_point_pose(const msd_model *model, const msd_state *state, int bo
     return MSD_OK;
 }
 
-/* ---- Jacobians (msd_robotics.h Eq. 1) ---- */
+/* ---- Jacobians (msd_kinematics.h Eq. 1) ---- */
 
 static void jacobians(const msd_kinematics *K, int body, const double point[3], double Jb[6][6],
                       double J[6][MSD_MAX_LINKS])
@@ -299,7 +300,7 @@ msd_status msd_point_velocity(const msd_model *model, const msd_state *state, in
     return MSD_OK;
 }
 
-/* ---- free floating (msd_robotics.h Eq. 2) ---- */
+/* ---- free floating (msd_kinematics.h Eq. 2) ---- */
 
 /* Cholesky of the SPD 6x6 base block in place (lower triangle); 0 if not positive definite */
 static int chol6(mat6 *A)
@@ -963,7 +964,7 @@ msd_status msd_mass_matrix_derivative(const msd_model *model, const msd_state *s
     return MSD_OK;
 }
 
-/* C = 1/2 Mdot + 1/2 (Y - Y^T) + S (msd_robotics.h Eq. 3): Y(:, 5+j) = dM/dtheta_j V. */
+/* C = 1/2 Mdot + 1/2 (Y - Y^T) + S (msd_kinematics.h Eq. 3): Y(:, 5+j) = dM/dtheta_j V. */
 msd_status msd_coriolis_matrix(const msd_model *model, const msd_state *state, double *C,
                                double *Mdot)
 {

@@ -1,8 +1,9 @@
 /* eigen.c - eigenvalues of a real matrix (balancing, Householder reduction to Hessenberg form,
- * Francis double-shift QR with deflation) and of the second-order form of msd_robotics.h.
+ * Francis double-shift QR with deflation) and of the second-order form of msd_second_order.h.
  * Fixed capacity MSD_EIG_MAX, no heap, every loop bounded. */
 #include "msd_internal.h"
-#include "msd_robotics.h"
+#include "msd_linalg.h"
+#include "msd_second_order.h"
 
 #include <float.h>
 #include <string.h>

@@ -4,7 +4,7 @@
  * unchecked one of the integrator's stages: perturbed attitude quaternions are slightly off
  * unit norm, which the public checks would refuse. */
 #include "msd_internal.h"
-#include "msd_robotics.h"
+#include "msd_linearize.h"
 
 #include <string.h>
 

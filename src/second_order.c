@@ -1,14 +1,15 @@
 /* second_order.c - the second-order form M y'' + (D + G) y' + (K + N) y = h of the motion
- * about a steady motion (NEWEUL Eqs. 6 and 19; msd_robotics.h Eq. 4; docs/equations.md
+ * about a steady motion (NEWEUL Eqs. 6 and 19; msd_second_order.h Eq. 4; docs/equations.md
  * section 13): the generalised accelerations y'' = F(y, y', u) of the rotational and internal
  * motion, with the translation separated, differenced at (0, 0, 0) and premultiplied by the
  * reduced mass matrix (NEWEUL Eq. 16), then split into symmetric and skew parts. */
 #include "msd_internal.h"
-#include "msd_robotics.h"
+#include "msd_kinematics.h"
+#include "msd_second_order.h"
 
 #include <string.h>
 
-/* The reference motion (msd_robotics.h Eq. 4): attitude, joint angles, Omega, and the
+/* The reference motion (msd_second_order.h Eq. 4): attitude, joint angles, Omega, and the
  * inertial total linear momentum and centre of mass that the separated translation keeps. */
 typedef struct so_reference {
     const msd_model *m;
@@ -35,7 +36,7 @@ static void quat_times_exp(const double q0[4], const double phi[3], double q[4])
     q[3] = q0[0] * e[3] + q0[1] * e[2] - q0[2] * e[1] + q0[3] * e[0];
 }
 
-/* The PAPER state of (y, y') (the kinematics of msd_robotics.h Eq. 4: w_0 = Omega + Omega x
+/* The PAPER state of (y, y') (the kinematics of msd_second_order.h Eq. 4: w_0 = Omega + Omega x
  * phi + phi') with the reference's total linear momentum (v_0 from P_0 = R^T P_I, the first
  * rows of M V), centre of mass and wheel momenta; w holds the factorised mass matrix at its
  * joint angles and V its generalised velocity. */

@@ -1,0 +1,38 @@
+/*
+ * msd_linalg.h - dense linear algebra of the design-time analysis: singular values and
+ * eigenvalues of a real matrix (optional; also included by msd_robotics.h). Fixed capacities,
+ * no heap, every iteration bounded; outputs untouched on error.
+ */
+#ifndef MSD_LINALG_H
+#define MSD_LINALG_H
+
+#include "msd.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Singular values of a rows x cols matrix A (row-major, row stride ld >= cols; rows and cols
+ * 1..MSD_MAX_DOF), descending, into sigma (min(rows, cols) entries). One-sided Jacobi
+ * (Hestenes), at most 60 sweeps; accurate to round-off relative to the largest. For J_g:
+ * msd_singular_values(&ff.Jg[0][0], 6, n, MSD_MAX_LINKS, sigma). sigma may overlap A. */
+msd_status msd_singular_values(const double *A, int rows, int cols, int ld, double *sigma);
+
+/* Eigenvalues of a real n x n matrix A (row-major, row stride ld >= n; n 1..MSD_EIG_MAX):
+ * scaling by a power of two, balancing, Hessenberg reduction and Francis double-shift QR, at
+ * most 30 max(10, n) iterations per eigenvalue (LAPACK dlahqr's bound); backward stable, so
+ * a well-conditioned eigenvalue is accurate to round-off relative to the norm of A (defective
+ * ones, e.g. of a Jordan block, only to its root). Order: increasing modulus, then increasing
+ * real part; a complex pair adjacent with the positive imaginary part first. A is not
+ * modified. MSD_ERR_NULL, MSD_ERR_LINK_COUNT (n or ld out of range), MSD_ERR_NONFINITE (NaN or
+ * Inf in A), MSD_ERR_CONVERGENCE (the iteration bound reached: met about once in 4 million
+ * random sparse matrices, on nilpotent blocks); re and im are written only on success, and
+ * either may overlap A. */
+/* 2 MSD_SO_MAX (msd_second_order.h): the first-order system of the largest second-order form */
+#define MSD_EIG_MAX (6 + 2 * MSD_MAX_LINKS)
+msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *im);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* MSD_LINALG_H */

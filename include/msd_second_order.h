@@ -1,0 +1,78 @@
+/*
+ * msd_second_order.h - the second-order linear form M y'' + (D + G) y' + (K + N) y = h about a
+ * steady motion (NEWEUL Eqs. 6 and 19) and the eigenvalues of its modes (optional; part of the
+ * design-time analysis, also included by msd_robotics.h). Conventions are those of msd.h; the
+ * input u is that of msd_linearize.h. Re-entrant, no heap; outputs untouched on error.
+ */
+#ifndef MSD_SECOND_ORDER_H
+#define MSD_SECOND_ORDER_H
+
+#include "msd.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* COORDINATES y (f = 3 + n entries): y = [phi (3); dtheta (n)]. The reference motion is the
+ * state's configuration turning rigidly at the state's base angular velocity Omega (base
+ * components, constant): R_ref(t) = R_0 exp(t Omega^), theta_ref = theta_0. The perturbed
+ * motion is R_0(t) = R_ref(t) exp(phi^) (phi: small rotation vector of the base from the
+ * reference, base components) and theta = theta_0 + dtheta, so to first order
+ *     w_0 = Omega + Omega x phi + phidot.
+ * The base translation is separated as in NEWEUL Eqs. (13)-(19) (docs/equations.md section
+ * 13): the total linear momentum keeps its reference value (inertial), so the centre of mass
+ * moves as in the reference motion and y holds only rotation and internal motion. The
+ * linearised equations (NEWEUL Eq. 19 in these coordinates)
+ *     M y'' + (D + G) y' + (K + N) y = h,   h = h0 + H u                              (4)
+ * hold with M (the reduced mass matrix, NEWEUL Eq. 16: the Schur complement of the
+ * translational block of msd's M), D and K symmetric (damping; stiffness incl. centrifugal),
+ * G and N skew-symmetric (gyroscopic; circulatory). u is msd_linearize's input (joint torques, base
+ * force F_0, base moment G_0; not wheel torques) as a change from the loads given; h0 = M y''(0) is
+ * the residual generalised force of the reference motion: zero (to round-off) when it is a
+ * steady motion (a relative equilibrium), so check it. Every coordinate is an angle: M in
+ * kg m^2, D and G in N m s/rad, K and N in N m/rad, h0 in N m; H is 1 for joint torques and
+ * base moments and m for base forces. Wheels keep their axial momenta (a dual-spin body); a
+ * wheel whose momentum would change (friction, motor torque) gives MSD_ERR_UNSUPPORTED. Loads,
+ * springs, dampers and the load callback (which sees PAPER-form states; e.g. a controller,
+ * whose gains then appear in D and K) enter at the state's time; loads that depend on attitude
+ * or joint angles (gravity gradient) give their stiffness. The form is a snapshot at that time:
+ * its eigenvalues describe the motion only where the linearisation does not change along the
+ * reference (a steady spin; a body held in the local-vertical frame of a circular orbit). */
+#define MSD_SO_MAX (3 + MSD_MAX_LINKS)
+typedef struct msd_second_order {
+    int f;                                   /* number of coordinates, 3 + n */
+    int nu;                                  /* inputs, n + 6 (columns of H) */
+    double omega[3];                         /* Omega, base frame, rad/s */
+    double M[MSD_SO_MAX][MSD_SO_MAX];        /* reduced mass matrix, symmetric positive definite */
+    double D[MSD_SO_MAX][MSD_SO_MAX];        /* damping, symmetric */
+    double G[MSD_SO_MAX][MSD_SO_MAX];        /* gyroscopic, skew-symmetric */
+    double K[MSD_SO_MAX][MSD_SO_MAX];        /* stiffness, symmetric */
+    double N[MSD_SO_MAX][MSD_SO_MAX];        /* circulatory, skew-symmetric */
+    double H[MSD_SO_MAX][6 + MSD_MAX_LINKS]; /* input matrix of msd_second_order.h Eq. (4) */
+    double h0[MSD_SO_MAX];                   /* residual generalised force of the reference */
+} msd_second_order;
+
+/* The second-order form (4) about the state. The joint rates of the state must be zero (a
+ * steady motion has none): |thetadot_k| > 1e-9 (1 + |Omega|) gives MSD_ERR_NOT_STEADY. By
+ * fourth-order central differences of the generalised accelerations with steps 1e-3 rad,
+ * 3e-3 (1 + |Omega|) rad/s and 1 + |u_0| (the accelerations are affine in u unless the load
+ * callback reads loads->u): M exact to round-off; D, G, K, N, H within 2e-10 of each matrix's
+ * largest entry for n <= 5 and 5e-8 at n = 16 (round-off of the differences; measured against
+ * an independent NEWEUL-method oracle on random chains, tested to 1e-8 and 1e-7). Cost:
+ * 4 (3 f + 3) + 1 evaluations of the accelerations (each about four mass-matrix
+ * factorisations), 0.2 ms at n = 4 and 2-3 ms at n = 16 (bench/RESULTS.md, msd_design); it
+ * needs up to 180 KB of stack (measured). out is written only on success. */
+msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
+                                 const msd_loads *loads, msd_second_order *out);
+
+/* Eigenvalues of the first-order system of msd_second_order.h Eq. (4), x = [y; y'],
+ * A = [0 I; -M^-1 (K + N), -M^-1 (D + G)]: 2 f values into re, im (each 2 * MSD_SO_MAX long),
+ * ordered as msd_eigenvalues. A mode exp(s t) with s = sigma + i omega_d has damped frequency
+ * omega_d (rad/s) and damping ratio -sigma / |s|. MSD_ERR_LINK_COUNT if f is not 1..MSD_SO_MAX,
+ * MSD_ERR_SINGULAR if M is not positive definite (or holds a NaN), then as msd_eigenvalues. */
+msd_status msd_second_order_eigenvalues(const msd_second_order *so, double *re, double *im);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* MSD_SECOND_ORDER_H */
