@@ -117,6 +117,8 @@ typedef enum msd_status {
     MSD_ERR_CONVERGENCE,     /* an iteration did not converge within its fixed bound (eigenvalues
                                 of a defective, nilpotent-like matrix) */
     MSD_ERR_ALIAS,           /* an argument shares memory with a workspace (see ALIASING) */
+    MSD_ERR_SIZE,            /* a matrix or array dimension out of range (msd_linalg.h: rows,
+                                columns, row stride; a second-order form's f) */
     MSD_STATUS_COUNT         /* number of codes (not a status) */
 } msd_status;
 

@@ -15,7 +15,9 @@ extern "C" {
 /* Singular values of a rows x cols matrix A (row-major, row stride ld >= cols; rows and cols
  * 1..MSD_MAX_DOF), descending, into sigma (min(rows, cols) entries). One-sided Jacobi
  * (Hestenes), at most 60 sweeps; accurate to round-off relative to the largest. For J_g:
- * msd_singular_values(&ff.Jg[0][0], 6, n, MSD_MAX_LINKS, sigma). sigma may overlap A. */
+ * msd_singular_values(&ff.Jg[0][0], 6, n, MSD_MAX_LINKS, sigma). sigma may overlap A.
+ * MSD_ERR_NULL, MSD_ERR_SIZE (rows, cols or ld out of range), MSD_ERR_NONFINITE (NaN or Inf
+ * in A, or a singular value beyond DBL_MAX); sigma is written only on success. */
 msd_status msd_singular_values(const double *A, int rows, int cols, int ld, double *sigma);
 
 /* Eigenvalues of a real n x n matrix A (row-major, row stride ld >= n; n 1..MSD_EIG_MAX):
@@ -24,7 +26,7 @@ msd_status msd_singular_values(const double *A, int rows, int cols, int ld, doub
  * a well-conditioned eigenvalue is accurate to round-off relative to the norm of A (defective
  * ones, e.g. of a Jordan block, only to its root). Order: increasing modulus, then increasing
  * real part; a complex pair adjacent with the positive imaginary part first. A is not
- * modified. MSD_ERR_NULL, MSD_ERR_LINK_COUNT (n or ld out of range), MSD_ERR_NONFINITE (NaN or
+ * modified. MSD_ERR_NULL, MSD_ERR_SIZE (n or ld out of range), MSD_ERR_NONFINITE (NaN or
  * Inf in A), MSD_ERR_CONVERGENCE (the iteration bound reached: met about once in 4 million
  * random sparse matrices, on nilpotent blocks); re and im are written only on success, and
  * either may overlap A. */

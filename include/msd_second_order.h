@@ -68,7 +68,7 @@ msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
 /* Eigenvalues of the first-order system of msd_second_order.h Eq. (4), x = [y; y'],
  * A = [0 I; -M^-1 (K + N), -M^-1 (D + G)]: 2 f values into re, im (each 2 * MSD_SO_MAX long),
  * ordered as msd_eigenvalues. A mode exp(s t) with s = sigma + i omega_d has damped frequency
- * omega_d (rad/s) and damping ratio -sigma / |s|. MSD_ERR_LINK_COUNT if f is not 1..MSD_SO_MAX,
+ * omega_d (rad/s) and damping ratio -sigma / |s|. MSD_ERR_SIZE if f is not 1..MSD_SO_MAX,
  * MSD_ERR_SINGULAR if M is not positive definite (or holds a NaN), then as msd_eigenvalues. */
 msd_status msd_second_order_eigenvalues(const msd_second_order *so, double *re, double *im);
 

@@ -439,7 +439,7 @@ msd_status msd_singular_values(const double *A, int rows, int cols, int ld, doub
         return MSD_ERR_NULL;
     }
     if (rows < 1 || rows > MSD_MAX_DOF || cols < 1 || cols > MSD_MAX_DOF || ld < cols) {
-        return MSD_ERR_OPTION;
+        return MSD_ERR_SIZE;
     }
     /* W holds c = min(rows, cols) columns of length len: those of A or of A^T */
     double W[MSD_MAX_DOF][MSD_MAX_DOF];

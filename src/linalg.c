@@ -330,7 +330,7 @@ msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *i
         return MSD_ERR_NULL;
     }
     if (n < 1 || n > MSD_EIG_MAX || ld < n) {
-        return MSD_ERR_LINK_COUNT;
+        return MSD_ERR_SIZE;
     }
     eig_mat H;
     double amax = 0.0;
@@ -381,7 +381,7 @@ msd_status msd_second_order_eigenvalues(const msd_second_order *so, double *re, 
     }
     const int f = so->f;
     if (f < 1 || f > MSD_SO_MAX) {
-        return MSD_ERR_LINK_COUNT;
+        return MSD_ERR_SIZE;
     }
     double L[MSD_SO_MAX][MSD_SO_MAX];
     memset(L, 0, sizeof(L));

@@ -181,7 +181,7 @@ static void bad_arguments_are_rejected_and_outputs_untouched(void)
     /* wheels are supported (tests/test_robotics_wheels.c) */
     CHECK_STATUS(msd_coriolis_matrix(&wheels, &sw, C, NULL), MSD_OK);
     double sigma[6];
-    CHECK_STATUS(msd_singular_values(C, 6, 3, 2, sigma), MSD_ERR_OPTION);
+    CHECK_STATUS(msd_singular_values(C, 6, 3, 2, sigma), MSD_ERR_SIZE);
 }
 
 /* ---- priority 2: generalised Jacobian ---- */

@@ -300,9 +300,9 @@ static void eigenvalues_reject_bad_input(void)
     CHECK_STATUS(msd_eigenvalues(NULL, 2, 2, re, im), MSD_ERR_NULL);
     CHECK_STATUS(msd_eigenvalues(A, 2, 2, NULL, im), MSD_ERR_NULL);
     CHECK_STATUS(msd_eigenvalues(A, 2, 2, re, NULL), MSD_ERR_NULL);
-    CHECK_STATUS(msd_eigenvalues(A, 0, 2, re, im), MSD_ERR_LINK_COUNT);
-    CHECK_STATUS(msd_eigenvalues(A, MSD_EIG_MAX + 1, MSD_EIG_MAX + 1, re, im), MSD_ERR_LINK_COUNT);
-    CHECK_STATUS(msd_eigenvalues(A, 2, 1, re, im), MSD_ERR_LINK_COUNT);
+    CHECK_STATUS(msd_eigenvalues(A, 0, 2, re, im), MSD_ERR_SIZE);
+    CHECK_STATUS(msd_eigenvalues(A, MSD_EIG_MAX + 1, MSD_EIG_MAX + 1, re, im), MSD_ERR_SIZE);
+    CHECK_STATUS(msd_eigenvalues(A, 2, 1, re, im), MSD_ERR_SIZE);
     A[3] = NAN;
     CHECK_STATUS(msd_eigenvalues(A, 2, 2, re, im), MSD_ERR_NONFINITE);
     A[3] = INFINITY;
@@ -311,13 +311,13 @@ static void eigenvalues_reject_bad_input(void)
     CHECK_STATUS(msd_second_order_eigenvalues(NULL, re, im), MSD_ERR_NULL);
     msd_second_order bad;
     memset(&bad, 0, sizeof(bad));
-    CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_LINK_COUNT);
+    CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_SIZE);
     bad.f = 1;
     CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_SINGULAR);
     bad.M[0][0] = NAN;
     CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_SINGULAR);
     bad.f = MSD_SO_MAX + 1;
-    CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_LINK_COUNT);
+    CHECK_STATUS(msd_second_order_eigenvalues(&bad, re, im), MSD_ERR_SIZE);
     CHECK(re[0] == 7.0 && im[0] == 7.0);
 }
 
