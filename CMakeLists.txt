@@ -74,7 +74,8 @@ set(MSD_SOURCES
   src/kinematics.c
   src/linearize.c
   src/second_order.c
-  src/linalg.c)
+  src/linalg.c
+  src/pose.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})

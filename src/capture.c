@@ -13,23 +13,13 @@
 static void body_pose(const msd_model *m, const double *theta, int k, double R[3][3],
                       double o[3])
 {
-    double Rc[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, oc[3] = {0, 0, 0};
-    for (int j = 1; j <= k; ++j) {
-        double A[3][3], Rn[3][3];
-        (void)msd_joint_rotation(m, j, theta[j - 1], A);
-        const double *b = m->link[j - 1].b;
-        for (int r = 0; r < 3; ++r) {
-            oc[r] += Rc[r][0] * b[0] + Rc[r][1] * b[1] + Rc[r][2] * b[2];
-        }
-        for (int r = 0; r < 3; ++r) {
-            for (int c = 0; c < 3; ++c) {
-                Rn[r][c] = Rc[r][0] * A[0][c] + Rc[r][1] * A[1][c] + Rc[r][2] * A[2][c];
-            }
-        }
-        memcpy(Rc, Rn, sizeof(Rc));
-    }
-    memcpy(R, Rc, sizeof(Rc));
-    v3_copy(o, oc);
+    const msd_mat3 one = {{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
+    const double zero[3] = {0.0, 0.0, 0.0};
+    msd_mat3 Rk[MSD_MAX_LINKS + 1];
+    double ok[MSD_MAX_LINKS + 1][3];
+    (void)msd_chain_pose(m, theta, k, &one, zero, Rk, ok); /* model and state checked */
+    memcpy(R, Rk[k].m, sizeof(Rk[k].m));
+    v3_copy(o, ok[k]);
 }
 
 /* Generalised momenta (paper form) of a rigid body attached to body k: its centre of mass at

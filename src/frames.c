@@ -18,29 +18,6 @@ static void m3_identity(msd_mat3 *R)
     R->m[0][0] = R->m[1][1] = R->m[2][2] = 1.0;
 }
 
-/* C = A B, C = A^T B */
-static void m3_mul(const msd_mat3 *A, const msd_mat3 *B, msd_mat3 *C)
-{
-    msd_mat3 t;
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            t.m[i][j] = A->m[i][0] * B->m[0][j] + A->m[i][1] * B->m[1][j] + A->m[i][2] * B->m[2][j];
-        }
-    }
-    *C = t;
-}
-
-static void m3t_mul(const msd_mat3 *A, const msd_mat3 *B, msd_mat3 *C)
-{
-    msd_mat3 t;
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            t.m[i][j] = A->m[0][i] * B->m[0][j] + A->m[1][i] * B->m[1][j] + A->m[2][i] * B->m[2][j];
-        }
-    }
-    *C = t;
-}
-
 /* Rotation about coordinate axis i by (c, s), as a matrix. */
 static void axis_matrix(int i, double c, double s, msd_mat3 *R)
 {
@@ -157,14 +134,14 @@ void msd_build_frames(msd_model *m)
     for (int k = 1; k <= n; ++k) {
         msd_mat3 U0, D, t;
         frame_with_z(m->axis[k], &U0);
-        m3t_mul(&m->U[k - 1], &m->R_fixed[k], &t);
-        m3_mul(&t, &U0, &D); /* D = U_{k-1}^T R_k U0 */
+        m3t_mul(&t, &m->U[k - 1], &m->R_fixed[k]);
+        m3_mul(&D, &t, &U0); /* D = U_{k-1}^T R_k U0 */
         double g1, alpha, g2;
         decompose_zxz(&D, &g1, &alpha, &g2);
         msd_mat3 Rz2;
         const msd_turn tz2 = make_turn(-g2);
         turn_matrix(2, &tz2, &Rz2);
-        m3_mul(&U0, &Rz2, &m->U[k]); /* U_k = U0 Rz(-g2) */
+        m3_mul(&m->U[k], &U0, &Rz2); /* U_k = U0 Rz(-g2) */
         m->turn_alpha[k] = make_turn(alpha);
         m->theta_offset[k] = 0.0;
         if (k == 1) {
@@ -174,7 +151,7 @@ void msd_build_frames(msd_model *m)
             const msd_turn tz1 = make_turn(g1);
             msd_mat3 Rz1;
             turn_matrix(2, &tz1, &Rz1);
-            m3_mul(&m->U[k - 1], &Rz1, &m->U[k - 1]);
+            m3_mul(&m->U[k - 1], &m->U[k - 1], &Rz1);
             m->theta_offset[k - 1] += g1;
             m->turn_gamma[k] = make_turn(0.0);
         }
@@ -204,8 +181,8 @@ void msd_build_frames(msd_model *m)
         for (int i = 0; i < 3; ++i) {
             m->c_int[k][i] = U->m[0][i] * c[0] + U->m[1][i] * c[1] + U->m[2][i] * c[2];
         }
-        m3t_mul(U, &j, &t);
-        m3_mul(&t, U, &m->j_int[k]); /* U^T j U */
+        m3t_mul(&t, U, &j);
+        m3_mul(&m->j_int[k], &t, U); /* U^T j U */
         for (int i = 0; i < 3; ++i) { /* exact symmetry */
             for (int q = i + 1; q < 3; ++q) {
                 const double avg = 0.5 * (m->j_int[k].m[i][q] + m->j_int[k].m[q][i]);

@@ -26,17 +26,6 @@ typedef struct gravity_loads {
 
 /* ---- small helpers ---- */
 
-/* out = A B (out may not alias A or B) */
-static void m3_mul(const msd_mat3 *A, const msd_mat3 *B, msd_mat3 *out)
-{
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            out->m[i][j] =
-                A->m[i][0] * B->m[0][j] + A->m[i][1] * B->m[1][j] + A->m[i][2] * B->m[2][j];
-        }
-    }
-}
-
 /* J x with the isotropic part of J removed (J' = J - tr(J)/3 1: it has no moment u x J u, and
  * dropping it keeps the couple of a nearly isotropic body accurate). */
 static void deviatoric_mul(const msd_mat3 *J, const double x[3], double out[3])
@@ -130,7 +119,7 @@ static void gradient_couple(const msd_gravity *g, const msd_mat3 *J, const doubl
 
 /* ---- where the bodies are ---- */
 
-/* Forward kinematics from the state (user frames, msd_joint_rotation): C_k = C_{k-1} A_k,
+/* Forward kinematics from the state (user frames, msd_chain_pose): C_k = C_{k-1} A_k,
  * O_k = O_{k-1} + C_{k-1} b_k, c_k = O_k + C_k com_k; the system centre of mass
  * r_cm = sum m_k c_k / M and the offsets rho_k = c_k - r_cm, all relative vectors in the base
  * frame, so no offset is the difference of two large inertial positions. Then the system
@@ -140,32 +129,21 @@ static msd_status gravity_geometry_make(const msd_model *m, const msd_state *s,
                                         gravity_geometry *geo)
 {
     const int n = m->n;
-    double o[3] = {0.0, 0.0, 0.0}, first[3] = {0.0, 0.0, 0.0}, mass = 0.0;
+    double first[3] = {0.0, 0.0, 0.0}, mass = 0.0;
     geo->n = n;
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            geo->C[0].m[i][j] = i == j ? 1.0 : 0.0;
-        }
+    const msd_mat3 one = {{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
+    const double zero[3] = {0.0, 0.0, 0.0};
+    double o[MSD_MAX_LINKS + 1][3]; /* O_k from O_0, base frame */
+    const msd_status st = msd_chain_pose(m, s->theta, n, &one, zero, geo->C, o);
+    if (st != MSD_OK) {
+        return st;
     }
     for (int k = 0; k <= n && k <= MSD_MAX_LINKS; ++k) {
         const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
-        if (k > 0) {
-            msd_mat3 A = {{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}};
-            double Cb[3];
-            const msd_status st = msd_joint_rotation(m, k, s->theta[k - 1], A.m);
-            if (st != MSD_OK) {
-                return st;
-            }
-            m3_mul_v(Cb, &geo->C[k - 1], m->link[k - 1].b);
-            for (int i = 0; i < 3; ++i) {
-                o[i] += Cb[i];
-            }
-            m3_mul(&geo->C[k - 1], &A, &geo->C[k]);
-        }
         double Cc[3];
         m3_mul_v(Cc, &geo->C[k], b->com);
         for (int i = 0; i < 3; ++i) {
-            geo->c[k][i] = o[i] + Cc[i];
+            geo->c[k][i] = o[k][i] + Cc[i];
             first[i] += b->mass * geo->c[k][i];
         }
         geo->mass[k] = b->mass;

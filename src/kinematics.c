@@ -2,6 +2,7 @@
  * the free-floating robot (Umetani and Yoshida), Newton-Euler inverse dynamics, and the
  * analytic dM/dtheta and Coriolis matrix with Mdot - 2C skew-symmetric (Ploen et al.).
  * Uses only the public API of msd.h (the model's link data and msd_joint_rotation). */
+#include "msd_internal.h"
 #include "msd_kinematics.h"
 #include "msd_linalg.h"
 
@@ -15,79 +16,13 @@ typedef struct mat6 {
     double m[6][6];
 } mat6;
 
-/* ---- small vector helpers ---- */
-
-static void v3_cross(double out[3], const double a[3], const double b[3])
-{
-    const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                         a[0] * b[1] - a[1] * b[0]};
-    out[0] = c[0];
-    out[1] = c[1];
-    out[2] = c[2];
-}
-
-static double v3_dot(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-/* out = R x */
-static void m3_mul_v(double out[3], const msd_mat3 *R, const double x[3])
-{
-    const double y[3] = {v3_dot(R->m[0], x), v3_dot(R->m[1], x), v3_dot(R->m[2], x)};
-    out[0] = y[0];
-    out[1] = y[1];
-    out[2] = y[2];
-}
-
-/* out = R^T x */
-static void m3t_mul_v(double out[3], const msd_mat3 *R, const double x[3])
-{
-    double y[3];
-    for (int i = 0; i < 3; ++i) {
-        y[i] = R->m[0][i] * x[0] + R->m[1][i] * x[1] + R->m[2][i] * x[2];
-    }
-    out[0] = y[0];
-    out[1] = y[1];
-    out[2] = y[2];
-}
-
-static void m3_mul(msd_mat3 *out, const msd_mat3 *A, const msd_mat3 *B)
-{
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            out->m[i][j] = A->m[i][0] * B->m[0][j] + A->m[i][1] * B->m[1][j] +
-                           A->m[i][2] * B->m[2][j];
-        }
-    }
-}
-
 /* R (inertial <- base) of a unit quaternion, scalar first (normalised here) */
 static void quat_matrix(const double q_in[4], msd_mat3 *M)
 {
     const double n = sqrt(q_in[0] * q_in[0] + q_in[1] * q_in[1] + q_in[2] * q_in[2] +
                           q_in[3] * q_in[3]);
-    const double w = q_in[0] / n, x = q_in[1] / n, y = q_in[2] / n, z = q_in[3] / n;
-    double(*R)[3] = M->m;
-    R[0][0] = 1.0 - 2.0 * (y * y + z * z);
-    R[0][1] = 2.0 * (x * y - w * z);
-    R[0][2] = 2.0 * (x * z + w * y);
-    R[1][0] = 2.0 * (x * y + w * z);
-    R[1][1] = 1.0 - 2.0 * (x * x + z * z);
-    R[1][2] = 2.0 * (y * z - w * x);
-    R[2][0] = 2.0 * (x * z - w * y);
-    R[2][1] = 2.0 * (y * z + w * x);
-    R[2][2] = 1.0 - 2.0 * (x * x + y * y);
-}
-
-static int all_finite(const double *x, int n)
-{
-    for (int i = 0; i < n; ++i) {
-        if (!isfinite(x[i])) {
-            return 0;
-        }
-    }
-    return 1;
+    const double q[4] = {q_in[0] / n, q_in[1] / n, q_in[2] / n, q_in[3] / n};
+    msd_quat_to_matrix(q, M);
 }
 
 /* ---- argument checks ---- */
@@ -106,7 +41,7 @@ static msd_status check_body_point(const msd_model *model, int body, const doubl
     if (body < 0 || body > model->n) {
         return MSD_ERR_LINK_COUNT;
     }
-    if (point != NULL && !all_finite(point, 3)) {
+    if (point != NULL && !msd_all_finite(point, 3)) {
         return MSD_ERR_NONFINITE;
     }
     return MSD_OK;
@@ -119,24 +54,15 @@ static msd_status chain_positions(const msd_model *model, const double *theta,
                                   msd_kinematics *K)
 {
     K->n = model->n;
-    K->R[0] = *R_root;
-    memcpy(K->r[0], r_root, sizeof(K->r[0]));
     memset(K->axis[0], 0, sizeof(K->axis[0]));
+    const msd_status st = msd_chain_pose(model, theta, model->n, R_root, r_root, K->R, K->r);
+    if (st != MSD_OK) {
+        return st;
+    }
     for (int k = 1; k <= model->n; ++k) {
-        msd_mat3 A;
-        const msd_status st = msd_joint_rotation(model, k, theta[k - 1], A.m);
-        if (st != MSD_OK) {
-            return st;
-        }
-        double b[3];
-        m3_mul_v(b, &K->R[k - 1], model->link[k - 1].b);
-        for (int i = 0; i < 3; ++i) {
-            K->r[k][i] = K->r[k - 1][i] + b[i];
-        }
         if (!isfinite(K->r[k][0] + K->r[k][1] + K->r[k][2])) {
             return MSD_ERR_NONFINITE; /* finite offsets whose sum overflows */
         }
-        m3_mul(&K->R[k], &K->R[k - 1], &A);
         m3_mul_v(K->axis[k], &K->R[k], model->axis[k]);
     }
     return MSD_OK;
@@ -191,7 +117,7 @@ msd_status msd_point_pose(const msd_model *model, const msd_state *state, int bo
     }
     double rp[3];
     point_position(&K, body, point, rp);
-    if (!all_finite(rp, 3)) {
+    if (!msd_all_finite(rp, 3)) {
         return MSD_ERR_NONFINITE; /* a finite point so far out that its position overflows */
     }
     if (r_inertial != NULL) {
@@ -251,7 +177,7 @@ msd_status msd_point_jacobian(const msd_model *model, const msd_state *state, in
     double jb[6][6], jm[6][MSD_MAX_LINKS];
     jacobians(&K, body, point, jb, jm);
     for (int i = 0; i < 6; ++i) {
-        if (!all_finite(jb[i], 6) || !all_finite(jm[i], model->n)) {
+        if (!msd_all_finite(jb[i], 6) || !msd_all_finite(jm[i], model->n)) {
             return MSD_ERR_NONFINITE; /* offsets so large that r_p - r_j overflows */
         }
     }
@@ -288,7 +214,7 @@ msd_status msd_point_velocity(const msd_model *model, const msd_state *state, in
         }
         out[i] = s;
     }
-    if (!all_finite(out, 6)) {
+    if (!msd_all_finite(out, 6)) {
         return MSD_ERR_NONFINITE;
     }
     if (v_inertial != NULL) {
@@ -424,7 +350,7 @@ msd_status msd_generalized_jacobian(const msd_model *model, const msd_state *sta
             out.Jg[i][j] = g;
         }
     }
-    if (!all_finite(out.drift, 6) || !all_finite(&out.Jg[0][0], 6 * MSD_MAX_LINKS)) {
+    if (!msd_all_finite(out.drift, 6) || !msd_all_finite(&out.Jg[0][0], 6 * MSD_MAX_LINKS)) {
         return MSD_ERR_NONFINITE;
     }
     *ff = out;
@@ -449,7 +375,7 @@ msd_status msd_singular_values(const double *A, int rows, int cols, int ld, doub
         for (int i = 0; i < len; ++i) {
             W[j][i] = transpose ? A[j * ld + i] : A[i * ld + j];
         }
-        if (!all_finite(W[j], len)) {
+        if (!msd_all_finite(W[j], len)) {
             return MSD_ERR_NONFINITE;
         }
     }
@@ -508,7 +434,7 @@ msd_status msd_singular_values(const double *A, int rows, int cols, int ld, doub
         }
         s[j] = ldexp(sqrt(acc), e);
     }
-    if (!all_finite(s, c)) {
+    if (!msd_all_finite(s, c)) {
         return MSD_ERR_NONFINITE; /* a singular value beyond DBL_MAX */
     }
     /* insertion sort, descending */
@@ -682,8 +608,8 @@ static msd_status dynamics_setup(const msd_model *model, const msd_state *state,
 
 static int loads_finite(const msd_loads *L, int n, int wheels)
 {
-    return all_finite(&L->force[0][0], 3 * (n + 1)) && all_finite(&L->moment[0][0], 3 * (n + 1)) &&
-           all_finite(L->u, n) && all_finite(L->u_wheel, wheels);
+    return msd_all_finite(&L->force[0][0], 3 * (n + 1)) && msd_all_finite(&L->moment[0][0], 3 * (n + 1)) &&
+           msd_all_finite(L->u, n) && msd_all_finite(L->u_wheel, wheels);
 }
 
 msd_status msd_inverse_dynamics(const msd_model *model, const msd_state *state,
@@ -700,14 +626,14 @@ msd_status msd_inverse_dynamics(const msd_model *model, const msd_state *state,
         return MSD_ERR_NULL;
     }
     const int n = model->n;
-    if (!all_finite(accel->v_base, 3) || !all_finite(accel->w_base, 3) ||
-        !all_finite(accel->thetadot, n) || !loads_finite(&L, n, model->n_wheels)) {
+    if (!msd_all_finite(accel->v_base, 3) || !msd_all_finite(accel->w_base, 3) ||
+        !msd_all_finite(accel->thetadot, n) || !loads_finite(&L, n, model->n_wheels)) {
         return MSD_ERR_NONFINITE;
     }
     double out[MSD_MAX_DOF], wm[3];
     wheel_moment(model, state, &V, &L, wm);
     newton_euler(model, &K, state->theta, &V, accel, &L, wm, out);
-    if (!all_finite(out, 6 + n)) {
+    if (!msd_all_finite(out, 6 + n)) {
         return MSD_ERR_NONFINITE;
     }
     memcpy(q, out, (size_t)(6 + n) * sizeof(double));
@@ -730,7 +656,7 @@ msd_status msd_inverse_dynamics_free_floating(const msd_model *model, const msd_
     if ((thetaddot == NULL && n > 0) || base_accel == NULL || (u == NULL && n > 0)) {
         return MSD_ERR_NULL;
     }
-    if ((n > 0 && !all_finite(thetaddot, n)) || !loads_finite(&L, n, model->n_wheels)) {
+    if ((n > 0 && !msd_all_finite(thetaddot, n)) || !loads_finite(&L, n, model->n_wheels)) {
         return MSD_ERR_NONFINITE;
     }
     double M[MSD_MAX_DOF * MSD_MAX_DOF];
@@ -764,7 +690,7 @@ msd_status msd_inverse_dynamics_free_floating(const msd_model *model, const msd_
         }
         tau[i] = s;
     }
-    if (!all_finite(ab, 6) || !all_finite(tau, n)) {
+    if (!msd_all_finite(ab, 6) || !msd_all_finite(tau, n)) {
         return MSD_ERR_NONFINITE;
     }
     memcpy(base_accel, ab, sizeof(ab));
@@ -957,7 +883,7 @@ msd_status msd_mass_matrix_derivative(const msd_model *model, const msd_state *s
     double out[MSD_MAX_DOF * MSD_MAX_DOF];
     spatial_dM(&sm, k, out);
     const int dof = sm.dof;
-    if (!all_finite(out, dof * dof)) {
+    if (!msd_all_finite(out, dof * dof)) {
         return MSD_ERR_NONFINITE;
     }
     memcpy(dM, out, (size_t)(dof * dof) * sizeof(double));
@@ -1033,7 +959,7 @@ msd_status msd_coriolis_matrix(const msd_model *model, const msd_state *state, d
             out[(3 + i) * dof + 3 + j] -= Hx[i][j];
         }
     }
-    if (!all_finite(out, dof * dof) || !all_finite(md, dof * dof)) {
+    if (!msd_all_finite(out, dof * dof) || !msd_all_finite(md, dof * dof)) {
         return MSD_ERR_NONFINITE;
     }
     memcpy(C, out, (size_t)(dof * dof) * sizeof(double));

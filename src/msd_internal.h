@@ -74,6 +74,17 @@ static inline int v3_finite(const double a[3])
     return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]);
 }
 
+/* whether all count entries of x are finite */
+static inline int msd_all_finite(const double *x, int count)
+{
+    for (int i = 0; i < count; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* ---- 3x3 matrices ---- */
 
 /* out = M x (out may not alias x) */
@@ -90,6 +101,32 @@ static inline void m3t_mul_v(double out[3], const msd_mat3 *M, const double x[3]
     out[0] = ADD(ADD(MUL(M->m[0][0], x[0]), MUL(M->m[1][0], x[1])), MUL(M->m[2][0], x[2]));
     out[1] = ADD(ADD(MUL(M->m[0][1], x[0]), MUL(M->m[1][1], x[1])), MUL(M->m[2][1], x[2]));
     out[2] = ADD(ADD(MUL(M->m[0][2], x[0]), MUL(M->m[1][2], x[1])), MUL(M->m[2][2], x[2]));
+}
+
+/* out = A B (out may alias A or B) */
+static inline void m3_mul(msd_mat3 *out, const msd_mat3 *A, const msd_mat3 *B)
+{
+    msd_mat3 t;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            t.m[i][j] = ADD(ADD(MUL(A->m[i][0], B->m[0][j]), MUL(A->m[i][1], B->m[1][j])),
+                            MUL(A->m[i][2], B->m[2][j]));
+        }
+    }
+    *out = t;
+}
+
+/* out = A^T B (out may alias A or B) */
+static inline void m3t_mul(msd_mat3 *out, const msd_mat3 *A, const msd_mat3 *B)
+{
+    msd_mat3 t;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            t.m[i][j] = ADD(ADD(MUL(A->m[0][i], B->m[0][j]), MUL(A->m[1][i], B->m[1][j])),
+                            MUL(A->m[2][i], B->m[2][j]));
+        }
+    }
+    *out = t;
 }
 
 /* Rotation matrix of a unit quaternion q = (w, x, y, z): frame b -> frame a for q "a <- b". */
@@ -336,5 +373,16 @@ msd_status msd_check_model(const msd_model *m);
 msd_status msd_check_state(const msd_model *m, const msd_state *s);
 /* The rules of msd_model_build for one body: MSD_ERR_NONFINITE, MSD_ERR_MASS or MSD_ERR_INERTIA. */
 msd_status msd_check_body(const msd_body *b);
+
+/* ---- forward kinematics in the user's frames (src/pose.c) ---- */
+
+/* The poses of bodies 0..last (last <= n) from the joint angles theta (msd_state order):
+ * R[k] = R[k-1] A_k and r[k] = r[k-1] + R[k-1] b_k, A_k = msd_joint_rotation(k, theta[k-1]),
+ * from R[0] = *R_root, r[0] = r_root (R_root = 1, r_root = 0: base frame, from O_0; the base's
+ * inertial pose: inertial). R and r hold last + 1 entries. The first error of
+ * msd_joint_rotation is returned (R and r then hold the poses before it). */
+msd_status msd_chain_pose(const msd_model *m, const double *theta, int last,
+                          const msd_mat3 *R_root, const double r_root[3], msd_mat3 *R,
+                          double (*r)[3]);
 
 #endif /* MSD_INTERNAL_H */
