@@ -75,7 +75,10 @@ set(MSD_SOURCES
   src/linearize.c
   src/second_order.c
   src/linalg.c
-  src/pose.c)
+  src/pose.c
+  src/inverse_dynamics.c
+  src/coriolis.c
+  src/difference.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})

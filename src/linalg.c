@@ -1,12 +1,13 @@
-/* eigen.c - eigenvalues of a real matrix (balancing, Householder reduction to Hessenberg form,
- * Francis double-shift QR with deflation) and of the second-order form of msd_second_order.h.
- * Fixed capacity MSD_EIG_MAX, no heap, every loop bounded. */
-#include "msd_internal.h"
-#include "msd_linalg.h"
-#include "msd_second_order.h"
+/* linalg.c - the dense linear algebra of the analysis (msd_linalg.h): eigenvalues of a real
+ * matrix (balancing, Householder reduction to Hessenberg form, Francis double-shift QR with
+ * deflation), singular values (one-sided Jacobi), and the Cholesky factor of a 6 x 6 block.
+ * Fixed capacities, no heap, every loop bounded. */
+#include "analysis.h"
 
 #include <float.h>
 #include <string.h>
+
+#define JACOBI_MAX_SWEEPS 60
 
 typedef double eig_mat[MSD_EIG_MAX][MSD_EIG_MAX];
 
@@ -373,63 +374,142 @@ msd_status msd_eigenvalues(const double *A, int n, int ld, double *re, double *i
     return MSD_OK;
 }
 
-/* A = [0 1; -M^-1 (K + N), -M^-1 (D + G)] of x = [y; y'], by a Cholesky factor of M. */
-msd_status msd_second_order_eigenvalues(const msd_second_order *so, double *re, double *im)
+/* ---- singular values: one-sided Jacobi (Hestenes) on the columns of A or A^T ---- */
+
+msd_status msd_singular_values(const double *A, int rows, int cols, int ld, double *sigma)
 {
-    if (so == NULL || re == NULL || im == NULL) {
+    if (A == NULL || sigma == NULL) {
         return MSD_ERR_NULL;
     }
-    const int f = so->f;
-    if (f < 1 || f > MSD_SO_MAX) {
+    if (rows < 1 || rows > MSD_MAX_DOF || cols < 1 || cols > MSD_MAX_DOF || ld < cols) {
         return MSD_ERR_SIZE;
     }
-    double L[MSD_SO_MAX][MSD_SO_MAX];
-    memset(L, 0, sizeof(L));
-    for (int j = 0; j < f; ++j) {
-        double d = so->M[j][j];
+    /* W holds c = min(rows, cols) columns of length len: those of A or of A^T */
+    double W[MSD_MAX_DOF][MSD_MAX_DOF];
+    const int transpose = cols > rows;
+    const int c = transpose ? rows : cols, len = transpose ? cols : rows;
+    for (int j = 0; j < c; ++j) {
+        for (int i = 0; i < len; ++i) {
+            W[j][i] = transpose ? A[j * ld + i] : A[i * ld + j];
+        }
+        if (!msd_all_finite(W[j], len)) {
+            return MSD_ERR_NONFINITE;
+        }
+    }
+    /* scale by a power of two (exact) to a largest entry near 1: the squares below neither
+     * overflow nor underflow for any finite input; sigma is scaled back at the end */
+    double amax = 0.0;
+    for (int j = 0; j < c; ++j) {
+        for (int i = 0; i < len; ++i) {
+            amax = fmax(amax, fabs(W[j][i]));
+        }
+    }
+    int e = 0;
+    if (amax > 0.0) {
+        (void)frexp(amax, &e);
+        for (int j = 0; j < c; ++j) {
+            for (int i = 0; i < len; ++i) {
+                W[j][i] = ldexp(W[j][i], -e);
+            }
+        }
+    }
+    for (int sweep = 0; sweep < JACOBI_MAX_SWEEPS; ++sweep) {
+        int rotated = 0;
+        for (int p = 0; p < c - 1; ++p) {
+            for (int q = p + 1; q < c; ++q) {
+                double alpha = 0.0, beta = 0.0, gamma = 0.0;
+                for (int i = 0; i < len; ++i) {
+                    alpha += W[p][i] * W[p][i];
+                    beta += W[q][i] * W[q][i];
+                    gamma += W[p][i] * W[q][i];
+                }
+                if (fabs(gamma) <= 1e-15 * sqrt(alpha * beta)) {
+                    continue;
+                }
+                rotated = 1;
+                /* plane rotation that makes columns p and q orthogonal */
+                const double zeta = (beta - alpha) / (2.0 * gamma);
+                const double t =
+                    (zeta >= 0.0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1.0 + zeta * zeta));
+                const double cs = 1.0 / sqrt(1.0 + t * t), sn = cs * t;
+                for (int i = 0; i < len; ++i) {
+                    const double wp = W[p][i], wq = W[q][i];
+                    W[p][i] = cs * wp - sn * wq;
+                    W[q][i] = sn * wp + cs * wq;
+                }
+            }
+        }
+        if (!rotated) {
+            break;
+        }
+    }
+    double s[MSD_MAX_DOF];
+    for (int j = 0; j < c; ++j) {
+        double acc = 0.0;
+        for (int i = 0; i < len; ++i) {
+            acc += W[j][i] * W[j][i];
+        }
+        s[j] = ldexp(sqrt(acc), e);
+    }
+    if (!msd_all_finite(s, c)) {
+        return MSD_ERR_NONFINITE; /* a singular value beyond DBL_MAX */
+    }
+    /* insertion sort, descending */
+    for (int i = 1; i < c; ++i) {
+        const double x = s[i];
+        int j = i - 1;
+        while (j >= 0 && s[j] < x) {
+            s[j + 1] = s[j];
+            --j;
+        }
+        s[j + 1] = x;
+    }
+    memcpy(sigma, s, (size_t)c * sizeof(double));
+    return MSD_OK;
+}
+
+/* ---- Cholesky factor of a symmetric positive definite 6 x 6 block ---- */
+
+/* Cholesky of the SPD 6x6 base block in place (lower triangle); 0 if not positive definite */
+int msd_chol6(msd_mat6 *A)
+{
+    double(*L)[6] = A->m;
+    for (int j = 0; j < 6; ++j) {
+        double d = L[j][j];
         for (int k = 0; k < j; ++k) {
             d -= L[j][k] * L[j][k];
         }
         if (!(d > 0.0)) {
-            return MSD_ERR_SINGULAR;
+            return 0;
         }
         L[j][j] = sqrt(d);
-        for (int i = j + 1; i < f; ++i) {
-            double s = so->M[i][j];
+        for (int i = j + 1; i < 6; ++i) {
+            double s = L[i][j];
             for (int k = 0; k < j; ++k) {
                 s -= L[i][k] * L[j][k];
             }
             L[i][j] = s / L[j][j];
         }
     }
-    double A[MSD_EIG_MAX * MSD_EIG_MAX];
-    const int n = 2 * f;
-    memset(A, 0, sizeof(double) * (size_t)(n * n));
-    for (int i = 0; i < f; ++i) {
-        A[i * n + f + i] = 1.0;
+    return 1;
+}
+
+/* x = (L L^T)^{-1} x */
+void msd_chol6_solve(const msd_mat6 *F, double x[6])
+{
+    const double(*L)[6] = F->m;
+    for (int i = 0; i < 6; ++i) {
+        double s = x[i];
+        for (int k = 0; k < i; ++k) {
+            s -= L[i][k] * x[k];
+        }
+        x[i] = s / L[i][i];
     }
-    for (int col = 0; col < 2 * f; ++col) {
-        /* column col of -M^-1 [K + N, D + G] by forward and back substitution */
-        double x[MSD_SO_MAX];
-        for (int i = 0; i < f; ++i) {
-            x[i] = col < f ? -(so->K[i][col] + so->N[i][col])
-                           : -(so->D[i][col - f] + so->G[i][col - f]);
+    for (int i = 5; i >= 0; --i) {
+        double s = x[i];
+        for (int k = i + 1; k < 6; ++k) {
+            s -= L[k][i] * x[k];
         }
-        for (int i = 0; i < f; ++i) {
-            for (int k = 0; k < i; ++k) {
-                x[i] -= L[i][k] * x[k];
-            }
-            x[i] /= L[i][i];
-        }
-        for (int i = f - 1; i >= 0; --i) {
-            for (int k = i + 1; k < f; ++k) {
-                x[i] -= L[k][i] * x[k];
-            }
-            x[i] /= L[i][i];
-        }
-        for (int i = 0; i < f; ++i) {
-            A[(f + i) * n + col] = x[i];
-        }
+        x[i] = s / L[i][i];
     }
-    return msd_eigenvalues(A, n, n, re, im);
 }

@@ -3,8 +3,7 @@
  * evaluation (Richardson extrapolation of two central differences). The evaluation used is the
  * unchecked one of the integrator's stages: perturbed attitude quaternions are slightly off
  * unit norm, which the public checks would refuse. */
-#include "msd_internal.h"
-#include "msd_linearize.h"
+#include "analysis.h"
 
 #include <string.h>
 
@@ -86,32 +85,30 @@ static msd_status eval_vector(const msd_model *m, const msd_state *s, const msd_
     return MSD_OK;
 }
 
-/* Column j of the Jacobian of f with respect to the scalar *p (part of s or l), fourth order:
- * D(h) = (f(+h) - f(-h)) / 2h, result (4 D(h/2) - D(h)) / 3. */
+/* f with the scalar *p (part of s or l) at x0 + offset: the function of one column */
+typedef struct lin_column {
+    const msd_model *m;
+    msd_state *s;
+    msd_loads *l;
+    msd_work *w;
+    double *p;
+    double x0;
+} lin_column;
+
+static msd_status lin_eval(void *ctx, double offset, double *f)
+{
+    lin_column *c = ctx;
+    *c->p = c->x0 + offset; /* x0 - h for offset -h: the same operation */
+    return eval_vector(c->m, c->s, c->l, c->w, f);
+}
+
+/* Column of the Jacobian of f with respect to the scalar *p (src/difference.c); *p restored. */
 static msd_status column(const msd_model *m, msd_state *s, msd_loads *l, double *p, double h,
                          msd_work *w, int nx, double *col)
 {
-    double fp[MSD_LIN_MAX_X] = {0.0}, fm[MSD_LIN_MAX_X] = {0.0}, d1[MSD_LIN_MAX_X] = {0.0};
-    const double x0 = *p;
-    msd_status st = MSD_OK;
-    for (int pass = 0; pass < 2 && st == MSD_OK; ++pass) {
-        const double hh = pass == 0 ? h : 0.5 * h;
-        *p = x0 + hh;
-        st = eval_vector(m, s, l, w, fp);
-        if (st == MSD_OK) {
-            *p = x0 - hh;
-            st = eval_vector(m, s, l, w, fm);
-        }
-        for (int i = 0; i < nx && st == MSD_OK; ++i) {
-            const double d = (fp[i] - fm[i]) / (2.0 * hh);
-            if (pass == 0) {
-                d1[i] = d;
-            } else {
-                col[i] = (4.0 * d - d1[i]) / 3.0;
-            }
-        }
-    }
-    *p = x0;
+    lin_column c = {m, s, l, w, p, *p};
+    const msd_status st = msd_difference_column(lin_eval, &c, h, nx, col);
+    *p = c.x0;
     return st;
 }
 

@@ -3,9 +3,7 @@
  * section 13): the generalised accelerations y'' = F(y, y', u) of the rotational and internal
  * motion, with the translation separated, differenced at (0, 0, 0) and premultiplied by the
  * reduced mass matrix (NEWEUL Eq. 16), then split into symmetric and skew parts. */
-#include "msd_internal.h"
-#include "msd_kinematics.h"
-#include "msd_second_order.h"
+#include "analysis.h"
 
 #include <string.h>
 
@@ -171,31 +169,30 @@ static msd_status so_accel(const so_reference *ref, const double *y, const doubl
     return MSD_OK;
 }
 
-/* d F / d z_j at z = 0 for one of the 2 f + nu scalars z = [y; y'; du], fourth order. */
+/* F at z = offset e_j (z = [y; y'; du]): the function of one column */
+typedef struct so_column_fn {
+    const so_reference *ref;
+    int f, j;
+    double z[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS];
+} so_column_fn;
+
+static msd_status so_column_eval(void *ctx, double offset, double *F)
+{
+    so_column_fn *c = ctx;
+    const double *zd = c->z + c->f, *zu = zd + c->f; /* y' and du within z */
+    c->z[c->j] = offset;
+    return so_accel(c->ref, c->z, zd, zu, F);
+}
+
+/* d F / d z_j at z = 0 for one of the 2 f + nu scalars z = [y; y'; du] (src/difference.c). */
 static msd_status so_column(const so_reference *ref, int f, int j, double h, double *col)
 {
-    double z[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS] = {0.0};
-    double d1[MSD_SO_MAX] = {0.0}, fp[MSD_SO_MAX] = {0.0}, fm[MSD_SO_MAX] = {0.0};
-    const double *zd = z + f, *zu = zd + f; /* y' and du within z */
-    msd_status st = MSD_OK;
-    for (int pass = 0; pass < 2 && st == MSD_OK; ++pass) {
-        const double hh = pass == 0 ? h : 0.5 * h;
-        z[j] = hh;
-        st = so_accel(ref, z, zd, zu, fp);
-        if (st == MSD_OK) {
-            z[j] = -hh;
-            st = so_accel(ref, z, zd, zu, fm);
-        }
-        for (int i = 0; i < f && st == MSD_OK; ++i) {
-            const double d = (fp[i] - fm[i]) / (2.0 * hh);
-            if (pass == 0) {
-                d1[i] = d;
-            } else {
-                col[i] = (4.0 * d - d1[i]) / 3.0;
-            }
-        }
-    }
-    return st;
+    so_column_fn c;
+    memset(&c, 0, sizeof(c));
+    c.ref = ref;
+    c.f = f;
+    c.j = j;
+    return msd_difference_column(so_column_eval, &c, h, f, col);
 }
 
 /* F0 = F(0) and the columns J[j] = dF/dz_j of F_y, F_y' and F_u (z = [y; y'; du]). Steps:
@@ -393,4 +390,65 @@ msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
     }
     *out = so;
     return MSD_OK;
+}
+
+/* A = [0 1; -M^-1 (K + N), -M^-1 (D + G)] of x = [y; y'], by a Cholesky factor of M. */
+msd_status msd_second_order_eigenvalues(const msd_second_order *so, double *re, double *im)
+{
+    if (so == NULL || re == NULL || im == NULL) {
+        return MSD_ERR_NULL;
+    }
+    const int f = so->f;
+    if (f < 1 || f > MSD_SO_MAX) {
+        return MSD_ERR_SIZE;
+    }
+    double L[MSD_SO_MAX][MSD_SO_MAX];
+    memset(L, 0, sizeof(L));
+    for (int j = 0; j < f; ++j) {
+        double d = so->M[j][j];
+        for (int k = 0; k < j; ++k) {
+            d -= L[j][k] * L[j][k];
+        }
+        if (!(d > 0.0)) {
+            return MSD_ERR_SINGULAR;
+        }
+        L[j][j] = sqrt(d);
+        for (int i = j + 1; i < f; ++i) {
+            double s = so->M[i][j];
+            for (int k = 0; k < j; ++k) {
+                s -= L[i][k] * L[j][k];
+            }
+            L[i][j] = s / L[j][j];
+        }
+    }
+    double A[MSD_EIG_MAX * MSD_EIG_MAX];
+    const int n = 2 * f;
+    memset(A, 0, sizeof(double) * (size_t)(n * n));
+    for (int i = 0; i < f; ++i) {
+        A[i * n + f + i] = 1.0;
+    }
+    for (int col = 0; col < 2 * f; ++col) {
+        /* column col of -M^-1 [K + N, D + G] by forward and back substitution */
+        double x[MSD_SO_MAX];
+        for (int i = 0; i < f; ++i) {
+            x[i] = col < f ? -(so->K[i][col] + so->N[i][col])
+                           : -(so->D[i][col - f] + so->G[i][col - f]);
+        }
+        for (int i = 0; i < f; ++i) {
+            for (int k = 0; k < i; ++k) {
+                x[i] -= L[i][k] * x[k];
+            }
+            x[i] /= L[i][i];
+        }
+        for (int i = f - 1; i >= 0; --i) {
+            for (int k = i + 1; k < f; ++k) {
+                x[i] -= L[k][i] * x[k];
+            }
+            x[i] /= L[i][i];
+        }
+        for (int i = 0; i < f; ++i) {
+            A[(f + i) * n + col] = x[i];
+        }
+    }
+    return msd_eigenvalues(A, n, n, re, im);
 }

@@ -1,0 +1,52 @@
+/* analysis.h - what the rooms of the design-time analysis share (kinematics.c,
+ * inverse_dynamics.c, coriolis.c, linalg.c, difference.c, linearize.c, second_order.c): their
+ * public headers, and the internal routines one room offers the others. Not installed. */
+#ifndef MSD_ANALYSIS_H
+#define MSD_ANALYSIS_H
+
+#include "msd_internal.h"
+#include "msd_kinematics.h"
+#include "msd_linalg.h"
+#include "msd_linearize.h"
+#include "msd_second_order.h"
+
+/* a 6 x 6 matrix (spatial operators, the base block of M) */
+typedef struct msd_mat6 {
+    double m[6][6];
+} msd_mat6;
+
+/* ---- kinematics.c ---- */
+
+/* Model and state valid (msd_base_position checks both), r0 = inertial position of O_0. */
+msd_status msd_analysis_check_state(const msd_model *model, const msd_state *state,
+                                    double r0[3]);
+/* K: the poses of every body (msd_chain_pose from the root pose) and the joint axes in the
+ * root's frame; MSD_ERR_NONFINITE when finite offsets sum to a non-finite position. */
+msd_status msd_chain_kinematics(const msd_model *model, const double *theta,
+                                const msd_mat3 *R_root, const double r_root[3],
+                                msd_kinematics *K);
+/* M (row-major dof x dof, msd_mass_matrix) and the Cholesky factor of its base block;
+ * MSD_ERR_SINGULAR if that block is not positive definite. */
+msd_status msd_mass_and_base_factor(const msd_model *model, const msd_state *state, double *M,
+                                    msd_mat6 *L);
+
+/* ---- linalg.c ---- */
+
+/* Cholesky of a symmetric positive definite 6 x 6 matrix in place (lower triangle: L, with
+ * A = L L^T); 0 if it is not positive definite, 1 otherwise. */
+int msd_chol6(msd_mat6 *A);
+/* x = (L L^T)^{-1} x with the factor of msd_chol6 */
+void msd_chol6_solve(const msd_mat6 *F, double x[6]);
+
+/* ---- difference.c ---- */
+
+/* Largest column of a difference: msd_linearize's state (the second-order form's f is less). */
+#define MSD_DIFF_MAX MSD_LIN_MAX_X
+/* The function differenced: its count values at the point moved by offset along one variable. */
+typedef msd_status (*msd_diff_fn)(void *ctx, double offset, double *out);
+/* col (count <= MSD_DIFF_MAX entries) = d fn / d offset at 0, fourth order (Richardson):
+ * D(h) = (fn(+h) - fn(-h)) / 2h, col = (4 D(h/2) - D(h)) / 3. Stops at fn's first error; col
+ * is then partly written. */
+msd_status msd_difference_column(msd_diff_fn fn, void *ctx, double h, int count, double *col);
+
+#endif /* MSD_ANALYSIS_H */

@@ -1,0 +1,275 @@
+/* coriolis.c - the analytic dM/dtheta_k (spatial-vector recursion about O_0) and the Coriolis
+ * matrix C of msd_kinematics.h Eq. 3, with Mdot - 2C skew-symmetric (Ploen et al.). */
+#include "analysis.h"
+
+#include <string.h>
+
+/* ---- analytic dM/dtheta_k: spatial vectors about O_0 in base components ----
+ * Motion vectors s = [w; v] (v: velocity of the body point at O_0), forces [n; f]. Columns
+ * of V: v_0 -> [0; e_j], w_0 -> [e_j; 0], joint j -> [a_j; r_j x a_j]. With the composite
+ * spatial inertia Ic_m of bodies m..n, M_ab = s_a . Ic_max(b(a), b(b)) s_b (b() = body of a
+ * column). Joint k turns the joint columns j > k and bodies i >= k:
+ *     ds_a = s_k x s_a (j > k),   dIc_m = (s_k x*) Ic_m' - Ic_m' (s_k x),  m' = max(m, k). */
+
+
+/* crm(s) = [w^ 0; v^ w^] */
+static void spatial_crm(const double s[6], msd_mat6 *Xm)
+{
+    memset(Xm, 0, sizeof(*Xm));
+    double(*X)[6] = Xm->m;
+    const double *w = s, *v = s + 3;
+    const double wx[3][3] = {{0.0, -w[2], w[1]}, {w[2], 0.0, -w[0]}, {-w[1], w[0], 0.0}};
+    const double vx[3][3] = {{0.0, -v[2], v[1]}, {v[2], 0.0, -v[0]}, {-v[1], v[0], 0.0}};
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            X[i][j] = wx[i][j];
+            X[3 + i][3 + j] = wx[i][j];
+            X[3 + i][j] = vx[i][j];
+        }
+    }
+}
+
+static void sp_mul_v(double out[6], const msd_mat6 *A, const double x[6])
+{
+    for (int i = 0; i < 6; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < 6; ++j) {
+            s += A->m[i][j] * x[j];
+        }
+        out[i] = s;
+    }
+}
+
+static double sp_dot(const double a[6], const double b[6])
+{
+    double s = 0.0;
+    for (int i = 0; i < 6; ++i) {
+        s += a[i] * b[i];
+    }
+    return s;
+}
+
+typedef struct spatial_model {
+    int n, dof;
+    double S[MSD_MAX_DOF][6];     /* columns of V as spatial motion vectors */
+    msd_mat6 Ic[MSD_MAX_LINKS + 1];    /* composite spatial inertia of bodies m..n about O_0 */
+} spatial_model;
+
+static int column_body(int a)
+{
+    return a < 6 ? 0 : a - 5;
+}
+
+static msd_status spatial_setup(const msd_model *model, const double *theta, spatial_model *sm)
+{
+    const msd_mat3 I3 = {{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
+    const double zero[3] = {0.0, 0.0, 0.0};
+    msd_kinematics K; /* base-relative: R_0 = 1, r_0 = 0 */
+    const msd_status st = msd_chain_kinematics(model, theta, &I3, zero, &K);
+    if (st != MSD_OK) {
+        return st;
+    }
+    const int n = model->n;
+    sm->n = n;
+    sm->dof = 6 + n;
+    memset(sm->S, 0, sizeof(sm->S));
+    for (int j = 0; j < 3; ++j) {
+        sm->S[j][3 + j] = 1.0;
+        sm->S[3 + j][j] = 1.0;
+    }
+    for (int k = 1; k <= n; ++k) {
+        double m[3];
+        v3_cross(m, K.r[k], K.axis[k]);
+        for (int i = 0; i < 3; ++i) {
+            sm->S[5 + k][i] = K.axis[k][i];
+            sm->S[5 + k][3 + i] = m[i];
+        }
+    }
+    /* body inertias about O_0: [[I_c - m c^ c^, m c^], [-m c^, m 1]], inward sums */
+    for (int k = n; k >= 0; --k) {
+        const msd_body *bd = k == 0 ? &model->base : &model->link[k - 1].body;
+        double c[3], Ic[3][3];
+        msd_mat3 RI, In;
+        memcpy(In.m, bd->inertia, sizeof(In.m));
+        m3_mul_v(c, &K.R[k], bd->com);
+        for (int i = 0; i < 3; ++i) {
+            c[i] += K.r[k][i];
+        }
+        m3_mul(&RI, &K.R[k], &In);
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                Ic[i][j] = RI.m[i][0] * K.R[k].m[j][0] + RI.m[i][1] * K.R[k].m[j][1] +
+                           RI.m[i][2] * K.R[k].m[j][2];
+            }
+        }
+        const double m = bd->mass;
+        const double cx[3][3] = {{0.0, -c[2], c[1]}, {c[2], 0.0, -c[0]}, {-c[1], c[0], 0.0}};
+        double B[6][6];
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                const double cc = cx[i][0] * cx[0][j] + cx[i][1] * cx[1][j] + cx[i][2] * cx[2][j];
+                B[i][j] = Ic[i][j] - m * cc;
+                B[i][3 + j] = m * cx[i][j];
+                B[3 + i][j] = -m * cx[i][j];
+                B[3 + i][3 + j] = i == j ? m : 0.0;
+            }
+        }
+        for (int i = 0; i < 6; ++i) {
+            for (int j = 0; j < 6; ++j) {
+                sm->Ic[k].m[i][j] = B[i][j] + (k < n ? sm->Ic[k + 1].m[i][j] : 0.0);
+            }
+        }
+    }
+    return MSD_OK;
+}
+
+/* dM/dtheta_k into dM (row-major dof x dof) */
+static void spatial_dM(const spatial_model *sm, int k, double *dM)
+{
+    const int dof = sm->dof, n = sm->n;
+    msd_mat6 X, D[MSD_MAX_LINKS + 1];
+    spatial_crm(sm->S[5 + k], &X);
+    /* D_m = -X^T Ic_m' - Ic_m' X (s x* = -(s x)^T) */
+    for (int m = 0; m <= n; ++m) {
+        const int mm = m > k ? m : k;
+        for (int i = 0; i < 6; ++i) {
+            for (int j = 0; j < 6; ++j) {
+                double s = 0.0;
+                for (int l = 0; l < 6; ++l) {
+                    s -= X.m[l][i] * sm->Ic[mm].m[l][j] + sm->Ic[mm].m[i][l] * X.m[l][j];
+                }
+                D[m].m[i][j] = s;
+            }
+        }
+    }
+    double dS[MSD_MAX_DOF][6];
+    for (int a = 0; a < dof; ++a) {
+        if (column_body(a) > k) {
+            sp_mul_v(dS[a], &X, sm->S[a]);
+        } else {
+            memset(dS[a], 0, sizeof(dS[a]));
+        }
+    }
+    for (int a = 0; a < dof; ++a) {
+        for (int b = a; b < dof; ++b) {
+            const int ba = column_body(a), bb = column_body(b);
+            const int m = ba > bb ? ba : bb;
+            double IS[6], DS[6], IdS[6];
+            sp_mul_v(IS, &sm->Ic[m], sm->S[b]);
+            sp_mul_v(DS, &D[m], sm->S[b]);
+            sp_mul_v(IdS, &sm->Ic[m], dS[b]);
+            const double v = sp_dot(dS[a], IS) + sp_dot(sm->S[a], DS) + sp_dot(sm->S[a], IdS);
+            dM[a * dof + b] = v;
+            dM[b * dof + a] = v;
+        }
+    }
+}
+
+msd_status msd_mass_matrix_derivative(const msd_model *model, const msd_state *state, int k,
+                                      double *dM)
+{
+    double r0[3];
+    msd_status st = msd_analysis_check_state(model, state, r0);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (dM == NULL) {
+        return MSD_ERR_NULL;
+    }
+    if (k < 1 || k > model->n) {
+        return MSD_ERR_LINK_COUNT;
+    }
+    spatial_model sm;
+    st = spatial_setup(model, state->theta, &sm);
+    if (st != MSD_OK) {
+        return st;
+    }
+    double out[MSD_MAX_DOF * MSD_MAX_DOF];
+    spatial_dM(&sm, k, out);
+    const int dof = sm.dof;
+    if (!msd_all_finite(out, dof * dof)) {
+        return MSD_ERR_NONFINITE;
+    }
+    memcpy(dM, out, (size_t)(dof * dof) * sizeof(double));
+    return MSD_OK;
+}
+
+/* C = 1/2 Mdot + 1/2 (Y - Y^T) + S (msd_kinematics.h Eq. 3): Y(:, 5+j) = dM/dtheta_j V. */
+msd_status msd_coriolis_matrix(const msd_model *model, const msd_state *state, double *C,
+                               double *Mdot)
+{
+    double r0[3];
+    msd_status st = msd_analysis_check_state(model, state, r0);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (C == NULL) {
+        return MSD_ERR_NULL;
+    }
+    msd_rates R;
+    st = msd_rates_get(model, state, NULL, &R);
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_state paper = *state;
+    st = msd_state_convert(model, &paper, MSD_FORM_PAPER);
+    if (st != MSD_OK) {
+        return st;
+    }
+    spatial_model sm;
+    st = spatial_setup(model, state->theta, &sm);
+    if (st != MSD_OK) {
+        return st;
+    }
+    const int n = model->n, dof = sm.dof;
+    double V[MSD_MAX_DOF];
+    for (int i = 0; i < 3; ++i) {
+        V[i] = R.v_base[i];
+        V[3 + i] = R.w_base[i];
+    }
+    for (int j = 0; j < n; ++j) {
+        V[6 + j] = R.thetadot[j];
+    }
+    double md[MSD_MAX_DOF * MSD_MAX_DOF], dM[MSD_MAX_DOF * MSD_MAX_DOF];
+    double Y[MSD_MAX_DOF][MSD_MAX_DOF];
+    memset(md, 0, sizeof(md));
+    memset(Y, 0, sizeof(Y));
+    for (int k = 1; k <= n; ++k) {
+        spatial_dM(&sm, k, dM);
+        for (int i = 0; i < dof; ++i) {
+            double s = 0.0;
+            for (int j = 0; j < dof; ++j) {
+                md[i * dof + j] += dM[i * dof + j] * V[5 + k];
+                s += dM[i * dof + j] * V[j];
+            }
+            Y[i][5 + k] = s;
+        }
+    }
+    double out[MSD_MAX_DOF * MSD_MAX_DOF];
+    for (int i = 0; i < dof; ++i) {
+        for (int j = 0; j < dof; ++j) {
+            out[i * dof + j] = 0.5 * md[i * dof + j] + 0.5 * (Y[i][j] - Y[j][i]);
+        }
+    }
+    /* moving-frame terms: S = [0 -P^; -P^ -H^] on the base block; H_0 is the state's, which
+     * holds the wheels' axial momenta, so S V has their gyroscopic term w_0 x h_w */
+    const double *P = paper.P0, *H = paper.H0;
+    const double Px[3][3] = {{0.0, -P[2], P[1]}, {P[2], 0.0, -P[0]}, {-P[1], P[0], 0.0}};
+    const double Hx[3][3] = {{0.0, -H[2], H[1]}, {H[2], 0.0, -H[0]}, {-H[1], H[0], 0.0}};
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            out[i * dof + 3 + j] -= Px[i][j];
+            out[(3 + i) * dof + j] -= Px[i][j];
+            out[(3 + i) * dof + 3 + j] -= Hx[i][j];
+        }
+    }
+    if (!msd_all_finite(out, dof * dof) || !msd_all_finite(md, dof * dof)) {
+        return MSD_ERR_NONFINITE;
+    }
+    memcpy(C, out, (size_t)(dof * dof) * sizeof(double));
+    if (Mdot != NULL) {
+        memcpy(Mdot, md, (size_t)(dof * dof) * sizeof(double));
+    }
+    return MSD_OK;
+}
+
