@@ -13,17 +13,13 @@
        iterations of the same loop. -->
   <suppress><id>uninitvar</id><fileName>src/articulated.c</fileName><symbolName>d</symbolName></suppress>
   <suppress><id>uninitvar</id><fileName>src/articulated.c</fileName><symbolName>y</symbolName></suppress>
-  <!-- gravity.c: A is filled by msd_joint_rotation, whose status is checked before A is
-       used (cppcheck follows the failing branch into the use). -->
-  <suppress><id>uninitvar</id><fileName>src/gravity.c</fileName><symbolName>B-&gt;m</symbolName></suppress>
-  <!-- robotics.c: s[i] for i < c are all set by the loop just above (c <= 6 columns). -->
-  <suppress><id>uninitvar</id><fileName>src/robotics.c</fileName><symbolName>s</symbolName></suppress>
-  <!-- robotics.c chain_positions: A is filled by msd_joint_rotation, whose status is checked
-       before m3_mul reads it. -->
-  <suppress><id>uninitvar</id><fileName>src/robotics.c</fileName><symbolName>B-&gt;m</symbolName></suppress>
-  <!-- robotics.c quat_matrix(q, &R0): R0 is the output; taking M->m as a row pointer is not a
-       read (whole-program check; it carries no symbol, so it is matched by file). -->
-  <suppress><id>ctuuninitvar</id><fileName>src/robotics.c</fileName></suppress>
+  <!-- pose.c msd_chain_pose: A is filled by msd_joint_rotation, whose status is checked
+       before m3_mul (msd_internal.h) reads it (cppcheck follows the failing branch into the
+       use). -->
+  <suppress><id>uninitvar</id><fileName>src/msd_internal.h</fileName><symbolName>B-&gt;m</symbolName></suppress>
+  <!-- linalg.c msd_singular_values: s[i] for i < c are all set by the loop just above (c <= 6
+       columns). -->
+  <suppress><id>uninitvar</id><fileName>src/linalg.c</fileName><symbolName>s</symbolName></suppress>
   <!-- urdf.c put_escaped: style only (the buffer could move into the branch that uses it);
        reported to the URDF owner, harmless. -->
   <suppress><id>variableScope</id><fileName>src/urdf.c</fileName><symbolName>ref</symbolName></suppress>

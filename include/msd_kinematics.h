@@ -31,7 +31,7 @@
  * exactly msd_loads.force[0], .moment[0]) and the joint motor torques (msd_loads.u), Q_ext the
  * generalised forces of other external loads and Q_spring the joint springs and dampers; the
  * wheel term (dh_i/dt = u_wheel_i - friction_i Omega_i) is zero without wheels.
- * C is built as (docs in src/robotics.c)
+ * C is built as (docs in src/coriolis.c)
  *     C = 1/2 Mdot + 1/2 (Y - Y^T) + S(V),   Y(:, j) = dM/dtheta_j V (0 for base columns),
  *     S = [ 0     -P_0^   0 ]   (base block; P_0, H_0 the state's momenta, base frame)
  *         [ -P_0^ -H_0^   0 ]

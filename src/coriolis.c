@@ -11,7 +11,6 @@
  * column). Joint k turns the joint columns j > k and bodies i >= k:
  *     ds_a = s_k x s_a (j > k),   dIc_m = (s_k x*) Ic_m' - Ic_m' (s_k x),  m' = max(m, k). */
 
-
 /* crm(s) = [w^ 0; v^ w^] */
 static void spatial_crm(const double s[6], msd_mat6 *Xm)
 {
@@ -52,7 +51,7 @@ static double sp_dot(const double a[6], const double b[6])
 typedef struct spatial_model {
     int n, dof;
     double S[MSD_MAX_DOF][6];     /* columns of V as spatial motion vectors */
-    msd_mat6 Ic[MSD_MAX_LINKS + 1];    /* composite spatial inertia of bodies m..n about O_0 */
+    msd_mat6 Ic[MSD_MAX_LINKS + 1]; /* composite spatial inertia of bodies m..n about O_0 */
 } spatial_model;
 
 static int column_body(int a)

@@ -162,8 +162,9 @@ static msd_status dynamics_setup(const msd_model *model, const msd_state *state,
 
 static int loads_finite(const msd_loads *L, int n, int wheels)
 {
-    return msd_all_finite(&L->force[0][0], 3 * (n + 1)) && msd_all_finite(&L->moment[0][0], 3 * (n + 1)) &&
-           msd_all_finite(L->u, n) && msd_all_finite(L->u_wheel, wheels);
+    return msd_all_finite(&L->force[0][0], 3 * (n + 1)) &&
+           msd_all_finite(&L->moment[0][0], 3 * (n + 1)) && msd_all_finite(L->u, n) &&
+           msd_all_finite(L->u_wheel, wheels);
 }
 
 msd_status msd_inverse_dynamics(const msd_model *model, const msd_state *state,

@@ -42,8 +42,7 @@ static msd_status check_body_point(const msd_model *model, int body, const doubl
 /* ---- position kinematics: outward pass R_k = R_{k-1} A_k, r_k = r_{k-1} + R_{k-1} b_k ---- */
 
 msd_status msd_chain_kinematics(const msd_model *model, const double *theta,
-                                  const msd_mat3 *R_root, const double r_root[3],
-                                  msd_kinematics *K)
+                                const msd_mat3 *R_root, const double r_root[3], msd_kinematics *K)
 {
     K->n = model->n;
     memset(K->axis[0], 0, sizeof(K->axis[0]));
@@ -221,8 +220,8 @@ msd_status msd_point_velocity(const msd_model *model, const msd_state *state, in
 /* ---- free floating (msd_kinematics.h Eq. 2) ---- */
 
 /* M (row-major dof x dof) and the Cholesky factor of its base block */
-msd_status msd_mass_and_base_factor(const msd_model *model, const msd_state *state,
-                                       double *M, msd_mat6 *L)
+msd_status msd_mass_and_base_factor(const msd_model *model, const msd_state *state, double *M,
+                                    msd_mat6 *L)
 {
     const msd_status st = msd_mass_matrix(model, state, NULL, M);
     if (st != MSD_OK) {

@@ -182,6 +182,8 @@ static void bad_arguments_are_rejected_and_outputs_untouched(void)
     CHECK_STATUS(msd_coriolis_matrix(&wheels, &sw, C, NULL), MSD_OK);
     double sigma[6];
     CHECK_STATUS(msd_singular_values(C, 6, 3, 2, sigma), MSD_ERR_SIZE);
+    CHECK_STATUS(msd_singular_values(C, 0, 3, 3, sigma), MSD_ERR_SIZE);
+    CHECK_STATUS(msd_singular_values(C, 6, MSD_MAX_DOF + 1, MSD_MAX_DOF + 1, sigma), MSD_ERR_SIZE);
 }
 
 /* ---- priority 2: generalised Jacobian ---- */
