@@ -80,10 +80,14 @@ set(MSD_SOURCES
   src/out_file.c
   src/control.c
   src/gravity.c
-  src/robotics.c
+  src/kinematics.c
   src/linearize.c
   src/second_order.c
-  src/eigen.c)
+  src/linalg.c
+  src/pose.c
+  src/inverse_dynamics.c
+  src/coriolis.c
+  src/difference.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})
@@ -99,7 +103,7 @@ function(msd_add_library name type)
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME msd POSITION_INDEPENDENT_CODE ON
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h;include/msd_urdf_storage.h")
+    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h;include/msd_kinematics.h;include/msd_linearize.h;include/msd_second_order.h;include/msd_linalg.h;include/msd_urdf_storage.h")
 endfunction()
 
 msd_add_library(msd_static STATIC)
