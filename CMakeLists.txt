@@ -61,7 +61,7 @@ set(MSD_SOURCES
   src/mass_properties.c
   src/mass_matrix.c
   src/articulated.c
-  src/rates.c
+  src/state.c
   src/loads.c
   src/derivatives.c
   src/integrate.c
