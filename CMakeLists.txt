@@ -74,7 +74,13 @@ set(MSD_SOURCES
   src/robotics.c
   src/linearize.c
   src/second_order.c
-  src/eigen.c)
+  src/eigen.c
+  src/evaluate.c
+  src/form.c
+  src/rates.c
+  src/momenta.c
+  src/loads_input.c
+  src/user_frames.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})

@@ -73,13 +73,7 @@ msd_status msd_momentum_inertial(const msd_model *model, const msd_state *state,
     }
     double q[4], p[3], h[3];
     msd_mat3 R;
-    const double nrm = sqrt(state->q_base[0] * state->q_base[0] +
-                            state->q_base[1] * state->q_base[1] +
-                            state->q_base[2] * state->q_base[2] +
-                            state->q_base[3] * state->q_base[3]);
-    for (int i = 0; i < 4; ++i) {
-        q[i] = state->q_base[i] / nrm;
-    }
+    q4_normalise(q, state->q_base);
     msd_quat_to_matrix(q, &R);
     if (state->form == MSD_FORM_ORBIT) {
         v3_copy(p, state->P0);

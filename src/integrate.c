@@ -59,14 +59,6 @@ static int state_combine(const msd_model *m, msd_state *out, const msd_state *y,
     return finite;
 }
 
-static void normalise_quaternion(double q[4])
-{
-    const double nrm = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (int i = 0; i < 4; ++i) {
-        q[i] /= nrm;
-    }
-}
-
 /* One evaluation at a stage state: MSD_ERR_NONFINITE without evaluating when the stage state
  * is not finite (as state_combine found); *evals counts the evaluations made. */
 static msd_status stage_eval(const msd_model *m, const msd_state *ys, int finite,
@@ -318,7 +310,7 @@ msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *l
         st = step_rk45(model, state, loads, dt, &o, work, &out, &inf);
     }
     if (st == MSD_OK) {
-        normalise_quaternion(out.q_base);
+        q4_normalise(out.q_base, out.q_base);
         out.t = state->t + dt; /* exactly, whatever the sub-steps summed to */
         st = msd_check_state(model, &out);
     }

@@ -1,84 +1,35 @@
-/* loads.c - external loads, joint torques, and the inward pass of composite loads
- * (docs/equations.md section 7). */
+/* loads.c - the loads stages of one evaluation: the user's loads (the load callback), and the
+ * inward pass of composite loads and the joint torques (docs/equations.md section 7). */
 #include "msd_internal.h"
 
 #include <string.h>
 
-msd_status msd_loads_zero(msd_loads *loads)
+/* The constant loads plus what the user callback adds, in the workspace. The callback is
+ * called only with finite rates (the derivative of rates that overflowed is not finite
+ * anyway: MSD_ERR_NONFINITE). */
+msd_status msd_stage_callback(const msd_model *m, const msd_state *s, const msd_loads *loads,
+                              msd_work *w)
 {
-    if (loads == NULL) {
-        return MSD_ERR_NULL;
-    }
-    memset(loads, 0, sizeof(*loads));
-    loads->callback = NULL;
-    loads->user = NULL;
-    return MSD_OK;
-}
-
-static msd_status check_body_index(const msd_loads *loads, const msd_model *model, int body)
-{
-    msd_status st = msd_check_model(model);
-    if (st != MSD_OK) {
-        return st;
-    }
-    if (loads == NULL) {
-        return MSD_ERR_NULL;
-    }
-    if (body < 0 || body > model->n) {
-        return MSD_ERR_LINK_COUNT;
-    }
-    return MSD_OK;
-}
-
-/* The force's moment about O_k is rho x f (paper: g = tau + rho x f). */
-msd_status msd_loads_add_force(msd_loads *loads, const msd_model *model, int body,
-                               const double point[3], const double force[3])
-{
-    msd_status st = check_body_index(loads, model, body);
-    if (st != MSD_OK) {
-        return st;
-    }
-    if (point == NULL || force == NULL) {
-        return MSD_ERR_NULL;
-    }
-    if (!v3_finite(point) || !v3_finite(force)) {
+    if (!msd_rates_finite(m, &w->rates)) {
         return MSD_ERR_NONFINITE;
     }
-    double mo[3], f_new[3], g_new[3];
-    v3_cross(mo, point, force);
-    for (int i = 0; i < 3; ++i) {
-        f_new[i] = loads->force[body][i] + force[i];
-        g_new[i] = loads->moment[body][i] + mo[i];
+    const size_t bodies = (size_t)(m->n + 1);
+    memcpy(w->loads.force, loads->force, bodies * sizeof(loads->force[0]));
+    memcpy(w->loads.moment, loads->moment, bodies * sizeof(loads->moment[0]));
+    memcpy(w->loads.u, loads->u, (size_t)m->n * sizeof(loads->u[0]));
+    memcpy(w->loads.u_wheel, loads->u_wheel, sizeof(loads->u_wheel));
+    v3_copy(w->loads.accel_inertial, loads->accel_inertial);
+    w->loads.callback = loads->callback;
+    w->loads.user = loads->user;
+    /* the Cholesky path formed M, whose joint diagonal is J^a: a controller need not redo it */
+    w->loads.Ja = m->rates_method == MSD_RATES_ARTICULATED ? NULL : w->Ja;
+    /* the callback sees the stage's state with its attitude quaternion normalised (the stages
+     * of a step leave it slightly off unit norm, which public functions would reject) */
+    msd_state sn = *s;
+    q4_normalise(sn.q_base, sn.q_base);
+    if (loads->callback(m, &sn, &w->rates, &w->loads, loads->user) != 0) {
+        return MSD_ERR_CALLBACK;
     }
-    if (!v3_finite(f_new) || !v3_finite(g_new)) {
-        return MSD_ERR_NONFINITE; /* the moment or a running sum overflowed */
-    }
-    v3_copy(loads->force[body], f_new);
-    v3_copy(loads->moment[body], g_new);
-    return MSD_OK;
-}
-
-msd_status msd_loads_add_couple(msd_loads *loads, const msd_model *model, int body,
-                                const double couple[3])
-{
-    msd_status st = check_body_index(loads, model, body);
-    if (st != MSD_OK) {
-        return st;
-    }
-    if (couple == NULL) {
-        return MSD_ERR_NULL;
-    }
-    if (!v3_finite(couple)) {
-        return MSD_ERR_NONFINITE;
-    }
-    double g_new[3];
-    for (int i = 0; i < 3; ++i) {
-        g_new[i] = loads->moment[body][i] + couple[i];
-    }
-    if (!v3_finite(g_new)) {
-        return MSD_ERR_NONFINITE;
-    }
-    v3_copy(loads->moment[body], g_new);
     return MSD_OK;
 }
 

@@ -122,8 +122,7 @@ static msd_status check_link(const msd_link *l)
         !isfinite(l->spring_k) || !isfinite(l->spring_theta0) || !isfinite(l->damper_c)) {
         return MSD_ERR_NONFINITE;
     }
-    const double qn = sqrt(l->q[0] * l->q[0] + l->q[1] * l->q[1] + l->q[2] * l->q[2] +
-                           l->q[3] * l->q[3]);
+    const double qn = q4_norm(l->q);
     if (fabs(qn - 1.0) > QUAT_NORM_TOL) {
         return MSD_ERR_QUATERNION;
     }
@@ -224,8 +223,7 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
         *l = links[k - 1];
         l->body.name[MSD_NAME_MAX - 1] = '\0';
         l->joint_name[MSD_NAME_MAX - 1] = '\0';
-        const double qn = sqrt(l->q[0] * l->q[0] + l->q[1] * l->q[1] + l->q[2] * l->q[2] +
-                               l->q[3] * l->q[3]);
+        const double qn = q4_norm(l->q);
         /* Normalise, but leave what is unit to a few ulps as it is: rebuilding a model from
          * its own fields must give the same model, bit for bit (normalising twice is not
          * idempotent in floating point). */
@@ -436,8 +434,7 @@ msd_status msd_check_state(const msd_model *m, const msd_state *s)
         !all_finite(s->hw, m->n_wheels)) {
         return MSD_ERR_NONFINITE;
     }
-    const double *q = s->q_base;
-    const double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    const double qn = q4_norm(s->q_base);
     if (fabs(qn - 1.0) > QUAT_NORM_TOL) {
         return MSD_ERR_QUATERNION;
     }

@@ -1,5 +1,5 @@
-/* rotation.c - quaternions, the joint rotations of one evaluation (in the internal joint
- * frames, see msd.h msd_model), and joint rotations in the user's frames. */
+/* rotation.c - rotation matrices of quaternions, and the rotations stage of one evaluation
+ * (the joint angles' cos and sin in the internal joint frames, see msd.h msd_model). */
 #include "msd_internal.h"
 
 /* Rotation matrix of a unit quaternion (w, x, y, z), scalar first: x_a = R x_b for q "a <- b". */
@@ -22,10 +22,24 @@ void msd_quat_to_matrix(const double q[4], msd_mat3 *R)
 
 void msd_quat_to_matrix_any(const double q[4], msd_mat3 *R)
 {
-    const double inv = DIV(1.0, SQRT(ADD(ADD(MUL(q[0], q[0]), MUL(q[1], q[1])),
-                                         ADD(MUL(q[2], q[2]), MUL(q[3], q[3])))));
+    const double inv = DIV(1.0, SQRT(q4_norm2_pairs(q)));
     const double u[4] = {MUL(q[0], inv), MUL(q[1], inv), MUL(q[2], inv), MUL(q[3], inv)};
     msd_quat_to_matrix(u, R);
+}
+
+/* R(q) / |q|^2 from the homogeneous form q v q*: the rotation of q / |q| times 1 / |q|^2
+ * (the stages of a step leave q_0 slightly off unit norm); *inv = 1 / |q|^2. */
+void msd_quat_to_matrix_homogeneous(const double q[4], msd_mat3 *R, double *inv)
+{
+    const double ww = MUL(q[0], q[0]), xx = MUL(q[1], q[1]), yy = MUL(q[2], q[2]),
+                 zz = MUL(q[3], q[3]);
+    *inv = DIV(1.0, ADD(ADD(ww, xx), ADD(yy, zz)));
+    const double xy = MUL(q[1], q[2]), xz = MUL(q[1], q[3]), yz = MUL(q[2], q[3]);
+    const double wx = MUL(q[0], q[1]), wy = MUL(q[0], q[2]), wz = MUL(q[0], q[3]);
+    const msd_mat3 r = {{{SUB(ADD(ww, xx), ADD(yy, zz)), MUL(2.0, SUB(xy, wz)), MUL(2.0, ADD(xz, wy))},
+                         {MUL(2.0, ADD(xy, wz)), SUB(ADD(ww, yy), ADD(xx, zz)), MUL(2.0, SUB(yz, wx))},
+                         {MUL(2.0, SUB(xz, wy)), MUL(2.0, ADD(yz, wx)), SUB(ADD(ww, zz), ADD(xx, yy))}}};
+    *R = r;
 }
 
 /* The only trigonometry of an evaluation: one sincos per joint, of the internal angle
@@ -40,60 +54,4 @@ void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w)
         w->cos_2theta[k] = SUB(MUL(c, c), MUL(s, s));
         w->sin_2theta[k] = MUL(2.0, MUL(c, s));
     }
-}
-
-msd_status msd_joint_rotation(const msd_model *model, int k, double theta, double A[3][3])
-{
-    msd_status st = msd_check_model(model);
-    if (st != MSD_OK) {
-        return st;
-    }
-    if (A == NULL) {
-        return MSD_ERR_NULL;
-    }
-    if (k < 1 || k > model->n) {
-        return MSD_ERR_LINK_COUNT;
-    }
-    if (!isfinite(theta)) {
-        return MSD_ERR_NONFINITE;
-    }
-    /* Rodrigues: Rot = c 1 + s a^ + (1 - c) a a^T; A = R(q) Rot */
-    const double *a = model->axis[k];
-    const double c = cos(theta), s = sin(theta), t = 1.0 - c;
-    const double ax[3][3] = {{0.0, -a[2], a[1]}, {a[2], 0.0, -a[0]}, {-a[1], a[0], 0.0}};
-    double rot[3][3];
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            rot[i][j] = (i == j ? c : 0.0) + s * ax[i][j] + t * a[i] * a[j];
-        }
-    }
-    const msd_mat3 *R = &model->R_fixed[k];
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            A[i][j] = R->m[i][0] * rot[0][j] + R->m[i][1] * rot[1][j] + R->m[i][2] * rot[2][j];
-        }
-    }
-    return MSD_OK;
-}
-
-msd_status msd_link_vector(const msd_model *model, int body, const double x_internal[3],
-                           double x_link[3])
-{
-    msd_status st = msd_check_model(model);
-    if (st != MSD_OK) {
-        return st;
-    }
-    if (x_internal == NULL || x_link == NULL) {
-        return MSD_ERR_NULL;
-    }
-    if (body < 0 || body > model->n) {
-        return MSD_ERR_LINK_COUNT;
-    }
-    if (!v3_finite(x_internal)) {
-        return MSD_ERR_NONFINITE;
-    }
-    double y[3];
-    m3_mul_v(y, &model->U[body], x_internal);
-    v3_copy(x_link, y);
-    return MSD_OK;
 }

@@ -1,0 +1,148 @@
+/* vec.h - the helper layer of src/: 3-vectors (double[3]), 3x3 matrices (msd_mat3, row-major)
+ * and quaternions (double[4], (w, x, y, z), scalar first). Every helper exists once, here;
+ * outputs come first (v3_cross(out, a, b)). Kernels' helpers count their arithmetic through
+ * msd_ops.h; the q4_ norm helpers are plain arithmetic (validation and normalisation, outside
+ * the counted kernels). Not installed. */
+#ifndef MSD_VEC_H
+#define MSD_VEC_H
+
+#include "msd.h"
+
+#include <math.h>
+
+#include "msd_ops.h" /* after math.h: the counted SQRT calls sqrt */
+
+/* ---- 3-vectors ---- */
+
+static inline void v3_copy(double out[3], const double a[3])
+{
+    out[0] = a[0];
+    out[1] = a[1];
+    out[2] = a[2];
+}
+
+static inline void v3_zero(double out[3])
+{
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = 0.0;
+}
+
+static inline double v3_dot(const double a[3], const double b[3])
+{
+    return ADD(ADD(MUL(a[0], b[0]), MUL(a[1], b[1])), MUL(a[2], b[2]));
+}
+
+/* out = a x b (out may not alias a or b) */
+static inline void v3_cross(double out[3], const double a[3], const double b[3])
+{
+    out[0] = SUB(MUL(a[1], b[2]), MUL(a[2], b[1]));
+    out[1] = SUB(MUL(a[2], b[0]), MUL(a[0], b[2]));
+    out[2] = SUB(MUL(a[0], b[1]), MUL(a[1], b[0]));
+}
+
+/* out += a x b */
+static inline void v3_add_cross(double out[3], const double a[3], const double b[3])
+{
+    out[0] = ADD(out[0], SUB(MUL(a[1], b[2]), MUL(a[2], b[1])));
+    out[1] = ADD(out[1], SUB(MUL(a[2], b[0]), MUL(a[0], b[2])));
+    out[2] = ADD(out[2], SUB(MUL(a[0], b[1]), MUL(a[1], b[0])));
+}
+
+/* out -= a x b */
+static inline void v3_sub_cross(double out[3], const double a[3], const double b[3])
+{
+    out[0] = SUB(out[0], SUB(MUL(a[1], b[2]), MUL(a[2], b[1])));
+    out[1] = SUB(out[1], SUB(MUL(a[2], b[0]), MUL(a[0], b[2])));
+    out[2] = SUB(out[2], SUB(MUL(a[0], b[1]), MUL(a[1], b[0])));
+}
+
+/* out += s a */
+static inline void v3_add_scaled(double out[3], double s, const double a[3])
+{
+    out[0] = ADD(out[0], MUL(s, a[0]));
+    out[1] = ADD(out[1], MUL(s, a[1]));
+    out[2] = ADD(out[2], MUL(s, a[2]));
+}
+
+static inline int v3_finite(const double a[3])
+{
+    return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]);
+}
+
+/* ---- 3x3 matrices ---- */
+
+/* out = M x (out may not alias x) */
+static inline void m3_mul_v(double out[3], const msd_mat3 *M, const double x[3])
+{
+    out[0] = ADD(ADD(MUL(M->m[0][0], x[0]), MUL(M->m[0][1], x[1])), MUL(M->m[0][2], x[2]));
+    out[1] = ADD(ADD(MUL(M->m[1][0], x[0]), MUL(M->m[1][1], x[1])), MUL(M->m[1][2], x[2]));
+    out[2] = ADD(ADD(MUL(M->m[2][0], x[0]), MUL(M->m[2][1], x[1])), MUL(M->m[2][2], x[2]));
+}
+
+/* out = M^T x (out may not alias x) */
+static inline void m3t_mul_v(double out[3], const msd_mat3 *M, const double x[3])
+{
+    out[0] = ADD(ADD(MUL(M->m[0][0], x[0]), MUL(M->m[1][0], x[1])), MUL(M->m[2][0], x[2]));
+    out[1] = ADD(ADD(MUL(M->m[0][1], x[0]), MUL(M->m[1][1], x[1])), MUL(M->m[2][1], x[2]));
+    out[2] = ADD(ADD(MUL(M->m[0][2], x[0]), MUL(M->m[1][2], x[1])), MUL(M->m[2][2], x[2]));
+}
+
+/* ---- quaternions ---- */
+
+/* |q|^2 = ((w^2 + x^2) + y^2) + z^2, in this order (plain arithmetic) */
+static inline double q4_norm2(const double q[4])
+{
+    return q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+}
+
+/* |q|, from q4_norm2 */
+static inline double q4_norm(const double q[4])
+{
+    return sqrt(q4_norm2(q));
+}
+
+/* out = q / |q| (out may alias q) */
+static inline void q4_normalise(double out[4], const double q[4])
+{
+    const double n = q4_norm(q);
+    for (int i = 0; i < 4; ++i) {
+        out[i] = q[i] / n;
+    }
+}
+
+/* |q|^2 summed in pairs, (w^2 + x^2) + (y^2 + z^2), counted (the kernels' order) */
+static inline double q4_norm2_pairs(const double q[4])
+{
+    return ADD(ADD(MUL(q[0], q[0]), MUL(q[1], q[1])), ADD(MUL(q[2], q[2]), MUL(q[3], q[3])));
+}
+
+/* out = a (x) b, Hamilton product, each component summed left to right (plain arithmetic;
+ * out may not alias a or b) */
+static inline void q4_mul(double out[4], const double a[4], const double b[4])
+{
+    out[0] = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
+    out[1] = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
+    out[2] = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
+    out[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
+}
+
+/* out = q (x) [0; v], the product with a pure quaternion, counted: out_0 = -(q_v . v),
+ * out_v = q_0 v + q_v x v (the attitude kinematics dq/dt = q (x) [0; w / 2]) */
+static inline void q4_mul_pure(double out[4], const double q[4], const double v[3])
+{
+    out[0] = -ADD(ADD(MUL(q[1], v[0]), MUL(q[2], v[1])), MUL(q[3], v[2]));
+    out[1] = ADD(MUL(q[0], v[0]), SUB(MUL(q[2], v[2]), MUL(q[3], v[1])));
+    out[2] = ADD(MUL(q[0], v[1]), SUB(MUL(q[3], v[0]), MUL(q[1], v[2])));
+    out[3] = ADD(MUL(q[0], v[2]), SUB(MUL(q[1], v[1]), MUL(q[2], v[0])));
+}
+
+/* Rotation matrix of a unit quaternion q = (w, x, y, z): frame b -> frame a for q "a <- b"
+ * (src/rotation.c). */
+void msd_quat_to_matrix(const double q[4], msd_mat3 *R);
+/* R(q) of a quaternion of any non-zero norm (the rotation of q / |q|) */
+void msd_quat_to_matrix_any(const double q[4], msd_mat3 *R);
+/* |q|^2 R(q / |q|), the homogeneous form q v q* (no square root), and *inv = 1 / |q|^2 */
+void msd_quat_to_matrix_homogeneous(const double q[4], msd_mat3 *R, double *inv);
+
+#endif /* MSD_VEC_H */
