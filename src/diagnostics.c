@@ -36,16 +36,7 @@ msd_status msd_kinetic_energy(const msd_model *model, const msd_state *state, ms
     if (st != MSD_OK) {
         return st;
     }
-    double e;
-    if (state->form == MSD_FORM_ORBIT) {
-        msd_mat3 R;
-        msd_quat_to_matrix_any(state->q_base, &R);
-        double Lb[3];
-        m3t_mul_v(Lb, &R, state->H0);
-        e = v3_dot(r.w_base, Lb) + v3_dot(state->P0, state->P0) / model->mass_composite[0];
-    } else {
-        e = v3_dot(r.v_base, state->P0) + v3_dot(r.w_base, state->H0);
-    }
+    double e = msd_form_base_energy(model, state, &r);
     for (int k = 0; k < model->n; ++k) {
         e += r.thetadot[k] * state->Ha[k];
     }
@@ -71,17 +62,8 @@ msd_status msd_momentum_inertial(const msd_model *model, const msd_state *state,
     if (st != MSD_OK) {
         return st;
     }
-    double q[4], p[3], h[3];
-    msd_mat3 R;
-    q4_normalise(q, state->q_base);
-    msd_quat_to_matrix(q, &R);
-    if (state->form == MSD_FORM_ORBIT) {
-        v3_copy(p, state->P0);
-        v3_copy(h, state->H0);
-    } else {
-        m3_mul_v(p, &R, state->P0);
-        m3_mul_v(h, &R, state->H0);
-    }
+    double p[3], h[3];
+    msd_form_inertial_momenta(state, p, h);
     v3_add_cross(h, state->r_inertial, p);
     if (!v3_finite(p) || !v3_finite(h)) {
         return MSD_ERR_NONFINITE;
@@ -112,13 +94,7 @@ msd_status msd_center_of_mass(const msd_model *model, const msd_state *state, ms
     msd_stage_composites(model, w);
     const double M0 = model->mass_composite[0];
     double r[3], v[3], Pb[3];
-    if (state->form == MSD_FORM_ORBIT) { /* P_I is inertial */
-        msd_mat3 R;
-        msd_quat_to_matrix_any(state->q_base, &R);
-        m3t_mul_v(Pb, &R, state->P0);
-    } else {
-        v3_copy(Pb, state->P0);
-    }
+    msd_form_base_P(state, Pb);
     for (int i = 0; i < 3; ++i) {
         r[i] = w->C[0][i] / M0;
         v[i] = Pb[i] / M0;

@@ -2,8 +2,8 @@
  * and MSD_FORM_ORBIT. The stages of an evaluation compute the paper's quantities; in the ORBIT
  * form those of the motion relative to the centre of mass, whose momenta this room converts
  * from the inertial states before the stages (msd_form_momenta), and whose results it converts
- * back after them (msd_form_rates, msd_form_loads, msd_form_derivatives); and the same for
- * setting and converting states (docs/orbit_form.md). */
+ * back after them (msd_form_rates, msd_form_loads, msd_form_derivatives); and what differs
+ * by form in setting and converting states and in the diagnostics (docs/orbit_form.md). */
 #include "msd_internal.h"
 
 /* ---- one evaluation ---- */
@@ -170,7 +170,7 @@ void msd_form_derivatives(const msd_model *m, const msd_state *s, const msd_atti
     }
 }
 
-/* ---- states ---- */
+/* ---- states (msd_state_set, msd_base_position, msd_state_convert) ---- */
 
 /* p = M V (full matrix from the factor stage) */
 static void mass_matrix_times(const msd_work *w, const double *V, double *p)
@@ -260,6 +260,46 @@ void msd_form_base_position(const msd_model *m, const msd_state *s, msd_work *w,
     m3_mul_v(Rrc, &R, rc);
     for (int i = 0; i < 3; ++i) {
         r0[i] = s->r_inertial[i] - Rrc[i];
+    }
+}
+
+/* ---- diagnostics ---- */
+
+double msd_form_base_energy(const msd_model *m, const msd_state *s, const msd_rates *r)
+{
+    if (s->form == MSD_FORM_ORBIT) { /* w_0 . R^T L_I + |P_I|^2 / M */
+        msd_mat3 R;
+        msd_quat_to_matrix_any(s->q_base, &R);
+        double Lb[3];
+        m3t_mul_v(Lb, &R, s->H0);
+        return v3_dot(r->w_base, Lb) + v3_dot(s->P0, s->P0) / m->mass_composite[0];
+    }
+    return v3_dot(r->v_base, s->P0) + v3_dot(r->w_base, s->H0);
+}
+
+void msd_form_inertial_momenta(const msd_state *s, double p[3], double h[3])
+{
+    if (s->form == MSD_FORM_ORBIT) { /* P_I and L_I are the states */
+        v3_copy(p, s->P0);
+        v3_copy(h, s->H0);
+        return;
+    }
+    double q[4];
+    msd_mat3 R;
+    q4_normalise(q, s->q_base);
+    msd_quat_to_matrix(q, &R);
+    m3_mul_v(p, &R, s->P0);
+    m3_mul_v(h, &R, s->H0);
+}
+
+void msd_form_base_P(const msd_state *s, double Pb[3])
+{
+    if (s->form == MSD_FORM_ORBIT) { /* P_I is inertial */
+        msd_mat3 R;
+        msd_quat_to_matrix_any(s->q_base, &R);
+        m3t_mul_v(Pb, &R, s->P0);
+    } else {
+        v3_copy(Pb, s->P0);
     }
 }
 

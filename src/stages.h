@@ -103,6 +103,15 @@ void msd_form_base_position(const msd_model *m, const msd_state *s, msd_work *w,
  * (ORBIT: inertial, R(q) dh) */
 void msd_form_h0_components(msd_form form, const double q[4], double dh[3]);
 
+/* diagnostics: twice the base's share of the kinetic energy, V_0 . p_0 (PAPER v_0 . P_0 +
+ * w_0 . H_0; ORBIT w_0 . R^T L_I + |P_I|^2 / M_0), from the state and its rates */
+double msd_form_base_energy(const msd_model *m, const msd_state *s, const msd_rates *r);
+/* diagnostics: the linear momentum and the base's angular momentum (PAPER about O_0, ORBIT
+ * about the centre of mass) in inertial components */
+void msd_form_inertial_momenta(const msd_state *s, double p[3], double h[3]);
+/* diagnostics: the linear momentum in base-frame components */
+void msd_form_base_P(const msd_state *s, double Pb[3]);
+
 /* ---- model build (src/frames.c) ---- */
 
 /* The internal joint frames and the constants in them. */
