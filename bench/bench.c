@@ -132,7 +132,7 @@ static void time_stages(sys *x, int samples, double out[ST_COUNT])
                     v3_copy(&p[0], x->s.P0);
                     v3_copy(&p[3], x->s.H0);
                     memcpy(&p[6], x->s.Ha, sizeof(double) * (size_t)x->m.n);
-                    msd_stage_articulated(&x->m, w);
+                    msd_stage_articulated(&x->m, p, w);
                     msd_stage_rates_articulated(&x->m, p, w);
                     break;
                 }

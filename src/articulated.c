@@ -9,9 +9,9 @@
  *   outward, k = 1..N: V'_k = X_k V_{k-1}, thetadot_k = (u_k - U_k . V'_k) / D_k,
  *                      V_k = V'_k + S thetadot_k.
  * Spatial vectors are (linear, angular) about the body origin in the internal frame, where the
- * joint axis S is the angular z. The outward pass also yields the body velocities. The
- * inward pass is split in two stages: the inertias (position: msd_stage_articulated) and the
- * momenta (rates: msd_stage_rates_articulated). */
+ * joint axis S is the angular z. The outward pass also yields the body velocities. Two
+ * stages: the inward pass (msd_stage_articulated, the position stage of this path, which
+ * carries the momenta along) and the base and outward pass (msd_stage_rates_articulated). */
 #include "msd_internal.h"
 
 #include <string.h>
@@ -155,13 +155,16 @@ static msd_status solve6(const msd_articulated *I, double mass, double inertia, 
     return MSD_OK;
 }
 
-/* Inward, k = N..1, the position part: U_k, 1 / D_k and the articulated inertias IA_{k-1}. */
-msd_status msd_stage_articulated(const msd_model *m, msd_work *w)
+/* Inward, k = N..1: U_k, 1 / D_k, the articulated inertias IA_{k-1} and, in the same pass
+ * (the two chains overlap in the processor), u_k and the momenta z_{k-1}. */
+msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *w)
 {
     const int n = m->n;
     msd_articulated Ia;
+    double zc[6];
     w->dof = 6 + n;
     body_inertia(m, n, &w->IA[n]);
+    memset(w->z_art[n], 0, sizeof(w->z_art[n]));
     for (int k = n; k >= 1; --k) {
         msd_articulated *I = &w->IA[k];
         double *U = w->U_art[k], *Us = w->U_scaled[k];
@@ -179,28 +182,23 @@ msd_status msd_stage_articulated(const msd_model *m, msd_work *w)
         for (int i = 0; i < 6; ++i) {
             Us[i] = MUL(U[i], invD);
         }
+        w->u_art[k] = SUB(p[5 + k], w->z_art[k][5]);
         Ia = *I;
         downdate(&Ia, U, Us);
         body_inertia(m, k - 1, &w->IA[k - 1]);
         add_to_parent(m, w, k, &Ia, &w->IA[k - 1]);
-    }
-    return MSD_OK;
-}
-
-/* The momentum part: inward u_k and z_{k-1}, the base, outward thetadot_k and the velocities. */
-msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_work *w)
-{
-    const int n = m->n;
-    double zc[6];
-    memset(w->z_art[n], 0, sizeof(w->z_art[n]));
-    for (int k = n; k >= 1; --k) {
-        const double *Us = w->U_scaled[k];
-        w->u_art[k] = SUB(p[5 + k], w->z_art[k][5]);
         for (int i = 0; i < 6; ++i) {
             zc[i] = ADD(w->z_art[k][i], MUL(Us[i], w->u_art[k]));
         }
         momentum_to_parent(m, w, k, zc, w->z_art[k - 1]);
     }
+    return MSD_OK;
+}
+
+/* The base, IA_0 V_0 = p_0 - z_0, then outward the joint rates and the body velocities. */
+msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_work *w)
+{
+    const int n = m->n;
     /* base: IA_0 V_0 = p_0 - z_0 */
     double r[6], V0[6];
     for (int i = 0; i < 3; ++i) {

@@ -6,6 +6,7 @@
 
 #include <string.h>
 
+/* Every derivative finite: one sum, no branch on the data. */
 static int derivative_finite(const msd_model *m, const msd_state *d)
 {
     double acc = 0.0;
@@ -25,41 +26,45 @@ static int derivative_finite(const msd_model *m, const msd_state *d)
     return isfinite(acc);
 }
 
-
+/* One evaluation, stage by stage (docs/equations.md sections 1-9). */
 msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loads, msd_work *w,
                     msd_state *d)
 {
     msd_attitude att;
     double p[MSD_MAX_DOF];
     const int articulated = m->rates_method == MSD_RATES_ARTICULATED;
-    /* ---- form: the momenta p of M V = p from the states (ORBIT: relative motion) ---- */
-    msd_form_momenta(m, s, &att, p);
-    /* ---- position: rotations, composites, factor or articulated inertias ---- */
-    msd_stage_rotations(m, s->theta, w);
     msd_status st;
+
+    /* ---- form: the momenta p of M V = p (ORBIT: of the motion relative to the centre) ---- */
+    msd_form_momenta(m, s, &att, p);
+
+    /* ---- position (sections 1-4) ---- */
+    msd_stage_rotations(m, s->theta, w);       /* cos, sin of the joint angles */
     if (articulated) {
-        st = msd_stage_articulated(m, w);
+        st = msd_stage_articulated(m, p, w);   /* inward: inertias, momenta carried along */
     } else {
-        msd_stage_composites(m, w);
-        msd_stage_mass_matrix(m, w);
-        st = msd_stage_cholesky(w);
+        msd_stage_composites(m, w);            /* C_k, J_k, inward (Eqs. 37-38) */
+        msd_stage_mass_matrix(m, w);           /* M (Eqs. 39, 46-47) */
+        st = msd_stage_cholesky(w);            /* M = L D L^T */
     }
     if (st != MSD_OK) {
         return st;
     }
-    /* ---- rates: V = M^-1 p, the body velocities, the wheel rates ---- */
+
+    /* ---- rates (sections 4-5) ---- */
     if (articulated) {
-        st = msd_stage_rates_articulated(m, p, w); /* the velocities on the way */
+        st = msd_stage_rates_articulated(m, p, w); /* V, and the body velocities on the way */
         if (st != MSD_OK) {
             return st;
         }
     } else {
-        msd_stage_rates(m, p, w);
-        msd_stage_velocities_from(m, w->rates.v_base, w);
+        msd_stage_rates(m, p, w);                         /* V = M^-1 p */
+        msd_stage_velocities_from(m, w->rates.v_base, w); /* body velocities, outward */
     }
-    msd_stage_wheel_rates(m, s->hw, w);
-    msd_form_rates(m, s, &att, w);
-    /* ---- loads: the user's, with what the callback adds ---- */
+    msd_stage_wheel_rates(m, s->hw, w);        /* Omega_i */
+    msd_form_rates(m, s, &att, w);             /* ORBIT: v_0 += v_cm */
+
+    /* ---- loads: the user's, with what the callback adds (section 7) ---- */
     const msd_loads *ld = loads;
     if (loads != NULL && loads->callback != NULL) {
         st = msd_stage_callback(m, s, loads, w);
@@ -68,14 +73,16 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
         }
         ld = &w->loads;
     }
-    /* ---- momenta and composite loads, inward ---- */
-    msd_quat_to_matrix_homogeneous(s->q_base, &att.Rh, &att.inv);
-    msd_stage_momenta(m, w);
-    msd_stage_loads(m, ld, s->theta, w);
-    msd_form_loads(m, s, ld, &att, w, d);
-    /* ---- derivatives ---- */
-    msd_stage_derivatives(m, s, ld, w, d);
-    msd_form_derivatives(m, s, &att, w, d);
+
+    /* ---- momenta and composite loads, inward (sections 6-7) ---- */
+    msd_quat_to_matrix_homogeneous(s->q_base, &att.Rh, &att.inv); /* R(q_0), |q_0| near 1 */
+    msd_stage_momenta(m, w);                   /* Q_k, H_k */
+    msd_stage_loads(m, ld, s->theta, w);       /* F_k, G_k, joint torques */
+    msd_form_loads(m, s, ld, &att, w, d);      /* H_0; uniform field or centre-of-mass frame */
+
+    /* ---- derivatives (sections 8-9) ---- */
+    msd_stage_derivatives(m, s, ld, w, d);     /* joints, wheels, attitude, joint angles */
+    msd_form_derivatives(m, s, &att, w, d);    /* base momenta, position */
     return derivative_finite(m, d) ? MSD_OK : MSD_ERR_NONFINITE;
 }
 
@@ -144,7 +151,7 @@ msd_status msd_rates_get(const msd_model *model, const msd_state *state, msd_wor
     msd_form_momenta(model, state, &att, p);
     msd_stage_rotations(model, state->theta, w);
     if (model->rates_method == MSD_RATES_ARTICULATED) {
-        st = msd_stage_articulated(model, w);
+        st = msd_stage_articulated(model, p, w);
         if (st == MSD_OK) {
             st = msd_stage_rates_articulated(model, p, w);
         }

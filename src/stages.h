@@ -32,16 +32,18 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w);
 msd_status msd_stage_cholesky(msd_work *w);
 /* solve L D L^T x = b (dof entries) */
 void msd_stage_solve(const msd_work *w, const double *b, double *x);
-/* articulated inertias, inward (rotations done): the O(N) path's factorisation of M, without
- * forming it; MSD_ERR_SINGULAR for a joint pivot (src/articulated.c) */
-msd_status msd_stage_articulated(const msd_model *m, msd_work *w);
+/* the O(N) path's inward pass (rotations done): articulated inertias, M factorised without
+ * forming it, and in the same pass the momenta p carried inward; MSD_ERR_SINGULAR for a joint
+ * pivot (src/articulated.c) */
+msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *w);
 
 /* ---- rates ---- */
 
 /* V = M^-1 p from the L D L^T factor into w->rates (base and joint rates; src/rates.c) */
 void msd_stage_rates(const msd_model *m, const double *p, msd_work *w);
-/* V = M^-1 p by the articulated inertias (msd_stage_articulated done), and on the way the
- * body velocities w->w, w->v; MSD_ERR_SINGULAR for the base's pivots (src/articulated.c) */
+/* V = M^-1 p on the O(N) path (msd_stage_articulated done): the base, then outward the joint
+ * rates and on the way the body velocities w->w, w->v; MSD_ERR_SINGULAR for the base's pivots
+ * (src/articulated.c) */
 msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_work *w);
 /* outward pass from the base velocity v0 (base frame) and the rates' w_base and thetadot */
 void msd_stage_velocities_from(const msd_model *m, const double v0[3], msd_work *w);
