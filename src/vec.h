@@ -1,8 +1,10 @@
 /* vec.h - the helper layer of src/: 3-vectors (double[3]), 3x3 matrices (msd_mat3, row-major)
  * and quaternions (double[4], (w, x, y, z), scalar first). Every helper exists once, here;
- * outputs come first (v3_cross(out, a, b)). Kernels' helpers count their arithmetic through
- * msd_ops.h; the q4_ norm helpers are plain arithmetic (validation and normalisation, outside
- * the counted kernels). Not installed. */
+ * outputs come first (v3_cross(out, a, b)). The helpers of the kernels count their arithmetic
+ * through msd_ops.h; q4_norm2, q4_norm, q4_normalise and q4_mul are plain arithmetic (they
+ * replace plain code outside the counted kernels: validation, normalisation, model input).
+ * Each helper computes its expression in the order written: a call site whose order differs
+ * keeps its own code (floating-point sums are not associative). Not installed. */
 #ifndef MSD_VEC_H
 #define MSD_VEC_H
 
