@@ -61,7 +61,7 @@ set(MSD_SOURCES
   src/mass_properties.c
   src/mass_matrix.c
   src/articulated.c
-  src/rates.c
+  src/state.c
   src/loads.c
   src/derivatives.c
   src/integrate.c
@@ -87,7 +87,13 @@ set(MSD_SOURCES
   src/pose.c
   src/inverse_dynamics.c
   src/coriolis.c
-  src/difference.c)
+  src/difference.c
+  src/evaluate.c
+  src/form.c
+  src/rates.c
+  src/momenta.c
+  src/loads_input.c
+  src/user_frames.c)
 
 function(msd_add_library name type)
   add_library(${name} ${type} ${MSD_SOURCES})

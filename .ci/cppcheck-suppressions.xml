@@ -14,9 +14,9 @@
   <suppress><id>uninitvar</id><fileName>src/articulated.c</fileName><symbolName>d</symbolName></suppress>
   <suppress><id>uninitvar</id><fileName>src/articulated.c</fileName><symbolName>y</symbolName></suppress>
   <!-- pose.c msd_chain_pose: A is filled by msd_joint_rotation, whose status is checked
-       before m3_mul (msd_internal.h) reads it (cppcheck follows the failing branch into the
+       before m3_mul (vec.h) reads it (cppcheck follows the failing branch into the
        use). -->
-  <suppress><id>uninitvar</id><fileName>src/msd_internal.h</fileName><symbolName>B-&gt;m</symbolName></suppress>
+  <suppress><id>uninitvar</id><fileName>src/vec.h</fileName><symbolName>B-&gt;m</symbolName></suppress>
   <!-- linalg.c msd_singular_values: s[i] for i < c are all set by the loop just above (c <= 6
        columns). -->
   <suppress><id>uninitvar</id><fileName>src/linalg.c</fileName><symbolName>s</symbolName></suppress>

@@ -9,7 +9,9 @@
  *   outward, k = 1..N: V'_k = X_k V_{k-1}, thetadot_k = (u_k - U_k . V'_k) / D_k,
  *                      V_k = V'_k + S thetadot_k.
  * Spatial vectors are (linear, angular) about the body origin in the internal frame, where the
- * joint axis S is the angular z. The outward pass also yields the body velocities. */
+ * joint axis S is the angular z. The outward pass also yields the body velocities. Two
+ * stages: the inward pass (msd_stage_articulated, the position stage of this path, which
+ * carries the momenta along) and the base and outward pass (msd_stage_rates_articulated). */
 #include "msd_internal.h"
 
 #include <string.h>
@@ -153,11 +155,14 @@ static msd_status solve6(const msd_articulated *I, double mass, double inertia, 
     return MSD_OK;
 }
 
-msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_work *w)
+/* Inward, k = N..1: U_k, 1 / D_k, the articulated inertias IA_{k-1} and, in the same pass
+ * (the two chains overlap in the processor), u_k and the momenta z_{k-1}. */
+msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *w)
 {
     const int n = m->n;
     msd_articulated Ia;
     double zc[6];
+    w->dof = 6 + n;
     body_inertia(m, n, &w->IA[n]);
     memset(w->z_art[n], 0, sizeof(w->z_art[n]));
     for (int k = n; k >= 1; --k) {
@@ -187,6 +192,13 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_
         }
         momentum_to_parent(m, w, k, zc, w->z_art[k - 1]);
     }
+    return MSD_OK;
+}
+
+/* The base, IA_0 V_0 = p_0 - z_0, then outward the joint rates and the body velocities. */
+msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_work *w)
+{
+    const int n = m->n;
     /* base: IA_0 V_0 = p_0 - z_0 */
     double r[6], V0[6];
     for (int i = 0; i < 3; ++i) {
