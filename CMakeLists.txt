@@ -66,6 +66,7 @@ set(MSD_SOURCES
   src/derivatives.c
   src/integrate.c
   src/diagnostics.c
+  src/work_access.c
   src/capture.c
   src/urdf.c
   src/out_file.c
@@ -90,7 +91,7 @@ function(msd_add_library name type)
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME msd POSITION_INDEPENDENT_CODE ON
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h")
+    PUBLIC_HEADER "include/msd.h;include/msd_storage.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h")
 endfunction()
 
 msd_add_library(msd_static STATIC)

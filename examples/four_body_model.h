@@ -40,8 +40,10 @@ static inline msd_status four_body_build(msd_model *m, msd_state *s)
 
 /* The servo, evaluated at every derivative evaluation: adds its torques to the joints. */
 static inline int four_body_servo_loads(const msd_model *m, const msd_state *s,
-                                        const msd_rates *r, msd_loads *ld, void *user)
+                                        const msd_rates *r,
+                                        const double *Ja, msd_loads *ld, void *user)
 {
+    (void)Ja;
     (void)m;
     (void)user;
     double u[FOUR_BODY_LINKS];

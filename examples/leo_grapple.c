@@ -23,7 +23,7 @@ typedef struct mission {
 
 /* Gravity, the wheels' attitude hold, then the joint controller. */
 static int mission_loads(const msd_model *m, const msd_state *s, const msd_rates *r,
-                         msd_loads *ld, void *user)
+                         const double *Ja, msd_loads *ld, void *user)
 {
     mission *x = user;
     if (msd_gravity_loads(&x->gravity, m, s, ld) != MSD_OK) {
@@ -35,7 +35,7 @@ static int mission_loads(const msd_model *m, const msd_state *s, const msd_rates
         const double tau = -x->kp * sg * s->q_base[1 + i] - x->kd * r->w_base[i];
         ld->u_wheel[i] += -tau; /* the base feels minus the wheel motor torque */
     }
-    return msd_control_load_callback(m, s, r, ld, &x->ctrl);
+    return msd_control_load_callback(m, s, r, Ja, ld, &x->ctrl);
 }
 
 int main(void)

@@ -97,11 +97,11 @@ typedef struct rr_servo {
 
 /* Eq. (3) at every RK stage. */
 static int rr_servo_loads(const msd_model *m, const msd_state *s, const msd_rates *r,
-                          msd_loads *ld, void *user)
+                          const double *Ja_given, msd_loads *ld, void *user)
 {
     const rr_servo *sv = user;
     double ja[MSD_MAX_LINKS];
-    const double *Ja = ld->Ja;
+    const double *Ja = Ja_given;
     if (Ja == NULL) { /* the articulated path forms no J^a: compute it */
         if (msd_axial_inertias(m, s, NULL, ja) != MSD_OK) {
             return 1;

@@ -28,9 +28,15 @@
  * THE LIBRARY: C11, libc and libm only; no heap, no global mutable state, no recursion.
  * All storage is in the structs below, sized by MSD_MAX_LINKS at compile time; users may put
  * every struct in static storage. Functions are re-entrant: distinct models/states/workspaces
- * may be used from distinct threads at once. Every function returns an msd_status; on any
- * error, outputs and the caller's model and state are left untouched (one exception:
- * msd_step's info reports what a failed step spent, see there).
+ * may be used from distinct threads at once. Every function returns an msd_status, except
+ * five that cannot fail (msd_capacity, msd_status_str, msd_status_name, msd_model_mass,
+ * msd_step_options_default) and the load callbacks (int, 0 for success); on any error,
+ * outputs and the caller's model and state are left untouched (one exception: msd_step's info
+ * reports what a failed step spent, see there).
+ *
+ * STORAGE: msd_model and msd_work are laid out in msd_storage.h (included below) so that you
+ * can allocate them; their fields are not API (read only what "READING A MODEL" lists, and
+ * the workspace through the msd_work_* functions).
  *
  * ALIASING: which arguments may share memory.
  *  - A workspace belongs to the call: no other argument may share a byte with it. That is the
@@ -47,12 +53,14 @@
  *    inputs before they write an output (results are formed apart and copied out on success),
  *    so inputs and outputs may overlap in any way: in-place updates work, e.g.
  *    msd_derivatives(&m, &s, &l, &w, &s) (deriv = state), msd_state_set(&m, s.r_inertial,
- *    s.q_base, s.theta, &v, t, &s), msd_link_vector(&m, k, x, x), msd_loads_add_force(&l, &m, k,
- *    p, l.force[k]). msd_model_build and msd_change_body may be given the model's own bodies.
+ *    s.q_base, s.theta, &v, t, &s), msd_loads_add_force(&l, &m, k, p, l.force[k]). msd_model_build and msd_change_body may be given the model's own bodies.
  *    Not supported (not checked; the result is unspecified): outputs that overlap each other,
  *    and outputs inside a model passed as a const input (its fields are read-only).
- *  - The load callback receives &work->loads and &work->rates of the evaluation in progress:
- *    it may pass them to any function that is not given that same workspace.
+ *  - The load callback receives &work->loads, &work->rates and the axial inertias of the
+ *    evaluation in progress (all inside the workspace): it may pass them to any function that
+ *    is not given that same workspace.
+ *  - The msd_work_* functions read a const workspace: their outputs may not lie in it
+ *    (MSD_ERR_ALIAS), nor the model.
  */
 #ifndef MSD_H
 #define MSD_H
@@ -117,6 +125,8 @@ typedef enum msd_status {
     MSD_ERR_CONVERGENCE,     /* an iteration did not converge within its fixed bound (eigenvalues
                                 of a defective, nilpotent-like matrix) */
     MSD_ERR_ALIAS,           /* an argument shares memory with a workspace (see ALIASING) */
+    MSD_ERR_NO_EVALUATION,   /* msd_work_*: the workspace holds no complete evaluation of this
+                                model (see "the last evaluation") */
     MSD_STATUS_COUNT         /* number of codes (not a status) */
 } msd_status;
 
@@ -161,33 +171,6 @@ typedef struct msd_link {
     char joint_name[MSD_NAME_MAX]; /* optional joint name (URDF), NUL-terminated; "" if none */
 } msd_link;
 
-/* Axis classification, decided once by msd_model_build so kernels skip multiplications by
- * zero: a joint axis exactly along +-x, +-y or +-z, or general. */
-typedef enum msd_axis_kind {
-    MSD_AXIS_GENERAL = 0,
-    MSD_AXIS_X = 1,
-    MSD_AXIS_Y = 2,
-    MSD_AXIS_Z = 3
-} msd_axis_kind;
-
-/* Kinds of msd_turn: angles of 0, +90, -90 and 180 deg are exact signed permutations and cost
- * no multiplications. */
-typedef enum msd_turn_kind {
-    MSD_TURN_0 = 0,
-    MSD_TURN_90 = 1,
-    MSD_TURN_M90 = 2,
-    MSD_TURN_180 = 3,
-    MSD_TURN_GENERAL = 4
-} msd_turn_kind;
-
-/* A turn by a fixed angle about a coordinate axis (the axis is implied by its use), one factor
- * of an internal joint rotation (see msd_model). */
-typedef struct msd_turn {
-    int kind;          /* msd_turn_kind */
-    double c, s;       /* cosine and sine of the angle */
-    double c2, s2;     /* cosine and sine of twice the angle (symmetric-tensor turns) */
-} msd_turn;
-
 /* How the rates are recovered from the momenta (msd_model_set_rates_method). */
 typedef enum msd_rates_method {
     MSD_RATES_AUTO = 0,        /* the faster of the two for the model's N (the default) */
@@ -199,70 +182,6 @@ typedef enum msd_rates_method {
 /* Number of links from which MSD_RATES_AUTO uses the articulated path (measured crossover,
  * bench/RESULTS.md). */
 #define MSD_ARTICULATED_FROM_N 11
-
-/* An articulated (spatial) inertia about a body origin: momentum (p, h) of velocity (v, w) is
- * p = Ml v + Mc^T w, h = Mc v + Ma w (for one rigid body: Ml = m 1, Mc = c^, Ma = j). */
-typedef struct msd_articulated {
-    msd_mat3 Ml;   /* symmetric */
-    msd_mat3 Mc;
-    msd_mat3 Ma;   /* symmetric */
-} msd_articulated;
-
-/* A validated model. Fill it only with msd_model_build; treat the fields as read-only.
- * Indices of the per-body arrays: 0 = base, k = link k.
- *
- * What every function checks of a model at each call (MSD_ERR_MODEL otherwise; O(N)
- * comparisons, about 1 % of an evaluation): the magic number msd_model_build sets;
- * 0 <= n <= MSD_MAX_LINKS and 0 <= n_wheels <= MSD_MAX_WHEELS; rates_method is CHOLESKY or
- * ARTICULATED and form PAPER or ORBIT; for every joint, axis_kind, U_identity and the kinds of
- * turn_gamma and turn_alpha are in range; mass_composite[k] is exactly the sum, inward, of the
- * body masses k..N (as built: a body mass changed without a rebuild is caught) and positive and
- * finite; inertia_scale[k] is positive and finite; every wheel's inertia is positive and finite
- * and its friction finite and >= 0. Nothing else is checked at each call: the precomputed
- * vectors and matrices (R_fixed, axis, U, turns' cosines, theta_offset, b_int, c_int, j_int),
- * the bodies' com and inertia, the joints' b, q, axis, springs and dampers, the wheel axes. A
- * NaN or Inf there makes an evaluation return MSD_ERR_NONFINITE or MSD_ERR_SINGULAR (every
- * result is checked finite); a finite wrong value is not detected.
- *
- * Internal joint frames: the kernels work in a frame k' fixed in link k, with origin O_k,
- * turned (x_link = U_k x_internal) so that joint k's axis is z' and the joint rotation is
- *     A'_k = Rz(gamma_k) Rx(alpha_k) Rz(theta_k + theta_offset_k)
- * (a Denavit-Hartenberg-like normal form, gamma_k = 0 for k >= 2). A joint axis then costs
- * no multiplications, a joint rotation 8 (4 when alpha_k is a multiple of 90 deg) instead of 9,
- * and a rotated inertia 20 instead of 45. The base frame is not changed (U_0 = 1), so P0, H0
- * and the base rates are in the user's base frame; Ha and the joint angles are invariant. */
-typedef struct msd_model {
-    int n;                                   /* number of links, 0..MSD_MAX_LINKS */
-    msd_body base;                           /* the base body, as given */
-    msd_link link[MSD_MAX_LINKS];            /* links 1..n at indices 0..n-1, as given
-                                                (axis and q normalised) */
-    double mass_composite[MSD_MAX_LINKS + 1];   /* M_k = m_k + ... + m_N, kg (Eq. 36) */
-    msd_mat3 R_fixed[MSD_MAX_LINKS + 1];        /* R(q_k), parent <- link at theta 0, user frames */
-    double axis[MSD_MAX_LINKS + 1][3];          /* unit joint axes, link frame (index 0 unused) */
-    int axis_kind[MSD_MAX_LINKS + 1];           /* msd_axis_kind of the user's axis (index 0 unused) */
-    double axis_sign[MSD_MAX_LINKS + 1];        /* +1 or -1 for coordinate axes (index 0 unused) */
-    /* internal joint frames (see above) */
-    msd_mat3 U[MSD_MAX_LINKS + 1];              /* link frame <- internal frame (U_0 = 1) */
-    int U_identity[MSD_MAX_LINKS + 1];          /* 1 when U_k is exactly the identity */
-    msd_turn turn_gamma[MSD_MAX_LINKS + 1];     /* Rz(gamma_k) (identity for k >= 2) */
-    msd_turn turn_alpha[MSD_MAX_LINKS + 1];     /* Rx(alpha_k) */
-    double theta_offset[MSD_MAX_LINKS + 1];     /* internal angle = theta_k + theta_offset_k, rad */
-    double b_int[MSD_MAX_LINKS + 1][3];         /* b_k in internal frame (k-1)', m */
-    double c_int[MSD_MAX_LINKS + 1][3];         /* first moment m_k r_k, internal frame, kg m */
-    msd_mat3 j_int[MSD_MAX_LINKS + 1];          /* second moment about O_k, I - m r^ r^,
-                                                   internal frame, kg m^2 */
-    double inertia_scale[MSD_MAX_LINKS + 1];    /* bound on the axial inertia of bodies k..N
-                                                   about joint k (singularity threshold), kg m^2 */
-    int rates_method;                           /* msd_rates_method as chosen (never AUTO) */
-    int form;                                   /* msd_form given to new states (msd_state_set) */
-    /* reaction wheels on the base (msd_model_add_wheel): balanced rotors about fixed base
-     * axes; their transverse inertia is part of the base's, their axial inertia is not */
-    int n_wheels;
-    double wheel_axis[MSD_MAX_WHEELS][3];       /* unit spin axis, base frame */
-    double wheel_inertia[MSD_MAX_WHEELS];       /* axial inertia, kg m^2 */
-    double wheel_friction[MSD_MAX_WHEELS];      /* viscous friction on the wheel rate, N m s */
-    unsigned int magic;                         /* set by msd_model_build */
-} msd_model;
 
 /* The two choices of momentum states (msd_model_set_form; docs/orbit_form.md).
  *  PAPER: the paper's states: P0, H0 about O_0 in the base frame, Ha_k, O_0's position.
@@ -286,7 +205,7 @@ typedef enum msd_form {
  *   r_inertial  position of O_0, inertial                position of the centre of mass, inertial */
 typedef struct msd_state {
     double t;                        /* time, s */
-    int form;                        /* msd_form of the fields below */
+    msd_form form;                   /* form of the fields below */
     double P0[3];                    /* N s (see above) */
     double H0[3];                    /* N m s (see above) */
     double Ha[MSD_MAX_LINKS];        /* N m s (index k-1; see above) */
@@ -305,19 +224,56 @@ typedef struct msd_rates {
     double wheel_rate[MSD_MAX_WHEELS]; /* wheel spin rates relative to the base, rad/s */
 } msd_rates;
 
+/* ---- the model and the workspace ---- */
+
+/* A validated model. Its layout is in msd_storage.h (storage you allocate, statically if you
+ * like). Fill it only with msd_model_build and the functions below that take a msd_model *;
+ * never write a field.
+ *
+ * READING A MODEL: these fields are API (stable; read-only; per-link arrays as in CONVENTIONS):
+ *   int n                              number of links, 0..MSD_MAX_LINKS
+ *   msd_body base                      the base body, as given
+ *   msd_link link[MSD_MAX_LINKS]       links 1..n at indices 0..n-1, as given (axis and q
+ *                                      normalised)
+ *   msd_rates_method rates_method      the rate method in use: CHOLESKY or ARTICULATED (never AUTO)
+ *   msd_form form                      the form msd_state_set gives to new states
+ *   int n_wheels                       number of reaction wheels, 0..MSD_MAX_WHEELS
+ *   double wheel_axis[MSD_MAX_WHEELS][3]   unit spin axis of wheel i, base frame
+ *   double wheel_inertia[MSD_MAX_WHEELS]   its axial inertia, kg m^2
+ *   double wheel_friction[MSD_MAX_WHEELS]  its viscous friction, N m s
+ * The total mass is msd_model_mass(model). Every other field is storage.
+ *
+ * What every function checks of a model at each call (MSD_ERR_MODEL otherwise; O(N), about
+ * 1 % of an evaluation): that msd_model_build made it; n, n_wheels, rates_method and form in
+ * range; the body masses as built (a body mass changed without a rebuild is caught); every
+ * wheel's inertia positive and finite and its friction finite and >= 0; the kinds and scales
+ * of the precomputed constants in range (msd_storage.h lists them). Nothing else is checked at
+ * each call (the bodies' com and inertia, the joints' b, q, axis, springs and dampers, the
+ * wheel axes, the other precomputed constants): a NaN or Inf there makes an evaluation return
+ * MSD_ERR_NONFINITE or MSD_ERR_SINGULAR (every result is checked finite); a finite wrong value
+ * is not detected. */
+typedef struct msd_model msd_model;
+
+/* The workspace of derivative evaluations (msd_derivatives, msd_step, the diagnostics). Its
+ * layout is in msd_storage.h (storage). One per thread; no need to initialise it. What a
+ * program needs of the last evaluation is returned by the msd_work_* functions below, in user
+ * frames; nothing in it is read directly. */
+typedef struct msd_work msd_work;
+
 struct msd_loads;
-struct msd_work;
 
 /* A user load callback, called at every derivative evaluation (every RK stage) with the
  * stage's state (finite; its attitude quaternion normalised: the stages of a step leave it
- * slightly off unit norm) and the rates recovered from it (finite). It ADDS loads into
- * *loads, which holds a copy of the constant loads given to the step (and, in loads->Ja, the
- * evaluation's axial inertias when formed). Return 0 for success; any other value aborts the
- * evaluation with MSD_ERR_CALLBACK.
+ * slightly off unit norm), the rates recovered from it (finite) and Ja: the n composite axial
+ * inertias J^a_k of the evaluation in progress (kg m^2, index k-1; what msd_axial_inertias
+ * gives at the stage's angles), or NULL when they were not formed (the articulated path). It
+ * ADDS loads into *loads, which holds a copy of the constant loads given to the step. Return 0
+ * for success; any other value aborts the evaluation with MSD_ERR_CALLBACK.
  * It must not modify the model or the state. In the ORBIT form the state's r_inertial is the
  * centre of mass (msd_base_position gives O_0). */
 typedef int (*msd_load_fn)(const msd_model *model, const msd_state *state,
-                           const msd_rates *rates, struct msd_loads *loads, void *user);
+                           const msd_rates *rates, const double *Ja, struct msd_loads *loads,
+                           void *user);
 
 /* Loads on the system. Zero them with msd_loads_zero, then add to them. All external loads
  * are kept per body as a force and a moment about the body origin (paper G_k^ext), so any
@@ -337,48 +293,10 @@ typedef struct msd_loads {
                                             by body k-1 (which feels the reaction), N m (index k-1) */
     msd_load_fn callback;                /* optional, may be NULL */
     void *user;                          /* passed to callback */
-    const double *Ja;                    /* set by the library during a callback: the composite
-                                            axial inertias J^a of the evaluation in progress
-                                            (n entries), or NULL when not formed (articulated
-                                            path); ignored on input */
 } msd_loads;
 
-/* Workspace of one derivative evaluation; results of the last evaluation stay readable
- * (diagnostics, controllers). One per thread. No need to initialise it. */
-typedef struct msd_work {
-    /* Vectors of body k are in its internal frame k' (msd_model; msd_link_vector converts). */
-    int dof;                                       /* 6 + n of the last evaluation */
-    double cos_theta[MSD_MAX_LINKS + 1];           /* cos, sin of the internal joint angles and */
-    double sin_theta[MSD_MAX_LINKS + 1];           /* of twice them (index 0 unused) */
-    double cos_2theta[MSD_MAX_LINKS + 1];
-    double sin_2theta[MSD_MAX_LINKS + 1];
-    double C[MSD_MAX_LINKS + 1][3];                /* composite first moment about O_k */
-    msd_mat3 J[MSD_MAX_LINKS + 1];                 /* composite second moment about O_k */
-    double M[MSD_MAX_DOF][MSD_MAX_DOF];            /* generalised mass matrix (full, symmetric) */
-    double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* M = L D L^T: L unit lower triangular */
-    double E[MSD_MAX_DOF][MSD_MAX_DOF];            /* E = L D (lower triangle) */
-    double D_inv[MSD_MAX_DOF];                     /* 1 / D_jj */
-    double Ja[MSD_MAX_LINKS];                      /* composite axial inertia J^a_k = M(k,k), kg m^2
-                                                      (set by the Cholesky path) */
-    msd_rates rates;                               /* rates recovered from the state */
-    /* articulated-body path (MSD_RATES_ARTICULATED) */
-    msd_articulated IA[MSD_MAX_LINKS + 1];         /* articulated inertia of body k about O_k */
-    double U_art[MSD_MAX_LINKS + 1][6];            /* IA_k S_k, and its (1 / D_k) scaled copy */
-    double U_scaled[MSD_MAX_LINKS + 1][6];
-    double u_art[MSD_MAX_LINKS + 1];               /* Ha_k - S_k . z_k */
-    double D_art_inv[MSD_MAX_LINKS + 1];           /* 1 / D_k, D_k = S_k . U_k */
-    double z_art[MSD_MAX_LINKS + 1][6];            /* articulated momentum bias (p, h) */
-    double w[MSD_MAX_LINKS + 1][3];                /* inertial angular velocity of body k */
-    double v[MSD_MAX_LINKS + 1][3];                /* inertial velocity of O_k */
-    double Q[MSD_MAX_LINKS + 1][3];                /* relative linear momentum P_k - M_k v_k */
-    double H[MSD_MAX_LINKS + 1][3];                /* composite angular momentum about O_k
-                                                      (H[0] = the state's H0) */
-    double F[MSD_MAX_LINKS + 1][3];                /* composite external force */
-    double G[MSD_MAX_LINKS + 1][3];                /* composite external moment about O_k */
-    double u_joint[MSD_MAX_LINKS];                 /* total joint torque used (motor+spring+damper) */
-    msd_loads loads;                               /* loads of the last evaluation (with callback's) */
-    double v_cm[3];                                /* ORBIT form: centre-of-mass velocity, base frame */
-} msd_work;
+/* The storage layouts of msd_model and msd_work (STORAGE, NOT API: allocate, do not read). */
+#include "msd_storage.h"
 
 /* Integrators of msd_step. */
 typedef enum msd_method {
@@ -486,11 +404,6 @@ msd_status msd_model_set_rates_method(msd_model *model, msd_rates_method method)
 /* A_k = R(q_k) Rot(axis_k, theta) in the user's frames (link k -> parent), k = 1..n. */
 msd_status msd_joint_rotation(const msd_model *model, int k, double theta, double A[3][3]);
 
-/* A vector of body k (0..n) from its internal frame (msd_work fields) to the link frame.
- * x_link may be x_internal (in place). */
-msd_status msd_link_vector(const msd_model *model, int body, const double x_internal[3],
-                           double x_link[3]);
-
 /* ---- state and rates ---- */
 
 /* The form msd_state_set gives to new states (MSD_FORM_PAPER by default). */
@@ -537,10 +450,10 @@ msd_status msd_loads_add_couple(msd_loads *loads, const msd_model *model, int bo
 
 /* State derivative (docs/equations.md): rotations, composite mass properties, mass matrix,
  * Cholesky rate recovery, outward velocities, inward momenta and loads, momentum and
- * kinematic derivatives. loads may be NULL (no loads). Results of the stages stay in *work.
- * deriv may be state (the derivative replaces the state). No other argument may lie in
- * *work: loads = &work->loads (the loads of the last evaluation, callback's included) gives
- * MSD_ERR_ALIAS; pass a copy. */
+ * kinematic derivatives. loads may be NULL (no loads). The workspace then holds the
+ * evaluation (msd_work_*). deriv may be state (the derivative replaces the state). No other
+ * argument may lie in *work: loads = &work->loads (storage: where the workspace keeps the
+ * evaluation's loads) gives MSD_ERR_ALIAS; msd_work_loads gives a copy. */
 msd_status msd_derivatives(const msd_model *model, const msd_state *state,
                            const msd_loads *loads, msd_work *work, msd_state *deriv);
 
@@ -596,6 +509,40 @@ msd_status msd_axial_inertias(const msd_model *model, const msd_state *state, ms
  * dof = 6 + n, ld = dof). */
 msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_work *work,
                            double *m);
+
+/* ---- the last evaluation: what a workspace holds, in user frames ---- */
+
+/* A workspace holds an evaluation of a model from the moment msd_derivatives or msd_step (or an
+ * analysis function given it) completes a derivative evaluation of that model (the same object:
+ * the address is checked) until the next call that writes the workspace. In msd_step the last
+ * evaluation is that of its last RK stage, whose state is not the step's end state. Without one
+ * (a workspace never evaluated, or last given to msd_rates_get, msd_base_position or a
+ * diagnostic, or whose last evaluation failed; another model; a zeroed or garbage workspace)
+ * these functions return MSD_ERR_NO_EVALUATION. A model changed in place since (msd_change_body,
+ * msd_capture, msd_release, a rebuild) is not detected: ask before changing it. All check
+ * MSD_ERR_MODEL, MSD_ERR_NULL and MSD_ERR_ALIAS (an output or the model inside the workspace)
+ * first, and write nothing on error. The ORBIT form gives the same physical quantities as the
+ * PAPER form (inertial velocities, not velocities relative to the centre of mass). */
+
+/* The rates of the evaluated state (what the load callback received). */
+msd_status msd_work_rates(const msd_model *model, const msd_work *work, msd_rates *rates);
+
+/* The n composite axial inertias J^a_k of the evaluated state's joint angles (kg m^2, index
+ * k-1): the same bits as msd_axial_inertias at those angles and as the callback's Ja. Formed
+ * here on the articulated path (O(N), a workspace copy on the stack). */
+msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work, double *Ja);
+
+/* Velocities of body k (0 = base, 1..n): w_link, its inertial angular velocity, and v_link, the
+ * inertial velocity of its origin O_k, both in body-k frame components (rad/s, m/s). Either
+ * output may be NULL. MSD_ERR_LINK_COUNT for k outside 0..n. */
+msd_status msd_work_body_velocity(const msd_model *model, const msd_work *work, int body,
+                                  double w_link[3], double v_link[3]);
+
+/* The loads the evaluation applied: the constant loads it was given plus what the callback
+ * added, with callback and user set to NULL (given back as constant loads at the same state,
+ * they reproduce the evaluation without calling the callback); all zero when it was given no
+ * loads. Entries past n are zero. Joint springs and dampers are not loads (msd_link). */
+msd_status msd_work_loads(const msd_model *model, const msd_work *work, msd_loads *loads);
 
 #ifdef __cplusplus
 }

@@ -144,7 +144,7 @@ typedef struct msd_control_joint {
 typedef struct msd_control_point {
     double t;                      /* time the point takes effect, s */
     double theta[MSD_MAX_LINKS];   /* set point of joint k at index k-1 (n entries), rad */
-    int transition;                /* msd_control_transition */
+    msd_control_transition transition; /* how the joints go there */
 } msd_control_point;
 
 /* The controller. User-allocated (static storage is fine); set up with msd_control_init,
@@ -155,7 +155,7 @@ typedef struct msd_control {
     msd_control_joint joint[MSD_MAX_LINKS]; /* joint k at index k-1 */
     msd_load_fn chain;                  /* optional second callback (msd_control_set_chain) */
     void *chain_user;                   /* passed to chain */
-    int callback_status;                /* msd_status of the last msd_control_load_callback
+    msd_status callback_status;         /* status of the last msd_control_load_callback
                                            (MSD_OK, or why it made the step fail) */
     /* the last successful msd_control_load_callback evaluation (msd_control_torques does not
      * write them) */
@@ -223,11 +223,13 @@ msd_status msd_control_end_time(const msd_control *ctrl, int joint, double *t_en
 msd_status msd_control_torques(const msd_control *ctrl, const msd_model *model,
                                const msd_state *state, const msd_rates *rates, double *u_out);
 
-/* An msd_load_fn (user = the msd_control): adds msd_control_torques to loads->u, then calls
- * the chained callback if any. Returns 0, the chained callback's non-zero value, or the
+/* An msd_load_fn (user = the msd_control): adds msd_control_torques to loads->u (scaled by the
+ * evaluation's Ja when given, else by J^a formed from the state), then calls the chained
+ * callback if any (with the same Ja). Returns 0, the chained callback's non-zero value, or the
  * msd_status of a failure (any of which makes the step return MSD_ERR_CALLBACK). */
 int msd_control_load_callback(const msd_model *model, const msd_state *state,
-                              const msd_rates *rates, msd_loads *loads, void *user);
+                              const msd_rates *rates, const double *Ja, msd_loads *loads,
+                              void *user);
 
 #ifdef __cplusplus
 }

@@ -112,7 +112,8 @@ msd_status msd_gravity_loads(const msd_gravity *g, const msd_model *model,
 /* A load callback (msd_load_fn) that calls msd_gravity_loads with user = the msd_gravity
  * (const msd_gravity *). Returns 0 or the failing msd_status (as int, never 0). */
 int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
-                              const msd_rates *rates, msd_loads *loads, void *user);
+                              const msd_rates *rates, const double *Ja, msd_loads *loads,
+                              void *user);
 
 /* Diagnostics: the gravity-gradient torque on the whole system about its centre of mass, base
  * frame (N m): sum_k rho_k x m_k (dg_k + a_J2(r_k) - a_J2(R)) + sum_k (couples), with the

@@ -613,7 +613,8 @@ msd_status msd_control_torques(const msd_control *ctrl, const msd_model *model,
 /* ---- the load callback ---- */
 
 int msd_control_load_callback(const msd_model *model, const msd_state *state,
-                              const msd_rates *rates, msd_loads *loads, void *user)
+                              const msd_rates *rates, const double *Ja, msd_loads *loads,
+                              void *user)
 {
     msd_control *ctrl = (msd_control *)user;
     msd_status st = check_ctrl(ctrl);
@@ -622,8 +623,8 @@ int msd_control_load_callback(const msd_model *model, const msd_state *state,
     }
     law_eval e;
     st = loads == NULL ? MSD_ERR_NULL
-                       : evaluate(ctrl, model, state, rates, loads->Ja, &ctrl->work, 0, &e);
-    ctrl->callback_status = (int)st;
+                       : evaluate(ctrl, model, state, rates, Ja, &ctrl->work, 0, &e);
+    ctrl->callback_status = st;
     if (st != MSD_OK) {
         return (int)st;
     }
@@ -643,7 +644,7 @@ int msd_control_load_callback(const msd_model *model, const msd_state *state,
         loads->u[k] += e.u[k];
     }
     if (ctrl->chain != NULL) {
-        const int r = ctrl->chain(model, state, rates, loads, ctrl->chain_user);
+        const int r = ctrl->chain(model, state, rates, Ja, loads, ctrl->chain_user);
         if (r != 0) {
             ctrl->callback_status = MSD_ERR_CALLBACK;
             return r;

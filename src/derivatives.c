@@ -18,15 +18,10 @@ static int rates_finite(const msd_model *m, const msd_rates *r)
     return finite;
 }
 
-/* The constant loads plus what the user callback adds, in the workspace. The callback is
- * called only with finite rates (the derivative of rates that overflowed is not finite
- * anyway: MSD_ERR_NONFINITE). */
-static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_loads *loads,
-                             msd_work *w)
+/* The constant loads, kept in the workspace: what msd_work_loads returns, and where the
+ * callback adds its loads. */
+static void keep_loads(const msd_model *m, const msd_loads *loads, msd_work *w)
 {
-    if (!rates_finite(m, &w->rates)) {
-        return MSD_ERR_NONFINITE;
-    }
     const size_t bodies = (size_t)(m->n + 1);
     memcpy(w->loads.force, loads->force, bodies * sizeof(loads->force[0]));
     memcpy(w->loads.moment, loads->moment, bodies * sizeof(loads->moment[0]));
@@ -35,8 +30,18 @@ static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_l
     v3_copy(w->loads.accel_inertial, loads->accel_inertial);
     w->loads.callback = loads->callback;
     w->loads.user = loads->user;
+}
+
+/* What the user callback adds to the kept loads. It is called only with finite rates (the
+ * derivative of rates that overflowed is not finite anyway: MSD_ERR_NONFINITE). */
+static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_loads *loads,
+                             msd_work *w)
+{
+    if (!rates_finite(m, &w->rates)) {
+        return MSD_ERR_NONFINITE;
+    }
     /* the Cholesky path formed M, whose joint diagonal is J^a: a controller need not redo it */
-    w->loads.Ja = m->rates_method == MSD_RATES_ARTICULATED ? NULL : w->Ja;
+    const double *Ja = m->rates_method == MSD_RATES_ARTICULATED ? NULL : w->Ja;
     /* the callback sees the stage's state with its attitude quaternion normalised (the stages
      * of a step leave it slightly off unit norm, which public functions would reject) */
     msd_state sn = *s;
@@ -48,7 +53,7 @@ static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_l
     for (int i = 0; i < 4; ++i) {
         sn.q_base[i] /= qn;
     }
-    if (loads->callback(m, &sn, &w->rates, &w->loads, loads->user) != 0) {
+    if (loads->callback(m, &sn, &w->rates, Ja, &w->loads, loads->user) != 0) {
         return MSD_ERR_CALLBACK;
     }
     return MSD_OK;
@@ -208,6 +213,9 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
         return st;
     }
     const msd_loads *ld = loads;
+    if (loads != NULL) {
+        keep_loads(m, loads, w);
+    }
     if (loads != NULL && loads->callback != NULL) {
         st = user_loads(m, s, loads, w);
         if (st != MSD_OK) {
@@ -252,7 +260,15 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
         d->hw[i] = SUB(motor, MUL(m->wheel_friction[i], w->rates.wheel_rate[i]));
     }
     kinematic_derivatives(m, s, w, &R, inv, d);
-    return derivative_finite(m, d) ? MSD_OK : MSD_ERR_NONFINITE;
+    if (!derivative_finite(m, d)) {
+        return MSD_ERR_NONFINITE;
+    }
+    /* the workspace now holds this evaluation (msd_work_*) */
+    w->eval_model = m;
+    w->eval_form = s->form;
+    w->eval_loads = loads != NULL;
+    w->eval_magic = MSD_WORK_EVAL_MAGIC;
+    return MSD_OK;
 }
 
 msd_status msd_derivatives(const msd_model *model, const msd_state *state,

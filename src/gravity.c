@@ -443,9 +443,11 @@ msd_status msd_gravity_loads(const msd_gravity *g, const msd_model *model,
 }
 
 int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
-                              const msd_rates *rates, msd_loads *loads, void *user)
+                              const msd_rates *rates, const double *Ja, msd_loads *loads,
+                              void *user)
 {
     (void)rates;
+    (void)Ja;
     const msd_status st = msd_gravity_loads((const msd_gravity *)user, model, state, loads);
     return (int)st;
 }

@@ -340,7 +340,7 @@ msd_status msd_model_set_form(msd_model *model, msd_form form)
     if (form != MSD_FORM_PAPER && form != MSD_FORM_ORBIT) {
         return MSD_ERR_OPTION;
     }
-    model->form = (int)form;
+    model->form = form;
     return MSD_OK;
 }
 
@@ -357,7 +357,7 @@ msd_status msd_model_set_rates_method(msd_model *model, msd_rates_method method)
         return MSD_OK;
     case MSD_RATES_CHOLESKY:
     case MSD_RATES_ARTICULATED:
-        model->rates_method = (int)method;
+        model->rates_method = method;
         return MSD_OK;
     }
     return MSD_ERR_OPTION;

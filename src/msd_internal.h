@@ -10,6 +10,8 @@
 #include <stdint.h>
 
 #define MSD_MODEL_MAGIC 0x6d736431u /* "msd1" */
+/* msd_work.eval_magic of a workspace that holds a complete evaluation (work_access.c) */
+#define MSD_WORK_EVAL_MAGIC 0x6d737765u /* "mswe" */
 
 /* Operation counting (bench/ops): the instrumented build defines MSD_COUNT_OPS and the
  * kernels' arithmetic goes through these macros; the normal build compiles them to plain

@@ -386,7 +386,7 @@ msd_status msd_state_convert(const msd_model *model, msd_state *state, msd_form 
     if (form != MSD_FORM_PAPER && form != MSD_FORM_ORBIT) {
         return MSD_ERR_OPTION;
     }
-    if ((int)form == state->form) {
+    if (form == state->form) {
         return MSD_OK;
     }
     /* through the physical rates and base position, with a model copy set to the target form */
@@ -401,7 +401,7 @@ msd_status msd_state_convert(const msd_model *model, msd_state *state, msd_form 
         return st;
     }
     msd_model target = *model;
-    target.form = (int)form;
+    target.form = form;
     msd_state out;
     st = msd_state_set(&target, r0, state->q_base, state->theta, &v, state->t, &out);
     if (st != MSD_OK) {

@@ -534,10 +534,9 @@ static msd_status loads_at_state(const msd_model *model, const msd_state *state,
         return msd_loads_zero(out);
     }
     *out = *ext;
-    out->Ja = NULL;
     if (ext->callback != NULL) {
         out->callback = NULL;
-        if (ext->callback(model, state, V, out, ext->user) != 0) {
+        if (ext->callback(model, state, V, NULL, out, ext->user) != 0) {
             return MSD_ERR_CALLBACK;
         }
     }

@@ -32,6 +32,7 @@ void msd_quat_to_matrix_any(const double q[4], msd_mat3 *R)
  * theta_k + theta_offset_k, and the double angle for the rotated inertias. */
 void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w)
 {
+    w->eval_magic = 0u; /* every workspace writer starts here: the evaluation held is gone */
     for (int k = 1; k <= m->n; ++k) {
         const double t = ADD(theta[k - 1], m->theta_offset[k]);
         const double c = cos(t), s = sin(t);

@@ -26,6 +26,7 @@ const char *msd_status_str(msd_status s)
     case MSD_ERR_NOT_STEADY: return "MSD_ERR_NOT_STEADY: not a steady motion (joint rates)";
     case MSD_ERR_CONVERGENCE: return "MSD_ERR_CONVERGENCE: an iteration did not converge within its bound";
     case MSD_ERR_ALIAS: return "MSD_ERR_ALIAS: an argument overlaps the workspace";
+    case MSD_ERR_NO_EVALUATION: return "MSD_ERR_NO_EVALUATION: the workspace holds no evaluation of this model";
     case MSD_STATUS_COUNT: break;
     }
     return "unknown msd_status";
@@ -56,6 +57,7 @@ const char *msd_status_name(msd_status s)
     case MSD_ERR_NOT_STEADY: return "MSD_ERR_NOT_STEADY";
     case MSD_ERR_CONVERGENCE: return "MSD_ERR_CONVERGENCE";
     case MSD_ERR_ALIAS: return "MSD_ERR_ALIAS";
+    case MSD_ERR_NO_EVALUATION: return "MSD_ERR_NO_EVALUATION";
     case MSD_STATUS_COUNT: break;
     }
     return "MSD_STATUS_UNKNOWN";

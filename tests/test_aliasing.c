@@ -11,9 +11,10 @@ typedef struct pushes {
     int calls;
 } pushes;
 
-static int push(const msd_model *m, const msd_state *s, const msd_rates *v, msd_loads *ld,
-                void *user)
+static int push(const msd_model *m, const msd_state *s, const msd_rates *v,
+                const double *Ja, msd_loads *ld, void *user)
 {
+    (void)Ja;
     (void)v;
     ((pushes *)user)->calls++;
     ld->u[0] += 0.3 * s->theta[0];

@@ -616,7 +616,7 @@ static void check_axis_normalised(const char *cls, const double a[3], const doub
             CHECK_CLOSE(m.link[k].axis[i], unit[i], 4e-16, 1.0);
             CHECK_CLOSE(m.axis[k + 1][i], unit[i], 4e-16, 1.0);
         }
-        CHECK(m.axis_kind[k + 1] == kind);
+        CHECK((int)m.axis_kind[k + 1] == kind);
         if (kind != MSD_AXIS_GENERAL) {
             CHECK(m.axis_sign[k + 1] == unit[kind - 1]);
         }
@@ -1726,8 +1726,9 @@ typedef struct cb_ctl {
 } cb_ctl;
 
 static int cb_ctl_fn(const msd_model *model, const msd_state *state, const msd_rates *rates,
-                     msd_loads *loads, void *user)
+                     const double *Ja, msd_loads *loads, void *user)
 {
+    (void)Ja;
     (void)model;
     (void)state;
     (void)rates;

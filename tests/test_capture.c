@@ -81,7 +81,7 @@ static void capture_conserves_combined_momentum(void)
         target_momentum(&m, &s, 7, &t, vt, wt, pt, ht);
         const double mass0 = msd_model_mass(&m);
         CHECK_STATUS(msd_capture(&m, &s, 7, &t, vt, wt), MSD_OK);
-        CHECK(s.form == form);
+        CHECK((int)s.form == form);
         CHECK_CLOSE(msd_model_mass(&m), mass0 + 400.0, 1e-15, 1.0);
         double p1[3], h1[3];
         total(&m, &s, p1, h1);

@@ -77,7 +77,7 @@ static void record_via_callback(msd_control *c, const msd_model *m, const msd_st
 {
     msd_loads ld;
     msd_loads_zero(&ld); /* Ja NULL: the callback computes J^a itself */
-    CHECK(msd_control_load_callback(m, s, v, &ld, c) == 0);
+    CHECK(msd_control_load_callback(m, s, v, NULL, &ld, c) == 0);
     for (int k = 0; k < m->n; ++k) {
         CHECK(ld.u[k] == u[k]);
     }
@@ -446,12 +446,12 @@ typedef struct probe {
 } probe;
 
 static int probe_callback(const msd_model *m, const msd_state *s, const msd_rates *r,
-                          msd_loads *loads, void *user)
+                          const double *Ja, msd_loads *loads, void *user)
 {
     probe *p = (probe *)user;
     double before[MSD_MAX_LINKS];
     memcpy(before, loads->u, sizeof(before));
-    const int rc = msd_control_load_callback(m, s, r, loads, p->c);
+    const int rc = msd_control_load_callback(m, s, r, Ja, loads, p->c);
     if (rc != 0) {
         return rc;
     }
@@ -749,9 +749,10 @@ typedef struct chain_data {
     int fail;
 } chain_data;
 
-static int chained(const msd_model *m, const msd_state *s, const msd_rates *r, msd_loads *l,
-                   void *user)
+static int chained(const msd_model *m, const msd_state *s, const msd_rates *r,
+                   const double *Ja, msd_loads *l, void *user)
 {
+    (void)Ja;
     (void)s;
     (void)r;
     chain_data *c = (chain_data *)user;
@@ -914,8 +915,8 @@ static void bad_input_gives_specific_status_and_changes_nothing(void)
     EXPECT_UNCHANGED(msd_control_torques(&ctrl, &m, &s, &v, NULL), MSD_ERR_NULL);
     CHECK(memcmp(u, u_copy, sizeof(u)) == 0);
     msd_loads loads = control_loads(&ctrl);
-    CHECK(msd_control_load_callback(&m, &s, &v, &loads, NULL) == (int)MSD_ERR_NULL);
-    CHECK(msd_control_load_callback(&m, &s, &v, NULL, &ctrl) == (int)MSD_ERR_NULL);
+    CHECK(msd_control_load_callback(&m, &s, &v, NULL, &loads, NULL) == (int)MSD_ERR_NULL);
+    CHECK(msd_control_load_callback(&m, &s, &v, NULL, NULL, &ctrl) == (int)MSD_ERR_NULL);
 
     /* uninitialised controller, model not built, model of another size */
     static msd_control blank;
@@ -1036,7 +1037,7 @@ static void bad_input_gives_specific_status_and_changes_nothing(void)
     EXPECT_UNCHANGED(msd_control_torques(&ctrl, &m, &s_off, &v, u), MSD_ERR_NONFINITE);
     CHECK(memcmp(u, u_copy, sizeof(u)) == 0);
     msd_loads lo = control_loads(&ctrl);
-    CHECK(msd_control_load_callback(&m, &s_off, &v, &lo, &ctrl) == (int)MSD_ERR_NONFINITE);
+    CHECK(msd_control_load_callback(&m, &s_off, &v, NULL, &lo, &ctrl) == (int)MSD_ERR_NONFINITE);
     CHECK(ctrl.callback_status == MSD_ERR_NONFINITE);
     /* valid extremes are accepted: zero gains, infinite limits */
     CHECK_STATUS(msd_control_set_gains(&ctrl, MSD_CONTROL_ALL, 0.0, 0.0), MSD_OK);

@@ -490,8 +490,9 @@ static void overflowing_rates_and_diagnostics_are_reported(void)
 
 /* A force that switches on half-way through the step (a function of the stage time). */
 static int late_push(const msd_model *model, const msd_state *state, const msd_rates *rates,
-                     msd_loads *loads, void *user)
+                     const double *Ja, msd_loads *loads, void *user)
 {
+    (void)Ja;
     (void)model;
     (void)rates;
     const double t_on = *(const double *)user;

@@ -58,8 +58,9 @@ static double max_abs(const double *x, int n)
 
 /* A smooth joint-torque history for free-floating runs (load callback). */
 static int smooth_torques(const msd_model *model, const msd_state *state, const msd_rates *rates,
-                          msd_loads *loads, void *user)
+                          const double *Ja, msd_loads *loads, void *user)
 {
+    (void)Ja;
     (void)rates;
     (void)user;
     for (int k = 0; k < model->n; ++k) {

@@ -1623,10 +1623,10 @@ static void bad_input_is_rejected_and_leaves_outputs_untouched(void)
     }
 
     /* the callback: its status as int; msd_step reports MSD_ERR_CALLBACK, state untouched */
-    CHECK(msd_gravity_load_callback(&m, &s, NULL, &ld, NULL) == (int)MSD_ERR_NULL);
+    CHECK(msd_gravity_load_callback(&m, &s, NULL, NULL, &ld, NULL) == (int)MSD_ERR_NULL);
     msd_gravity neg = g;
     neg.mu = -1.0;
-    CHECK(msd_gravity_load_callback(&m, &s, NULL, &ld, &neg) == (int)MSD_ERR_OPTION);
+    CHECK(msd_gravity_load_callback(&m, &s, NULL, NULL, &ld, &neg) == (int)MSD_ERR_OPTION);
     msd_loads cb;
     CHECK_STATUS(msd_loads_zero(&cb), MSD_OK);
     cb.callback = msd_gravity_load_callback;

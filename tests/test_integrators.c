@@ -147,9 +147,10 @@ typedef struct stage_log {
     double t[64];
 } stage_log;
 
-static int log_stage(const msd_model *m, const msd_state *s, const msd_rates *v, msd_loads *ld,
-                     void *user)
+static int log_stage(const msd_model *m, const msd_state *s, const msd_rates *v,
+                     const double *Ja, msd_loads *ld, void *user)
 {
+    (void)Ja;
     (void)m;
     (void)v;
     (void)ld;
@@ -192,8 +193,9 @@ static void callback_runs_at_every_stage(void)
 /* A state-dependent load through the callback equals the same load given as a constant when
  * the state does not change it: one derivative evaluation agrees to the bit. */
 static int constant_push(const msd_model *m, const msd_state *s, const msd_rates *v,
-                         msd_loads *ld, void *user)
+                         const double *Ja, msd_loads *ld, void *user)
 {
+    (void)Ja;
     (void)s;
     (void)v;
     const double *f = user;

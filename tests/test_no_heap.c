@@ -138,8 +138,9 @@ typedef struct ctl {
 } ctl;
 
 static int controller(const msd_model *model, const msd_state *state, const msd_rates *rates,
-                      msd_loads *loads, void *user)
+                      const double *Ja, msd_loads *loads, void *user)
 {
+    (void)Ja;
     ctl *c = (ctl *)user;
     c->calls += 1;
     for (int k = 0; k < model->n; ++k) {

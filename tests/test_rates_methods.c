@@ -97,7 +97,8 @@ static void auto_method_picks_by_link_count(void)
         msd_model m;
         msd_state s;
         CHECK(tu_random_system(&r, n, TU_AXES_RANDOM, 0.1, &m, &s));
-        const int expect = n >= MSD_ARTICULATED_FROM_N ? MSD_RATES_ARTICULATED : MSD_RATES_CHOLESKY;
+        const msd_rates_method expect =
+            n >= MSD_ARTICULATED_FROM_N ? MSD_RATES_ARTICULATED : MSD_RATES_CHOLESKY;
         CHECK(m.rates_method == expect);
         CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_CHOLESKY), MSD_OK);
         CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_AUTO), MSD_OK);
@@ -137,20 +138,21 @@ typedef struct ja_probe {
     double worst;
 } ja_probe;
 
-static int probe_ja(const msd_model *m, const msd_state *s, const msd_rates *v, msd_loads *ld,
-                    void *user)
+static int probe_ja(const msd_model *m, const msd_state *s, const msd_rates *v,
+                    const double *Ja, msd_loads *ld, void *user)
 {
     (void)v;
+    (void)ld;
     ja_probe *p = user;
     p->calls++;
-    if (ld->Ja != NULL) {
-        double Ja[MSD_MAX_LINKS];
-        if (msd_axial_inertias(m, s, NULL, Ja) != MSD_OK) {
+    if (Ja != NULL) {
+        double expect[MSD_MAX_LINKS];
+        if (msd_axial_inertias(m, s, NULL, expect) != MSD_OK) {
             return 1;
         }
         p->with_ja++;
         for (int k = 0; k < m->n; ++k) {
-            p->worst = fmax(p->worst, fabs(Ja[k] - ld->Ja[k]) / Ja[k]);
+            p->worst = fmax(p->worst, fabs(expect[k] - Ja[k]) / expect[k]);
         }
     }
     return 0;

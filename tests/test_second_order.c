@@ -23,8 +23,9 @@ static void v3_cross_test(double out[3], const double a[3], const double b[3])
 }
 
 static int failing_callback(const msd_model *model, const msd_state *state,
-                            const msd_rates *rates, msd_loads *loads, void *user)
+                            const msd_rates *rates, const double *Ja, msd_loads *loads, void *user)
 {
+    (void)Ja;
     (void)model;
     (void)state;
     (void)rates;

@@ -176,8 +176,9 @@ typedef struct pd_ctrl {
 } pd_ctrl;
 
 static int pd_callback(const msd_model *model, const msd_state *state, const msd_rates *rates,
-                       msd_loads *loads, void *user)
+                       const double *Ja, msd_loads *loads, void *user)
 {
+    (void)Ja;
     const pd_ctrl *c = (const pd_ctrl *)user;
     (void)model;
     for (int k = 0; k < c->n; ++k) {

@@ -58,9 +58,10 @@ typedef struct counter {
     int huge_at;
 } counter;
 
-static int count_calls(const msd_model *m, const msd_state *s, const msd_rates *v,
+static int count_calls(const msd_model *m, const msd_state *s, const msd_rates *v, const double *Ja,
                        msd_loads *ld, void *user)
 {
+    (void)Ja;
     (void)s;
     (void)v;
     counter *c = (counter *)user;

@@ -22,8 +22,9 @@ typedef struct controller {
 } controller;
 
 static int control_loads(const msd_model *model, const msd_state *state, const msd_rates *rates,
-                         msd_loads *loads, void *user)
+                         const double *Ja, msd_loads *loads, void *user)
 {
+    (void)Ja;
     controller *c = (controller *)user;
     c->calls += 1;
     for (int k = 0; k < model->n; ++k) {

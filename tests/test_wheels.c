@@ -68,9 +68,10 @@ static double slew_acc(const slew *sl, double t)
     return t < sl->t2 + sl->t1 ? -sl->acc * sin(pi * (t - sl->t2) / sl->t1) : 0.0;
 }
 
-static int slew_wheels(const msd_model *m, const msd_state *s, const msd_rates *v, msd_loads *ld,
-                       void *user)
+static int slew_wheels(const msd_model *m, const msd_state *s, const msd_rates *v,
+                       const double *Ja, msd_loads *ld, void *user)
 {
+    (void)Ja;
     (void)m;
     (void)v;
     const slew *sl = user;
@@ -295,7 +296,7 @@ static void wheels_survive_a_mass_change_and_a_rebuild(void)
             m1 = m;
             msd_state s1 = s;
             CHECK_STATUS(msd_change_body(&m1, &s1, 0, &fuel, (msd_change_mode)mode), MSD_OK);
-            CHECK(m1.n_wheels == 2 && m1.form == form && m1.rates_method == MSD_RATES_ARTICULATED);
+            CHECK(m1.n_wheels == 2 && (int)m1.form == form && m1.rates_method == MSD_RATES_ARTICULATED);
             CHECK(memcmp(m1.wheel_axis, m.wheel_axis, sizeof(m.wheel_axis)) == 0);
             CHECK(memcmp(m1.wheel_inertia, m.wheel_inertia, sizeof(m.wheel_inertia)) == 0);
             CHECK(memcmp(m1.wheel_friction, m.wheel_friction, sizeof(m.wheel_friction)) == 0);
@@ -331,7 +332,7 @@ static void wheels_survive_a_mass_change_and_a_rebuild(void)
         /* a user's rebuild from the model's own fields keeps the wheels (msd_model_build: not) */
         m2 = m;
         CHECK_STATUS(msd_model_rebuild(&m2, &m2.base, m2.link, m2.n), MSD_OK);
-        CHECK(m2.n_wheels == 2 && m2.form == form && m2.rates_method == MSD_RATES_ARTICULATED);
+        CHECK(m2.n_wheels == 2 && (int)m2.form == form && m2.rates_method == MSD_RATES_ARTICULATED);
         CHECK(memcmp(m2.wheel_axis, m.wheel_axis, sizeof(m.wheel_axis)) == 0);
         msd_state d1, d2;
         CHECK_STATUS(msd_derivatives(&m, &s, &ld, &w, &d1), MSD_OK);

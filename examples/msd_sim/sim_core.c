@@ -5,14 +5,14 @@
 #include <math.h>
 #include <string.h>
 
-int sim_core_loads(const msd_model *m, const msd_state *s, const msd_rates *r, msd_loads *ld,
-                   void *user)
+int sim_core_loads(const msd_model *m, const msd_state *s, const msd_rates *r,
+                   const double *Ja, msd_loads *ld, void *user)
 {
     sim_core *x = user;
     if (scenario_add_loads(&x->sc, m, s->t, ld) != MSD_OK) {
         return 1;
     }
-    return x->control ? msd_control_load_callback(m, s, r, ld, &x->ctrl) : 0;
+    return x->control ? msd_control_load_callback(m, s, r, Ja, ld, &x->ctrl) : 0;
 }
 
 /* Controller from the scenario: gains and limits (all joints, then per joint), points. */

@@ -29,8 +29,8 @@ msd_status sim_core_setup(sim_core *c, const char **stage);
 
 /* The msd_load_fn (user = the sim_core): the scenario's loads active at the stage time, then
  * the joint controller. */
-int sim_core_loads(const msd_model *m, const msd_state *s, const msd_rates *r, msd_loads *ld,
-                   void *user);
+int sim_core_loads(const msd_model *m, const msd_state *s, const msd_rates *r,
+                   const double *Ja, msd_loads *ld, void *user);
 
 /* Step options: RK4, or RK45 (adaptive when tol > 0, with max_substeps). */
 msd_step_options sim_core_options(int rk45, double tol, int max_substeps);

@@ -636,7 +636,8 @@ typedef struct fz_cb {
 } fz_cb;
 
 static inline int fz_callback(const msd_model *model, const msd_state *state,
-                              const msd_rates *rates, msd_loads *loads, void *user)
+                              const msd_rates *rates,
+                              const double *Ja, msd_loads *loads, void *user)
 {
     fz_cb *c = (fz_cb *)user;
     ++c->calls;
