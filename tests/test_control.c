@@ -785,9 +785,11 @@ static void chained_callback_and_disabled_joints(void)
     CHECK_STATUS(msd_step(&m, &s, &loads, 0.05, NULL, &w, NULL), MSD_OK);
     CHECK(cd.calls == 4);
     CHECK(ctrl.u_last[1] == 0.0 && ctrl.u_last[0] != 0.0);
-    CHECK(w.loads.u[1] == 0.0);
-    CHECK(w.loads.u[0] == 0.25 + ctrl.u_last[0]);
-    CHECK(w.loads.u[ARM_N - 1] == ctrl.u_last[ARM_N - 1] + 1.0);
+    msd_loads applied;
+    CHECK_STATUS(msd_work_loads(&m, &w, &applied), MSD_OK);
+    CHECK(applied.u[1] == 0.0);
+    CHECK(applied.u[0] == 0.25 + ctrl.u_last[0]);
+    CHECK(applied.u[ARM_N - 1] == ctrl.u_last[ARM_N - 1] + 1.0);
     CHECK(ctrl.theta_d_last[1] == target[1]);
     CHECK(ctrl.callback_status == MSD_OK);
     cd.fail = 7;

@@ -194,8 +194,13 @@ static void serial_and_concurrent_agree(const run *a, const run *b)
     CHECK(pa.calls == sa.calls && pa.evaluations == sa.evaluations);
     CHECK(pb.calls == sb.calls && pb.evaluations == sb.evaluations);
     /* the last evaluation's results in the workspaces agree too */
-    CHECK(memcmp(&pa.work.rates, &sa.work.rates, sizeof(pa.work.rates)) == 0);
-    CHECK(memcmp(&pb.work.rates, &sb.work.rates, sizeof(pb.work.rates)) == 0);
+    msd_rates ra, rsa, rb, rsb;
+    CHECK_STATUS(msd_work_rates(pa.model, &pa.work, &ra), MSD_OK);
+    CHECK_STATUS(msd_work_rates(sa.model, &sa.work, &rsa), MSD_OK);
+    CHECK_STATUS(msd_work_rates(pb.model, &pb.work, &rb), MSD_OK);
+    CHECK_STATUS(msd_work_rates(sb.model, &sb.work, &rsb), MSD_OK);
+    CHECK(memcmp(&ra, &rsa, sizeof(ra)) == 0);
+    CHECK(memcmp(&rb, &rsb, sizeof(rb)) == 0);
 }
 
 static void two_models_in_two_threads_match_serial_runs_bit_for_bit(void)

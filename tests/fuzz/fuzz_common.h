@@ -616,9 +616,9 @@ static inline void fz_read_state(fz_reader *r, const fz_style *st, const msd_mod
     if (dsel & 16) { /* the other form, or no form at all */
         static const int FORMS[4] = {MSD_FORM_PAPER, MSD_FORM_ORBIT, 2, -1};
         if (!st->rare_direct) {
-            s->form = FORMS[(dsel >> 5) & 3];
+            s->form = (msd_form)FORMS[(dsel >> 5) & 3];
         } else {
-            s->form = FORMS[(dsel >> 5) & 1 ? fz_u8(r) & 3 : 1 - m->form];
+            s->form = (msd_form)FORMS[(dsel >> 5) & 1 ? fz_u8(r) & 3 : 1 - (int)m->form];
         }
     }
 }
@@ -639,6 +639,7 @@ static inline int fz_callback(const msd_model *model, const msd_state *state,
                               const msd_rates *rates,
                               const double *Ja, msd_loads *loads, void *user)
 {
+    (void)Ja;
     fz_cb *c = (fz_cb *)user;
     ++c->calls;
     FZ_REQUIRE(model != NULL && state != NULL && rates != NULL && loads != NULL);

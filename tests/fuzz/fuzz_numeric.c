@@ -178,9 +178,9 @@ static void check_forms(fz_reader *r, const msd_model *m, const msd_state *s)
         return;
     }
     FZ_REQUIRE(target == MSD_FORM_PAPER || target == MSD_FORM_ORBIT);
-    FZ_REQUIRE(c.form == target && fz_state_finite(m, &c));
+    FZ_REQUIRE((int)c.form == target && fz_state_finite(m, &c));
     FZ_REQUIRE(c.t == s->t);
-    if (target == s->form) {
+    if (target == (int)s->form) {
         FZ_SAME(&c, s, sizeof(c)); /* nothing to convert */
     }
 }
@@ -583,7 +583,7 @@ static uint8_t set_form(fz_reader *r)
     FZ_SAME(&model, &before, sizeof(model));
     const msd_form form = (msel & 4) ? MSD_FORM_ORBIT : MSD_FORM_PAPER;
     FZ_REQUIRE(FZ_STATUS(msd_model_set_form(&model, form)) == MSD_OK);
-    FZ_REQUIRE(model.form == (int)form);
+    FZ_REQUIRE(model.form == form);
     return msel;
 }
 
@@ -593,7 +593,7 @@ static void set_method(uint8_t msel, int i)
     static const msd_rates_method METHODS[2] = {MSD_RATES_CHOLESKY, MSD_RATES_ARTICULATED};
     const msd_rates_method meth = METHODS[(i + (msel >> 1)) & 1];
     FZ_REQUIRE(FZ_STATUS(msd_model_set_rates_method(&model, meth)) == MSD_OK);
-    FZ_REQUIRE(model.rates_method == (int)meth);
+    FZ_REQUIRE(model.rates_method == meth);
 }
 
 static void check_auto_method(void)

@@ -109,7 +109,7 @@ static void zero_state(int form, msd_state *s)
 {
     memset(s, 0, sizeof(*s));
     s->q_base[0] = 1.0;
-    s->form = form;
+    s->form = (msd_form)form;
 }
 
 static void diagnostics_report_overflow(void)
