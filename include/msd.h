@@ -266,7 +266,8 @@ struct msd_loads;
  * stage's state (finite; its attitude quaternion normalised: the stages of a step leave it
  * slightly off unit norm), the rates recovered from it (finite) and Ja: the n composite axial
  * inertias J^a_k of the evaluation in progress (kg m^2, index k-1; what msd_axial_inertias
- * gives at the stage's angles), or NULL when they were not formed (the articulated path). It
+ * gives at the stage's angles), or NULL when they were not formed (the articulated path, and
+ * the msd_robotics.h functions, which call the callback at the states they are given). It
  * ADDS loads into *loads, which holds a copy of the constant loads given to the step. Return 0
  * for success; any other value aborts the evaluation with MSD_ERR_CALLBACK.
  * It must not modify the model or the state. In the ORBIT form the state's r_inertial is the

@@ -147,7 +147,8 @@ struct msd_work {
     double F[MSD_MAX_LINKS + 1][3];                /* composite external force */
     double G[MSD_MAX_LINKS + 1][3];                /* composite external moment about O_k */
     double u_joint[MSD_MAX_LINKS];                 /* total joint torque used (motor+spring+damper) */
-    msd_loads loads;                               /* loads of the last evaluation (with callback's) */
+    msd_loads loads;                               /* the loads of the last evaluation, callback's
+                                                      included (msd_work_loads) */
     double v_cm[3];                                /* ORBIT form: centre-of-mass velocity, base frame */
     /* the evaluation held (msd_work_* accessors): set by a complete evaluation, cleared by
      * the rotation stage every workspace writer starts with */

@@ -181,7 +181,7 @@ static int timeline_build(const msd_control_joint *old, int k, const msd_control
         double p, v, a;
         segment_eval(prev, points[i].t, &p, &v, &a);
         segment_make(&out->seg[m], points[i].t, p, v, points[i].theta[k],
-                     points[i].transition, old->rate_max, old->accel_max);
+                     (int)points[i].transition, old->rate_max, old->accel_max);
         if (!segment_finite(&out->seg[m])) {
             return 0;
         }
@@ -373,7 +373,7 @@ msd_status msd_control_set_point(msd_control *ctrl, int joint, double theta_d, d
     memset(&pt, 0, sizeof(pt));
     pt.t = t;
     pt.theta[lo] = theta_d;
-    pt.transition = transition;
+    pt.transition = (msd_control_transition)transition;
     return apply_points(ctrl, lo, hi, &pt, 1);
 }
 
@@ -402,7 +402,7 @@ msd_status msd_control_set_points(msd_control *ctrl, const double *theta_d, doub
         return MSD_ERR_OPTION;
     }
     pt.t = t;
-    pt.transition = transition;
+    pt.transition = (msd_control_transition)transition;
     return apply_points(ctrl, 0, ctrl->n, &pt, 1);
 }
 
@@ -432,7 +432,7 @@ msd_status msd_control_set_script(msd_control *ctrl, const msd_control_point *po
                 return MSD_ERR_NONFINITE;
             }
         }
-        if (!valid_transition(p->transition) || (i > 0 && !(p->t > points[i - 1].t))) {
+        if (!valid_transition((int)p->transition) || (i > 0 && !(p->t > points[i - 1].t))) {
             return MSD_ERR_OPTION;
         }
     }

@@ -249,7 +249,7 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
             model->axis[k][i] = l->axis[i];
         }
         msd_quat_to_matrix(l->q, &model->R_fixed[k]);
-        model->axis_kind[k] = classify_axis(l->axis, &model->axis_sign[k]);
+        model->axis_kind[k] = (msd_axis_kind)classify_axis(l->axis, &model->axis_sign[k]);
         if (model->axis_kind[k] != MSD_AXIS_GENERAL) {
             /* make the stored axis exactly the coordinate axis */
             v3_zero(model->axis[k]);

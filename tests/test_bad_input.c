@@ -1005,7 +1005,7 @@ typedef void (*model_edit)(msd_model *m);
 static void e_method_99(msd_model *m) { m->rates_method = 99; }
 static void e_method_auto(msd_model *m) { m->rates_method = MSD_RATES_AUTO; }
 static void e_form_99(msd_model *m) { m->form = 99; }
-static void e_form_neg(msd_model *m) { m->form = -1; }
+static void e_form_neg(msd_model *m) { m->form = (msd_form)-1; }
 static void e_total_mass_0(msd_model *m) { m->mass_composite[0] = 0.0; }
 static void e_composite_0(msd_model *m) { memset(m->mass_composite, 0, sizeof(m->mass_composite)); }
 static void e_composite_nan(msd_model *m) { m->mass_composite[NL] = NAN; }
@@ -1049,7 +1049,7 @@ static void e_scale_0(msd_model *m) { m->inertia_scale[0] = 0.0; }
 static void e_axis_kind(msd_model *m) { m->axis_kind[1] = 7; }
 static void e_u_identity(msd_model *m) { m->U_identity[NL] = 2; }
 static void e_turn_alpha(msd_model *m) { m->turn_alpha[2].kind = 99; }
-static void e_turn_gamma(msd_model *m) { m->turn_gamma[1].kind = -1; }
+static void e_turn_gamma(msd_model *m) { m->turn_gamma[1].kind = (msd_turn_kind)-1; }
 static void e_n_wheels(msd_model *m) { m->n_wheels = MSD_MAX_WHEELS + 1; }
 static void e_n_wheels_neg(msd_model *m) { m->n_wheels = -1; }
 static void e_wheel_inertia_0(msd_model *m) { m->wheel_inertia[0] = 0.0; }

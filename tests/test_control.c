@@ -593,7 +593,7 @@ static void script_reaches_set_points_in_order_at_their_times(void)
     tu_rng r = {31};
     for (int i = 0; i < 3; ++i) {
         pts[i].t = 60.0 * i;
-        pts[i].transition = kind[i];
+        pts[i].transition = (msd_control_transition)kind[i];
         for (int k = 0; k < ARM_N; ++k) {
             pts[i].theta[k] = s.theta[k] + tu_uniform(&r, -0.4, 0.4);
         }

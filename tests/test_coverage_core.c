@@ -427,7 +427,7 @@ static void articulated_path_reports_singular_pivots(void)
                 CHECK_STATUS(msd_state_set(&m, r0, q0, NULL, NULL, 0.0, &out), MSD_ERR_SINGULAR);
                 CHECK(untouched(&out, sizeof(out)));
                 memset(&s, 0, sizeof(s));
-                s.form = form;
+                s.form = (msd_form)form;
                 s.q_base[0] = 1.0;
                 s.theta[0] = 0.3;
                 s.H0[2] = 1.0;
