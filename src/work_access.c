@@ -72,10 +72,12 @@ msd_status msd_work_rates(const msd_model *model, const msd_work *work, msd_rate
  * arithmetic as msd_axial_inertias and the mass matrix's diagonal. */
 msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work, double *Ja)
 {
-    const size_t bytes = model != NULL ? (size_t)model->n * sizeof(double) : 0;
-    msd_status st = check_access(model, work, Ja, bytes, NULL, 0);
+    msd_status st = check_access(model, work, NULL, 0, NULL, 0);
     if (st == MSD_OK && Ja == NULL) {
         st = MSD_ERR_NULL;
+    }
+    if (st == MSD_OK && msd_overlaps_work(work, Ja, (size_t)model->n * sizeof(double))) {
+        st = MSD_ERR_ALIAS;
     }
     if (st == MSD_OK) {
         st = check_evaluation(model, work);
@@ -84,7 +86,7 @@ msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work,
         return st;
     }
     msd_work local;
-    const size_t angles = (size_t)(model->n + 1) * sizeof(double);
+    const size_t angles = ((size_t)model->n + 1u) * sizeof(double);
     memcpy(local.cos_theta, work->cos_theta, angles);
     memcpy(local.sin_theta, work->sin_theta, angles);
     memcpy(local.cos_2theta, work->cos_2theta, angles);
@@ -159,7 +161,7 @@ msd_status msd_work_loads(const msd_model *model, const msd_work *work, msd_load
     l.user = NULL;
     if (work->eval_loads) {
         const msd_loads *k = &work->loads;
-        const size_t bodies = (size_t)(model->n + 1);
+        const size_t bodies = (size_t)model->n + 1u;
         memcpy(l.force, k->force, bodies * sizeof(k->force[0]));
         memcpy(l.moment, k->moment, bodies * sizeof(k->moment[0]));
         memcpy(l.u, k->u, (size_t)model->n * sizeof(k->u[0]));
