@@ -53,7 +53,8 @@
  *    inputs before they write an output (results are formed apart and copied out on success),
  *    so inputs and outputs may overlap in any way: in-place updates work, e.g.
  *    msd_derivatives(&m, &s, &l, &w, &s) (deriv = state), msd_state_set(&m, s.r_inertial,
- *    s.q_base, s.theta, &v, t, &s), msd_loads_add_force(&l, &m, k, p, l.force[k]). msd_model_build and msd_change_body may be given the model's own bodies.
+ *    s.q_base, s.theta, &v, t, &s), msd_loads_add_force(&l, &m, k, p, l.force[k]).
+ *    msd_model_build and msd_change_body may be given the model's own bodies.
  *    Not supported (not checked; the result is unspecified): outputs that overlap each other,
  *    and outputs inside a model passed as a const input (its fields are read-only).
  *  - The load callback receives &work->loads, &work->rates and the axial inertias of the

@@ -152,10 +152,10 @@ struct msd_work {
     double v_cm[3];                                /* ORBIT form: centre-of-mass velocity, base frame */
     /* the evaluation held (msd_work_* accessors): set by a complete evaluation, cleared by
      * the rotation stage every workspace writer starts with */
-    unsigned int eval_magic;                       /* MSD_WORK_EVAL_MAGIC when the fields below hold */
-    const msd_model *eval_model;                   /* the model evaluated */
-    msd_form eval_form;                            /* form of the state evaluated */
-    int eval_loads;                                /* 1: loads holds its loads; 0: it had none */
+    unsigned int eval_magic;         /* MSD_WORK_EVAL_MAGIC when the fields below hold */
+    const msd_model *eval_model;     /* the model evaluated */
+    msd_form eval_form;              /* form of the state evaluated */
+    int eval_loads;                  /* 1: loads holds its loads; 0: it had none */
 };
 
 /* A vector of body k (0..n) from its internal frame (the msd_work fields) to the link frame.

@@ -264,8 +264,8 @@ static void body_velocities_match_differences_of_forward_kinematics(void)
     for (int f = 0; f < 2; ++f) {
         for (int me = 0; me < 2; ++me) {
             sys x;
-            CHECK(make_sys(11u + (uint64_t)(2 * f + me), N_OF(6), TU_AXES_MIXED, FORMS[f], METHODS[me],
-                           &x));
+            CHECK(make_sys(11u + (uint64_t)(2 * f + me), N_OF(6), TU_AXES_MIXED, FORMS[f],
+                           METHODS[me], &x));
             msd_work w;
             msd_state d;
             CHECK_STATUS(msd_derivatives(&x.m, &x.s, NULL, &w, &d), MSD_OK);
@@ -331,8 +331,8 @@ static void rates_are_those_the_state_was_set_from(void)
     for (int f = 0; f < 2; ++f) {
         for (int me = 0; me < 2; ++me) {
             sys x;
-            CHECK(make_sys(31u + (uint64_t)(2 * f + me), N_OF(7), TU_AXES_RANDOM, FORMS[f], METHODS[me],
-                           &x));
+            CHECK(make_sys(31u + (uint64_t)(2 * f + me), N_OF(7), TU_AXES_RANDOM, FORMS[f],
+                           METHODS[me], &x));
             msd_work w;
             msd_state d;
             CHECK_STATUS(msd_derivatives(&x.m, &x.s, NULL, &w, &d), MSD_OK);
@@ -358,7 +358,8 @@ static void axial_inertias_match_a_sum_over_the_bodies(void)
 {
     for (int me = 0; me < 2; ++me) {
         sys x;
-        CHECK(make_sys(51u + (uint64_t)me, N_OF(9), TU_AXES_RANDOM, MSD_FORM_PAPER, METHODS[me], &x));
+        CHECK(make_sys(51u + (uint64_t)me, N_OF(9), TU_AXES_RANDOM, MSD_FORM_PAPER, METHODS[me],
+                       &x));
         msd_work w;
         msd_state d;
         CHECK_STATUS(msd_derivatives(&x.m, &x.s, NULL, &w, &d), MSD_OK);
@@ -380,7 +381,8 @@ static void after_a_step_the_workspace_holds_the_last_stage(void)
 {
     for (int me = 0; me < 2; ++me) {
         sys x;
-        CHECK(make_sys(61u + (uint64_t)me, N_OF(5), TU_AXES_MIXED, MSD_FORM_PAPER, METHODS[me], &x));
+        CHECK(make_sys(61u + (uint64_t)me, N_OF(5), TU_AXES_MIXED, MSD_FORM_PAPER, METHODS[me],
+                       &x));
         recorder rec;
         memset(&rec, 0, sizeof(rec));
         msd_loads ld;
@@ -409,8 +411,8 @@ static void loads_are_the_constant_ones_plus_the_callbacks(void)
     for (int f = 0; f < 2; ++f) {
         for (int me = 0; me < 2; ++me) {
             sys x;
-            CHECK(make_sys(71u + (uint64_t)(2 * f + me), N_OF(4), TU_AXES_RANDOM, FORMS[f], METHODS[me],
-                           &x));
+            CHECK(make_sys(71u + (uint64_t)(2 * f + me), N_OF(4), TU_AXES_RANDOM, FORMS[f],
+                           METHODS[me], &x));
             const int n = x.m.n;
             recorder rec;
             memset(&rec, 0, sizeof(rec));
@@ -428,7 +430,8 @@ static void loads_are_the_constant_ones_plus_the_callbacks(void)
             CHECK(got.callback == NULL && got.user == NULL);
             for (int k = 0; k <= MSD_MAX_LINKS; ++k) {
                 for (int i = 0; i < 3; ++i) {
-                    const double fe = k > n ? 0.0 : given.force[k][i] + (k == n ? ADDED_FORCE[i] : 0.0);
+                    const double add = k == n ? ADDED_FORCE[i] : 0.0;
+                    const double fe = k > n ? 0.0 : given.force[k][i] + add;
                     const double me_ = k > n ? 0.0 : given.moment[k][i];
                     CHECK(got.force[k][i] == fe);
                     CHECK(got.moment[k][i] == me_);
