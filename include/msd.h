@@ -514,24 +514,27 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
 
 /* ---- the last evaluation: what a workspace holds, in user frames ---- */
 
-/* A workspace holds an evaluation of a model from the moment msd_derivatives or msd_step (or an
- * analysis function given it) completes a derivative evaluation of that model (the same object:
- * the address is checked) until the next call that writes the workspace. In msd_step the last
- * evaluation is that of its last RK stage, whose state is not the step's end state. Without one
- * (a workspace never evaluated, or last given to msd_rates_get, msd_base_position or a
- * diagnostic, or whose last evaluation failed; another model; a zeroed or garbage workspace)
- * these functions return MSD_ERR_NO_EVALUATION. A model changed in place since (msd_change_body,
- * msd_capture, msd_release, a rebuild) is not detected: ask before changing it. All check
- * MSD_ERR_MODEL, MSD_ERR_NULL and MSD_ERR_ALIAS (an output or the model inside the workspace)
- * first, and write nothing on error. The ORBIT form gives the same physical quantities as the
- * PAPER form (inertial velocities, not velocities relative to the centre of mass). */
+/* A workspace holds an evaluation of a model from the moment msd_derivatives or msd_step
+ * completes a derivative evaluation of that model (the same object: the address is checked)
+ * until the next call that writes the workspace. In msd_step the last evaluation is that of
+ * its last RK stage, whose state is not the step's end state. Without one (a workspace never
+ * evaluated, last given to msd_rates_get, msd_base_position or a diagnostic, or whose last
+ * evaluation failed; another model, even a copy; a zeroed or garbage workspace) these
+ * functions return MSD_ERR_NO_EVALUATION. A model changed in place since (msd_change_body,
+ * msd_capture, msd_release, a rebuild) is not detected: read before changing it. The checks,
+ * in order: the model (MSD_ERR_NULL, MSD_ERR_MODEL), a NULL workspace or output
+ * (MSD_ERR_NULL), an output or the model inside the workspace (MSD_ERR_ALIAS), the body index
+ * (MSD_ERR_LINK_COUNT), then the evaluation; nothing is written on error. Both forms give the
+ * same physical quantities (inertial velocities, also in the ORBIT form). Entries past n (and
+ * past n_wheels) are zero. */
 
 /* The rates of the evaluated state (what the load callback received). */
 msd_status msd_work_rates(const msd_model *model, const msd_work *work, msd_rates *rates);
 
-/* The n composite axial inertias J^a_k of the evaluated state's joint angles (kg m^2, index
+/* The n composite axial inertias J^a_k at the evaluated state's joint angles (kg m^2, index
  * k-1): the same bits as msd_axial_inertias at those angles and as the callback's Ja. Formed
- * here on the articulated path (O(N), a workspace copy on the stack). */
+ * here from the evaluation's joint rotations, on both rate paths (O(N); a workspace copy on
+ * the stack). */
 msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work, double *Ja);
 
 /* Velocities of body k (0 = base, 1..n): w_link, its inertial angular velocity, and v_link, the
@@ -543,7 +546,7 @@ msd_status msd_work_body_velocity(const msd_model *model, const msd_work *work, 
 /* The loads the evaluation applied: the constant loads it was given plus what the callback
  * added, with callback and user set to NULL (given back as constant loads at the same state,
  * they reproduce the evaluation without calling the callback); all zero when it was given no
- * loads. Entries past n are zero. Joint springs and dampers are not loads (msd_link). */
+ * loads. Joint springs and dampers are not loads (msd_link). */
 msd_status msd_work_loads(const msd_model *model, const msd_work *work, msd_loads *loads);
 
 #ifdef __cplusplus
