@@ -10,6 +10,8 @@
 #include <stdint.h>
 
 #define MSD_MODEL_MAGIC 0x6d736431u /* "msd1" */
+/* msd_work.eval_magic of a workspace that holds a complete evaluation (work_access.c) */
+#define MSD_WORK_EVAL_MAGIC 0x6d737765u /* "mswe" */
 
 /* Whether [p, p + size) and [q, q + q_size) share a byte (msd.h, ALIASING): the addresses
  * compared as integers (uintptr_t), since relational operators on pointers to distinct

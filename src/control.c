@@ -181,7 +181,7 @@ static int timeline_build(const msd_control_joint *old, int k, const msd_control
         double p, v, a;
         segment_eval(prev, points[i].t, &p, &v, &a);
         segment_make(&out->seg[m], points[i].t, p, v, points[i].theta[k],
-                     points[i].transition, old->rate_max, old->accel_max);
+                     (int)points[i].transition, old->rate_max, old->accel_max);
         if (!segment_finite(&out->seg[m])) {
             return 0;
         }
@@ -373,7 +373,7 @@ msd_status msd_control_set_point(msd_control *ctrl, int joint, double theta_d, d
     memset(&pt, 0, sizeof(pt));
     pt.t = t;
     pt.theta[lo] = theta_d;
-    pt.transition = transition;
+    pt.transition = (msd_control_transition)transition;
     return apply_points(ctrl, lo, hi, &pt, 1);
 }
 
@@ -402,7 +402,7 @@ msd_status msd_control_set_points(msd_control *ctrl, const double *theta_d, doub
         return MSD_ERR_OPTION;
     }
     pt.t = t;
-    pt.transition = transition;
+    pt.transition = (msd_control_transition)transition;
     return apply_points(ctrl, 0, ctrl->n, &pt, 1);
 }
 
@@ -432,7 +432,7 @@ msd_status msd_control_set_script(msd_control *ctrl, const msd_control_point *po
                 return MSD_ERR_NONFINITE;
             }
         }
-        if (!valid_transition(p->transition) || (i > 0 && !(p->t > points[i - 1].t))) {
+        if (!valid_transition((int)p->transition) || (i > 0 && !(p->t > points[i - 1].t))) {
             return MSD_ERR_OPTION;
         }
     }
@@ -613,7 +613,8 @@ msd_status msd_control_torques(const msd_control *ctrl, const msd_model *model,
 /* ---- the load callback ---- */
 
 int msd_control_load_callback(const msd_model *model, const msd_state *state,
-                              const msd_rates *rates, msd_loads *loads, void *user)
+                              const msd_rates *rates, const double *Ja, msd_loads *loads,
+                              void *user)
 {
     msd_control *ctrl = (msd_control *)user;
     msd_status st = check_ctrl(ctrl);
@@ -622,8 +623,8 @@ int msd_control_load_callback(const msd_model *model, const msd_state *state,
     }
     law_eval e;
     st = loads == NULL ? MSD_ERR_NULL
-                       : evaluate(ctrl, model, state, rates, loads->Ja, &ctrl->work, 0, &e);
-    ctrl->callback_status = (int)st;
+                       : evaluate(ctrl, model, state, rates, Ja, &ctrl->work, 0, &e);
+    ctrl->callback_status = st;
     if (st != MSD_OK) {
         return (int)st;
     }
@@ -643,7 +644,7 @@ int msd_control_load_callback(const msd_model *model, const msd_state *state,
         loads->u[k] += e.u[k];
     }
     if (ctrl->chain != NULL) {
-        const int r = ctrl->chain(model, state, rates, loads, ctrl->chain_user);
+        const int r = ctrl->chain(model, state, rates, Ja, loads, ctrl->chain_user);
         if (r != 0) {
             ctrl->callback_status = MSD_ERR_CALLBACK;
             return r;

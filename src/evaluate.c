@@ -66,6 +66,9 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
 
     /* ---- loads: the user's, with what the callback adds (section 7) ---- */
     const msd_loads *ld = loads;
+    if (loads != NULL) {
+        msd_stage_keep_loads(m, loads, w);     /* the constant loads, kept (msd_work_loads) */
+    }
     if (loads != NULL && loads->callback != NULL) {
         st = msd_stage_callback(m, s, loads, w);
         if (st != MSD_OK) {
@@ -83,7 +86,15 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
     /* ---- derivatives (sections 8-9) ---- */
     msd_stage_derivatives(m, s, ld, w, d);     /* joints, wheels, attitude, joint angles */
     msd_form_derivatives(m, s, &att, w, d);    /* base momenta, position */
-    return derivative_finite(m, d) ? MSD_OK : MSD_ERR_NONFINITE;
+    if (!derivative_finite(m, d)) {
+        return MSD_ERR_NONFINITE;
+    }
+    /* the workspace now holds this evaluation (msd_work_*) */
+    w->eval_model = m;
+    w->eval_form = s->form;
+    w->eval_loads = loads != NULL;
+    w->eval_magic = MSD_WORK_EVAL_MAGIC;
+    return MSD_OK;
 }
 
 msd_status msd_factor_mass_matrix(const msd_model *m, const double *theta, msd_work *w)

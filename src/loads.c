@@ -4,15 +4,10 @@
 
 #include <string.h>
 
-/* The constant loads plus what the user callback adds, in the workspace. The callback is
- * called only with finite rates (the derivative of rates that overflowed is not finite
- * anyway: MSD_ERR_NONFINITE). */
-msd_status msd_stage_callback(const msd_model *m, const msd_state *s, const msd_loads *loads,
-                              msd_work *w)
+/* The constant loads, kept in the workspace: what msd_work_loads returns, and where the
+ * callback adds its loads. */
+void msd_stage_keep_loads(const msd_model *m, const msd_loads *loads, msd_work *w)
 {
-    if (!msd_rates_finite(m, &w->rates)) {
-        return MSD_ERR_NONFINITE;
-    }
     const size_t bodies = (size_t)(m->n + 1);
     memcpy(w->loads.force, loads->force, bodies * sizeof(loads->force[0]));
     memcpy(w->loads.moment, loads->moment, bodies * sizeof(loads->moment[0]));
@@ -21,13 +16,23 @@ msd_status msd_stage_callback(const msd_model *m, const msd_state *s, const msd_
     v3_copy(w->loads.accel_inertial, loads->accel_inertial);
     w->loads.callback = loads->callback;
     w->loads.user = loads->user;
+}
+
+/* What the user callback adds to the kept loads. It is called only with finite rates (the
+ * derivative of rates that overflowed is not finite anyway: MSD_ERR_NONFINITE). */
+msd_status msd_stage_callback(const msd_model *m, const msd_state *s, const msd_loads *loads,
+                              msd_work *w)
+{
+    if (!msd_rates_finite(m, &w->rates)) {
+        return MSD_ERR_NONFINITE;
+    }
     /* the Cholesky path formed M, whose joint diagonal is J^a: a controller need not redo it */
-    w->loads.Ja = m->rates_method == MSD_RATES_ARTICULATED ? NULL : w->Ja;
+    const double *Ja = m->rates_method == MSD_RATES_ARTICULATED ? NULL : w->Ja;
     /* the callback sees the stage's state with its attitude quaternion normalised (the stages
      * of a step leave it slightly off unit norm, which public functions would reject) */
     msd_state sn = *s;
     q4_normalise(sn.q_base, sn.q_base);
-    if (loads->callback(m, &sn, &w->rates, &w->loads, loads->user) != 0) {
+    if (loads->callback(m, &sn, &w->rates, Ja, &w->loads, loads->user) != 0) {
         return MSD_ERR_CALLBACK;
     }
     return MSD_OK;

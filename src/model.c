@@ -247,7 +247,7 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
             model->axis[k][i] = l->axis[i];
         }
         msd_quat_to_matrix(l->q, &model->R_fixed[k]);
-        model->axis_kind[k] = classify_axis(l->axis, &model->axis_sign[k]);
+        model->axis_kind[k] = (msd_axis_kind)classify_axis(l->axis, &model->axis_sign[k]);
         if (model->axis_kind[k] != MSD_AXIS_GENERAL) {
             /* make the stored axis exactly the coordinate axis */
             v3_zero(model->axis[k]);
@@ -338,7 +338,7 @@ msd_status msd_model_set_form(msd_model *model, msd_form form)
     if (form != MSD_FORM_PAPER && form != MSD_FORM_ORBIT) {
         return MSD_ERR_OPTION;
     }
-    model->form = (int)form;
+    model->form = form;
     return MSD_OK;
 }
 
@@ -355,7 +355,7 @@ msd_status msd_model_set_rates_method(msd_model *model, msd_rates_method method)
         return MSD_OK;
     case MSD_RATES_CHOLESKY:
     case MSD_RATES_ARTICULATED:
-        model->rates_method = (int)method;
+        model->rates_method = method;
         return MSD_OK;
     }
     return MSD_ERR_OPTION;

@@ -54,7 +54,9 @@ int msd_rates_finite(const msd_model *m, const msd_rates *r);
 
 /* ---- loads ---- */
 
-/* the user's loads into w->loads: the constant ones plus what the callback adds (called with
+/* The constant loads, kept in the workspace (loads.c). */
+void msd_stage_keep_loads(const msd_model *m, const msd_loads *loads, msd_work *w);
+/* what the callback adds to w->loads (the kept constant loads) (called with
  * finite rates only; MSD_ERR_NONFINITE otherwise, MSD_ERR_CALLBACK when it fails; src/loads.c) */
 msd_status msd_stage_callback(const msd_model *m, const msd_state *s, const msd_loads *loads,
                               msd_work *w);

@@ -70,6 +70,7 @@ msd_test_suite(unit_urdf_reader unit/test_urdf_reader.c)
 msd_test_suite(unit_urdf_writer unit/test_urdf_writer.c)
 msd_test_suite(unit_urdf_errors unit/test_urdf_errors.c)
 msd_test_suite(unit_wheels unit/test_wheels.c)
+msd_test_suite(unit_work_access unit/test_work_access.c)
 
 # ---- system/: the whole library against oracles, laws, references and hostile input ----
 msd_test_suite(system_aliasing system/test_aliasing.c)

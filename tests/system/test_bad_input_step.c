@@ -192,8 +192,9 @@ typedef struct cb_ctl {
 } cb_ctl;
 
 static int cb_ctl_fn(const msd_model *model, const msd_state *state, const msd_rates *rates,
-                     msd_loads *loads, void *user)
+                     const double *Ja, msd_loads *loads, void *user)
 {
+    (void)Ja;
     (void)model;
     (void)state;
     (void)rates;
