@@ -4,6 +4,7 @@ project(msd VERSION 0.1.0 LANGUAGES C)
 set(MSD_MAX_LINKS 16 CACHE STRING "Largest number of links of a model (compile-time capacity)")
 option(MSD_BUILD_TESTS "Build the test suites" ON)
 option(MSD_BUILD_EXAMPLES "Build the examples" ON)
+option(MSD_BUILD_TOOLS "Build the installed programs msd-sim, msd-mc, msd-mc-merge (tools/)" ON)
 option(MSD_BUILD_BENCH "Build the benchmarks (never run by ctest)" ON)
 option(MSD_WERROR "Treat warnings as errors" OFF)
 
@@ -53,7 +54,12 @@ if(MSD_USER_C_FLAGS MATCHES "(^| )(${MSD_UNREPRODUCIBLE_FLAGS})( |$)")
                   "to other builds (README, Reproducibility)")
 endif()
 
-set(MSD_SOURCES
+# The libraries (README, "Libraries"): three parts, each its own archive, and msd, their union.
+#   msd_core      the flight core: libc and libm only, no stdio (tests/check_nm.cmake checks it)
+#   msd_analysis  design-time analysis: linearisation, second-order form, eigenvalues (uses core)
+#   msd_urdf      URDF import and export, and the files they write (uses core)
+#   msd           all three in one archive and one shared library (msd::msd, as before)
+set(MSD_CORE_SOURCES
   src/status.c
   src/rotation.c
   src/frames.c
@@ -67,45 +73,74 @@ set(MSD_SOURCES
   src/integrate.c
   src/diagnostics.c
   src/capture.c
-  src/urdf.c
-  src/out_file.c
   src/control.c
   src/gravity.c
-  src/robotics.c
+  src/robotics.c)
+set(MSD_ANALYSIS_SOURCES
   src/linearize.c
   src/second_order.c
   src/eigen.c)
+set(MSD_URDF_SOURCES
+  src/urdf.c
+  src/out_file.c)
+set(MSD_SOURCES ${MSD_CORE_SOURCES} ${MSD_ANALYSIS_SOURCES} ${MSD_URDF_SOURCES})
+file(GLOB MSD_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h)
+find_library(MSD_LIBM m)
 
-function(msd_add_library name type)
-  add_library(${name} ${type} ${MSD_SOURCES})
+# Each part's objects are compiled once (position-independent, as the archive always was) and
+# go into the part's archive and into the union.
+function(msd_add_objects name)
+  add_library(${name} OBJECT ${ARGN})
   target_include_directories(${name}
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PUBLIC MSD_MAX_LINKS=${MSD_MAX_LINKS})
   target_compile_options(${name} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
-  find_library(MSD_LIBM m)
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+msd_add_objects(msd_core_objects ${MSD_CORE_SOURCES})
+msd_add_objects(msd_analysis_objects ${MSD_ANALYSIS_SOURCES})
+msd_add_objects(msd_urdf_objects ${MSD_URDF_SOURCES})
+
+# msd_add_library(target type output_name export_name object_library... [USES library...])
+function(msd_add_library name type output export)
+  cmake_parse_arguments(arg "" "" "USES" ${ARGN})
+  set(objects "")
+  foreach(o ${arg_UNPARSED_ARGUMENTS})
+    list(APPEND objects $<TARGET_OBJECTS:${o}>)
+  endforeach()
+  add_library(${name} ${type} ${objects})
+  target_include_directories(${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_definitions(${name} PUBLIC MSD_MAX_LINKS=${MSD_MAX_LINKS})
+  target_link_libraries(${name} PUBLIC ${arg_USES})
   if(MSD_LIBM)
     target_link_libraries(${name} PUBLIC ${MSD_LIBM})
   endif()
-  set_target_properties(${name} PROPERTIES OUTPUT_NAME msd POSITION_INDEPENDENT_CODE ON
-    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-    PUBLIC_HEADER "include/msd.h;include/msd_urdf.h;include/msd_control.h;include/msd_gravity.h;include/msd_robotics.h")
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME ${output} EXPORT_NAME ${export}
+    POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 endfunction()
 
-msd_add_library(msd_static STATIC)
-msd_add_library(msd_shared SHARED)
+msd_add_library(msd_core STATIC msd_core core msd_core_objects)
+msd_add_library(msd_analysis STATIC msd_analysis analysis msd_analysis_objects USES msd_core)
+msd_add_library(msd_urdf STATIC msd_urdf urdf msd_urdf_objects USES msd_core)
+set(MSD_ALL_OBJECTS msd_core_objects msd_analysis_objects msd_urdf_objects)
+msd_add_library(msd_static STATIC msd msd ${MSD_ALL_OBJECTS})
+msd_add_library(msd_shared SHARED msd msd_shared ${MSD_ALL_OBJECTS})
+add_library(msd::core ALIAS msd_core)
+add_library(msd::analysis ALIAS msd_analysis)
+add_library(msd::urdf ALIAS msd_urdf)
 add_library(msd::msd ALIAS msd_static)
 add_library(msd::msd_shared ALIAS msd_shared)
-set_target_properties(msd_static PROPERTIES EXPORT_NAME msd)
-set_target_properties(msd_shared PROPERTIES EXPORT_NAME msd_shared)
 
 # ---- install: targets, CMake package, pkg-config ----
-install(TARGETS msd_static msd_shared EXPORT msdTargets
+install(TARGETS msd_core msd_analysis msd_urdf msd_static msd_shared EXPORT msdTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-  PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${MSD_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT msdTargets NAMESPACE msd:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msd)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/msdConfig.cmake.in
@@ -116,9 +151,28 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/msdConfigVersion.cm
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/msdConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/msdConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msd)
+# pkg-config: msd-core, msd-analysis, msd-urdf (each Requires msd-core where it uses it) and msd
+foreach(pc core analysis urdf)
+  set(MSD_PC_NAME msd-${pc})
+  set(MSD_PC_LIB msd_${pc})
+  set(MSD_PC_REQUIRES msd-core)
+  if(pc STREQUAL "core")
+    set(MSD_PC_REQUIRES "")
+    set(MSD_PC_DESCRIPTION "msd flight core: dynamics, integration, diagnostics (libc, libm, no stdio)")
+  elseif(pc STREQUAL "analysis")
+    set(MSD_PC_DESCRIPTION "msd design-time analysis: linearisation, second-order form, eigenvalues")
+  else()
+    set(MSD_PC_DESCRIPTION "msd URDF import and export")
+  endif()
+  configure_file(cmake/msd-part.pc.in ${CMAKE_CURRENT_BINARY_DIR}/msd-${pc}.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/msd-${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()
 configure_file(cmake/msd.pc.in ${CMAKE_CURRENT_BINARY_DIR}/msd.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/msd.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
+if(MSD_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
 if(MSD_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

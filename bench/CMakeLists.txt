@@ -1,7 +1,12 @@
 # Benchmarks (never run by ctest). msd_bench times the library as built; msd_ops counts the
 # floating-point operations of the same sources compiled with MSD_COUNT_OPS.
+# Every program includes the fixture models from models/ (test_models.h). Three use the
+# library's internals on purpose, and only they get src/ on their include path: msd_bench
+# times the evaluation's stages one by one (msd_stage_* of src/msd_internal.h), msd_ops reads
+# the operation counters of MSD_COUNT_OPS (src/msd_ops.h), and msd_crossover builds the sources
+# again with 64 links. The others use the public API only.
 add_executable(msd_bench bench.c)
-target_include_directories(msd_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(msd_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/models)
 target_compile_options(msd_bench PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd_bench PRIVATE msd_static m)
 
@@ -11,7 +16,7 @@ find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(MUJOCO_LIBRARY mujoco)
 if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
   add_executable(msd_vs_mujoco mujoco_peer.c)
-  target_include_directories(msd_vs_mujoco PRIVATE ${PROJECT_SOURCE_DIR}/tests ${MUJOCO_INCLUDE_DIR})
+  target_include_directories(msd_vs_mujoco PRIVATE ${PROJECT_SOURCE_DIR}/models ${MUJOCO_INCLUDE_DIR})
   target_compile_options(msd_vs_mujoco PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
   target_link_libraries(msd_vs_mujoco PRIVATE msd_static ${MUJOCO_LIBRARY} m)
   message(STATUS "MuJoCo found: building msd_vs_mujoco")
@@ -23,7 +28,7 @@ endif()
 list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE MSD_SOURCES_ABS)
 add_executable(msd_ops ops_count.c ${MSD_SOURCES_ABS})
 target_include_directories(msd_ops PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
-                                           ${PROJECT_SOURCE_DIR}/tests)
+                                           ${PROJECT_SOURCE_DIR}/models)
 target_compile_definitions(msd_ops PRIVATE MSD_COUNT_OPS MSD_MAX_LINKS=${MSD_MAX_LINKS})
 target_compile_options(msd_ops PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd_ops PRIVATE m)
@@ -32,7 +37,7 @@ target_link_libraries(msd_ops PRIVATE m)
 # with MSD_MAX_LINKS=64 for this program only).
 add_executable(msd_crossover crossover.c ${MSD_SOURCES_ABS})
 target_include_directories(msd_crossover PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
-                                                 ${PROJECT_SOURCE_DIR}/tests)
+                                                 ${PROJECT_SOURCE_DIR}/models)
 target_compile_definitions(msd_crossover PRIVATE MSD_MAX_LINKS=64)
 target_compile_options(msd_crossover PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd_crossover PRIVATE m)
@@ -40,7 +45,7 @@ target_link_libraries(msd_crossover PRIVATE m)
 # Bounded cost per step, a 10^7-step run, and the cost of the control-design functions.
 foreach(prog bounded long_run design)
   add_executable(msd_${prog} ${prog}.c)
-  target_include_directories(msd_${prog} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_include_directories(msd_${prog} PRIVATE ${PROJECT_SOURCE_DIR}/models)
   target_compile_options(msd_${prog} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
   target_link_libraries(msd_${prog} PRIVATE msd_static m)
 endforeach()

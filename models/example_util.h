@@ -1,4 +1,4 @@
-/* example_util.h - what the examples share: loading a URDF from examples/models, the base
+/* example_util.h - what the examples share: loading a URDF from models/, the base
  * attitude as an angle, and a failure exit that names the step. */
 #ifndef MSD_EXAMPLE_UTIL_H
 #define MSD_EXAMPLE_UTIL_H
@@ -11,7 +11,7 @@
 #include <stdlib.h>
 
 #ifndef MSD_MODELS_DIR
-#define MSD_MODELS_DIR "examples/models"
+#define MSD_MODELS_DIR "models"
 #endif
 
 /* Loads MSD_MODELS_DIR/name into *m or exits with the parser's one-line message. */

@@ -19,22 +19,27 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/oracle.c)
     # regenerates tests/regress/four_body_ref.csv (not run by ctest)
     add_executable(gen_four_body regress/gen_four_body.c)
     target_link_libraries(gen_four_body PRIVATE msd_oracle)
-    target_include_directories(gen_four_body PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+    target_include_directories(gen_four_body PRIVATE ${PROJECT_SOURCE_DIR}/models)
     target_compile_options(gen_four_body PRIVATE ${MSD_TEST_FLAGS})
   endif()
 endif()
 
 file(GLOB MSD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
-if(NOT MSD_BUILD_EXAMPLES)
-  # these drive the example programs (msd-sim, msd-mc)
+if(NOT MSD_BUILD_TOOLS)
+  # these drive the programs of tools/ (msd-sim, msd-mc)
   list(FILTER MSD_TEST_SOURCES EXCLUDE REGEX "test_(msd_sim|msd_mc)\\.c$")
 endif()
+# Include paths: every suite sees include/ (through the library), tests/ and models/ (the
+# fixtures); only the suites of internals see more, each named here: src/ for the unit suites
+# of src/ rooms that check internals, tools/ for the suites of the programs' own modules.
+set(MSD_TESTS_OF_SRC_INTERNALS test_model test_out_file)
 foreach(src ${MSD_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  # src/ is visible so that a room's unit test may check its internals (test_model.c)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                                             ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/models)
+  if(name IN_LIST MSD_TESTS_OF_SRC_INTERNALS)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  endif()
   target_compile_options(${name} PRIVATE ${MSD_TEST_FLAGS})
   target_compile_definitions(${name} PRIVATE
     MSD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -92,12 +97,12 @@ add_test(NAME library_installs_and_is_found_by_cmake_and_pkg_config
 
 # The instrumented (operation-counting) build computes the same bits as the library.
 add_executable(bits_print_plain bits_print.c)
-target_include_directories(bits_print_plain PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(bits_print_plain PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/models)
 target_compile_options(bits_print_plain PRIVATE ${MSD_TEST_FLAGS})
 target_link_libraries(bits_print_plain PRIVATE msd_static m)
 list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE MSD_TEST_SOURCES_ABS)
 add_executable(bits_print_counted bits_print.c ${MSD_TEST_SOURCES_ABS})
-target_include_directories(bits_print_counted PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+target_include_directories(bits_print_counted PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/models
                            ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bits_print_counted PRIVATE MSD_COUNT_OPS MSD_MAX_LINKS=${MSD_MAX_LINKS})
 target_compile_options(bits_print_counted PRIVATE ${MSD_TEST_FLAGS})
@@ -110,7 +115,7 @@ add_test(NAME ops_count_build_computes_same_bits
 # Reproducibility across optimisation levels: the library's sources compiled at -O0 compute the
 # same bits as the optimised library (both with -ffp-contract=off).
 add_executable(bits_print_O0 bits_print.c ${MSD_TEST_SOURCES_ABS})
-target_include_directories(bits_print_O0 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+target_include_directories(bits_print_O0 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/models
                            ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bits_print_O0 PRIVATE MSD_MAX_LINKS=${MSD_MAX_LINKS})
 target_compile_options(bits_print_O0 PRIVATE ${MSD_TEST_FLAGS} -O0)
@@ -132,10 +137,10 @@ set_tests_properties(results_are_identical_at_march_native PROPERTIES SKIP_RETUR
 
 # msd-mc: the sampler's unit test links its sources; the end-to-end tests run the programs.
 if(TARGET test_msd_mc_dispersion)
-  target_sources(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_mc/dispersion.c
-                                                ${PROJECT_SOURCE_DIR}/examples/msd_sim/scenario.c)
-  target_include_directories(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_sim
-                                                            ${PROJECT_SOURCE_DIR}/examples/msd_mc)
+  target_sources(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/tools/msd_mc/dispersion.c
+                                                ${PROJECT_SOURCE_DIR}/tools/msd_sim/scenario.c)
+  target_include_directories(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/tools/msd_sim
+                                                            ${PROJECT_SOURCE_DIR}/tools/msd_mc)
 endif()
 if(TARGET test_msd_mc)
   set_tests_properties(test_msd_mc PROPERTIES SKIP_RETURN_CODE 77)
@@ -160,7 +165,7 @@ endif()
 
 # The fuzzers' findings, fixed: each must now hold (tests/fuzz/repro_findings.c).
 add_executable(fuzz_findings_stay_fixed fuzz/repro_findings.c)
-target_include_directories(fuzz_findings_stay_fixed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fuzz_findings_stay_fixed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/models)
 target_compile_options(fuzz_findings_stay_fixed PRIVATE ${MSD_TEST_FLAGS})
 target_link_libraries(fuzz_findings_stay_fixed PRIVATE msd_static m)
 add_test(NAME fuzz_findings_stay_fixed COMMAND fuzz_findings_stay_fixed)

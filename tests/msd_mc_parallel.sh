@@ -1,5 +1,5 @@
 #!/bin/sh
-# msd_mc_parallel.sh - examples/msd_mc/run_parallel.sh for real with GNU parallel (2 jobs,
+# msd_mc_parallel.sh - tools/msd_mc/run_parallel.sh for real with GNU parallel (2 jobs,
 # 6 shards): the merged table equals one serial msd-mc campaign byte for byte.
 # Arguments: MSD_MC MSD_MC_MERGE SOURCE_DIR WORK_DIR. Exit 77 (ctest: skipped) without GNU
 # parallel.
@@ -25,7 +25,7 @@ mass.* rel uniform -0.05 0.05
 control.wn.* rel uniform -0.1 0.1
 angular_velocity.* add normal 0 0.001
 DISP
-model=$src/examples/models/free_floating_7dof.urdf
+model=$src/models/free_floating_7dof.urdf
 "$mc" "$model" --scenario base.scn --dispersions disp.txt --t-end 2 --quiet --out serial.csv
 # msd-mc through a wrapper that logs its arguments: the script must never name a device
 # (it used to name the null device as its output, which as root replaced the machine's node)
@@ -36,7 +36,7 @@ exec "$MSD_MC_REAL" "$@"
 WRAP
 export MSD_MC_ARGS_LOG="$work/msd-mc-args.log" MSD_MC_REAL="$mc"
 chmod +x msd-mc-logged
-MSD_MC=$work/msd-mc-logged MSD_MC_MERGE=$merge sh "$src/examples/msd_mc/run_parallel.sh" -j 2 -s 6 \
+MSD_MC=$work/msd-mc-logged MSD_MC_MERGE=$merge sh "$src/tools/msd_mc/run_parallel.sh" -j 2 -s 6 \
     "$model" base.scn disp.txt out --t-end 2 > parallel.txt
 if grep -q "/dev/" msd-mc-args.log; then
     echo "run_parallel.sh passed a device to msd-mc:"; grep "/dev/" msd-mc-args.log; exit 1
@@ -48,7 +48,7 @@ grep -q "30 runs from 6 files, runs 0..29, none missing; status: 30 ok" out/summ
 grep -q "^att_max_deg" out/summary.txt
 # bad input fails once, with the file and line
 printf 'seed 1\nmass.99 rel uniform 0 1\n' > bad.txt
-if MSD_MC=$mc MSD_MC_MERGE=$merge sh "$src/examples/msd_mc/run_parallel.sh" -j 2 "$model" base.scn bad.txt out2 2> err.txt; then
+if MSD_MC=$mc MSD_MC_MERGE=$merge sh "$src/tools/msd_mc/run_parallel.sh" -j 2 "$model" base.scn bad.txt out2 2> err.txt; then
     echo "bad input was accepted"; exit 1
 fi
 grep -q "bad.txt:2: 'mass.99'" err.txt

@@ -1,11 +1,11 @@
 #!/bin/sh
-# msd_mc_slurm.sh - examples/msd_mc/campaign.sbatch without Slurm: the array-task to shard
+# msd_mc_slurm.sh - tools/msd_mc/campaign.sbatch without Slurm: the array-task to shard
 # mapping under fake SLURM_* variables (0- and 1-based arrays, refused steps and lists), then
 # every task of a 4-task array run for real: the merged shards equal one serial campaign.
 # Arguments: MSD_MC MSD_MC_MERGE SOURCE_DIR WORK_DIR.
 set -eu
 mc=$1 merge=$2 src=$3 work=$4
-script=$src/examples/msd_mc/campaign.sbatch
+script=$src/tools/msd_mc/campaign.sbatch
 rm -rf "$work"
 mkdir -p "$work"
 cd "$work"
@@ -50,7 +50,7 @@ runs 18
 mass.* rel uniform -0.05 0.05
 control.zeta.* rel uniform -0.1 0.1
 DISP
-model=$src/examples/models/four_body.urdf
+model=$src/models/four_body.urdf
 "$mc" "$model" --scenario base.scn --dispersions disp.txt --t-end 1 --quiet --out serial.csv
 for task in 1 2 3 4; do
     SLURM_ARRAY_TASK_ID=$task SLURM_ARRAY_TASK_COUNT=4 SLURM_ARRAY_TASK_MIN=1 \

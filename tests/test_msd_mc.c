@@ -20,7 +20,7 @@ int main(void)
     return tu_failures == 0 ? 77 : 1;
 }
 #else
-#define MODELS MSD_TEST_DATA_DIR "/../examples/models"
+#define MODELS MSD_TEST_DATA_DIR "/../models"
 #define ARM MODELS "/free_floating_7dof.urdf"
 #define CAMPAIGN ARM " --scenario mc_base.scn --dispersions mc_disp.txt --dt 0.01 --t-end 2 --quiet"
 

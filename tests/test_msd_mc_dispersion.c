@@ -1,4 +1,4 @@
-/* test_msd_mc_dispersion.c - the msd-mc generator and sampler (examples/msd_mc/dispersion.c):
+/* test_msd_mc_dispersion.c - the msd-mc generator and sampler (tools/msd_mc/dispersion.c):
  * splitmix64 and FNV-1a against their published values, the portable logarithm against libm,
  * the empirical mean and spread of 10^4 draws of every distribution (every truncated-normal
  * method) against the exact moments within 5 standard errors, truncation bounds, independence
@@ -12,7 +12,7 @@
 
 #include <stdlib.h>
 
-#define MODELS MSD_TEST_DATA_DIR "/../examples/models"
+#define MODELS MSD_TEST_DATA_DIR "/../models"
 #define N_SAMPLES 10000
 #define PI_ 3.14159265358979323846
 

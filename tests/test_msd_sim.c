@@ -10,7 +10,7 @@
 #ifndef MSD_SIM_EXE
 #error "MSD_SIM_EXE must name the msd-sim executable"
 #endif
-#define MODELS MSD_TEST_DATA_DIR "/../examples/models"
+#define MODELS MSD_TEST_DATA_DIR "/../models"
 
 /* Runs a command line; returns the exit status, stderr in err (first line kept). */
 static int run(const char *args, char *err, size_t size)

@@ -27,7 +27,7 @@
 #ifndef MSD_OUT_WORK_DIR
 #error "MSD_OUT_WORK_DIR must name the test's directory"
 #endif
-#define MODEL MSD_TEST_DATA_DIR "/../examples/models/four_body.urdf"
+#define MODEL MSD_TEST_DATA_DIR "/../models/four_body.urdf"
 
 static msd_out_file o;
 static msd_urdf_parser parser;

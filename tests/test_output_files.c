@@ -38,7 +38,7 @@ int main(void)
     return tu_failures == 0 ? 77 : 1;
 }
 #else
-#define MODEL MSD_TEST_DATA_DIR "/../examples/models/four_body.urdf"
+#define MODEL MSD_TEST_DATA_DIR "/../models/four_body.urdf"
 #define TARGET "run_000000.csv" /* the target in every case directory (msd-mc's --traj name) */
 
 /* ---- files ---- */

@@ -1,10 +1,10 @@
-/* test_resolved_rate.c - the resolved_rate example's claims (examples/resolved_rate.h): with
+/* test_resolved_rate.c - the resolved_rate example's claims (models/resolved_rate.h): with
  * the generalised Jacobian the tip stays on the line while the free-floating base turns by
  * degrees; with the fixed-base Jacobian the path error is many times larger; the momentum of
  * the bodies' motion stays zero, and that check sees a fault the momentum states cannot; the
  * damped least-squares solve is the minimum-norm solution and stays bounded at a
  * singularity. */
-#define MSD_MODELS_DIR MSD_TEST_DATA_DIR "/../examples/models"
+#define MSD_MODELS_DIR MSD_TEST_DATA_DIR "/../models"
 #include "resolved_rate.h"
 #include "test_util.h"
 

@@ -1,7 +1,7 @@
 /* test_urdf.c - URDF import and export (msd_urdf.h): exact round trips, hand-computed loads
  * (rpy, inertial frames, fixed-joint merging and its dynamics), every error class with its
  * status, message and line and the caller's model untouched, files, capacities, truncated and
- * mutated input, buffer bounds, and the example models in examples/models/. */
+ * mutated input, buffer bounds, and the example models in models/. */
 #include "test_util.h"
 
 #include "four_body_model.h"
@@ -11,7 +11,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 
-#define MODELS_DIR MSD_TEST_DATA_DIR "/../examples/models/"
+#define MODELS_DIR MSD_TEST_DATA_DIR "/../models/"
 #define TMP_FILE "test_urdf_tmp.urdf"
 
 static msd_urdf_parser parser;            /* 0.3 MB: static storage, as documented */

@@ -23,19 +23,20 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   option(MSD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
   set(MSD_MAX_LINKS 16 CACHE STRING "Largest number of links of a model")
   get_filename_component(MSD_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-  # the library's source list, read from the top-level set(MSD_SOURCES ...); all of src/*.c
-  # if it cannot be found
+  # the library's source lists, read from the top-level set(MSD_<PART>_SOURCES ...) (core,
+  # analysis, urdf: their union is the library); all of src/*.c if none can be found
   file(READ ${MSD_ROOT}/CMakeLists.txt MSD_TOP)
-  string(REGEX MATCH "set\\(MSD_SOURCES([^)]*)\\)" MSD_MATCH "${MSD_TOP}")
+  string(REGEX MATCHALL "set\\(MSD_[A-Z]+_SOURCES[^)]*\\)" MSD_MATCHES "${MSD_TOP}")
   set(MSD_FUZZ_LIB_SOURCES "")
-  if(MSD_MATCH)
-    string(REGEX REPLACE "[ \t\r\n]+" ";" MSD_LIST "${CMAKE_MATCH_1}")
+  foreach(m ${MSD_MATCHES})
+    string(REGEX REPLACE "[ \t\r\n]+" ";" MSD_LIST "${m}")
     foreach(f ${MSD_LIST})
-      if(f MATCHES "\\.c$")
+      string(REPLACE ")" "" f "${f}")
+      if(f MATCHES "^src/.*\\.c$")
         list(APPEND MSD_FUZZ_LIB_SOURCES ${MSD_ROOT}/${f})
       endif()
     endforeach()
-  endif()
+  endforeach()
   if(NOT MSD_FUZZ_LIB_SOURCES)
     file(GLOB MSD_FUZZ_LIB_SOURCES ${MSD_ROOT}/src/*.c)
   endif()
@@ -98,8 +99,8 @@ target_link_options(fuzz_urdf PRIVATE -fsanitize=fuzzer ${MSD_FUZZ_SANITIZE})
 target_link_libraries(fuzz_urdf PRIVATE msd_fuzz_lib)
 
 # The msd-sim scenario parser.
-add_executable(fuzz_scenario fuzz_scenario.c ${MSD_ROOT}/examples/msd_sim/scenario.c)
-target_include_directories(fuzz_scenario PRIVATE ${MSD_ROOT}/examples/msd_sim)
+add_executable(fuzz_scenario fuzz_scenario.c ${MSD_ROOT}/tools/msd_sim/scenario.c)
+target_include_directories(fuzz_scenario PRIVATE ${MSD_ROOT}/tools/msd_sim)
 target_compile_options(fuzz_scenario PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAGS}
                                              -fsanitize=fuzzer)
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer ${MSD_FUZZ_SANITIZE})
@@ -116,7 +117,7 @@ target_compile_options(fuzz_robotics_seeds PRIVATE ${MSD_FUZZ_WARNINGS})
 # The library bugs the fuzzers found before, fixed: the checks of the ctest
 # fuzz_findings_stay_fixed, here with the sanitizers.
 add_executable(repro_findings repro_findings.c)
-target_include_directories(repro_findings PRIVATE ${MSD_ROOT}/tests ${MSD_ROOT}/src)
+target_include_directories(repro_findings PRIVATE ${MSD_ROOT}/tests ${MSD_ROOT}/models ${MSD_ROOT}/src)
 target_compile_options(repro_findings PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAGS})
 target_link_options(repro_findings PRIVATE ${MSD_FUZZ_SANITIZE})
 target_link_libraries(repro_findings PRIVATE msd_fuzz_lib)

@@ -1,4 +1,4 @@
-/* fuzz_scenario.c - bytes as an msd-sim scenario file (examples/msd_sim/scenario.h) for a model
+/* fuzz_scenario.c - bytes as an msd-sim scenario file (tools/msd_sim/scenario.h) for a model
  * with n joints (n from the first byte). Invariants: the status is in range; on error the
  * message is NUL-terminated, one line, and names a line within the text (0 for the whole file);
  * on success every value is finite where the format requires it, the attitude has unit norm,

@@ -1,7 +1,7 @@
 /* repro_findings.c - the library bugs found by fuzz_numeric, as checks that FAIL until they are
  * fixed (so it is not a ctest yet: once the library is fixed, move it to
  * tests/test_fuzz_findings.c and it becomes one). Build and run it with any C compiler:
- *     cc -std=c11 -Iinclude -Isrc -Itests tests/fuzz/repro_findings.c src/[a-z]*.c -lm && ./a.out
+ *     cc -std=c11 -Iinclude -Isrc -Itests -Imodels tests/fuzz/repro_findings.c src/[a-z]*.c -lm && ./a.out
  * (also built by tests/fuzz/CMakeLists.txt as repro_findings, with the sanitizers).
  *
  * 1. msd_model_build accepts finite inputs whose precomputed constants overflow (model.c

@@ -1,6 +1,6 @@
 /*
  * gen_four_body.c - writes the reference trajectory of the four-body regression case
- * (examples/four_body_case.h, shared with the example) with the independent test oracle.
+ * (models/four_body_case.h, shared with the example) with the independent test oracle.
  *
  * Integrator: classical RK4 (orc_integrate), fixed step; quaternion renormalised after every
  * step; the servo torques are evaluated at every RK stage. The case is run twice, with
