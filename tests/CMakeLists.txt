@@ -84,9 +84,11 @@ if(TARGET test_out_file)
   endif()
 endif()
 
-# The static library holds no heap calls and no mutable data (nm).
+# The static libraries hold no heap calls and no mutable data, the flight core no stdio, and
+# each part needs the core only (nm).
 add_test(NAME library_has_no_heap_and_no_mutable_data
-  COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:msd_static> -DNM=${CMAKE_NM}
+  COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:msd_static> -DCORE=$<TARGET_FILE:msd_core>
+          -DANALYSIS=$<TARGET_FILE:msd_analysis> -DURDF=$<TARGET_FILE:msd_urdf> -DNM=${CMAKE_NM}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_nm.cmake)
 
 # Installed library usable by find_package(msd) and pkg-config.
