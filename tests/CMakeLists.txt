@@ -140,9 +140,20 @@ set_tests_properties(results_are_identical_at_march_native PROPERTIES SKIP_RETUR
 # msd-mc: the sampler's unit test links its sources; the end-to-end tests run the programs.
 if(TARGET test_msd_mc_dispersion)
   target_sources(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/tools/msd_mc/dispersion.c
-                                                ${PROJECT_SOURCE_DIR}/tools/msd_sim/scenario.c)
+                                                ${PROJECT_SOURCE_DIR}/tools/msd_sim/scenario.c
+                                                ${PROJECT_SOURCE_DIR}/tools/common/line_tokens.c)
   target_include_directories(test_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/tools/msd_sim
-                                                            ${PROJECT_SOURCE_DIR}/tools/msd_mc)
+                                                            ${PROJECT_SOURCE_DIR}/tools/msd_mc
+                                                            ${PROJECT_SOURCE_DIR}/tools/common)
+endif()
+# The tools' one line tokenizer, alone and through both of its readers.
+if(TARGET test_tool_line_tokens)
+  target_sources(test_tool_line_tokens PRIVATE ${PROJECT_SOURCE_DIR}/tools/common/line_tokens.c
+                                               ${PROJECT_SOURCE_DIR}/tools/msd_mc/dispersion.c
+                                               ${PROJECT_SOURCE_DIR}/tools/msd_sim/scenario.c)
+  target_include_directories(test_tool_line_tokens PRIVATE ${PROJECT_SOURCE_DIR}/tools/common
+                                                           ${PROJECT_SOURCE_DIR}/tools/msd_sim
+                                                           ${PROJECT_SOURCE_DIR}/tools/msd_mc)
 endif()
 if(TARGET test_msd_mc)
   set_tests_properties(test_msd_mc PROPERTIES SKIP_RETURN_CODE 77)

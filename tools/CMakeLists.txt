@@ -9,10 +9,11 @@
 set(MSD_TOOL_COMMON_SOURCES ${PROJECT_SOURCE_DIR}/src/out_file.c
                             ${CMAKE_CURRENT_SOURCE_DIR}/common/tool_output.c)
 set(MSD_TOOL_COMMON_INCLUDES ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/common)
+set(MSD_TOOL_TOKENS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/common/line_tokens.c)
 
 # msd-sim: the command-line simulator (installed).
 add_executable(msd-sim msd_sim/msd_sim.c msd_sim/scenario.c msd_sim/sim_core.c
-               ${MSD_TOOL_COMMON_SOURCES})
+               ${MSD_TOOL_TOKENS_SOURCES} ${MSD_TOOL_COMMON_SOURCES})
 target_include_directories(msd-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim
                                            ${MSD_TOOL_COMMON_INCLUDES})
 target_compile_options(msd-sim PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
@@ -22,7 +23,7 @@ install(TARGETS msd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # msd-mc: Monte Carlo campaigns of msd-sim runs, and msd-mc-merge (installed, with the GNU
 # parallel and Slurm scripts).
 add_executable(msd-mc msd_mc/msd_mc.c msd_mc/dispersion.c msd_sim/scenario.c msd_sim/sim_core.c
-               ${MSD_TOOL_COMMON_SOURCES})
+               ${MSD_TOOL_TOKENS_SOURCES} ${MSD_TOOL_COMMON_SOURCES})
 target_include_directories(msd-mc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim
                                           ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc
                                           ${MSD_TOOL_COMMON_INCLUDES})

@@ -99,8 +99,9 @@ target_link_options(fuzz_urdf PRIVATE -fsanitize=fuzzer ${MSD_FUZZ_SANITIZE})
 target_link_libraries(fuzz_urdf PRIVATE msd_fuzz_lib)
 
 # The msd-sim scenario parser.
-add_executable(fuzz_scenario fuzz_scenario.c ${MSD_ROOT}/tools/msd_sim/scenario.c)
-target_include_directories(fuzz_scenario PRIVATE ${MSD_ROOT}/tools/msd_sim)
+add_executable(fuzz_scenario fuzz_scenario.c ${MSD_ROOT}/tools/msd_sim/scenario.c
+                             ${MSD_ROOT}/tools/common/line_tokens.c)
+target_include_directories(fuzz_scenario PRIVATE ${MSD_ROOT}/tools/msd_sim ${MSD_ROOT}/tools/common)
 target_compile_options(fuzz_scenario PRIVATE ${MSD_FUZZ_WARNINGS} ${MSD_FUZZ_FLAGS}
                                              -fsanitize=fuzzer)
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer ${MSD_FUZZ_SANITIZE})

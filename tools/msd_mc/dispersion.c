@@ -3,6 +3,8 @@
  * by the input length, a fixed capacity or MC_MAX_ATTEMPTS. */
 #include "dispersion.h"
 
+#include "line_tokens.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -423,7 +425,6 @@ static double nominal_of(const mc_param *p, const msd_model *m, const scenario *
 /* ---- parsing ---- */
 
 #define MAX_TOKENS 16
-#define MAX_LINE 1024
 
 typedef struct ctx {
     const msd_model *model;
@@ -906,50 +907,16 @@ msd_status mc_parse(const char *text, size_t len, const msd_model *model, const 
     memset(c, 0, sizeof(*c));
     ctx x = {model, sc, c, msg, size, 0};
     msg[0] = '\0';
-    size_t pos = 0;
-    while (pos < len) {
-        char buf[MAX_LINE];
-        size_t k = 0;
-        ++x.line;
-        while (pos < len && text[pos] != '\n') {
-            if (k + 1 >= sizeof(buf)) {
-                *line = x.line;
-                return fail(&x, MSD_ERR_CAPACITY, "line longer than 1023 characters", NULL, NULL);
-            }
-            if (text[pos] == '\0') {
-                *line = x.line;
-                return fail(&x, MSD_ERR_PARSE, "NUL byte in the text", NULL, NULL);
-            }
-            buf[k++] = text[pos++];
-        }
-        ++pos;
-        buf[k] = '\0';
-        char *hash = strchr(buf, '#');
-        if (hash != NULL) {
-            *hash = '\0';
-        }
+    tool_line_reader r = {text, len, MAX_TOKENS, "words", 0, 0};
+    while (r.pos < r.len) { /* each call reads at least one line */
+        char buf[TOOL_LINE_MAX];
         char *tok[MAX_TOKENS];
         int nt = 0;
-        for (char *p = buf; *p != '\0';) {
-            while (*p == ' ' || *p == '\t' || *p == '\r') {
-                *p++ = '\0';
-            }
-            if (*p == '\0') {
-                break;
-            }
-            if (nt == MAX_TOKENS) {
-                *line = x.line;
-                return fail(&x, MSD_ERR_CAPACITY, "more than 16 words on a line", NULL, NULL);
-            }
-            tok[nt++] = p;
-            while (*p != '\0' && *p != ' ' && *p != '\t' && *p != '\r') {
-                ++p;
-            }
+        msd_status st = tool_line_next(&r, buf, tok, &nt, msg, size);
+        x.line = r.line;
+        if (st == MSD_OK && nt > 0) {
+            st = parse_line(&x, tok, nt);
         }
-        if (nt == 0) {
-            continue;
-        }
-        const msd_status st = parse_line(&x, tok, nt);
         if (st != MSD_OK) {
             *line = x.line;
             return st;

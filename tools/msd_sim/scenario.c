@@ -2,6 +2,8 @@
  * bounded by the input length or a fixed capacity. */
 #include "scenario.h"
 
+#include "line_tokens.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -348,53 +350,17 @@ msd_status scenario_parse(const char *text, size_t len, int n, scenario *sc, int
     }
     const ctx c = {n, msg, size};
     msg[0] = '\0';
-    size_t pos = 0;
-    int lineno = 0;
-    while (pos < len) {
-        char buf[SCENARIO_MAX_LINE];
-        size_t k = 0;
-        ++lineno;
-        while (pos < len && text[pos] != '\n') {
-            if (k + 1 >= sizeof(buf)) {
-                *line = lineno;
-                return fail(&c, MSD_ERR_CAPACITY, "line longer than 1023 characters");
-            }
-            if (text[pos] == '\0') {
-                *line = lineno;
-                return fail(&c, MSD_ERR_PARSE, "NUL byte in the text");
-            }
-            buf[k++] = text[pos++];
-        }
-        ++pos; /* the newline */
-        buf[k] = '\0';
-        char *hash = strchr(buf, '#');
-        if (hash != NULL) {
-            *hash = '\0';
-        }
+    tool_line_reader r = {text, len, MAX_TOKENS, "values", 0, 0};
+    while (r.pos < r.len) { /* each call reads at least one line */
+        char buf[TOOL_LINE_MAX];
         char *tok[MAX_TOKENS];
         int nt = 0;
-        for (char *p = buf; *p != '\0';) {
-            while (*p == ' ' || *p == '\t' || *p == '\r') {
-                *p++ = '\0';
-            }
-            if (*p == '\0') {
-                break;
-            }
-            if (nt == MAX_TOKENS) {
-                *line = lineno;
-                return fail(&c, MSD_ERR_CAPACITY, "more than 64 values on a line");
-            }
-            tok[nt++] = p;
-            while (*p != '\0' && *p != ' ' && *p != '\t' && *p != '\r') {
-                ++p;
-            }
+        msd_status st = tool_line_next(&r, buf, tok, &nt, msg, size);
+        if (st == MSD_OK && nt > 0) {
+            st = parse_line(&c, tok, nt, sc);
         }
-        if (nt == 0) {
-            continue;
-        }
-        msd_status st = parse_line(&c, tok, nt, sc);
         if (st != MSD_OK) {
-            *line = lineno;
+            *line = r.line;
             return st;
         }
     }

@@ -32,7 +32,6 @@
 #include <stddef.h>
 
 #define SCENARIO_MAX_LOADS 64
-#define SCENARIO_MAX_LINE 1024
 
 /* A force (couple == 0) or couple (couple == 1) on a body during [t0, t1). */
 typedef struct scenario_load {
