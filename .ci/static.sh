@@ -16,7 +16,7 @@ echo "clang-tidy: $(clang-tidy --version | sed -n 's/.*LLVM version \([0-9.]*\).
 
 mkdir -p "$bdir"
 cmake -S . -B "$bdir" -DCMAKE_C_COMPILER=clang -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
-  -DMSD_BUILD_TESTS=OFF -DMSD_BUILD_EXAMPLES=OFF -DMSD_BUILD_BENCH=OFF >"$bdir/configure.log"
+  -DMSD_BUILD_TESTS=OFF -DMSD_BUILD_EXAMPLES=OFF -DMSD_BUILD_TOOLS=OFF -DMSD_BUILD_BENCH=OFF >"$bdir/configure.log"
 status=0
 
 # ---- clang-tidy: one run per translation unit, two at a time ----

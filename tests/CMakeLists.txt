@@ -190,3 +190,14 @@ add_test(NAME scripts_never_write_to_device_nodes
 # Every "Eq. N" cited in src/ and include/ (and the README) is stated in docs/equations.md, or
 # in the header the citation names (tests/check_equation_refs.sh; issue 13).
 add_test(NAME equation_citations_resolve COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_equation_refs.sh ${PROJECT_SOURCE_DIR})
+
+# The rooms of src/ (issue 13): no call circle between its files, no stage room calling the
+# public API (.ci/check_rooms.sh, from the library's object files; the rooms: .ci/rooms.txt),
+# and the check itself finds circles and such calls planted in tiny fixtures.
+add_test(NAME src_rooms_have_no_call_circle_and_stage_rooms_call_no_public_api
+  COMMAND sh ${PROJECT_SOURCE_DIR}/.ci/check_rooms.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(src_rooms_have_no_call_circle_and_stage_rooms_call_no_public_api PROPERTIES
+  ENVIRONMENT NM=${CMAKE_NM})
+add_test(NAME rooms_check_finds_planted_circles_and_api_calls
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_rooms_selftest.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/rooms_selftest ${CMAKE_C_COMPILER} ${CMAKE_NM})
