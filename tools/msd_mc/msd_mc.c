@@ -42,7 +42,7 @@ static const char USAGE[] =
     "              [--sample-only] [--quiet]\n"
     "Runs a Monte Carlo campaign of msd-sim simulations of MODEL.urdf: the base scenario\n"
     "(msd-sim format) with the model and scenario values dispersed as the dispersion file says\n"
-    "(format: examples/msd_mc/dispersion.h, docs/monte_carlo.md). Run k depends only on\n"
+    "(format: tools/msd_mc/dispersion.h, docs/monte_carlo.md). Run k depends only on\n"
     "(seed, k): any subset of runs can be run anywhere and merged with msd-mc-merge.\n"
     "  --dispersions FILE  the dispersions, the campaign seed and optionally 'runs N'\n"
     "  --scenario FILE     the base scenario (default: at rest, no control)\n"

@@ -88,7 +88,7 @@ int main(int argc, char **argv)
             fputs(USAGE, stdout);
             return 0;
         } else if (strcmp(a, "--help-scenario") == 0) {
-            fputs("See the comment at the top of examples/msd_sim/scenario.h (also in README.md).\n",
+            fputs("See the comment at the top of tools/msd_sim/scenario.h (also in README.md).\n",
                   stdout);
             return 0;
         } else if (strcmp(a, "--scenario") == 0 && has) {
