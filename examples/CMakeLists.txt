@@ -1,21 +1,23 @@
 # Examples: small demo programs that print CSV (see README.md). The fixture models they share
 # with the tests are in models/; the installed programs (msd-sim, msd-mc) are in tools/.
 include_directories(${PROJECT_SOURCE_DIR}/models)
+# Each example links the library part it uses (README, "Libraries"): four_body the flight core
+# alone, nutation_damper the analysis, the examples that load URDF files the URDF part.
 add_executable(four_body four_body.c)
 target_compile_options(four_body PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
-target_link_libraries(four_body PRIVATE msd_static m)
+target_link_libraries(four_body PRIVATE msd_core m)
 
 # The NEWEUL note's nutation-damper satellite (msd_second_order_form and the simulation).
 add_executable(nutation_damper nutation_damper.c)
 target_compile_options(nutation_damper PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
-target_link_libraries(nutation_damper PRIVATE msd_static m)
+target_link_libraries(nutation_damper PRIVATE msd_analysis m)
 
 # Examples that load URDF models from models/ (the fixtures shared with the tests).
 foreach(ex free_floating_7dof grapple_13 realtime_loop leo_grapple resolved_rate)
   add_executable(${ex} ${ex}.c)
   target_compile_definitions(${ex} PRIVATE MSD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   target_compile_options(${ex} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
-  target_link_libraries(${ex} PRIVATE msd_static m)
+  target_link_libraries(${ex} PRIVATE msd_urdf m)
 endforeach()
 
 # Plots (when gnuplot is installed): `cmake --build build --target plots` runs the examples and

@@ -92,8 +92,13 @@ add_test(NAME library_has_no_heap_and_no_mutable_data
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_nm.cmake)
 
 # Installed library usable by find_package(msd) and pkg-config.
+set(MSD_INSTALLS_TOOLS OFF)
+if(TARGET msd-sim AND TARGET msd-mc AND TARGET msd-mc-merge)
+  set(MSD_INSTALLS_TOOLS ON)
+endif()
 add_test(NAME library_installs_and_is_found_by_cmake_and_pkg_config
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DTOOLS=${MSD_INSTALLS_TOOLS}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_check -DCC=${CMAKE_C_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 

@@ -1,7 +1,8 @@
 # Installs the library into a scratch prefix, then builds and runs consumers of each target
 # two ways: with find_package(msd) (tests/install_consumer: msd::core, msd::analysis,
 # msd::urdf, msd::msd, msd::msd_shared) and with pkg-config (msd-core, msd-analysis, msd-urdf,
-# msd; static and shared). Arguments: BUILD_DIR, SOURCE_DIR, WORK_DIR, CC.
+# msd; static and shared); with TOOLS, the installed programs are there and msd-sim runs.
+# Arguments: BUILD_DIR, SOURCE_DIR, WORK_DIR, CC, TOOLS.
 file(REMOVE_RECURSE ${WORK_DIR})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -16,6 +17,20 @@ foreach(f libmsd.a libmsd.so libmsd_core.a libmsd_analysis.a libmsd_urdf.a cmake
     message(FATAL_ERROR "not installed: ${libdir}/${f}")
   endif()
 endforeach()
+
+# ... and the programs of tools/ when they are built
+if(TOOLS)
+  foreach(f bin/msd-sim bin/msd-mc bin/msd-mc-merge share/msd/msd_mc/run_parallel.sh
+            share/msd/msd_mc/campaign.sbatch)
+    if(NOT EXISTS ${WORK_DIR}/prefix/${f})
+      message(FATAL_ERROR "not installed: ${WORK_DIR}/prefix/${f}")
+    endif()
+  endforeach()
+  execute_process(COMMAND ${WORK_DIR}/prefix/bin/msd-sim --help RESULT_VARIABLE rc OUTPUT_VARIABLE help)
+  if(NOT rc EQUAL 0 OR NOT help MATCHES "^usage: msd-sim MODEL.urdf")
+    message(FATAL_ERROR "the installed msd-sim does not run: ${rc} ${help}")
+  endif()
+endif()
 
 # ---- find_package(msd) ----
 set(consumer_src ${SOURCE_DIR}/tests/install_consumer)

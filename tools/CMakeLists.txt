@@ -4,8 +4,9 @@
 #                   tokenizer of their text formats (line_tokens.c)
 #   tools/msd_sim/  msd-sim: scenario files (scenario.c), the simulation loop (sim_core.c)
 #   tools/msd_mc/   msd-mc, msd-mc-merge: dispersion files and sampling (dispersion.c)
-# src/out_file.c (the library's own internal module) is compiled into each program, which then
-# needs no unexported symbol of the shared library.
+# msd-sim and msd-mc link the URDF part of the library (and with it the core); msd-mc-merge
+# needs none. src/out_file.c (the library's own internal module) is compiled into each
+# program, which then needs no unexported symbol of the shared library.
 set(MSD_TOOL_COMMON_SOURCES ${PROJECT_SOURCE_DIR}/src/out_file.c
                             ${CMAKE_CURRENT_SOURCE_DIR}/common/tool_output.c)
 set(MSD_TOOL_COMMON_INCLUDES ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/common)
@@ -17,7 +18,7 @@ add_executable(msd-sim msd_sim/msd_sim.c msd_sim/scenario.c msd_sim/sim_core.c
 target_include_directories(msd-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim
                                            ${MSD_TOOL_COMMON_INCLUDES})
 target_compile_options(msd-sim PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
-target_link_libraries(msd-sim PRIVATE msd_static m)
+target_link_libraries(msd-sim PRIVATE msd_urdf m)
 install(TARGETS msd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # msd-mc: Monte Carlo campaigns of msd-sim runs, and msd-mc-merge (installed, with the GNU
@@ -28,7 +29,7 @@ target_include_directories(msd-mc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_sim
                                           ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc
                                           ${MSD_TOOL_COMMON_INCLUDES})
 target_compile_options(msd-mc PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
-target_link_libraries(msd-mc PRIVATE msd_static m)
+target_link_libraries(msd-mc PRIVATE msd_urdf m)
 add_executable(msd-mc-merge msd_mc/msd_mc_merge.c ${MSD_TOOL_COMMON_SOURCES})
 target_include_directories(msd-mc-merge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msd_mc
                                                 ${MSD_TOOL_COMMON_INCLUDES})
