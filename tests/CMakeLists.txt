@@ -21,18 +21,24 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/oracle.c)
     # regenerates tests/regress/four_body_ref.csv (not run by ctest)
     add_executable(gen_four_body regress/gen_four_body.c)
     target_link_libraries(gen_four_body PRIVATE msd_oracle)
-    target_include_directories(gen_four_body PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+    target_include_directories(gen_four_body PRIVATE ${PROJECT_SOURCE_DIR}/models)
     target_compile_options(gen_four_body PRIVATE ${MSD_TEST_FLAGS})
   endif()
 endif()
 
 # msd_test_suite(<ctest name> <sources>): one executable, one ctest of the same name.
-# src/ is visible so that a room's unit test may check its internals (unit_model).
+# Include paths: every suite sees include/ (through the library), support/, tests/ and models/
+# (the fixtures); only the suites of internals see more, each named here: src/ for the unit
+# suites of src/ rooms that check internals; the suites of the programs' own modules add
+# tools/ below.
+set(MSD_TESTS_OF_SRC_INTERNALS unit_model unit_out_file)
 function(msd_test_suite name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
-                                             ${CMAKE_CURRENT_SOURCE_DIR}
-                                             ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/src)
+                                             ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/models)
+  if(name IN_LIST MSD_TESTS_OF_SRC_INTERNALS)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  endif()
   target_compile_options(${name} PRIVATE ${MSD_TEST_FLAGS})
   target_compile_definitions(${name} PRIVATE
     MSD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -93,8 +99,9 @@ msd_test_suite(system_threads system/test_threads.c)
 # ---- tools/: the installed programs (msd-sim, msd-mc, msd-mc-merge) and their output ----
 msd_test_suite(tools_msd_mc_dispersion tools/test_msd_mc_dispersion.c)
 msd_test_suite(tools_output_files tools/test_output_files.c)
-if(MSD_BUILD_EXAMPLES)
-  # these drive the example programs (msd-sim, msd-mc)
+msd_test_suite(tools_line_tokens tools/test_line_tokens.c)
+if(MSD_BUILD_TOOLS)
+  # these drive the programs of tools/ (msd-sim, msd-mc)
   msd_test_suite(tools_msd_sim tools/test_msd_sim.c)
   msd_test_suite(tools_msd_mc tools/test_msd_mc.c)
 endif()
@@ -134,25 +141,32 @@ if(TARGET unit_out_file)
   endif()
 endif()
 
-# The static library holds no heap calls and no mutable data (nm).
+# The static libraries hold no heap calls and no mutable data, the flight core no stdio, and
+# each part needs the core only (nm).
 add_test(NAME library_has_no_heap_and_no_mutable_data
-  COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:msd_static> -DNM=${CMAKE_NM}
+  COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:msd_static> -DCORE=$<TARGET_FILE:msd_core>
+          -DANALYSIS=$<TARGET_FILE:msd_analysis> -DURDF=$<TARGET_FILE:msd_urdf> -DNM=${CMAKE_NM}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_nm.cmake)
 
 # Installed library usable by find_package(msd) and pkg-config.
+set(MSD_INSTALLS_TOOLS OFF)
+if(TARGET msd-sim AND TARGET msd-mc AND TARGET msd-mc-merge)
+  set(MSD_INSTALLS_TOOLS ON)
+endif()
 add_test(NAME library_installs_and_is_found_by_cmake_and_pkg_config
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DTOOLS=${MSD_INSTALLS_TOOLS}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_check -DCC=${CMAKE_C_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 
 # The instrumented (operation-counting) build computes the same bits as the library.
 add_executable(bits_print_plain bits_print.c)
-target_include_directories(bits_print_plain PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(bits_print_plain PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/models)
 target_compile_options(bits_print_plain PRIVATE ${MSD_TEST_FLAGS})
 target_link_libraries(bits_print_plain PRIVATE msd_static m)
 list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE MSD_TEST_SOURCES_ABS)
 add_executable(bits_print_counted bits_print.c ${MSD_TEST_SOURCES_ABS})
-target_include_directories(bits_print_counted PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+target_include_directories(bits_print_counted PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/models
                            ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bits_print_counted PRIVATE MSD_COUNT_OPS MSD_MAX_LINKS=${MSD_MAX_LINKS})
 target_compile_options(bits_print_counted PRIVATE ${MSD_TEST_FLAGS})
@@ -165,7 +179,7 @@ add_test(NAME ops_count_build_computes_same_bits
 # Reproducibility across optimisation levels: the library's sources compiled at -O0 compute the
 # same bits as the optimised library (both with -ffp-contract=off).
 add_executable(bits_print_O0 bits_print.c ${MSD_TEST_SOURCES_ABS})
-target_include_directories(bits_print_O0 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+target_include_directories(bits_print_O0 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/models
                            ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bits_print_O0 PRIVATE MSD_MAX_LINKS=${MSD_MAX_LINKS})
 target_compile_options(bits_print_O0 PRIVATE ${MSD_TEST_FLAGS} -O0)
@@ -187,10 +201,21 @@ set_tests_properties(results_are_identical_at_march_native PROPERTIES SKIP_RETUR
 
 # msd-mc: the sampler's unit test links its sources; the end-to-end tests run the programs.
 if(TARGET tools_msd_mc_dispersion)
-  target_sources(tools_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_mc/dispersion.c
-                                                ${PROJECT_SOURCE_DIR}/examples/msd_sim/scenario.c)
-  target_include_directories(tools_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/examples/msd_sim
-                                                            ${PROJECT_SOURCE_DIR}/examples/msd_mc)
+  target_sources(tools_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/tools/msd_mc/dispersion.c
+                                                ${PROJECT_SOURCE_DIR}/tools/msd_sim/scenario.c
+                                                ${PROJECT_SOURCE_DIR}/tools/common/line_tokens.c)
+  target_include_directories(tools_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/tools/msd_sim
+                                                            ${PROJECT_SOURCE_DIR}/tools/msd_mc
+                                                            ${PROJECT_SOURCE_DIR}/tools/common)
+endif()
+# The tools' one line tokenizer, alone and through both of its readers.
+if(TARGET tools_line_tokens)
+  target_sources(tools_line_tokens PRIVATE ${PROJECT_SOURCE_DIR}/tools/common/line_tokens.c
+                                          ${PROJECT_SOURCE_DIR}/tools/msd_mc/dispersion.c
+                                          ${PROJECT_SOURCE_DIR}/tools/msd_sim/scenario.c)
+  target_include_directories(tools_line_tokens PRIVATE ${PROJECT_SOURCE_DIR}/tools/common
+                                                      ${PROJECT_SOURCE_DIR}/tools/msd_sim
+                                                      ${PROJECT_SOURCE_DIR}/tools/msd_mc)
 endif()
 if(TARGET tools_msd_mc)
   set_tests_properties(tools_msd_mc PROPERTIES SKIP_RETURN_CODE 77)
@@ -216,7 +241,8 @@ endif()
 # The fuzzers' findings, fixed: each must now hold (tests/fuzz/repro_findings.c).
 add_executable(fuzz_findings_stay_fixed fuzz/repro_findings.c)
 target_include_directories(fuzz_findings_stay_fixed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
-                                                           ${CMAKE_CURRENT_SOURCE_DIR})
+                                                           ${CMAKE_CURRENT_SOURCE_DIR}
+                                                           ${PROJECT_SOURCE_DIR}/models)
 target_compile_options(fuzz_findings_stay_fixed PRIVATE ${MSD_TEST_FLAGS})
 target_link_libraries(fuzz_findings_stay_fixed PRIVATE msd_static m)
 add_test(NAME fuzz_findings_stay_fixed COMMAND fuzz_findings_stay_fixed)
@@ -228,3 +254,14 @@ add_test(NAME scripts_never_write_to_device_nodes
 # Every "Eq. N" cited in src/ and include/ (and the README) is stated in docs/equations.md, or
 # in the header the citation names (tests/check_equation_refs.sh; issue 13).
 add_test(NAME equation_citations_resolve COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_equation_refs.sh ${PROJECT_SOURCE_DIR})
+
+# The rooms of src/ (issue 13): no call circle between its files, no stage room calling the
+# public API (.ci/check_rooms.sh, from the library's object files; the rooms: .ci/rooms.txt),
+# and the check itself finds circles and such calls planted in tiny fixtures.
+add_test(NAME src_rooms_have_no_call_circle_and_stage_rooms_call_no_public_api
+  COMMAND sh ${PROJECT_SOURCE_DIR}/.ci/check_rooms.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(src_rooms_have_no_call_circle_and_stage_rooms_call_no_public_api PROPERTIES
+  ENVIRONMENT NM=${CMAKE_NM})
+add_test(NAME rooms_check_finds_planted_circles_and_api_calls
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_rooms_selftest.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/rooms_selftest ${CMAKE_C_COMPILER} ${CMAKE_NM})

@@ -15,7 +15,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 
-#define MODELS_DIR MSD_TEST_DATA_DIR "/../examples/models/"
+#define MODELS_DIR MSD_TEST_DATA_DIR "/../models/"
 
 static TU_UNUSED msd_urdf_parser parser;            /* 0.3 MB: static storage, as documented */
 static TU_UNUSED char text[1 << 20], text2[1 << 20]; /* URDF text written by the tests */

@@ -1,7 +1,7 @@
 /* test_urdf_reader.c - URDF import (msd_urdf_load_string, msd_urdf_load_file): hand-computed
  * fields (rpy, inertial frames), fixed-joint merging and its dynamics, the accepted XML subset,
  * numbers independent of the locale, springs and dampers, and the example models in
- * examples/models/. */
+ * models/. */
 #define TMP_FILE "test_urdf_reader_tmp.urdf"
 #include "test_urdf.h"
 
