@@ -25,8 +25,12 @@
 /* The poses of bodies 0..last (last <= n) from the joint angles theta (msd_state order):
  * R[k] = R[k-1] A_k and r[k] = r[k-1] + R[k-1] b_k, A_k = msd_joint_rotation(k, theta[k-1]),
  * from R[0] = *R_root, r[0] = r_root (R_root = 1, r_root = 0: base frame, from O_0; the base's
- * inertial pose: inertial). R and r hold last + 1 entries. The first error of
- * msd_joint_rotation is returned (R and r then hold the poses before it). */
+ * inertial pose: inertial). R and r hold last + 1 entries (last <= n, the
+ * caller's to ensure). MSD_ERR_NONFINITE for a joint angle that is not finite (R and r then
+ * hold the poses before it). */
+/* A_k = R(q_k) Rot(axis_k, theta) in the user's frames (k = 1..n, theta finite; msd.h
+ * msd_joint_rotation checks its arguments, then calls this). */
+void msd_joint_rotation_user(const msd_model *model, int k, double theta, msd_mat3 *A);
 msd_status msd_chain_pose(const msd_model *m, const double *theta, int last,
                           const msd_mat3 *R_root, const double r_root[3], msd_mat3 *R,
                           double (*r)[3]);

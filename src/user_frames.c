@@ -18,20 +18,11 @@ msd_status msd_joint_rotation(const msd_model *model, int k, double theta, doubl
     if (!isfinite(theta)) {
         return MSD_ERR_NONFINITE;
     }
-    /* Rodrigues: Rot = c 1 + s a^ + (1 - c) a a^T; A = R(q) Rot */
-    const double *a = model->axis[k];
-    const double c = cos(theta), s = sin(theta), t = 1.0 - c;
-    const double ax[3][3] = {{0.0, -a[2], a[1]}, {a[2], 0.0, -a[0]}, {-a[1], a[0], 0.0}};
-    double rot[3][3];
+    msd_mat3 R;
+    msd_joint_rotation_user(model, k, theta, &R);
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
-            rot[i][j] = (i == j ? c : 0.0) + s * ax[i][j] + t * a[i] * a[j];
-        }
-    }
-    const msd_mat3 *R = &model->R_fixed[k];
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            A[i][j] = R->m[i][0] * rot[0][j] + R->m[i][1] * rot[1][j] + R->m[i][2] * rot[2][j];
+            A[i][j] = R.m[i][j];
         }
     }
     return MSD_OK;
