@@ -1,5 +1,5 @@
 # Benchmarks (never run by ctest). msd_bench times the library as built; msd_ops counts the
-# floating-point operations of the same sources compiled with MSD_COUNT_OPS.
+# floating-point operations of the same sources compiled with the counting plugin (bench/ops).
 add_executable(msd_bench bench.c)
 target_include_directories(msd_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(msd_bench PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
@@ -19,14 +19,19 @@ else()
   message(STATUS "MuJoCo not found: msd_vs_mujoco is not built (optional)")
 endif()
 
-# Instrumented build of the same sources: counts operations (bench/ops_count.c).
+# Instrumented build of the same sources: counts operations (bench/ops_count.c). The counting
+# build (bench/ops) is added by tests/ already when the tests are built.
+get_property(msd_ops_added GLOBAL PROPERTY MSD_OPS_ADDED)
+if(NOT msd_ops_added)
+  add_subdirectory(ops)
+endif()
+if(TARGET msd_counted)
+  add_executable(msd_ops ops_count.c)
+  target_include_directories(msd_ops PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_options(msd_ops PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+  target_link_libraries(msd_ops PRIVATE msd_counted m)
+endif()
 list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE MSD_SOURCES_ABS)
-add_executable(msd_ops ops_count.c ${MSD_SOURCES_ABS})
-target_include_directories(msd_ops PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
-                                           ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(msd_ops PRIVATE MSD_COUNT_OPS MSD_MAX_LINKS=${MSD_MAX_LINKS})
-target_compile_options(msd_ops PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
-target_link_libraries(msd_ops PRIVATE m)
 
 # Cholesky against articulated rates, with room for 64 links (the library's sources built again
 # with MSD_MAX_LINKS=64 for this program only).

@@ -1,26 +1,18 @@
 /* ops_count.c - exact floating-point operation counts of one derivative evaluation, counted by
- * an instrumented build of the library's own sources (compiled with MSD_COUNT_OPS: every
- * MUL/ADD/SUB/DIV/SQRT of the kernels increments a counter), for every N, beside the paper's
- * Table 3. Trigonometric calls (one sincos per joint) are listed separately.
- * It also checks that the instrumented build computes the same bits as the timed build would:
- * the derivative of a fixed case is printed as a hash (compare with msd_bench --hash). */
+ * an instrumented build of the library's own sources (msd_counted: compiled with the gcc plugin
+ * of bench/ops, which counts every floating-point operation the source executes), for every N,
+ * beside the paper's Table 3. Square roots, negations, comparisons and libm calls (sin and cos:
+ * one of each per joint, which gcc computes as one sincos) are listed in the CSV.
+ * The ctest ops_count_build_computes_same_bits checks that the instrumented build computes the
+ * same bits as the library. */
 #include "msd.h"
-#include "msd_internal.h"
+#include "msd_count.h"
 #include "test_models.h"
 
 #include <stdio.h>
 #include <string.h>
 
-_Thread_local unsigned long long msd_count_mul, msd_count_add, msd_count_div, msd_count_sqrt;
-
-static void reset(void)
-{
-    msd_count_mul = msd_count_add = msd_count_div = msd_count_sqrt = 0;
-}
-
-typedef struct counts {
-    unsigned long long mul, add, div, sqrt;
-} counts;
+typedef msd_counts counts;
 
 /* Operations of one msd_derivatives() call with the given rate method and loads. */
 static int count_one(msd_model *m, const msd_state *s, const msd_loads *ld, int method,
@@ -29,14 +21,11 @@ static int count_one(msd_model *m, const msd_state *s, const msd_loads *ld, int 
     static msd_state d;
     static msd_work w;
     msd_model_set_rates_method(m, (msd_rates_method)method);
-    reset();
+    msd_counts_reset();
     if (msd_derivatives(m, s, ld, &w, &d) != MSD_OK) {
         return 0;
     }
-    c->mul = msd_count_mul;
-    c->add = msd_count_add;
-    c->div = msd_count_div;
-    c->sqrt = msd_count_sqrt;
+    *c = msd_counts_read();
     return 1;
 }
 
@@ -44,13 +33,13 @@ int main(int argc, char **argv)
 {
     const int csv = argc > 1 && strcmp(argv[1], "--csv") == 0;
     if (csv) {
-        printf("n,axes,method,loads,mul,add,div,sqrt,sincos\n");
+        printf("n,axes,method,loads,mul,add,div,sqrt,neg,cmp,libm\n");
     } else {
         printf("Operations per msd_derivatives() call, counted by an instrumented build of src/\n"
-               "(mul / add; add includes subtractions; one sincos per joint; no square roots).\n"
+               "(mul / add; add includes subtractions; sin and cos: one each per joint).\n"
                "Joint torques only, and with a force at a point of the last link (+tip force).\n\n");
         printf("  N  axes    | Cholesky       +tip force     | articulated    +tip force     "
-               "| div | paper Table 3\n");
+               "| div sqrt libm | paper Table 3\n");
     }
     for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
         for (int axes = 0; axes < 2; ++axes) {
@@ -81,10 +70,10 @@ int main(int argc, char **argv)
                     }
                     if (csv) {
                         const counts *x = &c[method][loaded];
-                        printf("%d,%s,%s,%s,%llu,%llu,%llu,%llu,%d\n", n,
+                        printf("%d,%s,%s,%s,%llu,%llu,%llu,%llu,%llu,%llu,%llu\n", n,
                                axes ? "aligned" : "random", method ? "articulated" : "cholesky",
                                loaded ? "torques+tip_force" : "torques", x->mul, x->add, x->div,
-                               x->sqrt, n);
+                               x->sqrt, x->neg, x->cmp, x->libm);
                     }
                 }
             }
@@ -99,10 +88,11 @@ int main(int argc, char **argv)
             } else if (n == 6 && axes == 1) {
                 paper = "(Walker-Orin 3, fixed base: 1627 / 1255)";
             }
-            printf("%3d  %-7s | %5llu / %5llu  %5llu / %5llu  | %5llu / %5llu  %5llu / %5llu  | %3llu | %s\n",
+            printf("%3d  %-7s | %5llu / %5llu  %5llu / %5llu  | %5llu / %5llu  %5llu / %5llu  "
+                   "| %3llu %4llu %4llu | %s\n",
                    n, axes ? "aligned" : "random", c[0][0].mul, c[0][0].add, c[0][1].mul,
                    c[0][1].add, c[1][0].mul, c[1][0].add, c[1][1].mul, c[1][1].add, c[0][0].div,
-                   paper);
+                   c[0][0].sqrt, c[0][0].libm, paper);
         }
     }
     return 0;

@@ -96,16 +96,21 @@ target_include_directories(bits_print_plain PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(bits_print_plain PRIVATE ${MSD_TEST_FLAGS})
 target_link_libraries(bits_print_plain PRIVATE msd_static m)
 list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE MSD_TEST_SOURCES_ABS)
-add_executable(bits_print_counted bits_print.c ${MSD_TEST_SOURCES_ABS})
-target_include_directories(bits_print_counted PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                           ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(bits_print_counted PRIVATE MSD_COUNT_OPS MSD_MAX_LINKS=${MSD_MAX_LINKS})
-target_compile_options(bits_print_counted PRIVATE ${MSD_TEST_FLAGS})
-target_link_libraries(bits_print_counted PRIVATE m)
-add_test(NAME ops_count_build_computes_same_bits
-  COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:bits_print_plain> -DB=$<TARGET_FILE:bits_print_counted>
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+# (the counting build, bench/ops: needs gcc's plugin headers, else skipped with a message)
+get_property(msd_ops_added GLOBAL PROPERTY MSD_OPS_ADDED)
+if(NOT msd_ops_added)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/bench/ops ${PROJECT_BINARY_DIR}/bench/ops)
+endif()
+if(TARGET msd_counted)
+  add_executable(bits_print_counted bits_print.c)
+  target_include_directories(bits_print_counted PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(bits_print_counted PRIVATE ${MSD_TEST_FLAGS})
+  target_link_libraries(bits_print_counted PRIVATE msd_counted m)
+  add_test(NAME ops_count_build_computes_same_bits
+    COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:bits_print_plain> -DB=$<TARGET_FILE:bits_print_counted>
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+endif()
 
 # Reproducibility across optimisation levels: the library's sources compiled at -O0 compute the
 # same bits as the optimised library (both with -ffp-contract=off).

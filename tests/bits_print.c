@@ -1,6 +1,6 @@
 /* bits_print.c - prints the exact bits of derivatives and of RK4/RK45 steps of random systems.
- * Built twice: against the library, and from the library's sources compiled with MSD_COUNT_OPS
- * (the instrumented build that counts operations). The ctest ops_count_build_computes_same_bits
+ * Built twice: against the library, and against msd_counted (the library's sources compiled with
+ * the operation-counting plugin, bench/ops). The ctest ops_count_build_computes_same_bits
  * compares the two outputs: counting must not change a single bit. */
 #include "msd.h"
 #include "test_models.h"
@@ -8,10 +8,6 @@
 #include <inttypes.h>
 #include <stdio.h>
 #include <string.h>
-
-#ifdef MSD_COUNT_OPS
-_Thread_local unsigned long long msd_count_mul, msd_count_add, msd_count_div, msd_count_sqrt;
-#endif
 
 static void print_bits(const double *x, int count)
 {
