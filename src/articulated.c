@@ -38,11 +38,11 @@ static void downdate(msd_articulated *I, const double U[6], const double Us[6])
 {
     for (int i = 0; i < 3; ++i) {
         for (int j = i; j < 3; ++j) {
-            I->Ml.m[i][j] = I->Ml.m[j][i] = SUB(I->Ml.m[i][j], MUL(Us[i], U[j]));
-            I->Ma.m[i][j] = I->Ma.m[j][i] = SUB(I->Ma.m[i][j], MUL(Us[3 + i], U[3 + j]));
+            I->Ml.m[i][j] = I->Ml.m[j][i] = I->Ml.m[i][j] - Us[i] * U[j];
+            I->Ma.m[i][j] = I->Ma.m[j][i] = I->Ma.m[i][j] - Us[3 + i] * U[3 + j];
         }
         for (int j = 0; j < 3; ++j) {
-            I->Mc.m[i][j] = SUB(I->Mc.m[i][j], MUL(Us[3 + i], U[j]));
+            I->Mc.m[i][j] -= Us[3 + i] * U[j];
         }
     }
 }
@@ -74,21 +74,21 @@ static void add_to_parent(const msd_model *m, const msd_work *w, int k, const ms
         double bx[3];
         v3_cross(bx, b, col);
         for (int i = 0; i < 3; ++i) {
-            Mcn.m[i][j] = ADD(bx[i], Mc.m[i][j]);
+            Mcn.m[i][j] = bx[i] + Mc.m[i][j];
         }
     }
     for (int i = 0; i < 3; ++i) {
         for (int j = i; j < 3; ++j) {
             /* (b^ Mc^T)_ij = (b x row j of Mc)_i;  (Mcn b^)_ij = (row i of Mcn x b)_j */
             const int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-            const double W = SUB(MUL(b[i1], Mc.m[j][i2]), MUL(b[i2], Mc.m[j][i1]));
-            const double Z = SUB(MUL(Mcn.m[i][j1], b[j2]), MUL(Mcn.m[i][j2], b[j1]));
-            const double v = ADD(out->Ma.m[i][j], SUB(ADD(Ma.m[i][j], W), Z));
+            const double W = b[i1] * Mc.m[j][i2] - b[i2] * Mc.m[j][i1];
+            const double Z = Mcn.m[i][j1] * b[j2] - Mcn.m[i][j2] * b[j1];
+            const double v = out->Ma.m[i][j] + (Ma.m[i][j] + W - Z);
             out->Ma.m[i][j] = out->Ma.m[j][i] = v;
-            out->Ml.m[i][j] = out->Ml.m[j][i] = ADD(out->Ml.m[i][j], Ml.m[i][j]);
+            out->Ml.m[i][j] = out->Ml.m[j][i] = out->Ml.m[i][j] + Ml.m[i][j];
         }
         for (int j = 0; j < 3; ++j) {
-            out->Mc.m[i][j] = ADD(out->Mc.m[i][j], Mcn.m[i][j]);
+            out->Mc.m[i][j] += Mcn.m[i][j];
         }
     }
 }
@@ -121,32 +121,32 @@ static msd_status solve6(const msd_articulated *I, double mass, double inertia, 
     for (int j = 0; j < 6; ++j) {
         double dj = A[j][j];
         for (int k = 0; k < j; ++k) {
-            dj = SUB(dj, MUL(A[j][k], MUL(A[j][k], d[k])));
+            dj -= A[j][k] * (A[j][k] * d[k]);
         }
         if (!(dj > PIVOT_REL_TOL * (j < 3 ? mass : inertia))) {
             return MSD_ERR_SINGULAR; /* also catches NaN */
         }
         d[j] = dj;
-        const double inv = DIV(1.0, dj);
+        const double inv = 1.0 / dj;
         for (int i = j + 1; i < 6; ++i) {
             double e = A[i][j];
             for (int k = 0; k < j; ++k) {
-                e = SUB(e, MUL(A[i][k], MUL(A[j][k], d[k])));
+                e -= A[i][k] * (A[j][k] * d[k]);
             }
-            A[i][j] = MUL(e, inv); /* L_ij */
+            A[i][j] = e * inv; /* L_ij */
         }
     }
     for (int i = 0; i < 6; ++i) {
         double s = r[i];
         for (int k = 0; k < i; ++k) {
-            s = SUB(s, MUL(A[i][k], y[k]));
+            s -= A[i][k] * y[k];
         }
         y[i] = s;
     }
     for (int i = 5; i >= 0; --i) {
-        double s = DIV(y[i], d[i]);
+        double s = y[i] / d[i];
         for (int k = i + 1; k < 6; ++k) {
-            s = SUB(s, MUL(A[k][i], x[k]));
+            s -= A[k][i] * x[k];
         }
         x[i] = s;
     }
@@ -172,26 +172,26 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_
         if (!(D > PIVOT_REL_TOL * m->inertia_scale[k])) {
             return MSD_ERR_SINGULAR; /* also catches NaN */
         }
-        const double invD = DIV(1.0, D);
+        const double invD = 1.0 / D;
         w->D_art_inv[k] = invD;
         for (int i = 0; i < 6; ++i) {
-            Us[i] = MUL(U[i], invD);
+            Us[i] = U[i] * invD;
         }
-        w->u_art[k] = SUB(p[5 + k], w->z_art[k][5]);
+        w->u_art[k] = p[5 + k] - w->z_art[k][5];
         Ia = *I;
         downdate(&Ia, U, Us);
         body_inertia(m, k - 1, &w->IA[k - 1]);
         add_to_parent(m, w, k, &Ia, &w->IA[k - 1]);
         for (int i = 0; i < 6; ++i) {
-            zc[i] = ADD(w->z_art[k][i], MUL(Us[i], w->u_art[k]));
+            zc[i] = w->z_art[k][i] + Us[i] * w->u_art[k];
         }
         momentum_to_parent(m, w, k, zc, w->z_art[k - 1]);
     }
     /* base: IA_0 V_0 = p_0 - z_0 */
     double r[6], V0[6];
     for (int i = 0; i < 3; ++i) {
-        r[i] = SUB(p[i], w->z_art[0][i]);
-        r[3 + i] = SUB(p[3 + i], w->z_art[0][3 + i]);
+        r[i] = p[i] - w->z_art[0][i];
+        r[3 + i] = p[3 + i] - w->z_art[0][3 + i];
     }
     msd_status st = solve6(&w->IA[0], m->mass_composite[0], m->inertia_scale[0], r, V0);
     if (st != MSD_OK) {
@@ -209,12 +209,12 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_
         v3_add_cross(t, w->w[k - 1], m->b_int[k]);
         joint_apply_t(m, w, k, t, w->v[k]);
         const double *Us = w->U_scaled[k];
-        double td = MUL(w->u_art[k], w->D_art_inv[k]);
+        double td = w->u_art[k] * w->D_art_inv[k];
         for (int i = 0; i < 3; ++i) {
-            td = SUB(td, ADD(MUL(Us[i], w->v[k][i]), MUL(Us[3 + i], w->w[k][i])));
+            td -= Us[i] * w->v[k][i] + Us[3 + i] * w->w[k][i];
         }
         w->rates.thetadot[k - 1] = td;
-        w->w[k][2] = ADD(w->w[k][2], td);
+        w->w[k][2] += td;
     }
     return MSD_OK;
 }

@@ -58,14 +58,14 @@ static msd_status user_loads(const msd_model *m, const msd_state *s, const msd_l
  * (the stages of a step leave q_0 slightly off unit norm); *inv = 1 / |q|^2. */
 static void homogeneous_rotation(const double q[4], msd_mat3 *R, double *inv)
 {
-    const double ww = MUL(q[0], q[0]), xx = MUL(q[1], q[1]), yy = MUL(q[2], q[2]),
-                 zz = MUL(q[3], q[3]);
-    *inv = DIV(1.0, ADD(ADD(ww, xx), ADD(yy, zz)));
-    const double xy = MUL(q[1], q[2]), xz = MUL(q[1], q[3]), yz = MUL(q[2], q[3]);
-    const double wx = MUL(q[0], q[1]), wy = MUL(q[0], q[2]), wz = MUL(q[0], q[3]);
-    const msd_mat3 r = {{{SUB(ADD(ww, xx), ADD(yy, zz)), MUL(2.0, SUB(xy, wz)), MUL(2.0, ADD(xz, wy))},
-                         {MUL(2.0, ADD(xy, wz)), SUB(ADD(ww, yy), ADD(xx, zz)), MUL(2.0, SUB(yz, wx))},
-                         {MUL(2.0, SUB(xz, wy)), MUL(2.0, ADD(yz, wx)), SUB(ADD(ww, zz), ADD(xx, yy))}}};
+    const double ww = q[0] * q[0], xx = q[1] * q[1], yy = q[2] * q[2],
+                 zz = q[3] * q[3];
+    *inv = 1.0 / (ww + xx + (yy + zz));
+    const double xy = q[1] * q[2], xz = q[1] * q[3], yz = q[2] * q[3];
+    const double wx = q[0] * q[1], wy = q[0] * q[2], wz = q[0] * q[3];
+    const msd_mat3 r = {{{ww + xx - (yy + zz), 2.0 * (xy - wz), 2.0 * (xz + wy)},
+                         {2.0 * (xy + wz), ww + yy - (xx + zz), 2.0 * (yz - wx)},
+                         {2.0 * (xz - wy), 2.0 * (yz + wx), ww + zz - (xx + yy)}}};
     *R = r;
 }
 
@@ -75,7 +75,7 @@ static void rotate_out(const msd_mat3 *R, double inv, const double x[3], double 
     double t[3];
     m3_mul_v(t, R, x);
     for (int i = 0; i < 3; ++i) {
-        out[i] = MUL(t[i], inv);
+        out[i] = t[i] * inv;
     }
 }
 
@@ -86,18 +86,18 @@ static void kinematic_derivatives(const msd_model *m, const msd_state *s, const 
 {
     const double *q = s->q_base, *wb = w->rates.w_base;
     if (s->form == MSD_FORM_ORBIT) {
-        const double inv_mass = DIV(1.0, m->mass_composite[0]);
+        const double inv_mass = 1.0 / m->mass_composite[0];
         for (int i = 0; i < 3; ++i) {
-            d->r_inertial[i] = MUL(s->P0[i], inv_mass);
+            d->r_inertial[i] = s->P0[i] * inv_mass;
         }
     } else {
         rotate_out(R, inv, w->rates.v_base, d->r_inertial);
     }
-    const double hw[3] = {MUL(0.5, wb[0]), MUL(0.5, wb[1]), MUL(0.5, wb[2])};
-    d->q_base[0] = -ADD(ADD(MUL(q[1], hw[0]), MUL(q[2], hw[1])), MUL(q[3], hw[2]));
-    d->q_base[1] = ADD(MUL(q[0], hw[0]), SUB(MUL(q[2], hw[2]), MUL(q[3], hw[1])));
-    d->q_base[2] = ADD(MUL(q[0], hw[1]), SUB(MUL(q[3], hw[0]), MUL(q[1], hw[2])));
-    d->q_base[3] = ADD(MUL(q[0], hw[2]), SUB(MUL(q[1], hw[1]), MUL(q[2], hw[0])));
+    const double hw[3] = {0.5 * wb[0], 0.5 * wb[1], 0.5 * wb[2]};
+    d->q_base[0] = -(q[1] * hw[0] + q[2] * hw[1] + q[3] * hw[2]);
+    d->q_base[1] = q[0] * hw[0] + (q[2] * hw[2] - q[3] * hw[1]);
+    d->q_base[2] = q[0] * hw[1] + (q[3] * hw[0] - q[1] * hw[2]);
+    d->q_base[3] = q[0] * hw[2] + (q[1] * hw[1] - q[2] * hw[0]);
     for (int k = 0; k < m->n; ++k) {
         d->theta[k] = w->rates.thetadot[k];
     }
@@ -123,9 +123,9 @@ static void momentum_derivatives(const msd_model *m, const msd_state *s, const m
     }
     for (int k = 1; k <= m->n; ++k) {
         const double *wk = w->w[k], *vk = w->v[k], *H = w->H[k], *Q = w->Q[k];
-        const double wxH = SUB(MUL(wk[0], H[1]), MUL(wk[1], H[0]));
-        const double vxQ = SUB(MUL(vk[0], Q[1]), MUL(vk[1], Q[0]));
-        d->Ha[k - 1] = ADD(SUB(SUB(w->G[k][2], wxH), vxQ), w->u_joint[k - 1]);
+        const double wxH = wk[0] * H[1] - wk[1] * H[0];
+        const double vxQ = vk[0] * Q[1] - vk[1] * Q[0];
+        d->Ha[k - 1] = w->G[k][2] - wxH - vxQ + w->u_joint[k - 1];
     }
 }
 
@@ -164,8 +164,8 @@ static void centre_of_mass_frame_loads(const msd_model *m, msd_work *w)
     if (m->rates_method == MSD_RATES_ARTICULATED) {
         msd_stage_first_moments(m, w); /* the articulated path did not form C_k */
     }
-    const double inv_mass = DIV(1.0, m->mass_composite[0]);
-    double a[3] = {MUL(F0[0], inv_mass), MUL(F0[1], inv_mass), MUL(F0[2], inv_mass)};
+    const double inv_mass = 1.0 / m->mass_composite[0];
+    double a[3] = {F0[0] * inv_mass, F0[1] * inv_mass, F0[2] * inv_mass};
     for (int k = 0; k <= m->n; ++k) {
         if (k > 0) {
             double t[3];
@@ -175,7 +175,7 @@ static void centre_of_mass_frame_loads(const msd_model *m, msd_work *w)
         const double Mk = m->mass_composite[k];
         v3_sub_cross(w->G[k], w->C[k], a);
         for (int i = 0; i < 3; ++i) {
-            w->F[k][i] = SUB(w->F[k][i], MUL(Mk, a[i]));
+            w->F[k][i] -= Mk * a[i];
         }
     }
 }
@@ -226,7 +226,7 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
         double ab[3];
         m3t_mul_v(ab, &R, au);
         for (int i = 0; i < 3; ++i) {
-            ab[i] = MUL(ab[i], inv);
+            ab[i] *= inv;
         }
         uniform_field_loads(m, ab, w);
     }
@@ -234,7 +234,7 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
         double H0[3];
         m3t_mul_v(H0, &R, s->H0);
         for (int i = 0; i < 3; ++i) {
-            w->H[0][i] = MUL(H0[i], inv); /* R^T L_I: relative motion about O_0 */
+            w->H[0][i] = H0[i] * inv; /* R^T L_I: relative motion about O_0 */
         }
         rotate_out(&R, inv, w->F[0], d->P0); /* dP_I/dt = R F_0 (+ M a_uniform) */
         if (uniform) {
@@ -249,7 +249,7 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
     /* wheels: dh_i/dt = motor torque - friction Omega_i (axisymmetric rotors on fixed axes) */
     for (int i = 0; i < m->n_wheels; ++i) {
         const double motor = ld != NULL ? ld->u_wheel[i] : 0.0;
-        d->hw[i] = SUB(motor, MUL(m->wheel_friction[i], w->rates.wheel_rate[i]));
+        d->hw[i] = motor - m->wheel_friction[i] * w->rates.wheel_rate[i];
     }
     kinematic_derivatives(m, s, w, &R, inv, d);
     return derivative_finite(m, d) ? MSD_OK : MSD_ERR_NONFINITE;

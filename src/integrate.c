@@ -49,10 +49,10 @@ static int state_combine(const msd_model *m, msd_state *out, const msd_state *y,
             double acc = 0.0;
             for (int j = 0; j < count; ++j) {
                 if (c[j] != 0.0) {
-                    acc = ADD(acc, MUL(c[j], field_cptr(&k[j], f)[i]));
+                    acc = acc + c[j] * field_cptr(&k[j], f)[i];
                 }
             }
-            of[i] = ADD(yf[i], MUL(h, acc));
+            of[i] = yf[i] + h * acc;
             finite &= isfinite(of[i]) != 0;
         }
     }

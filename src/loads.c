@@ -125,8 +125,8 @@ void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *thet
             joint_apply(m, w, k + 1, w->F[k + 1], AF);
             joint_apply(m, w, k + 1, w->G[k + 1], AG);
             for (int i = 0; i < 3; ++i) {
-                F[i] = ADD(F[i], AF[i]);
-                G[i] = ADD(G[i], AG[i]);
+                F[i] += AF[i];
+                G[i] += AG[i];
             }
             v3_add_cross(G, m->b_int[k + 1], AF);
         }
@@ -135,10 +135,10 @@ void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *thet
         const msd_link *l = &m->link[k];
         double u = ld != NULL ? ld->u[k] : 0.0;
         if (l->spring_k != 0.0) {
-            u = SUB(u, MUL(l->spring_k, SUB(theta[k], l->spring_theta0)));
+            u -= l->spring_k * (theta[k] - l->spring_theta0);
         }
         if (l->damper_c != 0.0) {
-            u = SUB(u, MUL(l->damper_c, w->rates.thetadot[k]));
+            u -= l->damper_c * w->rates.thetadot[k];
         }
         w->u_joint[k] = u;
     }

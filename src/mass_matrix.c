@@ -79,12 +79,12 @@ static double row_residual(const msd_work *w, int i, int j, double m)
     if (j < 6) {
         for (; k < 3; ++k) {
             if (!BASE_ZERO(i, k) && !BASE_ZERO(j, k)) {
-                s = SUB(s, MUL(w->L[i][k], w->E[j][k]));
+                s -= w->L[i][k] * w->E[j][k];
             }
         }
     }
     for (; k < j; ++k) {
-        s = SUB(s, MUL(w->L[i][k], w->E[j][k]));
+        s -= w->L[i][k] * w->E[j][k];
     }
     return s;
 }
@@ -104,7 +104,7 @@ msd_status msd_stage_cholesky(msd_work *w)
     if (!(M0 > 0.0)) {
         return MSD_ERR_SINGULAR; /* also catches NaN */
     }
-    const double inv0 = DIV(1.0, M0);
+    const double inv0 = 1.0 / M0;
     for (int j = 0; j < 3; ++j) {
         for (int i = 0; i < 3; ++i) {
             w->L[i][j] = i == j ? 1.0 : 0.0;
@@ -113,7 +113,7 @@ msd_status msd_stage_cholesky(msd_work *w)
         inv[j] = inv0;
         for (int i = 3; i < dof; ++i) {
             w->E[i][j] = w->M[i][j];
-            w->L[i][j] = BASE_ZERO(i, j) ? 0.0 : MUL(w->M[i][j], inv0);
+            w->L[i][j] = BASE_ZERO(i, j) ? 0.0 : w->M[i][j] * inv0;
         }
     }
     for (int j = 3; j < dof; ++j) {
@@ -123,11 +123,11 @@ msd_status msd_stage_cholesky(msd_work *w)
         }
         w->E[j][j] = d;
         w->L[j][j] = 1.0;
-        inv[j] = DIV(1.0, d);
+        inv[j] = 1.0 / d;
         for (int i = j + 1; i < dof; ++i) {
             const double e = row_residual(w, i, j, w->M[i][j]);
             w->E[i][j] = e;
-            w->L[i][j] = MUL(e, inv[j]);
+            w->L[i][j] = e * inv[j];
         }
     }
     return MSD_OK;
@@ -147,25 +147,25 @@ void msd_stage_solve(const msd_work *w, const double *b, double *x)
         int i = k < 3 ? 3 : k + 1; /* the base block of L is the identity */
         for (; i < 6 && k < 3; ++i) { /* angular rows: one structural zero each */
             if (!BASE_ZERO(i, k)) {
-                y[i] = SUB(y[i], MUL(w->L[i][k], y[k]));
+                y[i] -= w->L[i][k] * y[k];
             }
         }
         for (; i < dof; ++i) {
-            y[i] = SUB(y[i], MUL(w->L[i][k], y[k]));
+            y[i] -= w->L[i][k] * y[k];
         }
     }
     for (int k = 0; k < dof; ++k) {
-        y[k] = MUL(y[k], w->D_inv[k]);
+        y[k] *= w->D_inv[k];
     }
     for (int k = dof - 1; k >= 3; --k) {
         int i = 0;
         for (; i < 3 && k < 6; ++i) {
             if (!BASE_ZERO(k, i)) {
-                y[i] = SUB(y[i], MUL(w->L[k][i], y[k]));
+                y[i] -= w->L[k][i] * y[k];
             }
         }
         for (; i < k; ++i) {
-            y[i] = SUB(y[i], MUL(w->L[k][i], y[k]));
+            y[i] -= w->L[k][i] * y[k];
         }
     }
     for (int i = 0; i < dof; ++i) {

@@ -20,18 +20,18 @@ void msd_stage_composites(const msd_model *m, msd_work *w)
         msd_mat3 S;
         joint_apply(m, w, k + 1, w->C[k + 1], y);
         for (int i = 0; i < 3; ++i) {
-            z[i] = ADD(MUL(Mo, b[i]), y[i]);
-            zy[i] = ADD(z[i], y[i]);
-            w->C[k][i] = ADD(m->c_int[k][i], z[i]);
+            z[i] = Mo * b[i] + y[i];
+            zy[i] = z[i] + y[i];
+            w->C[k][i] = m->c_int[k][i] + z[i];
         }
         joint_sym(m, w, k + 1, &w->J[k + 1], &S);
         const double diag = v3_dot(b, zy);
         for (int i = 0; i < 3; ++i) {
             for (int j = i; j < 3; ++j) {
-                const double off = ADD(MUL(z[i], b[j]), MUL(b[i], y[j]));
-                double v = SUB(ADD(m->j_int[k].m[i][j], S.m[i][j]), off);
+                const double off = z[i] * b[j] + b[i] * y[j];
+                double v = m->j_int[k].m[i][j] + S.m[i][j] - off;
                 if (i == j) {
-                    v = ADD(v, diag);
+                    v += diag;
                 }
                 w->J[k].m[i][j] = v;
                 w->J[k].m[j][i] = v;
@@ -51,7 +51,7 @@ void msd_stage_first_moments(const msd_model *m, msd_work *w)
         double y[3];
         joint_apply(m, w, k + 1, w->C[k + 1], y);
         for (int i = 0; i < 3; ++i) {
-            w->C[k][i] = ADD(ADD(m->c_int[k][i], y[i]), MUL(Mo, b[i]));
+            w->C[k][i] = m->c_int[k][i] + y[i] + Mo * b[i];
         }
     }
 }

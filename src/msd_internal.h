@@ -11,11 +11,6 @@
 
 #define MSD_MODEL_MAGIC 0x6d736431u /* "msd1" */
 
-/* Operation counting (bench/ops): the instrumented build defines MSD_COUNT_OPS and the
- * kernels' arithmetic goes through these macros; the normal build compiles them to plain
- * operators, so both builds compute the same bits. */
-#include "msd_ops.h"
-
 /* ---- 3-vectors ---- */
 
 static inline void v3_copy(double out[3], const double a[3])
@@ -34,39 +29,39 @@ static inline void v3_zero(double out[3])
 
 static inline double v3_dot(const double a[3], const double b[3])
 {
-    return ADD(ADD(MUL(a[0], b[0]), MUL(a[1], b[1])), MUL(a[2], b[2]));
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
 /* out = a x b (out may not alias a or b) */
 static inline void v3_cross(double out[3], const double a[3], const double b[3])
 {
-    out[0] = SUB(MUL(a[1], b[2]), MUL(a[2], b[1]));
-    out[1] = SUB(MUL(a[2], b[0]), MUL(a[0], b[2]));
-    out[2] = SUB(MUL(a[0], b[1]), MUL(a[1], b[0]));
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
 /* out += a x b */
 static inline void v3_add_cross(double out[3], const double a[3], const double b[3])
 {
-    out[0] = ADD(out[0], SUB(MUL(a[1], b[2]), MUL(a[2], b[1])));
-    out[1] = ADD(out[1], SUB(MUL(a[2], b[0]), MUL(a[0], b[2])));
-    out[2] = ADD(out[2], SUB(MUL(a[0], b[1]), MUL(a[1], b[0])));
+    out[0] += a[1] * b[2] - a[2] * b[1];
+    out[1] += a[2] * b[0] - a[0] * b[2];
+    out[2] += a[0] * b[1] - a[1] * b[0];
 }
 
 /* out -= a x b */
 static inline void v3_sub_cross(double out[3], const double a[3], const double b[3])
 {
-    out[0] = SUB(out[0], SUB(MUL(a[1], b[2]), MUL(a[2], b[1])));
-    out[1] = SUB(out[1], SUB(MUL(a[2], b[0]), MUL(a[0], b[2])));
-    out[2] = SUB(out[2], SUB(MUL(a[0], b[1]), MUL(a[1], b[0])));
+    out[0] -= a[1] * b[2] - a[2] * b[1];
+    out[1] -= a[2] * b[0] - a[0] * b[2];
+    out[2] -= a[0] * b[1] - a[1] * b[0];
 }
 
 /* out += s a */
 static inline void v3_add_scaled(double out[3], double s, const double a[3])
 {
-    out[0] = ADD(out[0], MUL(s, a[0]));
-    out[1] = ADD(out[1], MUL(s, a[1]));
-    out[2] = ADD(out[2], MUL(s, a[2]));
+    out[0] += s * a[0];
+    out[1] += s * a[1];
+    out[2] += s * a[2];
 }
 
 static inline int v3_finite(const double a[3])
@@ -79,17 +74,17 @@ static inline int v3_finite(const double a[3])
 /* out = M x (out may not alias x) */
 static inline void m3_mul_v(double out[3], const msd_mat3 *M, const double x[3])
 {
-    out[0] = ADD(ADD(MUL(M->m[0][0], x[0]), MUL(M->m[0][1], x[1])), MUL(M->m[0][2], x[2]));
-    out[1] = ADD(ADD(MUL(M->m[1][0], x[0]), MUL(M->m[1][1], x[1])), MUL(M->m[1][2], x[2]));
-    out[2] = ADD(ADD(MUL(M->m[2][0], x[0]), MUL(M->m[2][1], x[1])), MUL(M->m[2][2], x[2]));
+    out[0] = M->m[0][0] * x[0] + M->m[0][1] * x[1] + M->m[0][2] * x[2];
+    out[1] = M->m[1][0] * x[0] + M->m[1][1] * x[1] + M->m[1][2] * x[2];
+    out[2] = M->m[2][0] * x[0] + M->m[2][1] * x[1] + M->m[2][2] * x[2];
 }
 
 /* out = M^T x (out may not alias x) */
 static inline void m3t_mul_v(double out[3], const msd_mat3 *M, const double x[3])
 {
-    out[0] = ADD(ADD(MUL(M->m[0][0], x[0]), MUL(M->m[1][0], x[1])), MUL(M->m[2][0], x[2]));
-    out[1] = ADD(ADD(MUL(M->m[0][1], x[0]), MUL(M->m[1][1], x[1])), MUL(M->m[2][1], x[2]));
-    out[2] = ADD(ADD(MUL(M->m[0][2], x[0]), MUL(M->m[1][2], x[1])), MUL(M->m[2][2], x[2]));
+    out[0] = M->m[0][0] * x[0] + M->m[1][0] * x[1] + M->m[2][0] * x[2];
+    out[1] = M->m[0][1] * x[0] + M->m[1][1] * x[1] + M->m[2][1] * x[2];
+    out[2] = M->m[0][2] * x[0] + M->m[1][2] * x[1] + M->m[2][2] * x[2];
 }
 
 /* Rotation matrix of a unit quaternion q = (w, x, y, z): frame b -> frame a for q "a <- b". */
@@ -104,8 +99,8 @@ static inline void turn_by(int i, double c, double s, const double x[3], double 
 {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     y[i] = x[i];
-    y[i1] = SUB(MUL(c, x[i1]), MUL(s, x[i2]));
-    y[i2] = ADD(MUL(s, x[i1]), MUL(c, x[i2]));
+    y[i1] = c * x[i1] - s * x[i2];
+    y[i2] = s * x[i1] + c * x[i2];
 }
 
 /* S = R J R^T for symmetric J and a turn about axis i by (c, s), with (c2, s2) of twice the
@@ -116,14 +111,14 @@ static inline void sym_turn_by(int i, double c, double s, double c2, double s2,
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     const double a11 = J->m[i1][i1], a22 = J->m[i2][i2], a12 = J->m[i1][i2];
     const double a1i = J->m[i1][i], a2i = J->m[i2][i], aii = J->m[i][i];
-    const double mean = MUL(0.5, ADD(a11, a22)), half = MUL(0.5, SUB(a11, a22));
-    const double t = SUB(MUL(half, c2), MUL(a12, s2));
+    const double mean = 0.5 * (a11 + a22), half = 0.5 * (a11 - a22);
+    const double t = half * c2 - a12 * s2;
     S->m[i][i] = aii;
-    S->m[i1][i1] = ADD(mean, t);
-    S->m[i2][i2] = SUB(mean, t);
-    S->m[i1][i2] = S->m[i2][i1] = ADD(MUL(half, s2), MUL(a12, c2));
-    S->m[i1][i] = S->m[i][i1] = SUB(MUL(c, a1i), MUL(s, a2i));
-    S->m[i2][i] = S->m[i][i2] = ADD(MUL(s, a1i), MUL(c, a2i));
+    S->m[i1][i1] = mean + t;
+    S->m[i2][i2] = mean - t;
+    S->m[i1][i2] = S->m[i2][i1] = half * s2 + a12 * c2;
+    S->m[i1][i] = S->m[i][i1] = c * a1i - s * a2i;
+    S->m[i2][i] = S->m[i][i2] = s * a1i + c * a2i;
 }
 
 /* y = Rx(t) x, or Rx(t)^T x when tr (a constant at every call site); y may not alias x */

@@ -14,7 +14,7 @@ void msd_stage_velocities_from(const msd_model *m, const double v0[3], msd_work 
     for (int k = 1; k <= m->n; ++k) {
         double t[3];
         joint_apply_t(m, w, k, w->w[k - 1], w->w[k]);
-        w->w[k][2] = ADD(w->w[k][2], w->rates.thetadot[k - 1]); /* the joint axis is z */
+        w->w[k][2] += w->rates.thetadot[k - 1]; /* the joint axis is z */
         v3_copy(t, w->v[k - 1]);
         v3_add_cross(t, w->w[k - 1], m->b_int[k]);
         joint_apply_t(m, w, k, t, w->v[k]);
@@ -39,7 +39,7 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
                 joint_apply(m, w, 1, w->Q[1], AQ);
                 v3_cross(wb, wk, m->b_int[1]);
                 for (int i = 0; i < 3; ++i) {
-                    Q[i] = ADD(ADD(Q[i], AQ[i]), MUL(m->mass_composite[1], wb[i]));
+                    Q[i] = Q[i] + AQ[i] + m->mass_composite[1] * wb[i];
                 }
             }
             break;
@@ -48,7 +48,7 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
         double jw[3];
         m3_mul_v(jw, &m->j_int[k], wk);
         for (int i = 0; i < 3; ++i) {
-            H[i] = ADD(H[i], jw[i]);
+            H[i] += jw[i];
         }
         if (k < m->n) {
             const double *b = m->b_int[k + 1];
@@ -58,9 +58,9 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
             joint_apply(m, w, k + 1, w->H[k + 1], AH);
             v3_cross(wb, wk, b);
             for (int i = 0; i < 3; ++i) {
-                Q[i] = ADD(ADD(Q[i], AQ[i]), MUL(Mo, wb[i]));
-                AP[i] = ADD(AQ[i], MUL(Mo, ADD(vk[i], wb[i])));
-                H[i] = ADD(H[i], AH[i]);
+                Q[i] = Q[i] + AQ[i] + Mo * wb[i];
+                AP[i] = AQ[i] + Mo * (vk[i] + wb[i]);
+                H[i] += AH[i];
             }
             v3_add_cross(H, b, AP);
         }
@@ -125,16 +125,16 @@ msd_status msd_recover_rates(const msd_model *m, const msd_state *s, msd_work *w
     }
     /* wheel rates relative to the base: Omega_i = h_i / J_i - a_i . w_0 */
     for (int i = 0; i < m->n_wheels; ++i) {
-        w->rates.wheel_rate[i] = SUB(DIV(s->hw[i], m->wheel_inertia[i]),
-                                     v3_dot(m->wheel_axis[i], w->rates.w_base));
+        w->rates.wheel_rate[i] = s->hw[i] / m->wheel_inertia[i] -
+                                 v3_dot(m->wheel_axis[i], w->rates.w_base);
     }
     if (s->form == MSD_FORM_ORBIT) {
         /* v_0 = v_0' + v_cm, v_cm = R^T P_I / M (the velocities above stay relative) */
         m3t_mul_v(w->v_cm, &R, s->P0);
-        const double inv_mass = DIV(1.0, m->mass_composite[0]);
+        const double inv_mass = 1.0 / m->mass_composite[0];
         for (int i = 0; i < 3; ++i) {
-            w->v_cm[i] = MUL(w->v_cm[i], inv_mass);
-            w->rates.v_base[i] = ADD(w->rates.v_base[i], w->v_cm[i]);
+            w->v_cm[i] *= inv_mass;
+            w->rates.v_base[i] += w->v_cm[i];
         }
     }
     return MSD_OK;

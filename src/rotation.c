@@ -6,25 +6,24 @@
 void msd_quat_to_matrix(const double q[4], msd_mat3 *R)
 {
     const double w = q[0], x = q[1], y = q[2], z = q[3];
-    const double xx = MUL(x, x), yy = MUL(y, y), zz = MUL(z, z);
-    const double xy = MUL(x, y), xz = MUL(x, z), yz = MUL(y, z);
-    const double wx = MUL(w, x), wy = MUL(w, y), wz = MUL(w, z);
-    R->m[0][0] = SUB(1.0, MUL(2.0, ADD(yy, zz)));
-    R->m[0][1] = MUL(2.0, SUB(xy, wz));
-    R->m[0][2] = MUL(2.0, ADD(xz, wy));
-    R->m[1][0] = MUL(2.0, ADD(xy, wz));
-    R->m[1][1] = SUB(1.0, MUL(2.0, ADD(xx, zz)));
-    R->m[1][2] = MUL(2.0, SUB(yz, wx));
-    R->m[2][0] = MUL(2.0, SUB(xz, wy));
-    R->m[2][1] = MUL(2.0, ADD(yz, wx));
-    R->m[2][2] = SUB(1.0, MUL(2.0, ADD(xx, yy)));
+    const double xx = x * x, yy = y * y, zz = z * z;
+    const double xy = x * y, xz = x * z, yz = y * z;
+    const double wx = w * x, wy = w * y, wz = w * z;
+    R->m[0][0] = 1.0 - 2.0 * (yy + zz);
+    R->m[0][1] = 2.0 * (xy - wz);
+    R->m[0][2] = 2.0 * (xz + wy);
+    R->m[1][0] = 2.0 * (xy + wz);
+    R->m[1][1] = 1.0 - 2.0 * (xx + zz);
+    R->m[1][2] = 2.0 * (yz - wx);
+    R->m[2][0] = 2.0 * (xz - wy);
+    R->m[2][1] = 2.0 * (yz + wx);
+    R->m[2][2] = 1.0 - 2.0 * (xx + yy);
 }
 
 void msd_quat_to_matrix_any(const double q[4], msd_mat3 *R)
 {
-    const double inv = DIV(1.0, SQRT(ADD(ADD(MUL(q[0], q[0]), MUL(q[1], q[1])),
-                                         ADD(MUL(q[2], q[2]), MUL(q[3], q[3])))));
-    const double u[4] = {MUL(q[0], inv), MUL(q[1], inv), MUL(q[2], inv), MUL(q[3], inv)};
+    const double inv = 1.0 / sqrt(q[0] * q[0] + q[1] * q[1] + (q[2] * q[2] + q[3] * q[3]));
+    const double u[4] = {q[0] * inv, q[1] * inv, q[2] * inv, q[3] * inv};
     msd_quat_to_matrix(u, R);
 }
 
@@ -33,12 +32,12 @@ void msd_quat_to_matrix_any(const double q[4], msd_mat3 *R)
 void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w)
 {
     for (int k = 1; k <= m->n; ++k) {
-        const double t = ADD(theta[k - 1], m->theta_offset[k]);
+        const double t = theta[k - 1] + m->theta_offset[k];
         const double c = cos(t), s = sin(t);
         w->cos_theta[k] = c;
         w->sin_theta[k] = s;
-        w->cos_2theta[k] = SUB(MUL(c, c), MUL(s, s));
-        w->sin_2theta[k] = MUL(2.0, MUL(c, s));
+        w->cos_2theta[k] = c * c - s * s;
+        w->sin_2theta[k] = 2.0 * (c * s);
     }
 }
 
