@@ -10,7 +10,7 @@ set_property(GLOBAL PROPERTY MSD_OPS_ADDED ON)
 
 set(msd_ops_missing "")
 if(NOT CMAKE_C_COMPILER_ID STREQUAL "GNU")
-  set(msd_ops_missing "the C compiler is ${CMAKE_C_COMPILER_ID}, not gcc")
+  set(msd_ops_missing "gcc as the C compiler (it is ${CMAKE_C_COMPILER_ID})")
 else()
   execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=plugin
                   OUTPUT_VARIABLE MSD_OPS_PLUGIN_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)

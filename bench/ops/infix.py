@@ -15,6 +15,9 @@ innermost open parenthesis or the start of the expression. Comments and strings 
 Once no file uses the macros, src/msd_ops.h and its #include (with the comment above it) are
 removed. Running the script again changes nothing.
 
+Files outside src/ that still include msd_ops.h or call the macros (without defining them) are
+listed, and the exit status is then 1.
+
 --verify compiles every changed file before and after (gcc -S -O2, the library's flags) in
 temporary copies of the tree and requires identical assembly: the proof that the evaluation
 trees are unchanged. --dry-run writes nothing."""
@@ -473,7 +476,28 @@ def main(argv):
             print("rewrote %s" % path)
     if not changes:
         print("infix.py: nothing to rewrite")
-    return 0
+    left = outside_uses(root)
+    for path in left:
+        print("infix.py: %s still uses msd_ops.h or its macros (outside src/: by hand)" % path,
+              file=sys.stderr)
+    return 1 if left else 0
+
+
+def outside_uses(root):
+    """Files outside src/ that include msd_ops.h or call its macros."""
+    found = []
+    for d, dirs, files in os.walk(root):
+        dirs[:] = [x for x in dirs if not x.startswith((".", "build")) and
+                   os.path.join(d, x) != os.path.join(root, "src")]
+        for f in files:
+            if f.endswith((".c", ".h", ".cc")) and not (d.endswith("ops") and f == "infix.py"):
+                path = os.path.join(d, f)
+                with open(path, errors="replace") as fh:
+                    text = fh.read()
+                own = re.search(r"#\s*define\s+(MUL|ADD|SUB|DIV|SQRT)\(", text)
+                if '"msd_ops.h"' in text or (uses_macros(text) and not own):
+                    found.append(path)
+    return found
 
 
 if __name__ == "__main__":
