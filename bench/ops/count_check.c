@@ -54,10 +54,10 @@ int main(void)
     /* y = (-1, 1, 0), n = 4: c = e3, the loop adds -1, 0, 0, -1: s = -2 < 0 is negated,
      * t = 2 > 1.5: one division more */
     const double yb[3] = {-1.0, 1.0, 0.0};
-    const int nb = 4;
-    /*                      add          mul          div      neg cmp sqrt libm */
+    enum { nb = 4 };
+    /*                     add          mul          div      neg cmp sqrt libm */
     const msd_counts a = {8, 12, 0, 0, 2, 1, 2};
-    const msd_counts b = {8 + 2 * nb, 12 + 2 * nb, nb + 1, 1, 2, 1, 2};
+    const msd_counts b = {8u + 2u * nb, 12u + 2u * nb, nb + 1u, 1, 2, 1, 2};
     msd_counts ap = a, bp = b;
     ap.mul += 1;
     bp.mul += 1;
