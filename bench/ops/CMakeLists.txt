@@ -45,6 +45,9 @@ add_custom_target(msd_ops_plugin DEPENDS ${MSD_OPS_PLUGIN})
 set(MSD_OPS_FLAGS -fplugin=${MSD_OPS_PLUGIN})
 
 # The library's sources, counted (plus the counters themselves).
+if(NOT MSD_SOURCES)
+  message(FATAL_ERROR "bench/ops: MSD_SOURCES (the library's sources, top-level CMakeLists.txt) is empty")
+endif()
 list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE msd_ops_sources)
 set_source_files_properties(${msd_ops_sources} PROPERTIES OBJECT_DEPENDS ${MSD_OPS_PLUGIN})
 add_library(msd_counted STATIC ${msd_ops_sources} msd_count.c)
