@@ -14,16 +14,16 @@ void msd_stage_derivatives(const msd_model *m, const msd_state *s, const msd_loa
 {
     for (int k = 1; k <= m->n; ++k) {
         const double *wk = w->w[k], *vk = w->v[k], *H = w->H[k], *Q = w->Q[k];
-        const double wxH = SUB(MUL(wk[0], H[1]), MUL(wk[1], H[0]));
-        const double vxQ = SUB(MUL(vk[0], Q[1]), MUL(vk[1], Q[0]));
-        d->Ha[k - 1] = ADD(SUB(SUB(w->G[k][2], wxH), vxQ), w->u_joint[k - 1]);
+        const double wxH = wk[0] * H[1] - wk[1] * H[0];
+        const double vxQ = vk[0] * Q[1] - vk[1] * Q[0];
+        d->Ha[k - 1] = w->G[k][2] - wxH - vxQ + w->u_joint[k - 1];
     }
     for (int i = 0; i < m->n_wheels; ++i) {
         const double motor = ld != NULL ? ld->u_wheel[i] : 0.0;
-        d->hw[i] = SUB(motor, MUL(m->wheel_friction[i], w->rates.wheel_rate[i]));
+        d->hw[i] = motor - m->wheel_friction[i] * w->rates.wheel_rate[i];
     }
     const double *wb = w->rates.w_base;
-    const double hw[3] = {MUL(0.5, wb[0]), MUL(0.5, wb[1]), MUL(0.5, wb[2])};
+    const double hw[3] = {0.5 * wb[0], 0.5 * wb[1], 0.5 * wb[2]};
     q4_mul_pure(d->q_base, s->q_base, hw);
     for (int k = 0; k < m->n; ++k) {
         d->theta[k] = w->rates.thetadot[k];

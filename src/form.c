@@ -48,10 +48,10 @@ void msd_form_rates(const msd_model *m, const msd_state *s, const msd_attitude *
     if (s->form == MSD_FORM_ORBIT) {
         /* v_0 = v_0' + v_cm, v_cm = R^T P_I / M (the velocities w->v stay relative) */
         m3t_mul_v(w->v_cm, &a->R, s->P0);
-        const double inv_mass = DIV(1.0, m->mass_composite[0]);
+        const double inv_mass = 1.0 / m->mass_composite[0];
         for (int i = 0; i < 3; ++i) {
-            w->v_cm[i] = MUL(w->v_cm[i], inv_mass);
-            w->rates.v_base[i] = ADD(w->rates.v_base[i], w->v_cm[i]);
+            w->v_cm[i] *= inv_mass;
+            w->rates.v_base[i] += w->v_cm[i];
         }
     }
 }
@@ -62,7 +62,7 @@ static void rotate_out(const msd_mat3 *R, double inv, const double x[3], double 
     double t[3];
     m3_mul_v(t, R, x);
     for (int i = 0; i < 3; ++i) {
-        out[i] = MUL(t[i], inv);
+        out[i] = t[i] * inv;
     }
 }
 
@@ -101,8 +101,8 @@ static void centre_of_mass_frame_loads(const msd_model *m, msd_work *w)
     if (m->rates_method == MSD_RATES_ARTICULATED) {
         msd_stage_first_moments(m, w); /* the articulated path did not form C_k */
     }
-    const double inv_mass = DIV(1.0, m->mass_composite[0]);
-    double a[3] = {MUL(F0[0], inv_mass), MUL(F0[1], inv_mass), MUL(F0[2], inv_mass)};
+    const double inv_mass = 1.0 / m->mass_composite[0];
+    double a[3] = {F0[0] * inv_mass, F0[1] * inv_mass, F0[2] * inv_mass};
     for (int k = 0; k <= m->n; ++k) {
         if (k > 0) {
             double t[3];
@@ -112,7 +112,7 @@ static void centre_of_mass_frame_loads(const msd_model *m, msd_work *w)
         const double Mk = m->mass_composite[k];
         v3_sub_cross(w->G[k], w->C[k], a);
         for (int i = 0; i < 3; ++i) {
-            w->F[k][i] = SUB(w->F[k][i], MUL(Mk, a[i]));
+            w->F[k][i] -= Mk * a[i];
         }
     }
 }
@@ -126,7 +126,7 @@ void msd_form_loads(const msd_model *m, const msd_state *s, const msd_loads *ld,
         double ab[3];
         m3t_mul_v(ab, &a->Rh, au);
         for (int i = 0; i < 3; ++i) {
-            ab[i] = MUL(ab[i], a->inv);
+            ab[i] *= a->inv;
         }
         uniform_field_loads(m, ab, w);
     }
@@ -134,7 +134,7 @@ void msd_form_loads(const msd_model *m, const msd_state *s, const msd_loads *ld,
         double H0[3];
         m3t_mul_v(H0, &a->Rh, s->H0);
         for (int i = 0; i < 3; ++i) {
-            w->H[0][i] = MUL(H0[i], a->inv); /* R^T L_I: relative motion about O_0 */
+            w->H[0][i] = H0[i] * a->inv; /* R^T L_I: relative motion about O_0 */
         }
         rotate_out(&a->Rh, a->inv, w->F[0], d->P0); /* dP_I/dt = R F_0 (+ M a_uniform) */
         if (uniform) {
@@ -161,9 +161,9 @@ void msd_form_derivatives(const msd_model *m, const msd_state *s, const msd_atti
         v3_sub_cross(d->H0, w->v[0], w->Q[0]);
     }
     if (s->form == MSD_FORM_ORBIT) {
-        const double inv_mass = DIV(1.0, m->mass_composite[0]);
+        const double inv_mass = 1.0 / m->mass_composite[0];
         for (int i = 0; i < 3; ++i) {
-            d->r_inertial[i] = MUL(s->P0[i], inv_mass);
+            d->r_inertial[i] = s->P0[i] * inv_mass;
         }
     } else {
         rotate_out(&a->Rh, a->inv, w->rates.v_base, d->r_inertial);

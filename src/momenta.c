@@ -20,7 +20,7 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
                 joint_apply(m, w, 1, w->Q[1], AQ);
                 v3_cross(wb, wk, m->b_int[1]);
                 for (int i = 0; i < 3; ++i) {
-                    Q[i] = ADD(ADD(Q[i], AQ[i]), MUL(m->mass_composite[1], wb[i]));
+                    Q[i] = Q[i] + AQ[i] + m->mass_composite[1] * wb[i];
                 }
             }
             break;
@@ -29,7 +29,7 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
         double jw[3];
         m3_mul_v(jw, &m->j_int[k], wk);
         for (int i = 0; i < 3; ++i) {
-            H[i] = ADD(H[i], jw[i]);
+            H[i] += jw[i];
         }
         if (k < m->n) {
             const double *b = m->b_int[k + 1];
@@ -39,9 +39,9 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
             joint_apply(m, w, k + 1, w->H[k + 1], AH);
             v3_cross(wb, wk, b);
             for (int i = 0; i < 3; ++i) {
-                Q[i] = ADD(ADD(Q[i], AQ[i]), MUL(Mo, wb[i]));
-                AP[i] = ADD(AQ[i], MUL(Mo, ADD(vk[i], wb[i])));
-                H[i] = ADD(H[i], AH[i]);
+                Q[i] = Q[i] + AQ[i] + Mo * wb[i];
+                AP[i] = AQ[i] + Mo * (vk[i] + wb[i]);
+                H[i] += AH[i];
             }
             v3_add_cross(H, b, AP);
         }

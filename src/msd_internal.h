@@ -10,11 +10,6 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Operation counting (bench/ops): the instrumented build defines MSD_COUNT_OPS and the
- * kernels' arithmetic goes through these macros; the normal build compiles them to plain
- * operators, so both builds compute the same bits. */
-#include "msd_ops.h"
-
 #include "checks.h"
 #include "stages.h"
 #include "turns.h"

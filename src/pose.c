@@ -39,7 +39,7 @@ msd_status msd_chain_pose(const msd_model *m, const double *theta, int last,
         double b[3];
         m3_mul_v(b, &R[k - 1], m->link[k - 1].b);
         for (int i = 0; i < 3; ++i) {
-            r[k][i] = ADD(r[k - 1][i], b[i]);
+            r[k][i] = r[k - 1][i] + b[i];
         }
         m3_mul(&R[k], &R[k - 1], &A);
     }

@@ -25,7 +25,7 @@ void msd_stage_velocities_from(const msd_model *m, const double v0[3], msd_work 
     for (int k = 1; k <= m->n; ++k) {
         double t[3];
         joint_apply_t(m, w, k, w->w[k - 1], w->w[k]);
-        w->w[k][2] = ADD(w->w[k][2], w->rates.thetadot[k - 1]); /* the joint axis is z */
+        w->w[k][2] += w->rates.thetadot[k - 1]; /* the joint axis is z */
         v3_copy(t, w->v[k - 1]);
         v3_add_cross(t, w->w[k - 1], m->b_int[k]);
         joint_apply_t(m, w, k, t, w->v[k]);
@@ -36,8 +36,8 @@ void msd_stage_velocities_from(const msd_model *m, const double v0[3], msd_work 
 void msd_stage_wheel_rates(const msd_model *m, const double *hw, msd_work *w)
 {
     for (int i = 0; i < m->n_wheels; ++i) {
-        w->rates.wheel_rate[i] = SUB(DIV(hw[i], m->wheel_inertia[i]),
-                                     v3_dot(m->wheel_axis[i], w->rates.w_base));
+        w->rates.wheel_rate[i] = hw[i] / m->wheel_inertia[i] -
+                                 v3_dot(m->wheel_axis[i], w->rates.w_base);
     }
 }
 

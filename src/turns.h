@@ -15,8 +15,8 @@ static inline void turn_by(int i, double c, double s, const double x[3], double 
 {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     y[i] = x[i];
-    y[i1] = SUB(MUL(c, x[i1]), MUL(s, x[i2]));
-    y[i2] = ADD(MUL(s, x[i1]), MUL(c, x[i2]));
+    y[i1] = c * x[i1] - s * x[i2];
+    y[i2] = s * x[i1] + c * x[i2];
 }
 
 /* S = R J R^T for symmetric J and a turn about axis i by (c, s), with (c2, s2) of twice the
@@ -27,14 +27,14 @@ static inline void sym_turn_by(int i, double c, double s, double c2, double s2,
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     const double a11 = J->m[i1][i1], a22 = J->m[i2][i2], a12 = J->m[i1][i2];
     const double a1i = J->m[i1][i], a2i = J->m[i2][i], aii = J->m[i][i];
-    const double mean = MUL(0.5, ADD(a11, a22)), half = MUL(0.5, SUB(a11, a22));
-    const double t = SUB(MUL(half, c2), MUL(a12, s2));
+    const double mean = 0.5 * (a11 + a22), half = 0.5 * (a11 - a22);
+    const double t = half * c2 - a12 * s2;
     S->m[i][i] = aii;
-    S->m[i1][i1] = ADD(mean, t);
-    S->m[i2][i2] = SUB(mean, t);
-    S->m[i1][i2] = S->m[i2][i1] = ADD(MUL(half, s2), MUL(a12, c2));
-    S->m[i1][i] = S->m[i][i1] = SUB(MUL(c, a1i), MUL(s, a2i));
-    S->m[i2][i] = S->m[i][i2] = ADD(MUL(s, a1i), MUL(c, a2i));
+    S->m[i1][i1] = mean + t;
+    S->m[i2][i2] = mean - t;
+    S->m[i1][i2] = S->m[i2][i1] = half * s2 + a12 * c2;
+    S->m[i1][i] = S->m[i][i1] = c * a1i - s * a2i;
+    S->m[i2][i] = S->m[i][i2] = s * a1i + c * a2i;
 }
 
 /* y = Rx(t) x, or Rx(t)^T x when tr (a constant at every call site); y may not alias x */

@@ -12,8 +12,6 @@
 
 #include <math.h>
 
-#include "msd_ops.h" /* after math.h: the counted SQRT calls sqrt */
-
 /* ---- 3-vectors ---- */
 
 static inline void v3_copy(double out[3], const double a[3])
@@ -32,39 +30,39 @@ static inline void v3_zero(double out[3])
 
 static inline double v3_dot(const double a[3], const double b[3])
 {
-    return ADD(ADD(MUL(a[0], b[0]), MUL(a[1], b[1])), MUL(a[2], b[2]));
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
 /* out = a x b (out may not alias a or b) */
 static inline void v3_cross(double out[3], const double a[3], const double b[3])
 {
-    out[0] = SUB(MUL(a[1], b[2]), MUL(a[2], b[1]));
-    out[1] = SUB(MUL(a[2], b[0]), MUL(a[0], b[2]));
-    out[2] = SUB(MUL(a[0], b[1]), MUL(a[1], b[0]));
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
 /* out += a x b */
 static inline void v3_add_cross(double out[3], const double a[3], const double b[3])
 {
-    out[0] = ADD(out[0], SUB(MUL(a[1], b[2]), MUL(a[2], b[1])));
-    out[1] = ADD(out[1], SUB(MUL(a[2], b[0]), MUL(a[0], b[2])));
-    out[2] = ADD(out[2], SUB(MUL(a[0], b[1]), MUL(a[1], b[0])));
+    out[0] += a[1] * b[2] - a[2] * b[1];
+    out[1] += a[2] * b[0] - a[0] * b[2];
+    out[2] += a[0] * b[1] - a[1] * b[0];
 }
 
 /* out -= a x b */
 static inline void v3_sub_cross(double out[3], const double a[3], const double b[3])
 {
-    out[0] = SUB(out[0], SUB(MUL(a[1], b[2]), MUL(a[2], b[1])));
-    out[1] = SUB(out[1], SUB(MUL(a[2], b[0]), MUL(a[0], b[2])));
-    out[2] = SUB(out[2], SUB(MUL(a[0], b[1]), MUL(a[1], b[0])));
+    out[0] -= a[1] * b[2] - a[2] * b[1];
+    out[1] -= a[2] * b[0] - a[0] * b[2];
+    out[2] -= a[0] * b[1] - a[1] * b[0];
 }
 
 /* out += s a */
 static inline void v3_add_scaled(double out[3], double s, const double a[3])
 {
-    out[0] = ADD(out[0], MUL(s, a[0]));
-    out[1] = ADD(out[1], MUL(s, a[1]));
-    out[2] = ADD(out[2], MUL(s, a[2]));
+    out[0] += s * a[0];
+    out[1] += s * a[1];
+    out[2] += s * a[2];
 }
 
 static inline int v3_finite(const double a[3])
@@ -88,17 +86,17 @@ static inline int msd_all_finite(const double *x, int count)
 /* out = M x (out may not alias x) */
 static inline void m3_mul_v(double out[3], const msd_mat3 *M, const double x[3])
 {
-    out[0] = ADD(ADD(MUL(M->m[0][0], x[0]), MUL(M->m[0][1], x[1])), MUL(M->m[0][2], x[2]));
-    out[1] = ADD(ADD(MUL(M->m[1][0], x[0]), MUL(M->m[1][1], x[1])), MUL(M->m[1][2], x[2]));
-    out[2] = ADD(ADD(MUL(M->m[2][0], x[0]), MUL(M->m[2][1], x[1])), MUL(M->m[2][2], x[2]));
+    out[0] = M->m[0][0] * x[0] + M->m[0][1] * x[1] + M->m[0][2] * x[2];
+    out[1] = M->m[1][0] * x[0] + M->m[1][1] * x[1] + M->m[1][2] * x[2];
+    out[2] = M->m[2][0] * x[0] + M->m[2][1] * x[1] + M->m[2][2] * x[2];
 }
 
 /* out = M^T x (out may not alias x) */
 static inline void m3t_mul_v(double out[3], const msd_mat3 *M, const double x[3])
 {
-    out[0] = ADD(ADD(MUL(M->m[0][0], x[0]), MUL(M->m[1][0], x[1])), MUL(M->m[2][0], x[2]));
-    out[1] = ADD(ADD(MUL(M->m[0][1], x[0]), MUL(M->m[1][1], x[1])), MUL(M->m[2][1], x[2]));
-    out[2] = ADD(ADD(MUL(M->m[0][2], x[0]), MUL(M->m[1][2], x[1])), MUL(M->m[2][2], x[2]));
+    out[0] = M->m[0][0] * x[0] + M->m[1][0] * x[1] + M->m[2][0] * x[2];
+    out[1] = M->m[0][1] * x[0] + M->m[1][1] * x[1] + M->m[2][1] * x[2];
+    out[2] = M->m[0][2] * x[0] + M->m[1][2] * x[1] + M->m[2][2] * x[2];
 }
 
 /* out = A B (out may alias A or B) */
@@ -107,8 +105,7 @@ static inline void m3_mul(msd_mat3 *out, const msd_mat3 *A, const msd_mat3 *B)
     msd_mat3 t;
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
-            t.m[i][j] = ADD(ADD(MUL(A->m[i][0], B->m[0][j]), MUL(A->m[i][1], B->m[1][j])),
-                            MUL(A->m[i][2], B->m[2][j]));
+            t.m[i][j] = A->m[i][0] * B->m[0][j] + A->m[i][1] * B->m[1][j] + A->m[i][2] * B->m[2][j];
         }
     }
     *out = t;
@@ -120,8 +117,7 @@ static inline void m3t_mul(msd_mat3 *out, const msd_mat3 *A, const msd_mat3 *B)
     msd_mat3 t;
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
-            t.m[i][j] = ADD(ADD(MUL(A->m[0][i], B->m[0][j]), MUL(A->m[1][i], B->m[1][j])),
-                            MUL(A->m[2][i], B->m[2][j]));
+            t.m[i][j] = A->m[0][i] * B->m[0][j] + A->m[1][i] * B->m[1][j] + A->m[2][i] * B->m[2][j];
         }
     }
     *out = t;
@@ -153,7 +149,7 @@ static inline void q4_normalise(double out[4], const double q[4])
 /* |q|^2 summed in pairs, (w^2 + x^2) + (y^2 + z^2), counted (the kernels' order) */
 static inline double q4_norm2_pairs(const double q[4])
 {
-    return ADD(ADD(MUL(q[0], q[0]), MUL(q[1], q[1])), ADD(MUL(q[2], q[2]), MUL(q[3], q[3])));
+    return q[0] * q[0] + q[1] * q[1] + (q[2] * q[2] + q[3] * q[3]);
 }
 
 /* out = a (x) b, Hamilton product, each component summed left to right (plain arithmetic;
@@ -170,10 +166,10 @@ static inline void q4_mul(double out[4], const double a[4], const double b[4])
  * out_v = q_0 v + q_v x v (the attitude kinematics dq/dt = q (x) [0; w / 2]) */
 static inline void q4_mul_pure(double out[4], const double q[4], const double v[3])
 {
-    out[0] = -ADD(ADD(MUL(q[1], v[0]), MUL(q[2], v[1])), MUL(q[3], v[2]));
-    out[1] = ADD(MUL(q[0], v[0]), SUB(MUL(q[2], v[2]), MUL(q[3], v[1])));
-    out[2] = ADD(MUL(q[0], v[1]), SUB(MUL(q[3], v[0]), MUL(q[1], v[2])));
-    out[3] = ADD(MUL(q[0], v[2]), SUB(MUL(q[1], v[1]), MUL(q[2], v[0])));
+    out[0] = -(q[1] * v[0] + q[2] * v[1] + q[3] * v[2]);
+    out[1] = q[0] * v[0] + (q[2] * v[2] - q[3] * v[1]);
+    out[2] = q[0] * v[1] + (q[3] * v[0] - q[1] * v[2]);
+    out[3] = q[0] * v[2] + (q[1] * v[1] - q[2] * v[0]);
 }
 
 /* Rotation matrix of a unit quaternion q = (w, x, y, z): frame b -> frame a for q "a <- b"
