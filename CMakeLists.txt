@@ -106,6 +106,7 @@ set(MSD_URDF_SOURCES
   src/out_file.c)
 set(MSD_SOURCES ${MSD_CORE_SOURCES} ${MSD_ANALYSIS_SOURCES} ${MSD_URDF_SOURCES})
 file(GLOB MSD_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h)
+find_library(MSD_LIBM m)
 
 # Each part's objects are compiled once (position-independent, as the archive always was) and
 # go into the part's archive and into the union.
