@@ -270,3 +270,8 @@ set_tests_properties(src_rooms_have_no_call_circle_and_stage_rooms_call_no_publi
 add_test(NAME rooms_check_finds_planted_circles_and_api_calls
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_rooms_selftest.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/rooms_selftest ${CMAKE_C_COMPILER} ${CMAKE_NM})
+
+# docs/architecture.md names every file of src/ and every public function in its room, and the
+# README names no src/ file that is gone (tests/check_architecture.sh; issue 13).
+add_test(NAME architecture_lists_every_room_and_public_function
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_architecture.sh ${PROJECT_SOURCE_DIR})
