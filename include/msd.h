@@ -520,10 +520,12 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
  * completes a derivative evaluation of that model (the same object: the address is checked)
  * until the next call that writes the workspace. In msd_step the last evaluation is that of
  * its last RK stage, whose state is not the step's end state. Without one (a workspace never
- * evaluated, last given to msd_rates_get, msd_base_position or a diagnostic, or whose last
- * evaluation failed; another model, even a copy; a zeroed or garbage workspace) these
- * functions return MSD_ERR_NO_EVALUATION. A model changed in place since (msd_change_body,
- * msd_capture, msd_release, a rebuild) is not detected: read before changing it. The checks,
+ * evaluated, last given to msd_rates_get, to a diagnostic or (ORBIT form) to msd_base_position,
+ * or whose last evaluation failed; another model, even a copy; a model whose number of links
+ * or wheels has changed since (a rebuild, msd_model_add_wheel); a zeroed or garbage workspace)
+ * these functions return MSD_ERR_NO_EVALUATION. Other changes of a model in place since
+ * (msd_change_body, msd_capture, msd_release, a rebuild with the same n) are not detected:
+ * read before changing it. The checks,
  * in order: the model (MSD_ERR_NULL, MSD_ERR_MODEL), a NULL workspace or output
  * (MSD_ERR_NULL), an output or the model inside the workspace (MSD_ERR_ALIAS), the body index
  * (MSD_ERR_LINK_COUNT), then the evaluation; nothing is written on error. Both forms give the
@@ -536,7 +538,7 @@ msd_status msd_work_rates(const msd_model *model, const msd_work *work, msd_rate
 /* The n composite axial inertias J^a_k at the evaluated state's joint angles (kg m^2, index
  * k-1): the same bits as msd_axial_inertias at those angles and as the callback's Ja. Formed
  * here from the evaluation's joint rotations, on both rate paths (O(N); a workspace copy on
- * the stack). */
+ * the stack: sizeof(msd_work), about 24 KB at MSD_MAX_LINKS 16). */
 msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work, double *Ja);
 
 /* Velocities of body k (0 = base, 1..n): w_link, its inertial angular velocity, and v_link, the

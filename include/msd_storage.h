@@ -156,6 +156,7 @@ struct msd_work {
     const msd_model *eval_model;     /* the model evaluated */
     msd_form eval_form;              /* form of the state evaluated */
     int eval_loads;                  /* 1: loads holds its loads; 0: it had none */
+    int eval_n, eval_n_wheels;       /* the model's n and n_wheels when it was evaluated */
 };
 
 /* A vector of body k (0..n) from its internal frame (the msd_work fields) to the link frame.

@@ -93,6 +93,8 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
     w->eval_model = m;
     w->eval_form = s->form;
     w->eval_loads = loads != NULL;
+    w->eval_n = m->n;
+    w->eval_n_wheels = m->n_wheels;
     w->eval_magic = MSD_WORK_EVAL_MAGIC;
     return MSD_OK;
 }

@@ -26,10 +26,13 @@ static msd_status check_access(const msd_model *m, const msd_work *w, const void
 }
 
 /* The workspace holds a complete evaluation of this model (tag first: a garbage workspace's
- * eval_model is never compared with anything but the model's address). */
+ * eval_model is never compared with anything but the model's address), and the model has the
+ * bodies and wheels it had then (a rebuild with more links or an added wheel would make the
+ * accessors read entries the evaluation never wrote). */
 static msd_status check_evaluation(const msd_model *m, const msd_work *w)
 {
-    if (w->eval_magic != MSD_WORK_EVAL_MAGIC || w->eval_model != m) {
+    if (w->eval_magic != MSD_WORK_EVAL_MAGIC || w->eval_model != m || w->eval_n != m->n ||
+        w->eval_n_wheels != m->n_wheels) {
         return MSD_ERR_NO_EVALUATION;
     }
     return MSD_OK;

@@ -539,6 +539,25 @@ static void a_workspace_without_an_evaluation_of_this_model_is_refused(void)
     expect_all(&x.m, &w, MSD_OK);
     CHECK_STATUS(msd_derivatives(&x.m, &x.s, NULL, &w, NULL), MSD_ERR_NULL);
     expect_all(&x.m, &w, MSD_OK);
+    /* the same model object given a wheel, or rebuilt with another number of links: the
+     * evaluation held has no entries for the new wheel or link (reading them returned stale or
+     * never-written memory before this check) */
+    const double axis[3] = {0.0, 0.0, 1.0};
+    CHECK_STATUS(msd_model_add_wheel(&x.m, axis, 0.01, 0.0), MSD_OK);
+    expect_all(&x.m, &w, MSD_ERR_NO_EVALUATION);
+    msd_state s2;
+    CHECK_STATUS(msd_state_set(&x.m, x.s.r_inertial, x.s.q_base, x.s.theta, NULL, 0.0, &s2),
+                 MSD_OK);
+    CHECK_STATUS(msd_derivatives(&x.m, &s2, NULL, &w, &d), MSD_OK);
+    expect_all(&x.m, &w, MSD_OK);
+    const int n = x.m.n;
+    if (n < MSD_MAX_LINKS) {
+        msd_link more[MSD_MAX_LINKS];
+        memcpy(more, x.m.link, (size_t)n * sizeof(more[0]));
+        more[n] = more[n - 1];
+        CHECK_STATUS(msd_model_rebuild(&x.m, &x.m.base, more, n + 1), MSD_OK);
+        expect_all(&x.m, &w, MSD_ERR_NO_EVALUATION);
+    }
 }
 
 static void bad_arguments_get_their_status(void)
