@@ -138,7 +138,9 @@ function(msd_add_library name type output export)
   target_compile_definitions(${name} PUBLIC MSD_MAX_LINKS=${MSD_MAX_LINKS})
   target_link_libraries(${name} PUBLIC ${arg_USES})
   if(MSD_LIBM)
-    target_link_libraries(${name} PUBLIC ${MSD_LIBM})
+    # by name, so the exported targets carry "m", not this machine's path to it (a consumer with
+    # another sysroot, e.g. a cross build for a flight computer, finds its own)
+    target_link_libraries(${name} PUBLIC m)
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME ${output} EXPORT_NAME ${export}
     POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

@@ -1,7 +1,7 @@
 /*
  * msd_kinematics.h - kinematics, Jacobians, generalised Jacobian, inverse dynamics and the
- * Coriolis matrix of the msd system (optional; include after or instead of msd.h; part of
- * the design-time analysis, also included by msd_robotics.h).
+ * Coriolis matrix of the msd system (optional; include after or instead of msd.h; in the
+ * flight core, libmsd_core; also included by msd_robotics.h).
  *
  * This header is the manual of the robotics part. Conventions are those of msd.h: SI units;
  * body 0 is the base, links 1..n; V = [v_0; w_0; thetadot] with v_0, w_0 in base-frame

@@ -1,6 +1,6 @@
 /*
- * msd_linalg.h - dense linear algebra of the design-time analysis: singular values and
- * eigenvalues of a real matrix (optional; also included by msd_robotics.h). Fixed capacities,
+ * msd_linalg.h - dense linear algebra: singular values and eigenvalues of a real matrix (in
+ * the flight core, libmsd_core; optional; also included by msd_robotics.h). Fixed capacities,
  * no heap, every iteration bounded; outputs untouched on error.
  */
 #ifndef MSD_LINALG_H
