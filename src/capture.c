@@ -193,8 +193,8 @@ static msd_status finish(msd_model *model, msd_state *state, const msd_model *nm
         msd_rates r;
         st = msd_rates_get(nm, &out, &w, &r); /* the new mass matrix must be usable */
     }
-    if (st == MSD_OK && state->form == MSD_FORM_ORBIT) {
-        st = msd_state_convert(nm, &out, MSD_FORM_ORBIT);
+    if (st == MSD_OK) {
+        st = msd_state_convert(nm, &out, state->form); /* nothing to do in the PAPER form */
     }
     if (st != MSD_OK) {
         return st;

@@ -263,6 +263,46 @@ void msd_form_base_position(const msd_model *m, const msd_state *s, msd_work *w,
     }
 }
 
+/* ---- what the public functions read of a state or an evaluation ---- */
+
+void msd_form_centre_of_mass(const msd_state *s, const msd_mat3 *R, const double r_cm[3],
+                             double R_base[3], double R_inertial[3])
+{
+    double rb[3];
+    m3t_mul_v(rb, R, s->r_inertial);
+    if (s->form == MSD_FORM_ORBIT) { /* r_inertial is the centre of mass itself */
+        v3_copy(R_base, rb);
+        v3_copy(R_inertial, s->r_inertial);
+        return;
+    }
+    /* PAPER: r_inertial is O_0; R_I = r_inertial + R r_cm, R_base = R^T r_inertial + r_cm */
+    double Rr[3];
+    m3_mul_v(Rr, R, r_cm);
+    for (int i = 0; i < 3; ++i) {
+        R_base[i] = rb[i] + r_cm[i];
+        R_inertial[i] = s->r_inertial[i] + Rr[i];
+    }
+}
+
+void msd_form_body_velocity(const msd_model *m, const msd_work *w, int body, double v[3])
+{
+    v3_copy(v, w->v[body]);
+    if (w->eval_form != MSD_FORM_ORBIT) {
+        return;
+    }
+    /* ORBIT: the outward pass ran on the velocities relative to the centre of mass,
+     * v_k = v'_k + A_{0k}^T v_cm (a translation adds the same velocity to every point) */
+    double c[3], t[3];
+    v3_copy(c, w->v_cm); /* base frame = internal frame 0' */
+    for (int k = 1; k <= body; ++k) {
+        joint_apply_t(m, w, k, c, t);
+        v3_copy(c, t);
+    }
+    for (int i = 0; i < 3; ++i) {
+        v[i] += c[i];
+    }
+}
+
 /* ---- diagnostics ---- */
 
 double msd_form_base_energy(const msd_model *m, const msd_state *s, const msd_rates *r)
@@ -284,10 +324,8 @@ void msd_form_inertial_momenta(const msd_state *s, double p[3], double h[3])
         v3_copy(h, s->H0);
         return;
     }
-    double q[4];
     msd_mat3 R;
-    q4_normalise(q, s->q_base);
-    msd_quat_to_matrix(q, &R);
+    msd_quat_to_matrix_normalised(s->q_base, &R);
     m3_mul_v(p, &R, s->P0);
     m3_mul_v(h, &R, s->H0);
 }

@@ -123,8 +123,8 @@ static void gradient_couple(const msd_gravity *g, const msd_mat3 *J, const doubl
  * O_k = O_{k-1} + C_{k-1} b_k, c_k = O_k + C_k com_k; the system centre of mass
  * r_cm = sum m_k c_k / M and the offsets rho_k = c_k - r_cm, all relative vectors in the base
  * frame, so no offset is the difference of two large inertial positions. Then the system
- * centre of mass: PAPER form R_inertial = r_inertial + R(q0) r_cm (r_inertial is O_0), ORBIT
- * form R_inertial = r_inertial; R = R(q0)^T R_inertial in the base frame. */
+ * centre of mass R_inertial, and R = R(q0)^T R_inertial in the base frame, from the state's
+ * position (msd_form_centre_of_mass: PAPER r_inertial is O_0, ORBIT the centre of mass). */
 static msd_status gravity_geometry_make(const msd_model *m, const msd_state *s,
                                         gravity_geometry *geo)
 {
@@ -159,18 +159,10 @@ static msd_status gravity_geometry_make(const msd_model *m, const msd_state *s,
         }
     }
     /* the attitude normalised: the stages of a step leave q slightly off unit norm */
-    const double *qs = s->q_base;
-    const double qn = sqrt(qs[0] * qs[0] + qs[1] * qs[1] + qs[2] * qs[2] + qs[3] * qs[3]);
-    const double q[4] = {qs[0] / qn, qs[1] / qn, qs[2] / qn, qs[3] / qn};
     msd_mat3 R0;
-    double rb[3], Rr[3];
-    msd_quat_to_matrix(q, &R0);
-    m3t_mul_v(rb, &R0, s->r_inertial);
-    m3_mul_v(Rr, &R0, r_cm);
-    const int orbit = s->form == MSD_FORM_ORBIT; /* r_inertial is then R itself */
+    msd_quat_to_matrix_normalised(s->q_base, &R0);
+    msd_form_centre_of_mass(s, &R0, r_cm, geo->R, geo->R_inertial);
     for (int i = 0; i < 3; ++i) {
-        geo->R[i] = orbit ? rb[i] : rb[i] + r_cm[i];
-        geo->R_inertial[i] = orbit ? s->r_inertial[i] : s->r_inertial[i] + Rr[i];
         geo->pole[i] = R0.m[2][i]; /* R(q0)^T e_z */
     }
     if (!v3_finite(geo->R) || !v3_finite(geo->R_inertial)) {
@@ -322,9 +314,28 @@ static msd_status check_inputs(const msd_gravity *g, const msd_model *m, const m
         st = msd_check_state(m, s); /* finite first, then the quaternion's norm */
         if (st == MSD_ERR_QUATERNION) {
             const double *q = s->q_base;
-            const double qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+            const double qq = q4_norm2(q);
             st = qq > 0.0 && isfinite(qq) ? MSD_OK : MSD_ERR_QUATERNION;
         }
+    }
+    return st;
+}
+
+/* The checks of an entry point that takes a model and a state (out: its required output),
+ * then where every body is and what gravity does to it. */
+static msd_status gravity_evaluate(const msd_gravity *g, const msd_model *m, const msd_state *s,
+                                   const void *out, gravity_geometry *geo, gravity_loads *gl)
+{
+    msd_status st = check_inputs(g, m, s);
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (out == NULL) {
+        return MSD_ERR_NULL;
+    }
+    st = gravity_geometry_make(m, s, geo);
+    if (st == MSD_OK) {
+        st = gravity_loads_make(g, m, geo, gl);
     }
     return st;
 }
@@ -367,19 +378,9 @@ msd_status msd_gravity_acceleration(const msd_gravity *g, const double r_inertia
 msd_status msd_gravity_loads(const msd_gravity *g, const msd_model *model,
                              const msd_state *state, msd_loads *loads)
 {
-    msd_status st = check_inputs(g, model, state);
-    if (st != MSD_OK) {
-        return st;
-    }
-    if (loads == NULL) {
-        return MSD_ERR_NULL;
-    }
     gravity_geometry geo;
     gravity_loads gl;
-    st = gravity_geometry_make(model, state, &geo);
-    if (st == MSD_OK) {
-        st = gravity_loads_make(g, model, &geo, &gl);
-    }
+    msd_status st = gravity_evaluate(g, model, state, loads, &geo, &gl);
     if (st != MSD_OK) {
         return st;
     }
@@ -434,19 +435,9 @@ msd_status msd_gravity_torque_about_com(const msd_gravity *g, const msd_model *m
                                         const msd_state *state, double torque_base[3],
                                         double r_cm_inertial[3])
 {
-    msd_status st = check_inputs(g, model, state);
-    if (st != MSD_OK) {
-        return st;
-    }
-    if (torque_base == NULL) {
-        return MSD_ERR_NULL;
-    }
     gravity_geometry geo;
     gravity_loads gl;
-    st = gravity_geometry_make(model, state, &geo);
-    if (st == MSD_OK) {
-        st = gravity_loads_make(g, model, &geo, &gl);
-    }
+    msd_status st = gravity_evaluate(g, model, state, torque_base, &geo, &gl);
     if (st != MSD_OK) {
         return st;
     }

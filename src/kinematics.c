@@ -8,15 +8,6 @@
 #include <math.h>
 #include <string.h>
 
-/* R (inertial <- base) of a unit quaternion, scalar first (normalised here) */
-static void quat_matrix(const double q_in[4], msd_mat3 *M)
-{
-    const double n = sqrt(q_in[0] * q_in[0] + q_in[1] * q_in[1] + q_in[2] * q_in[2] +
-                          q_in[3] * q_in[3]);
-    const double q[4] = {q_in[0] / n, q_in[1] / n, q_in[2] / n, q_in[3] / n};
-    msd_quat_to_matrix(q, M);
-}
-
 /* ---- argument checks ---- */
 
 /* Model and state valid (msd_base_position checks both), r0 = inertial position of O_0. */
@@ -71,7 +62,7 @@ msd_status msd_kinematics_compute(const msd_model *model, const msd_state *state
         return MSD_ERR_NULL;
     }
     msd_mat3 R0;
-    quat_matrix(state->q_base, &R0);
+    msd_quat_to_matrix_normalised(state->q_base, &R0); /* inertial <- base */
     msd_kinematics K;
     st = msd_chain_kinematics(model, state->theta, &R0, r0, &K);
     if (st != MSD_OK) {
@@ -94,15 +85,23 @@ static void point_position(const msd_kinematics *K, int body, const double point
     }
 }
 
+/* The kinematics of a checked state, then body and point checked (msd_point_pose and
+ * msd_point_jacobian check in this order). */
+static msd_status body_point_kinematics(const msd_model *model, const msd_state *state,
+                                        int body, const double point[3], msd_kinematics *K)
+{
+    const msd_status st = msd_kinematics_compute(model, state, K);
+    if (st != MSD_OK) {
+        return st;
+    }
+    return check_body_point(model, body, point);
+}
+
 msd_status msd_point_pose(const msd_model *model, const msd_state *state, int body,
                           const double point[3], double r_inertial[3], double R[3][3])
 {
     msd_kinematics K;
-    msd_status st = msd_kinematics_compute(model, state, &K);
-    if (st != MSD_OK) {
-        return st;
-    }
-    st = check_body_point(model, body, point);
+    msd_status st = body_point_kinematics(model, state, body, point, &K);
     if (st != MSD_OK) {
         return st;
     }
@@ -157,11 +156,7 @@ msd_status msd_point_jacobian(const msd_model *model, const msd_state *state, in
                               const double point[3], double Jb[6][6], double J[6][MSD_MAX_LINKS])
 {
     msd_kinematics K;
-    msd_status st = msd_kinematics_compute(model, state, &K);
-    if (st != MSD_OK) {
-        return st;
-    }
-    st = check_body_point(model, body, point);
+    msd_status st = body_point_kinematics(model, state, body, point, &K);
     if (st != MSD_OK) {
         return st;
     }

@@ -11,16 +11,6 @@
 #define TRIANGLE_TOL 1e-9      /* relative slack in I_a + I_b >= I_c (a lamina has equality) */
 #define UNIT_ULPS 8.9e-16      /* 4 ulps of 1: norms this close to 1 are left as they are */
 
-static int all_finite(const double *x, int count)
-{
-    for (int i = 0; i < count; ++i) {
-        if (!isfinite(x[i])) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
 /* Eigenvalues of a symmetric 3x3 matrix, ascending, by cyclic Jacobi rotations (accurate to
  * the last digits even for nearly equal eigenvalues, where the trigonometric closed form loses
  * half of them: a slender rod's tiny axial moment). At most 32 sweeps; 6 or so are typical. */
@@ -82,7 +72,7 @@ static double norm3(const double a[3])
 
 msd_status msd_check_body(const msd_body *b)
 {
-    if (!isfinite(b->mass) || !all_finite(b->com, 3) || !all_finite(&b->inertia[0][0], 9)) {
+    if (!isfinite(b->mass) || !msd_all_finite(b->com, 3) || !msd_all_finite(&b->inertia[0][0], 9)) {
         return MSD_ERR_NONFINITE;
     }
     if (!(b->mass > 0.0)) {
@@ -118,7 +108,7 @@ static msd_status check_link(const msd_link *l)
     if (s != MSD_OK) {
         return s;
     }
-    if (!all_finite(l->b, 3) || !all_finite(l->q, 4) || !all_finite(l->axis, 3) ||
+    if (!msd_all_finite(l->b, 3) || !msd_all_finite(l->q, 4) || !msd_all_finite(l->axis, 3) ||
         !isfinite(l->spring_k) || !isfinite(l->spring_theta0) || !isfinite(l->damper_c)) {
         return MSD_ERR_NONFINITE;
     }
@@ -154,8 +144,8 @@ static int derived_finite(const msd_model *m)
 {
     for (int k = 0; k <= m->n; ++k) {
         if (!isfinite(m->mass_composite[k]) || !isfinite(m->inertia_scale[k]) ||
-            !all_finite(m->c_int[k], 3) || !all_finite(&m->j_int[k].m[0][0], 9) ||
-            !all_finite(m->b_int[k], 3) || !isfinite(m->theta_offset[k])) {
+            !msd_all_finite(m->c_int[k], 3) || !msd_all_finite(&m->j_int[k].m[0][0], 9) ||
+            !msd_all_finite(m->b_int[k], 3) || !isfinite(m->theta_offset[k])) {
             return 0;
         }
     }
@@ -300,7 +290,7 @@ msd_status msd_model_add_wheel(msd_model *model, const double axis[3], double in
     if (axis == NULL) {
         return MSD_ERR_NULL;
     }
-    if (!all_finite(axis, 3) || !isfinite(inertia) || !isfinite(friction)) {
+    if (!msd_all_finite(axis, 3) || !isfinite(inertia) || !isfinite(friction)) {
         return MSD_ERR_NONFINITE;
     }
     const double an = norm3(axis);
@@ -428,10 +418,10 @@ msd_status msd_check_state(const msd_model *m, const msd_state *s)
     if (s->form != MSD_FORM_PAPER && s->form != MSD_FORM_ORBIT) {
         return MSD_ERR_OPTION;
     }
-    if (!isfinite(s->t) || !all_finite(s->P0, 3) || !all_finite(s->H0, 3) ||
-        !all_finite(s->r_inertial, 3) || !all_finite(s->q_base, 4) ||
-        !all_finite(s->Ha, m->n) || !all_finite(s->theta, m->n) ||
-        !all_finite(s->hw, m->n_wheels)) {
+    if (!isfinite(s->t) || !msd_all_finite(s->P0, 3) || !msd_all_finite(s->H0, 3) ||
+        !msd_all_finite(s->r_inertial, 3) || !msd_all_finite(s->q_base, 4) ||
+        !msd_all_finite(s->Ha, m->n) || !msd_all_finite(s->theta, m->n) ||
+        !msd_all_finite(s->hw, m->n_wheels)) {
         return MSD_ERR_NONFINITE;
     }
     const double qn = q4_norm(s->q_base);

@@ -27,6 +27,13 @@ void msd_quat_to_matrix_any(const double q[4], msd_mat3 *R)
     msd_quat_to_matrix(u, R);
 }
 
+void msd_quat_to_matrix_normalised(const double q[4], msd_mat3 *R)
+{
+    double u[4];
+    q4_normalise(u, q);
+    msd_quat_to_matrix(u, R);
+}
+
 /* R(q) / |q|^2 from the homogeneous form q v q*: the rotation of q / |q| times 1 / |q|^2
  * (the stages of a step leave q_0 slightly off unit norm); *inv = 1 / |q|^2. */
 void msd_quat_to_matrix_homogeneous(const double q[4], msd_mat3 *R, double *inv)

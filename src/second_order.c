@@ -28,10 +28,7 @@ static void quat_times_exp(const double q0[4], const double phi[3], double q[4])
     const double c = cos(0.5 * a);
     const double s = a > 0.0 ? sin(0.5 * a) / a : 0.5;
     const double e[4] = {c, s * phi[0], s * phi[1], s * phi[2]};
-    q[0] = q0[0] * e[0] - q0[1] * e[1] - q0[2] * e[2] - q0[3] * e[3];
-    q[1] = q0[0] * e[1] + q0[1] * e[0] + q0[2] * e[3] - q0[3] * e[2];
-    q[2] = q0[0] * e[2] - q0[1] * e[3] + q0[2] * e[0] + q0[3] * e[1];
-    q[3] = q0[0] * e[3] + q0[1] * e[2] - q0[2] * e[1] + q0[3] * e[0];
+    q4_mul(q, q0, e);
 }
 
 /* The PAPER state of (y, y') (the kinematics of msd_second_order.h Eq. 4: w_0 = Omega + Omega x
@@ -198,7 +195,7 @@ static msd_status so_column(const so_reference *ref, int f, int j, double h, dou
 /* F0 = F(0) and the columns J[j] = dF/dz_j of F_y, F_y' and F_u (z = [y; y'; du]). Steps:
  * 1e-3 rad for y and 3e-3 (1 + |Omega|) rad/s for y' (where fourth-order truncation and
  * round-off balance, measured against the independent oracle of
- * tests/test_second_order_oracle.c), 1 + |u0| for the inputs (the accelerations are affine in
+ * tests/system/test_second_order_oracle.c), 1 + |u0| for the inputs (the accelerations are affine in
  * them: no truncation error at any step). */
 static msd_status so_jacobian(const so_reference *ref,
                               double J[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS][MSD_SO_MAX],

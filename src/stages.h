@@ -107,6 +107,14 @@ void msd_form_base_position(const msd_model *m, const msd_state *s, msd_work *w,
  * (ORBIT: inertial, R(q) dh) */
 void msd_form_h0_components(msd_form form, const double q[4], double dh[3]);
 
+/* msd_gravity_*: the system centre of mass from the state's position, R_inertial (inertial)
+ * and R_base = R^T R_inertial, with R = R(q_0) and r_cm the centre of mass from O_0 (base
+ * frame); PAPER R_I = r_inertial + R r_cm, ORBIT R_I = r_inertial */
+void msd_form_centre_of_mass(const msd_state *s, const msd_mat3 *R, const double r_cm[3],
+                             double R_base[3], double R_inertial[3]);
+/* msd_work_body_velocity: v_k (internal frame k') of the last evaluation of w, in its form
+ * (ORBIT: the relative v'_k plus the centre of mass's velocity v_cm) */
+void msd_form_body_velocity(const msd_model *m, const msd_work *w, int body, double v[3]);
 /* diagnostics: twice the base's share of the kinetic energy, V_0 . p_0 (PAPER v_0 . P_0 +
  * w_0 . H_0; ORBIT w_0 . R^T L_I + |P_I|^2 / M_0), from the state and its rates */
 double msd_form_base_energy(const msd_model *m, const msd_state *s, const msd_rates *r);

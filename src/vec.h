@@ -1,8 +1,7 @@
 /* vec.h - the helper layer of src/: 3-vectors (double[3]), 3x3 matrices (msd_mat3, row-major)
  * and quaternions (double[4], (w, x, y, z), scalar first). Every helper exists once, here;
- * outputs come first (v3_cross(out, a, b)). The helpers of the kernels count their arithmetic
- * through msd_ops.h; q4_norm2, q4_norm, q4_normalise and q4_mul are plain arithmetic (they
- * replace plain code outside the counted kernels: validation, normalisation, model input).
+ * outputs come first (v3_cross(out, a, b)). Plain infix arithmetic: the operation counts come
+ * from the gcc plugin of bench/ops, which counts what the expanded code does, here as anywhere.
  * Each helper computes its expression in the order written: a call site whose order differs
  * keeps its own code (floating-point sums are not associative). Not installed. */
 #ifndef MSD_VEC_H
@@ -177,6 +176,9 @@ static inline void q4_mul_pure(double out[4], const double q[4], const double v[
 void msd_quat_to_matrix(const double q[4], msd_mat3 *R);
 /* R(q) of a quaternion of any non-zero norm (the rotation of q / |q|) */
 void msd_quat_to_matrix_any(const double q[4], msd_mat3 *R);
+/* R(q / |q|) with q / |q| from q4_normalise (a division by |q| summed left to right: not the
+ * bits of msd_quat_to_matrix_any, which multiplies by 1 / |q| summed in pairs) */
+void msd_quat_to_matrix_normalised(const double q[4], msd_mat3 *R);
 /* |q|^2 R(q / |q|), the homogeneous form q v q* (no square root), and *inv = 1 / |q|^2 */
 void msd_quat_to_matrix_homogeneous(const double q[4], msd_mat3 *R, double *inv);
 

@@ -98,9 +98,8 @@ msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work,
     return MSD_OK;
 }
 
-/* w_k and v_k of the outward pass, internal frame k'. In the ORBIT form the pass ran on the
- * velocities relative to the centre of mass: v_k = v'_k + A_{0k}^T v_cm (a translation adds
- * the same velocity to every point and none to the angular velocities). */
+/* w_k and v_k of the outward pass, internal frame k' (v_k of the evaluation's form:
+ * msd_form_body_velocity). */
 msd_status msd_work_body_velocity(const msd_model *model, const msd_work *work, int body,
                                   double w_link[3], double v_link[3])
 {
@@ -119,18 +118,7 @@ msd_status msd_work_body_velocity(const msd_model *model, const msd_work *work, 
         return st;
     }
     double v[3];
-    v3_copy(v, work->v[body]);
-    if (work->eval_form == MSD_FORM_ORBIT) {
-        double c[3], t[3];
-        v3_copy(c, work->v_cm); /* base frame = internal frame 0' */
-        for (int k = 1; k <= body; ++k) {
-            joint_apply_t(model, work, k, c, t);
-            v3_copy(c, t);
-        }
-        for (int i = 0; i < 3; ++i) {
-            v[i] += c[i];
-        }
-    }
+    msd_form_body_velocity(model, work, body, v);
     double wl[3], vl[3];
     to_link(model, body, work->w[body], wl);
     to_link(model, body, v, vl);

@@ -176,7 +176,7 @@ static msd_status chain_link(msd_urdf_parser *p, int j, msd_link *l)
         for (int k = 0; k < 3; ++k) {
             l->b[k] += p->pose_pos[parent][k];
         }
-        msd_urdf_quat_mul(p->pose_quat[parent], jr->quat, l->q);
+        q4_mul(l->q, p->pose_quat[parent], jr->quat);
     }
     v3_copy(l->axis, jr->axis);
     l->damper_c = jr->damping;

@@ -29,11 +29,8 @@ void msd_urdf_place_links(msd_urdf_parser *p)
         for (int k = 0; k < 3; ++k) {
             pos[k] += p->pose_pos[parent][k];
         }
-        msd_urdf_quat_mul(p->pose_quat[parent], jr->quat, q);
-        const double n = msd_urdf_quat_norm(q);
-        for (int k = 0; k < 4; ++k) {
-            q[k] /= n;
-        }
+        q4_mul(q, p->pose_quat[parent], jr->quat);
+        q4_normalise(q, q);
         p->head[l] = p->head[parent];
     }
 }

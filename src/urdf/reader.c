@@ -188,7 +188,7 @@ static msd_status read_joint_origin(msd_urdf_parser *p, msd_urdf_joint_rec *j)
         return MSD_OK;
     }
     const int line = msd_urdf_attr_line(p, "msd_quat");
-    const double n = msd_urdf_quat_norm(j->quat);
+    const double n = q4_norm(j->quat);
     if (!(fabs(n - 1.0) <= QUAT_UNIT_TOL)) {
         return msd_urdf_fail(p, MSD_ERR_QUATERNION, line,
                              "%s: msd_quat is not a unit quaternion (norm %g)", p->context, n);

@@ -1,21 +1,7 @@
 /* rpy.c - the rotations of the URDF part: rpy (fixed-axis roll, pitch, yaw) <-> unit
- * quaternion (scalar first, msd.h), the quaternion product that composes fixed-joint origins,
- * and R I R^T for inertias given in a rotated frame. */
+ * quaternion (scalar first, msd.h) and R I R^T for inertias given in a rotated frame (the
+ * quaternion product and norm are src/vec.h's q4_mul and q4_norm). */
 #include "urdf_internal.h"
-
-/* out = a b, Hamilton product (out may not alias a or b) */
-void msd_urdf_quat_mul(const double a[4], const double b[4], double out[4])
-{
-    out[0] = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
-    out[1] = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
-    out[2] = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
-    out[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
-}
-
-double msd_urdf_quat_norm(const double q[4])
-{
-    return sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-}
 
 /* URDF rpy (fixed-axis roll, pitch, yaw): R = Rz(yaw) Ry(pitch) Rx(roll), q = qz qy qx. */
 void msd_urdf_quat_from_rpy(const double rpy[3], double q[4])

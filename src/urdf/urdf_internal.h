@@ -8,7 +8,7 @@
  *   reader.c     URDF elements -> link and joint records (msd_urdf_link_rec, _joint_rec)
  *   chain.c      records -> tree -> serial chain -> msd_model_build
  *   merge.c      fixed-joint merging: link poses in their body's frame, merged mass properties
- *   rpy.c        URDF rpy <-> quaternions, quaternion product, inertia rotation
+ *   rpy.c        URDF rpy <-> quaternions, inertia rotation
  *   message.c    the error record: the one-line message "<file>:<line>: <text>"
  *   writer.c     msd_model -> URDF text (msd_urdf_write_string / _file, via src/out_file.c)
  * Every load works in the caller's msd_urdf_parser (include/msd_urdf_storage.h): no heap, no
@@ -104,9 +104,6 @@ msd_status msd_urdf_once(msd_urdf_parser *p, int *seen);
 
 /* ---- rpy.c ---- */
 
-/* out = a b, Hamilton product (out may not alias a or b) */
-void msd_urdf_quat_mul(const double a[4], const double b[4], double out[4]);
-double msd_urdf_quat_norm(const double q[4]);
 /* URDF rpy (fixed-axis roll, pitch, yaw): R = Rz(yaw) Ry(pitch) Rx(roll), q = qz qy qx. */
 void msd_urdf_quat_from_rpy(const double rpy[3], double q[4]);
 /* rpy of a unit quaternion, reproducing R to rounding even at pitch = +-90 deg. */

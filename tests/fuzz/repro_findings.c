@@ -1,6 +1,5 @@
-/* repro_findings.c - the library bugs found by fuzz_numeric, as checks that FAIL until they are
- * fixed (so it is not a ctest yet: once the library is fixed, move it to
- * tests/test_fuzz_findings.c and it becomes one). Build and run it with any C compiler:
+/* repro_findings.c - the library bugs found by fuzz_numeric, now fixed, as checks that fail if
+ * one comes back (the ctest fuzz_findings_stay_fixed). Build and run it with any C compiler:
  *     cc -std=c11 -Iinclude -Isrc -Itests -Itests/support -Imodels tests/fuzz/repro_findings.c src/[a-z]*.c src/urdf/[a-z]*.c -lm && ./a.out
  * (also built by tests/fuzz/CMakeLists.txt as repro_findings, with the sanitizers).
  *
@@ -15,10 +14,10 @@
  *    entries: they have no finiteness check, while msd.h says of the diagnostics "Results that
  *    overflow give MSD_ERR_NONFINITE" (msd_kinetic_energy, msd_center_of_mass and
  *    msd_momentum_inertial do check).
- * 3. msd_base_position (rates.c), ORBIT form: MSD_OK with NaN (reached through 1).
- * 4. msd_link_vector (rotation.c) returns MSD_OK for a NaN x_internal and writes NaN: no input
+ * 3. msd_base_position (state.c), ORBIT form: MSD_OK with NaN (reached through 1).
+ * 4. msd_link_vector (user_frames.c) returns MSD_OK for a NaN x_internal and writes NaN: no input
  *    check, unlike every other entry point (NaN or Inf in an input -> MSD_ERR_NONFINITE).
- * Found while writing tests/test_coverage_core.c (its cases are now in the room suites of tests/unit/):
+ * Found while writing the former tests/test_coverage_core.c (its cases are now in tests/unit/):
  * 5. msd_model_build refuses valid slender rods in most orientations (model.c
  *    sym3_eigenvalues + check_body): principal moments (0.3, 0.3, 3e-10) kg m^2 rotated by a
  *    random quaternion give MSD_ERR_INERTIA in ~40 % of orientations (ratio below ~1e-8; the

@@ -1,4 +1,4 @@
-/* test_eigen.c - the linear-algebra room (src/eigen.c): msd_eigenvalues on matrices whose
+/* test_eigen.c - the linear-algebra room (src/linalg.c): msd_eigenvalues on matrices whose
  * spectra are known in closed form (companion matrices of polynomials with chosen roots, plane
  * rotations, symmetric Q diag Q^T, a defective Jordan block, triangular), in the documented
  * order; msd_singular_values against U diag(sigma) V^T built here and against a rank-deficient
@@ -168,15 +168,15 @@ static void linear_algebra_refuses_bad_arguments(void)
     fill(s, sizeof(s));
     CHECK_STATUS(msd_eigenvalues(NULL, 2, 2, re, im), MSD_ERR_NULL);
     CHECK_STATUS(msd_eigenvalues(A, 2, 2, NULL, im), MSD_ERR_NULL);
-    CHECK(msd_eigenvalues(A, 0, 2, re, im) != MSD_OK);
-    CHECK(msd_eigenvalues(A, 2, 1, re, im) != MSD_OK);
-    CHECK(msd_eigenvalues(A, MSD_EIG_MAX + 1, MSD_EIG_MAX + 1, re, im) != MSD_OK);
+    CHECK_STATUS(msd_eigenvalues(A, 0, 2, re, im), MSD_ERR_SIZE);
+    CHECK_STATUS(msd_eigenvalues(A, 2, 1, re, im), MSD_ERR_SIZE);
+    CHECK_STATUS(msd_eigenvalues(A, MSD_EIG_MAX + 1, MSD_EIG_MAX + 1, re, im), MSD_ERR_SIZE);
     const double B[4] = {1.0, NAN, 0.0, 1.0};
     CHECK_STATUS(msd_eigenvalues(B, 2, 2, re, im), MSD_ERR_NONFINITE);
     CHECK(untouched(re, sizeof(re)) && untouched(im, sizeof(im)));
     CHECK_STATUS(msd_singular_values(NULL, 2, 2, 2, s), MSD_ERR_NULL);
-    CHECK(msd_singular_values(A, 2, 2, 1, s) != MSD_OK);
-    CHECK(msd_singular_values(A, 0, 2, 2, s) != MSD_OK);
+    CHECK_STATUS(msd_singular_values(A, 2, 2, 1, s), MSD_ERR_SIZE);
+    CHECK_STATUS(msd_singular_values(A, 0, 2, 2, s), MSD_ERR_SIZE);
     CHECK_STATUS(msd_singular_values(B, 2, 2, 2, s), MSD_ERR_NONFINITE);
     CHECK(untouched(s, sizeof(s)));
 }

@@ -1,4 +1,4 @@
-/* test_loads.c - the loads room (src/loads.c): a force F at a point r of body k is stored as
+/* test_loads.c - the loads room (src/loads.c, src/loads_input.c): a force F at a point r of body k is stored as
  * the force F and the moment r x F about O_k; forces and couples accumulate; msd_loads_zero
  * clears everything; a force at a point enters the momentum balance as the force and its
  * moment; and each component alone, on any body, changes the momentum derivatives by exactly

@@ -1,4 +1,4 @@
-/* test_rates.c - the rates room (src/rates.c, src/articulated.c): the momenta msd_state_set
+/* test_rates.c - the rates room (src/rates.c, src/articulated.c; src/state.c): the momenta msd_state_set
  * computes are p = M V with M from msd_mass_matrix, and msd_rates_get solves M V = p back, by
  * Cholesky and by the articulated path alike; singular pivots and overflows are reported; the
  * base position and the form conversion check their arguments and round-trip. (Agreement of

@@ -1,6 +1,6 @@
 /* test_robotics.c - kinematics, Jacobians, generalised Jacobian, inverse dynamics and the
- * Coriolis matrix (src/robotics.c) against finite differences, simulation and msd's
- * forward dynamics. */
+ * Coriolis matrix (src/kinematics.c, src/inverse_dynamics.c, src/coriolis.c) against finite
+ * differences, simulation and msd's forward dynamics. */
 #include "msd_robotics.h"
 
 #include <float.h>

@@ -1,4 +1,4 @@
-/* test_rotation.c - the rotation room (src/rotation.c): the attitude quaternion's matrix and
+/* test_rotation.c - the rotation room (src/rotation.c; src/user_frames.c): the attitude quaternion's matrix and
  * the joint rotations A_k = R(q_k) Rot(axis_k, theta) of the user's frames, against Rodrigues'
  * formula written here; turns about a joint axis compose; every rotation is orthonormal with
  * determinant +1; argument checks. */
