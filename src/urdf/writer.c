@@ -323,16 +323,20 @@ static msd_status urdf_can_hold(const msd_model *m)
     return MSD_OK;
 }
 
+/* A valid model that URDF can hold. */
+static msd_status check_writable(const msd_model *m)
+{
+    const msd_status st = msd_check_model(m);
+    return st == MSD_OK ? urdf_can_hold(m) : st;
+}
+
 msd_status msd_urdf_write_string(const msd_model *model, const char *robot_name, char *buf,
                                  size_t size, size_t *written)
 {
     if (model == NULL || (buf == NULL && size > 0)) {
         return MSD_ERR_NULL;
     }
-    msd_status st = msd_check_model(model);
-    if (st == MSD_OK) {
-        st = urdf_can_hold(model);
-    }
+    const msd_status st = check_writable(model);
     if (st != MSD_OK) {
         return st;
     }
@@ -371,10 +375,7 @@ msd_status msd_urdf_write_file(const msd_model *model, const char *robot_name, c
     if (model == NULL || path == NULL) {
         return MSD_ERR_NULL;
     }
-    msd_status st = msd_check_model(model);
-    if (st == MSD_OK) {
-        st = urdf_can_hold(model);
-    }
+    const msd_status st = check_writable(model);
     if (st != MSD_OK) {
         return st;
     }

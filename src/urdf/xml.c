@@ -121,6 +121,18 @@ static size_t reference_at(const char *s, size_t len, size_t i, unsigned long *c
     return j + 1 - i;
 }
 
+/* Past the reference at p->pos (text or an attribute value: its value is decoded later). */
+static msd_status skip_reference(msd_urdf_parser *p)
+{
+    unsigned long cp = 0;
+    const size_t n = reference_at(p->src, p->len, p->pos, &cp);
+    if (n == 0) {
+        return msd_urdf_fail(p, MSD_ERR_PARSE, p->line, "malformed reference (write '&' as &amp;)");
+    }
+    p->pos += n;
+    return MSD_OK;
+}
+
 /* UTF-8 bytes of a code point (1..0x10FFFF). */
 static size_t utf8_encode(unsigned long cp, char out[4])
 {
@@ -159,13 +171,10 @@ static msd_status skip_text(msd_urdf_parser *p)
             return msd_urdf_fail(p, MSD_ERR_PARSE, p->line, "text outside the <robot> element");
         }
         if (c == '&') {
-            unsigned long cp = 0;
-            const size_t n = reference_at(p->src, p->len, p->pos, &cp);
-            if (n == 0) {
-                return msd_urdf_fail(p, MSD_ERR_PARSE, p->line,
-                                     "malformed reference (write '&' as &amp;)");
+            const msd_status st = skip_reference(p);
+            if (st != MSD_OK) {
+                return st;
             }
-            p->pos += n;
             continue;
         }
         step(p);
@@ -202,13 +211,10 @@ static msd_status scan_value(msd_urdf_parser *p, msd_urdf_attr_rec *a)
             return msd_urdf_fail(p, MSD_ERR_PARSE, p->line, "control byte %d in the input", c);
         }
         if (c == '&') {
-            unsigned long cp = 0;
-            const size_t n = reference_at(p->src, p->len, p->pos, &cp);
-            if (n == 0) {
-                return msd_urdf_fail(p, MSD_ERR_PARSE, p->line,
-                                     "malformed reference (write '&' as &amp;)");
+            const msd_status st = skip_reference(p);
+            if (st != MSD_OK) {
+                return st;
             }
-            p->pos += n;
             continue;
         }
         step(p);
