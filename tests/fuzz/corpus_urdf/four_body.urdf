@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- four_body.urdf - the four-body regression case of examples/four_body_case.h as URDF (msd
+<!-- four_body.urdf - the four-body regression case of models/four_body_case.h as URDF (msd
      example): a 500 kg base carrying three revolute links (20, 15, 10 kg, about 2 m long).
      Joint 1 sits at a corner of the base, joints 2 and 3 at the link ends; axes: joint 1 z,
      joint 2 y, joint 3 the general unit axis (0.48, -0.6, 0.64). Loaded with
