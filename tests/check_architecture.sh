@@ -26,6 +26,19 @@ for rel in $(sed -n 's/^| `\([a-z_/]*\.[ch]\)` |.*/\1/p' "$doc" | sort -u); do
   [ -e "$root/src/$rel" ] || fail "docs/architecture.md lists $rel, which is not in src/"
 done
 
+# 1b. the kinds: stage rows = the stage rooms of .ci/rooms.txt; every API row defines a public
+# function (checked in 2 through the function rows)
+rooms=$root/.ci/rooms.txt
+doc_stages=$(sed -n 's/^| `\([a-z_/]*\.c\)` | stage |.*/\1/p' "$doc" | sort)
+ci_stages=$(sed -n 's/^stage \([a-z_/]*\.c\)$/\1/p' "$rooms" | sort)
+[ "$doc_stages" = "$ci_stages" ] ||
+  fail "the stage rooms of docs/architecture.md ($(echo $doc_stages)) are not those of .ci/rooms.txt ($(echo $ci_stages))"
+for rel in $(sed -n 's/^| `\([a-z_/]*\.c\)` | API |.*/\1/p' "$doc"); do
+  if ! grep -qE "^\| \`$rel\` \| \`msd_" "$doc"; then
+    fail "$rel is an API room on docs/architecture.md but no public function is listed in it"
+  fi
+done
+
 # 2. public functions: declarations start at column 0 with their return type
 funcs=$(grep -hE '^[a-z][a-z0-9_ *]*[ *]msd_[a-z0-9_]+\(' "$root"/include/*.h |
   sed -E 's/.*[ *](msd_[a-z0-9_]+)\(.*/\1/' | sort -u)
