@@ -109,6 +109,29 @@ static void check_rates(const msd_model *m, const msd_state *s)
     }
 }
 
+/* What a workspace holds after a successful evaluation (msd.h, msd_work_*): the rates
+ * msd_rates_get recovers from the same state, the axial inertias msd_axial_inertias forms at
+ * its angles (the same bits, msd.h), every body's velocities, the loads without callback. */
+static void check_work_access(const msd_model *m, const msd_state *s, const msd_work *w)
+{
+    msd_rates v, v2;
+    FZ_REQUIRE(FZ_STATUS(msd_work_rates(m, w, &v)) == MSD_OK);
+    FZ_REQUIRE(FZ_STATUS(msd_rates_get(m, s, NULL, &v2)) == MSD_OK);
+    FZ_REQUIRE(rates_equal(m, &v, &v2));
+    double Ja[MSD_MAX_LINKS], Ja2[MSD_MAX_LINKS];
+    FZ_REQUIRE(FZ_STATUS(msd_work_axial_inertias(m, w, Ja)) == MSD_OK);
+    if (FZ_STATUS(msd_axial_inertias(m, s, NULL, Ja2)) == MSD_OK) {
+        FZ_SAME(Ja, Ja2, sizeof(double) * (size_t)m->n);
+    }
+    for (int k = 0; k <= m->n; ++k) {
+        double wk[3], vk[3];
+        FZ_REQUIRE(FZ_STATUS(msd_work_body_velocity(m, w, k, wk, vk)) == MSD_OK);
+    }
+    msd_loads l;
+    FZ_REQUIRE(FZ_STATUS(msd_work_loads(m, w, &l)) == MSD_OK);
+    FZ_REQUIRE(l.callback == NULL && l.user == NULL);
+}
+
 static void check_derivatives(const msd_model *m, const msd_state *s, const msd_loads *ld,
                               fz_cb *cb)
 {
@@ -144,6 +167,7 @@ static void check_derivatives(const msd_model *m, const msd_state *s, const msd_
     FZ_REQUIRE(FZ_STATUS(msd_derivatives(m, s, ld, &work2, &d2)) == MSD_OK);
     FZ_REQUIRE(state_same(&d, &d2));
     FZ_REQUIRE(d.form == s->form);
+    check_work_access(m, s, &work2);
 }
 
 /* msd_base_position and msd_state_convert (on a copy; the scenario keeps its state) */
