@@ -3,7 +3,7 @@
  * kinematics dq/dt = q (0, w) / 2, dr/dt = R(q) v), and a link on a base too heavy to move
  * is a pendulum: dHa/dt = u - k (theta - theta0) - c thetadot + (moment of the weight about
  * the joint), dtheta/dt = Ha / (I_zz + m l^2), dP0/dt = the weight. */
-#include "test_frames.h"
+#include "test_chains.h"
 
 static msd_work work;
 

@@ -4,7 +4,7 @@
  * order; msd_singular_values against U diag(sigma) V^T built here and against a rank-deficient
  * matrix; bad arguments. */
 #include "msd_robotics.h"
-#include "test_frames.h"
+#include "test_chains.h"
 
 /* Householder Q = 1 - 2 u u^T / u^T u, n x n row-major */
 static void householder(const double *u, int n, double *Q)

@@ -3,7 +3,7 @@
  * internal z axis is the user's joint axis, the base frame is not turned, in place gives the
  * same bits, and the composite first moment of the workspace is the chain's seen from link k.
  * (test_model.c checks U_{k-1}^T A_k U_k = Rz(gamma) Rx(alpha) Rz(theta + offset).) */
-#include "test_frames.h"
+#include "test_chains.h"
 
 static msd_work work;
 

@@ -2,7 +2,7 @@
  * sub-stepping to a tolerance, the sub-step cap, the callback at every stage, exact end time,
  * quaternion renormalisation; the adaptive step's recovery after a rejection (an error
  * estimate of exactly zero), an end time that overflows, each option out of range. */
-#include "test_frames.h"
+#include "test_chains.h"
 
 #include <float.h>
 

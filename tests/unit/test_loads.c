@@ -3,7 +3,7 @@
  * clears everything; a force at a point enters the momentum balance as the force and its
  * moment; and each component alone, on any body, changes the momentum derivatives by exactly
  * the external force and moment. */
-#include "test_frames.h"
+#include "test_chains.h"
 
 static msd_work work;
 

@@ -2,7 +2,7 @@
  * closed form; M of random chains against the sum over bodies of J_v^T m J_v + J_w^T I J_w
  * written here; M is symmetric and positive definite (a Cholesky factorisation written here
  * succeeds) and 1/2 V^T M V is the kinetic energy. */
-#include "test_frames.h"
+#include "test_chains.h"
 
 static msd_work work;
 

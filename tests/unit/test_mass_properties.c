@@ -4,7 +4,7 @@
  * user's inputs: the total mass is the sum of the masses, the centre of mass the mass-weighted
  * mean, and J^a_k = a_k . J_k a_k by the parallel-axis theorem,
  * J_k = sum_{i >= k} (I_i + m_i (|d_i|^2 1 - d_i d_i^T)), d_i = rc_i - O_k. */
-#include "test_frames.h"
+#include "test_chains.h"
 
 static msd_work work;
 

@@ -4,7 +4,7 @@
  * and 90-degree-aligned geometries; axisymmetric inertias are accepted in any orientation; the
  * setters refuse a model that was not built. */
 #include "msd_internal.h"
-#include "test_frames.h"
+#include "test_chains.h"
 
 static void rebuilding_a_model_from_its_fields_is_bit_identical(void)
 {

@@ -3,7 +3,7 @@
  * Cholesky and by the articulated path alike; singular pivots and overflows are reported; the
  * base position and the form conversion check their arguments and round-trip. (Agreement of
  * the two paths along trajectories: test_rates_methods.c.) */
-#include "test_frames.h"
+#include "test_chains.h"
 
 #include <float.h>
 

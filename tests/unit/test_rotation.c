@@ -2,7 +2,7 @@
  * the joint rotations A_k = R(q_k) Rot(axis_k, theta) of the user's frames, against Rodrigues'
  * formula written here; turns about a joint axis compose; every rotation is orthonormal with
  * determinant +1; argument checks. */
-#include "test_frames.h"
+#include "test_chains.h"
 
 /* A single body with its centre of mass at O_0, moving with v and w (base frame): its
  * inertial momenta are p = R(q) m v and h = R(q) I w (about the inertial origin with O_0 at

@@ -3,7 +3,7 @@
  * rigid-body-plus-wheels solution; friction moves momentum from wheel to base but never
  * changes the total; both momentum forms agree; bad wheel parameters are rejected (each with
  * its status) and the wheel rates come back from the momenta. */
-#include "test_frames.h"
+#include "test_chains.h"
 
 static msd_work work;
 

@@ -1,4 +1,4 @@
-/* test_frames.h - what the room suites of the core share (unit/test_rotation.c, test_frames.c,
+/* test_chains.h - what the room suites of the core share (unit/test_rotation.c, test_frames.c,
  * test_mass_properties.c, test_mass_matrix.c, test_loads.c, test_rates.c, test_derivatives.c):
  * byte fills that show an output untouched, 3x3 helpers, and two chains of the user's frames:
  * chain_of from msd_joint_rotation alone, and ref_chain_of from the model's inputs alone
@@ -6,8 +6,8 @@
  * gives every reference of the mass matrix, the momenta and the loads without the library.
  * Test code only. 3x3 arguments are not const: C11 does not convert double (*)[3] to
  * const double (*)[3]. */
-#ifndef MSD_TEST_FRAMES_H
-#define MSD_TEST_FRAMES_H
+#ifndef MSD_TEST_CHAINS_H
+#define MSD_TEST_CHAINS_H
 
 #include "test_util.h"
 
@@ -257,4 +257,4 @@ static inline void ref_mass_matrix(const ref_chain *c, double *M)
     }
 }
 
-#endif /* MSD_TEST_FRAMES_H */
+#endif /* MSD_TEST_CHAINS_H */
