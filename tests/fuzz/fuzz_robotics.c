@@ -1239,7 +1239,9 @@ static double velocity_terms(double V[MSD_MAX_DOF])
     for (int j = 0; j < cx.dof; ++j) {
         vsum += fabs(V[j]);
     }
-    return rate * mj_norm(V) + absmax(C_buf, cx.dof * cx.dof) * vsum;
+    /* rate 0 with a base velocity so large that M's terms times it overflow: the first term is
+     * 0, not 0 * Inf = NaN (a NaN bound made every comparison's tolerance 1e-290) */
+    return (rate > 0.0 ? rate * mj_norm(V) : 0.0) + absmax(C_buf, cx.dof * cx.dof) * vsum;
 }
 
 static void read_accel(fz_reader *r, int n, msd_rates *a)
