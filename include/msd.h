@@ -528,7 +528,9 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
  * read before changing it. The checks,
  * in order: the model (MSD_ERR_NULL, MSD_ERR_MODEL), a NULL workspace or output
  * (MSD_ERR_NULL), an output or the model inside the workspace (MSD_ERR_ALIAS), the body index
- * (MSD_ERR_LINK_COUNT), then the evaluation; nothing is written on error. Both forms give the
+ * (MSD_ERR_LINK_COUNT), then the evaluation; a result that is not finite (rates or velocities
+ * that overflow, e.g. ORBIT-form v_0 = v' + v_cm, which the dynamics do not use) is
+ * MSD_ERR_NONFINITE, as msd_rates_get gives for the same state; nothing is written on error. Both forms give the
  * same physical quantities (inertial velocities, also in the ORBIT form). Entries past n (and
  * past n_wheels) are zero. */
 

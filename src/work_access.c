@@ -66,6 +66,9 @@ msd_status msd_work_rates(const msd_model *model, const msd_work *work, msd_rate
     v3_copy(r.w_base, work->rates.w_base);
     memcpy(r.thetadot, work->rates.thetadot, (size_t)model->n * sizeof(double));
     memcpy(r.wheel_rate, work->rates.wheel_rate, (size_t)model->n_wheels * sizeof(double));
+    if (!msd_rates_finite(model, &r)) {
+        return MSD_ERR_NONFINITE; /* as msd_rates_get: e.g. ORBIT v_0 = v' + v_cm overflowed */
+    }
     *rates = r;
     return MSD_OK;
 }
@@ -95,9 +98,14 @@ msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work,
     memcpy(local.cos_2theta, work->cos_2theta, angles);
     memcpy(local.sin_2theta, work->sin_2theta, angles);
     msd_stage_composites(model, &local);
-    for (int k = 1; k <= model->n; ++k) {
-        Ja[k - 1] = local.J[k].m[2][2];
+    double out[MSD_MAX_LINKS];
+    for (int k = 1; k <= model->n && k <= MSD_MAX_LINKS; ++k) {
+        out[k - 1] = local.J[k].m[2][2];
     }
+    if (!msd_all_finite(out, model->n)) {
+        return MSD_ERR_NONFINITE;
+    }
+    memcpy(Ja, out, (size_t)model->n * sizeof(double));
     return MSD_OK;
 }
 
@@ -125,6 +133,9 @@ msd_status msd_work_body_velocity(const msd_model *model, const msd_work *work, 
     double wl[3], vl[3];
     to_link(model, body, work->w[body], wl);
     to_link(model, body, v, vl);
+    if (!v3_finite(wl) || !v3_finite(vl)) {
+        return MSD_ERR_NONFINITE;
+    }
     if (w_link != NULL) {
         v3_copy(w_link, wl);
     }

@@ -111,21 +111,33 @@ static void check_rates(const msd_model *m, const msd_state *s)
 
 /* What a workspace holds after a successful evaluation (msd.h, msd_work_*): the rates
  * msd_rates_get recovers from the same state, the axial inertias msd_axial_inertias forms at
- * its angles (the same bits, msd.h), every body's velocities, the loads without callback. */
+ * its angles (the same bits, msd.h), every body's velocities, the loads without callback;
+ * results that overflow are MSD_ERR_NONFINITE. */
 static void check_work_access(const msd_model *m, const msd_state *s, const msd_work *w)
 {
+    /* rates that overflow (an ORBIT state whose v_0 = v' + v_cm is not finite, while the
+     * dynamics, which use v', are) give MSD_ERR_NONFINITE, as msd_rates_get does */
     msd_rates v, v2;
-    FZ_REQUIRE(FZ_STATUS(msd_work_rates(m, w, &v)) == MSD_OK);
-    FZ_REQUIRE(FZ_STATUS(msd_rates_get(m, s, NULL, &v2)) == MSD_OK);
-    FZ_REQUIRE(rates_equal(m, &v, &v2));
+    const msd_status sr = FZ_STATUS(msd_work_rates(m, w, &v));
+    FZ_REQUIRE(sr == FZ_STATUS(msd_rates_get(m, s, NULL, &v2)));
+    FZ_REQUIRE(sr == MSD_OK || sr == MSD_ERR_NONFINITE);
+    if (sr == MSD_OK) {
+        FZ_REQUIRE(rates_equal(m, &v, &v2));
+    }
     double Ja[MSD_MAX_LINKS], Ja2[MSD_MAX_LINKS];
-    FZ_REQUIRE(FZ_STATUS(msd_work_axial_inertias(m, w, Ja)) == MSD_OK);
+    const msd_status sa = FZ_STATUS(msd_work_axial_inertias(m, w, Ja));
+    FZ_REQUIRE(sa == MSD_OK || sa == MSD_ERR_NONFINITE);
     if (FZ_STATUS(msd_axial_inertias(m, s, NULL, Ja2)) == MSD_OK) {
+        FZ_REQUIRE(sa == MSD_OK);
         FZ_SAME(Ja, Ja2, sizeof(double) * (size_t)m->n);
     }
     for (int k = 0; k <= m->n; ++k) {
         double wk[3], vk[3];
-        FZ_REQUIRE(FZ_STATUS(msd_work_body_velocity(m, w, k, wk, vk)) == MSD_OK);
+        const msd_status sb = FZ_STATUS(msd_work_body_velocity(m, w, k, wk, vk));
+        FZ_REQUIRE(sb == MSD_OK || sb == MSD_ERR_NONFINITE);
+        if (sb == MSD_OK) {
+            FZ_REQUIRE(fz_finite(wk, 3) && fz_finite(vk, 3));
+        }
     }
     msd_loads l;
     FZ_REQUIRE(FZ_STATUS(msd_work_loads(m, w, &l)) == MSD_OK);
