@@ -18,6 +18,8 @@
 #include "msd_urdf.h"
 
 #include <dirent.h>
+#include <errno.h>
+#include <limits.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/stat.h>
@@ -467,26 +469,37 @@ static void killed_runs_leave_no_temporary(void)
 
 /* 1 once pid has a handler for SIGINT (/proc/PID/status, Linux; elsewhere after 0.5 s), at most
  * 30 s: the tool has installed its clean-up handlers, i.e. reached the opening of its output. */
-static int wait_for_handler(pid_t pid)
+/* Waits (at most 30 s) until PID runs EXE (the fork has exec'd) and catches SIGINT. Both are
+ * needed: under valgrind the forked child, before its exec, is valgrind, which catches every
+ * signal; a signal sent then is queued inside valgrind and lost by the exec, and the tool would
+ * wait on the FIFO for ever (CI saw this). */
+static int wait_for_handler(pid_t pid, const char *exe)
 {
-    char name[64];
-    snprintf(name, sizeof(name), "/proc/%ld/status", (long)pid);
+    char status_name[64], exe_link[64], want[PATH_MAX];
+    snprintf(status_name, sizeof(status_name), "/proc/%ld/status", (long)pid);
+    snprintf(exe_link, sizeof(exe_link), "/proc/%ld/exe", (long)pid);
+    if (realpath(exe, want) == NULL) {
+        return 0;
+    }
     const struct timespec ts = {0, 10000000};
     for (int i = 0; i < 3000; ++i) {
-        FILE *f = fopen(name, "r");
-        if (f == NULL) {
-            const struct timespec half = {0, 500000000};
-            nanosleep(&half, NULL);
-            return 1;
+        char running[PATH_MAX];
+        const ssize_t len = readlink(exe_link, running, sizeof(running) - 1);
+        if (len < 0 && errno == ENOENT) {
+            return 0; /* it has ended */
         }
-        char l[256];
+        const int execd = len > 0 && (running[len] = '\0', strcmp(running, want) == 0);
+        FILE *f = execd ? fopen(status_name, "r") : NULL;
         unsigned long long caught = 0;
-        while (fgets(l, sizeof(l), f) != NULL) {
-            if (sscanf(l, "SigCgt: %llx", &caught) == 1) {
-                break;
+        if (f != NULL) {
+            char l[256];
+            while (fgets(l, sizeof(l), f) != NULL) {
+                if (sscanf(l, "SigCgt: %llx", &caught) == 1) {
+                    break;
+                }
             }
+            fclose(f);
         }
-        fclose(f);
         if (caught & (1ULL << (SIGINT - 1))) {
             nanosleep(&ts, NULL); /* from the handlers' installation into the open */
             return 1;
@@ -508,7 +521,7 @@ static void a_fifo_without_reader_does_not_block_signals(void)
              out[] = "nofifo/out.csv";
         char *const argv[] = {exe, mdl, a1, a2, a3, out, NULL};
         const pid_t pid = start(argv);
-        CHECK(pid > 0 && wait_for_handler(pid));
+        CHECK_MSG(pid > 0 && wait_for_handler(pid, exe), "%s did not start or install its handlers", exe);
         CHECK(kill(pid, sigs[i]) == 0);
         int status = 0, done = 0;
         for (int k = 0; k < 1000 && !done; ++k) { /* 10 s */
