@@ -1,25 +1,36 @@
 /*
- * msd.h - momentum-state dynamics of a free-flying spacecraft carrying a serial chain of
- * revolute links (Hughes; Queen, London and Gonzalez, NASA GSFC).
+ * msd.h - momentum-state dynamics of a free-flying spacecraft carrying a tree of links on
+ * revolute and prismatic joints (Hughes; Queen, London and Gonzalez, NASA GSFC).
  *
  * This header is the manual. Read it top to bottom.
  *
  * CONVENTIONS (one place for all of them)
  *  - Units: SI throughout: m, kg, s, rad, N, N m, kg m^2.
- *  - Bodies: body 0 is the free-flying base; links 1..N follow in chain order (the parent of
- *    link k is body k-1). In C arrays that hold one entry per link, link k is at index k-1
- *    (theta[0] is joint 1). Arrays that hold one entry per body use index k (0 = base).
+ *  - Bodies: body 0 is the free-flying base; links 1..N follow, each after its parent body
+ *    (the parent of link k is body k-1 in a serial chain, msd_model_build; any body 0..k-1 in
+ *    a tree, msd_model_build_tree). In C arrays that hold one entry per link, link k is at
+ *    index k-1 (theta[0] is joint 1). Arrays that hold one entry per body use index k
+ *    (0 = base). "The subtree of k" is body k and every body beyond it (its descendants).
+ *  - Joints: joint k connects link k to its parent p. Revolute (msd_link.type 0, the
+ *    default): theta_k is an angle (rad), its rate rad/s, its load a torque (N m). Prismatic:
+ *    theta_k is a displacement along axis_k (m), its rate m/s, its load a force (N). Below,
+ *    "joint angle" and "joint torque" mean the displacement and the force for a prismatic
+ *    joint.
  *  - Frames: every body has a frame fixed in it. The frame of link k has its origin O_k at
  *    joint k. Vectors "in body k" are components in that frame; positions "from O_k".
  *  - Quaternions: scalar first, (w, x, y, z), Hamilton product, unit norm. A quaternion
  *    "a <- b" maps components in frame b to components in frame a: x_a = R(q) x_b.
  *  - Link k at joint angle theta maps link-k components to parent components by
- *    A_k = R(q_k) Rot(axis_k, theta_k); Rot is a right-handed rotation about the axis.
+ *    A_k = R(q_k) Rot(axis_k, theta_k); Rot is a right-handed rotation about the axis. Its
+ *    origin is O_k = O_p + b_k (parent frame). A prismatic link keeps A_k = R(q_k) and slides:
+ *    O_k = O_p + b_k + R(q_k) axis_k theta_k.
  *  - Generalised velocity V = [v_0; w_0; thetadot_1..N] where v_0 is the inertial velocity
  *    of O_0 and w_0 the inertial angular velocity of the base, both in base-frame components.
  *  - Momentum states p = [P_0; H_0; Ha_1..N] = M(theta) V: total linear momentum and total
- *    angular momentum about O_0 (base frame), and for every joint k the angular momentum of
- *    bodies k..N about O_k projected on axis_k. Their time derivatives are derivatives of
+ *    angular momentum about O_0 (base frame), and for every joint k the partial of the kinetic
+ *    energy with respect to its rate: revolute, the angular momentum of the subtree of k about
+ *    O_k projected on axis_k (N m s); prismatic, the subtree's linear momentum projected on
+ *    axis_k (N s). Their time derivatives are derivatives of
  *    these components in the moving frames: dp/dt = M Vdot + (dM/dt) V, and the base force
  *    F_0 and moment G_0 (about O_0) and the joint torques enter dp/dt with unit coefficients.
  *    With reaction wheels, H_0 also holds the wheels' axial momenta sum h_i a_i, which are
@@ -118,7 +129,9 @@ typedef enum msd_status {
     MSD_ERR_IO,              /* a file could not be opened, read or written */
     MSD_ERR_PARSE,           /* malformed input text (XML, scenario): see the error's line */
     MSD_ERR_UNSUPPORTED,     /* a valid construct msd does not support (e.g. prismatic joint) */
-    MSD_ERR_TOPOLOGY,        /* not a serial chain: branching, cycle, dangling or missing parent */
+    MSD_ERR_TOPOLOGY,        /* not a tree rooted at the base: a parent index out of range or
+                                not before its child (msd_model_build_tree); URDF: a cycle, a
+                                dangling or missing parent, two roots */
     MSD_ERR_MISSING,         /* a required element or attribute is missing */
     MSD_ERR_CAPACITY,        /* input larger than a documented fixed capacity (file size, names) */
     MSD_ERR_NOT_STEADY,      /* not a steady motion where one is required (second-order form:
@@ -162,16 +175,29 @@ typedef struct msd_body {
     char name[MSD_NAME_MAX]; /* optional name (URDF link name), NUL-terminated; "" if none */
 } msd_body;
 
-/* One link: its body and the joint that connects it to its parent. */
+/* Kinds of joint. */
+typedef enum msd_joint_type {
+    MSD_JOINT_REVOLUTE = 0,  /* rotation about axis_k (the default of a zeroed msd_link) */
+    MSD_JOINT_PRISMATIC = 1  /* translation along axis_k (link frame), no rotation */
+} msd_joint_type;
+
+/* One link: its body and the joint that connects it to its parent. A link body may have zero
+ * mass and zero inertia (every entry exactly 0: the inner frame of a gimbal or a universal
+ * joint built as joints in a row) when bodies beyond it carry mass: msd_model_build rejects a
+ * subtree without mass (MSD_ERR_MASS) and a model whose mass matrix is singular at zero joint
+ * angles (MSD_ERR_SINGULAR: a joint that moves nothing with inertia). */
 typedef struct msd_link {
     msd_body body;         /* mass properties, link frame (origin at the joint) */
     double b[3];           /* joint location O_k from the parent origin O_{k-1}, parent frame, m */
     double q[4];           /* fixed rotation parent <- link at theta = 0, scalar first */
     double axis[3];        /* joint axis in the link frame (normalised by msd_model_build) */
-    double spring_k;       /* joint spring stiffness, N m/rad (0 = none); torque -k (theta - theta0) */
-    double spring_theta0;  /* spring neutral angle, rad */
-    double damper_c;       /* joint viscous damping, N m s/rad (0 = none); torque -c thetadot */
+    double spring_k;       /* joint spring stiffness, N m/rad (prismatic N/m; 0 = none);
+                              torque (force) -k (theta - theta0) */
+    double spring_theta0;  /* spring neutral angle, rad (prismatic: displacement, m) */
+    double damper_c;       /* joint viscous damping, N m s/rad (prismatic N s/m; 0 = none);
+                              torque (force) -c thetadot */
     char joint_name[MSD_NAME_MAX]; /* optional joint name (URDF), NUL-terminated; "" if none */
+    msd_joint_type type;   /* revolute (0, the default) or prismatic */
 } msd_link;
 
 /* How the rates are recovered from the momenta (msd_model_set_rates_method). */
@@ -238,6 +264,7 @@ typedef struct msd_rates {
  *   msd_body base                      the base body, as given
  *   msd_link link[MSD_MAX_LINKS]       links 1..n at indices 0..n-1, as given (axis and q
  *                                      normalised)
+ *   int parent[MSD_MAX_LINKS + 1]      parent body of body k (index k = 1..n; parent[0] = -1)
  *   msd_rates_method rates_method      the rate method in use: CHOLESKY or ARTICULATED (never AUTO)
  *   msd_form form                      the form msd_state_set gives to new states
  *   int n_wheels                       number of reaction wheels, 0..MSD_MAX_WHEELS
@@ -337,11 +364,19 @@ typedef struct msd_step_info {
 
 /* ---- model ---- */
 
-/* Validate and build a model from a base body and n links (links[0] is link 1; links may be
- * NULL when n = 0). Each axis may have any finite length above 1e-9 and is normalised; each q
- * must be within 1e-6 of unit norm and is normalised. Precomputes the constants.
+/* Validate and build a model of a serial chain from a base body and n links (links[0] is link
+ * 1, the parent of link k is body k-1; links may be NULL when n = 0). Each axis may have any
+ * finite length above 1e-9 and is normalised; each q must be within 1e-6 of unit norm and is
+ * normalised; a joint type out of range is MSD_ERR_OPTION. Precomputes the constants.
  * On error *model is untouched. */
 msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_link *links, int n);
+
+/* The same for a tree: parent[k-1] is the parent body of link k, 0 (the base) .. k-1
+ * (MSD_ERR_TOPOLOGY otherwise: every parent comes before its children, so there is no
+ * cycle). parent may be NULL: the serial chain, as msd_model_build (the same model, bit for
+ * bit, as for parent[k-1] = k-1). */
+msd_status msd_model_build_tree(msd_model *model, const msd_body *base, const msd_link *links,
+                                const int *parent, int n);
 
 /* Add a reaction wheel to a built model (before states are set): spin axis in the base frame
  * (any finite non-zero length; normalised), axial inertia > 0 (kg m^2; the base's inertia must
@@ -351,7 +386,9 @@ msd_status msd_model_add_wheel(msd_model *model, const double axis[3], double in
                                double friction);
 
 /* Rebuild a built model from a base and n links (msd_model_build's rules; they may be the
- * model's own fields, e.g. &model->base and model->link with one body edited), keeping what was
+ * model's own fields, e.g. &model->base and model->link with one body edited), keeping its
+ * topology (a tree keeps its parents: n must then be the model's n, MSD_ERR_TOPOLOGY
+ * otherwise; a chain stays a chain of any n) and what was
  * set on the model after msd_model_build: its wheels (axes, inertias, frictions, bit for bit),
  * its form and its rate method (as chosen: after a change of n, msd_model_set_rates_method
  * with MSD_RATES_AUTO chooses again). msd_model_build itself starts a model afresh: no wheels,

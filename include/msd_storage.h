@@ -62,9 +62,10 @@ typedef struct msd_articulated {
  * comparisons, about 1 % of an evaluation): the magic number msd_model_build sets;
  * 0 <= n <= MSD_MAX_LINKS and 0 <= n_wheels <= MSD_MAX_WHEELS; rates_method is CHOLESKY or
  * ARTICULATED and form PAPER or ORBIT; for every joint, axis_kind, U_identity and the kinds of
- * turn_gamma and turn_alpha are in range; mass_composite[k] is exactly the sum, inward, of the
- * body masses k..N (as built: a body mass changed without a rebuild is caught) and positive and
- * finite; inertia_scale[k] is positive and finite; every wheel's inertia is positive and finite
+ * turn_gamma and turn_alpha are in range; parent[k] is in 0..k-1, type[k] in range and chain
+ * and n_prismatic agree with them; mass_composite[k] is exactly the sum, inward, of the
+ * body masses of the subtree of k (as built: a body mass changed without a rebuild is caught)
+ * and positive and finite; inertia_scale[k] is positive and finite; every wheel's inertia is positive and finite
  * and its friction finite and >= 0. Nothing else is checked at each call: the precomputed
  * vectors and matrices (R_fixed, axis, U, turns' cosines, theta_offset, b_int, c_int, j_int),
  * the bodies' com and inertia, the joints' b, q, axis, springs and dampers, the wheel axes. A
@@ -85,7 +86,8 @@ struct msd_model {
     msd_body base;                           /* the base body, as given */
     msd_link link[MSD_MAX_LINKS];            /* links 1..n at indices 0..n-1, as given
                                                 (axis and q normalised) */
-    double mass_composite[MSD_MAX_LINKS + 1];   /* M_k = m_k + ... + m_N, kg (Eq. 36) */
+    int parent[MSD_MAX_LINKS + 1];              /* parent body of body k (parent[0] = -1) */
+    double mass_composite[MSD_MAX_LINKS + 1];   /* M_k: mass of the subtree of k, kg (Eq. 36) */
     msd_mat3 R_fixed[MSD_MAX_LINKS + 1];        /* R(q_k), parent <- link at theta 0, user frames */
     double axis[MSD_MAX_LINKS + 1][3];          /* unit joint axes, link frame (index 0 unused) */
     msd_axis_kind axis_kind[MSD_MAX_LINKS + 1]; /* kind of the user's axis (index 0 unused) */
@@ -102,6 +104,12 @@ struct msd_model {
                                                    internal frame, kg m^2 */
     double inertia_scale[MSD_MAX_LINKS + 1];    /* bound on the axial inertia of bodies k..N
                                                    about joint k (singularity threshold), kg m^2 */
+    /* topology and joint types */
+    int chain;                                  /* 1: parent[k] = k - 1 for every link */
+    int n_prismatic;                            /* number of prismatic joints */
+    msd_joint_type type[MSD_MAX_LINKS + 1];     /* joint type of link k (index 0 unused) */
+    double slide_int[MSD_MAX_LINKS + 1][3];     /* prismatic: A'_k e_z, the axis in the parent's
+                                                   internal frame (b_k' = b_int + theta slide_int) */
     msd_rates_method rates_method;              /* as chosen (never AUTO) */
     msd_form form;                              /* given to new states (msd_state_set) */
     /* reaction wheels on the base (msd_model_add_wheel): balanced rotors about fixed base
@@ -123,6 +131,8 @@ struct msd_work {
     double sin_theta[MSD_MAX_LINKS + 1];           /* of twice them (index 0 unused) */
     double cos_2theta[MSD_MAX_LINKS + 1];
     double sin_2theta[MSD_MAX_LINKS + 1];
+    double b[MSD_MAX_LINKS + 1][3];                /* models with prismatic joints: b_int[k] +
+                                                      theta_k slide_int[k] (every joint) */
     double C[MSD_MAX_LINKS + 1][3];                /* composite first moment about O_k */
     msd_mat3 J[MSD_MAX_LINKS + 1];                 /* composite second moment about O_k */
     double M[MSD_MAX_DOF][MSD_MAX_DOF];            /* generalised mass matrix (full, symmetric) */

@@ -99,14 +99,6 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
     return MSD_OK;
 }
 
-msd_status msd_factor_mass_matrix(const msd_model *m, const double *theta, msd_work *w)
-{
-    msd_stage_rotations(m, theta, w);
-    msd_stage_composites(m, w);
-    msd_stage_mass_matrix(m, w);
-    return msd_stage_cholesky(w);
-}
-
 msd_status msd_derivatives(const msd_model *model, const msd_state *state,
                            const msd_loads *loads, msd_work *work, msd_state *deriv)
 {

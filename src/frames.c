@@ -1,9 +1,12 @@
 /* frames.c - the internal joint frames, chosen once per model (msd.h, msd_model): frame k'
  * is fixed in link k, has its origin at joint k and its z axis along the joint axis, and the
- * fixed part of each joint rotation is reduced to Rz(gamma) Rx(alpha) with gamma = 0 beyond
- * the first joint (the left-over z turn of a joint is absorbed by the previous joint's angle
- * offset: Rz(theta) Rz(g) = Rz(theta + g)). This is the Denavit-Hartenberg normal form of the
- * rotations (the offsets b stay general vectors). */
+ * fixed part of each joint rotation is reduced to Rz(gamma) Rx(alpha) with gamma = 0 for the
+ * first child of every link (the left-over z turn of a joint is absorbed by its parent's
+ * angle offset: Rz(theta) Rz(g) = Rz(theta + g)); the base's children and the further
+ * children of a link keep their gamma. This is the Denavit-Hartenberg normal form of the
+ * rotations (the offsets b stay general vectors). A prismatic joint's rotation is constant,
+ * Rz(gamma) Rx(alpha) Rz(offset), and its link slides along z' of its frame: along
+ * slide_int = Rz(gamma) Rx(alpha) e_z in the parent's frame. */
 #include "msd_internal.h"
 
 #include <string.h>
@@ -127,6 +130,7 @@ static void decompose_zxz(const msd_mat3 *D, double *g1, double *alpha, double *
 void msd_build_frames(msd_model *m)
 {
     const int n = m->n;
+    int absorbed[MSD_MAX_LINKS + 1] = {0}; /* 1: link k's z turn has absorbed a child's */
     m3_identity(&m->U[0]);
     m->turn_gamma[0] = make_turn(0.0);
     m->turn_alpha[0] = make_turn(0.0);
@@ -134,8 +138,9 @@ void msd_build_frames(msd_model *m)
     for (int k = 1; k <= n; ++k) {
         msd_mat3 U0, D, t;
         frame_with_z(m->axis[k], &U0);
-        m3t_mul(&t, &m->U[k - 1], &m->R_fixed[k]);
-        m3_mul(&D, &t, &U0); /* D = U_{k-1}^T R_k U0 */
+        const int p = m->parent[k];
+        m3t_mul(&t, &m->U[p], &m->R_fixed[k]);
+        m3_mul(&D, &t, &U0); /* D = U_p^T R_k U0 */
         double g1, alpha, g2;
         decompose_zxz(&D, &g1, &alpha, &g2);
         msd_mat3 Rz2;
@@ -144,16 +149,17 @@ void msd_build_frames(msd_model *m)
         m3_mul(&m->U[k], &U0, &Rz2); /* U_k = U0 Rz(-g2) */
         m->turn_alpha[k] = make_turn(alpha);
         m->theta_offset[k] = 0.0;
-        if (k == 1) {
+        if (p == 0 || absorbed[p]) {
             m->turn_gamma[k] = make_turn(g1); /* the base frame is the user's: keep it */
         } else {
-            /* absorb Rz(g1) into joint k-1: frame (k-1)' turns by g1 about its z axis */
+            /* absorb Rz(g1) into joint p: frame p' turns by g1 about its z axis */
             const msd_turn tz1 = make_turn(g1);
             msd_mat3 Rz1;
             turn_matrix(2, &tz1, &Rz1);
-            m3_mul(&m->U[k - 1], &m->U[k - 1], &Rz1);
-            m->theta_offset[k - 1] += g1;
+            m3_mul(&m->U[p], &m->U[p], &Rz1);
+            m->theta_offset[p] += g1;
             m->turn_gamma[k] = make_turn(0.0);
+            absorbed[p] = 1;
         }
     }
     /* constants in the internal frames */
@@ -192,9 +198,18 @@ void msd_build_frames(msd_model *m)
         }
         if (k >= 1) {
             const double *bk = m->link[k - 1].b;
-            const msd_mat3 *Up = &m->U[k - 1];
+            const msd_mat3 *Up = &m->U[m->parent[k]];
             for (int i = 0; i < 3; ++i) {
                 m->b_int[k][i] = Up->m[0][i] * bk[0] + Up->m[1][i] * bk[1] + Up->m[2][i] * bk[2];
+            }
+            /* slide direction of a prismatic joint: A'_k e_z = Rz(gamma) Rx(alpha) e_z */
+            const msd_turn *ta = &m->turn_alpha[k], *tg = &m->turn_gamma[k];
+            const double e[3] = {0.0, -ta->s, ta->c};
+            v3_zero(m->slide_int[k]);
+            if (m->type[k] == MSD_JOINT_PRISMATIC) {
+                m->slide_int[k][0] = tg->c * e[0] - tg->s * e[1];
+                m->slide_int[k][1] = tg->s * e[0] + tg->c * e[1];
+                m->slide_int[k][2] = e[2];
             }
         }
     }

@@ -172,3 +172,12 @@ void msd_stage_solve(const msd_work *w, const double *b, double *x)
         x[i] = y[i];
     }
 }
+
+/* The position stage of the Cholesky path (stages.h). */
+msd_status msd_factor_mass_matrix(const msd_model *m, const double *theta, msd_work *w)
+{
+    msd_stage_rotations(m, theta, w);
+    msd_stage_composites(m, w);
+    msd_stage_mass_matrix(m, w);
+    return msd_stage_cholesky(w);
+}

@@ -70,6 +70,18 @@ static double norm3(const double a[3])
     return s * sqrt(x * x + y * y + z * z);
 }
 
+/* A link body of zero mass and zero inertia (a gimbal's inner frame): every entry exactly 0. */
+static int is_zero_body(const msd_body *b)
+{
+    int zero = b->mass == 0.0;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            zero &= b->inertia[i][j] == 0.0;
+        }
+    }
+    return zero && msd_all_finite(b->com, 3);
+}
+
 msd_status msd_check_body(const msd_body *b)
 {
     if (!isfinite(b->mass) || !msd_all_finite(b->com, 3) || !msd_all_finite(&b->inertia[0][0], 9)) {
@@ -104,7 +116,7 @@ msd_status msd_check_body(const msd_body *b)
 
 static msd_status check_link(const msd_link *l)
 {
-    msd_status s = msd_check_body(&l->body);
+    msd_status s = is_zero_body(&l->body) ? MSD_OK : msd_check_body(&l->body);
     if (s != MSD_OK) {
         return s;
     }
@@ -118,6 +130,9 @@ static msd_status check_link(const msd_link *l)
     }
     if (!(norm3(l->axis) > AXIS_MIN_NORM)) {
         return MSD_ERR_AXIS;
+    }
+    if (l->type != MSD_JOINT_REVOLUTE && l->type != MSD_JOINT_PRISMATIC) {
+        return MSD_ERR_OPTION;
     }
     return MSD_OK;
 }
@@ -136,7 +151,8 @@ static int classify_axis(const double a[3], double *sign)
     return MSD_AXIS_GENERAL;
 }
 
-static msd_status build(msd_model *model, const msd_body *base, const msd_link *links, int n);
+static msd_status build(msd_model *model, const msd_body *base, const msd_link *links,
+                        const int *parent, int n);
 
 /* Every precomputed constant is finite (finite inputs can still overflow in m r r^T, sums of
  * masses or the inertia scales). */
@@ -152,26 +168,76 @@ static int derived_finite(const msd_model *m)
     return 1;
 }
 
-/* A configuration-independent bound on the inertia of bodies k..N about any axis through O_k:
- * sum_i tr(I_i) + m_i reach_i^2, reach_i = |r_i| + |b_{k+1}| + ... + |b_i| (triangle
- * inequality). Pivots of the articulated path are compared with it. */
+/* A bound on the inertia of the subtree of k about any axis through O_k:
+ * sum_i tr(I_i) + m_i reach_i^2, reach_i = |r_i| + the sum of |b_j| on the path from k to i
+ * (triangle inequality; configuration-independent for revolute joints, at zero displacement
+ * for prismatic ones). Pivots of the articulated path are compared with it. In a chain the
+ * path from k to i is k+1..i and the sums run in that order. */
 static void inertia_scales(msd_model *m)
 {
     for (int k = 0; k <= m->n; ++k) {
-        double scale = 0.0, reach = 0.0;
+        double scale = 0.0;
+        double reach[MSD_MAX_LINKS + 1];
+        reach[k] = 0.0;
         for (int i = k; i <= m->n; ++i) {
-            const msd_body *b = i == 0 ? &m->base : &m->link[i - 1].body;
             if (i > k) {
-                reach += norm3(m->link[i - 1].b);
+                const int p = m->parent[i];
+                if (p < k || (p > k && reach[p] < 0.0)) { /* not in the subtree of k */
+                    reach[i] = -1.0;
+                    continue;
+                }
+                reach[i] = reach[p] + norm3(m->link[i - 1].b);
             }
-            const double r = reach + norm3(b->com);
+            const msd_body *b = i == 0 ? &m->base : &m->link[i - 1].body;
+            const double r = reach[i] + norm3(b->com);
             scale += b->inertia[0][0] + b->inertia[1][1] + b->inertia[2][2] + b->mass * r * r;
         }
         m->inertia_scale[k] = scale;
     }
 }
 
+/* With a body of zero mass, the mass matrix at zero joint angles must factor (a joint that
+ * moves only massless bodies, or only mass on its own axis, has no inertia). */
+static msd_status check_pivots(const msd_model *m)
+{
+    int zero = 0;
+    for (int k = 1; k <= m->n; ++k) {
+        zero |= m->link[k - 1].body.mass == 0.0;
+    }
+    if (!zero) {
+        return MSD_OK;
+    }
+    msd_work w;
+    const double theta[MSD_MAX_LINKS] = {0.0};
+    return msd_factor_mass_matrix(m, theta, &w);
+}
+
 msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_link *links, int n)
+{
+    return msd_model_build_tree(model, base, links, NULL, n);
+}
+
+/* Subtree masses, inward (Eq. 36): M_k = m_k + the M_c of its children, added in decreasing
+ * child index (in a chain M_k = M_{k+1} + m_k, bit for bit). 0 when the subtree of some link
+ * has no mass (a massless leaf). */
+static int subtree_masses(const msd_body *base, const msd_link *links, const int *parent, int n,
+                          double *M)
+{
+    int massive = 1;
+    for (int k = 0; k <= n; ++k) {
+        M[k] = 0.0;
+    }
+    for (int k = n; k >= 1; --k) {
+        M[k] += links[k - 1].body.mass;
+        massive &= M[k] > 0.0;
+        M[parent == NULL ? k - 1 : parent[k - 1]] += M[k];
+    }
+    M[0] += base->mass;
+    return massive;
+}
+
+msd_status msd_model_build_tree(msd_model *model, const msd_body *base, const msd_link *links,
+                                const int *parent, int n)
 {
     if (model == NULL || base == NULL || (n > 0 && links == NULL)) {
         return MSD_ERR_NULL;
@@ -180,6 +246,11 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
         return MSD_ERR_LINK_COUNT;
     }
     /* validate everything before writing anything */
+    for (int k = 1; k <= n && parent != NULL; ++k) {
+        if (parent[k - 1] < 0 || parent[k - 1] >= k) {
+            return MSD_ERR_TOPOLOGY;
+        }
+    }
     msd_status s = msd_check_body(base);
     for (int i = 0; i < n && s == MSD_OK; ++i) {
         s = check_link(&links[i]);
@@ -187,14 +258,21 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
     if (s != MSD_OK) {
         return s;
     }
+    double M[MSD_MAX_LINKS + 1];
+    if (!subtree_masses(base, links, parent, n, M)) {
+        return MSD_ERR_MASS; /* a subtree without mass: its joint would move nothing */
+    }
 
     /* build into a local model, so that the inputs may alias *model (rebuilding a model from
      * its own fields) and *model is written only on success */
     msd_model local;
     memset(&local, 0, sizeof(local));
-    msd_status built = build(&local, base, links, n);
+    msd_status built = build(&local, base, links, parent, n);
     if (built == MSD_OK && !derived_finite(&local)) {
         built = MSD_ERR_NONFINITE; /* finite inputs whose moments or scales overflow */
+    }
+    if (built == MSD_OK) {
+        built = check_pivots(&local);
     }
     if (built == MSD_OK) {
         *model = local;
@@ -203,9 +281,19 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
 }
 
 /* The body of msd_model_build, on validated inputs. */
-static msd_status build(msd_model *model, const msd_body *base, const msd_link *links, int n)
+static msd_status build(msd_model *model, const msd_body *base, const msd_link *links,
+                        const int *parent, int n)
 {
     model->n = n;
+    model->parent[0] = -1;
+    model->chain = 1;
+    model->n_prismatic = 0;
+    for (int k = 1; k <= n; ++k) {
+        model->parent[k] = parent == NULL ? k - 1 : parent[k - 1];
+        model->chain &= model->parent[k] == k - 1;
+        model->type[k] = links[k - 1].type;
+        model->n_prismatic += links[k - 1].type == MSD_JOINT_PRISMATIC;
+    }
     model->base = *base;
     model->base.name[MSD_NAME_MAX - 1] = '\0'; /* names are always terminated */
     for (int k = 1; k <= n; ++k) {
@@ -246,12 +334,8 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
         }
     }
     msd_build_frames(model);
-    /* composite masses M_k = m_k + M_{k+1}, inward (Eq. 36): constant for fixed-mass systems */
-    double mass = 0.0;
-    for (int k = n; k >= 0; --k) {
-        mass += k == 0 ? base->mass : model->link[k - 1].body.mass;
-        model->mass_composite[k] = mass;
-    }
+    /* composite masses, inward (Eq. 36): constant for fixed-mass systems */
+    (void)subtree_masses(base, links, model->parent + 1, n, model->mass_composite);
     inertia_scales(model);
     model->rates_method = n >= MSD_ARTICULATED_FROM_N ? MSD_RATES_ARTICULATED : MSD_RATES_CHOLESKY;
     model->magic = MSD_MODEL_MAGIC;
@@ -265,8 +349,12 @@ msd_status msd_model_rebuild(msd_model *model, const msd_body *base, const msd_l
     if (st != MSD_OK) {
         return st;
     }
+    if (!model->chain && n != model->n) {
+        return MSD_ERR_TOPOLOGY; /* a tree keeps its parents: rebuild it with msd_model_build_tree */
+    }
     msd_model local;
-    st = msd_model_build(&local, base, links, n); /* inputs may alias *model */
+    st = msd_model_build_tree(&local, base, links, model->chain ? NULL : model->parent + 1,
+                              n); /* inputs may alias *model */
     if (st != MSD_OK) {
         return st;
     }
@@ -382,11 +470,24 @@ msd_status msd_check_model(const msd_model *m)
         (m->form != MSD_FORM_PAPER && m->form != MSD_FORM_ORBIT)) {
         return MSD_ERR_MODEL;
     }
-    /* inward, as msd_model_build sums them: M_k = m_k + M_{k+1}, bit for bit; per joint the
+    /* inward, as msd_model_build sums them, bit for bit; per joint the parent before it, the
      * kinds in range; every M_k and inertia scale positive and finite */
-    double mass = 0.0;
+    double acc[MSD_MAX_LINKS + 1];
+    int chain = 1, n_prismatic = 0;
+    for (int k = 0; k <= m->n; ++k) {
+        acc[k] = 0.0;
+    }
     for (int k = m->n; k >= 1; --k) {
-        mass += m->link[k - 1].body.mass;
+        const int p = m->parent[k];
+        if (p < 0 || p >= k ||
+            (m->type[k] != MSD_JOINT_REVOLUTE && m->type[k] != MSD_JOINT_PRISMATIC)) {
+            return MSD_ERR_MODEL;
+        }
+        chain &= p == k - 1;
+        n_prismatic += m->type[k] == MSD_JOINT_PRISMATIC;
+        acc[k] += m->link[k - 1].body.mass;
+        const double mass = acc[k];
+        acc[p] += mass;
         if (m->mass_composite[k] != mass || !positive_finite(mass) ||
             !positive_finite(m->inertia_scale[k]) ||
             (unsigned)m->axis_kind[k] > (unsigned)MSD_AXIS_Z || (unsigned)m->U_identity[k] > 1u ||
@@ -395,8 +496,9 @@ msd_status msd_check_model(const msd_model *m)
             return MSD_ERR_MODEL;
         }
     }
-    mass += m->base.mass;
-    if (m->mass_composite[0] != mass || !positive_finite(mass) ||
+    const double mass = acc[0] + m->base.mass;
+    if (chain != m->chain || n_prismatic != m->n_prismatic || m->parent[0] != -1 ||
+        m->mass_composite[0] != mass || !positive_finite(mass) ||
         !positive_finite(m->inertia_scale[0])) {
         return MSD_ERR_MODEL;
     }
