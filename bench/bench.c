@@ -113,12 +113,12 @@ static void time_stages(sys *x, int samples, double out[ST_COUNT])
                 case ST_ROT: msd_stage_rotations(&x->m, x->s.theta, w); break;
                 case ST_MASSPROP: msd_stage_composites(&x->m, w); break;
                 case ST_MATRIX: msd_stage_mass_matrix(&x->m, w); break;
-                case ST_CHOL: msd_stage_cholesky(w); break;
+                case ST_CHOL: msd_stage_cholesky(&x->m, w); break;
                 case ST_SOLVE:
                     v3_copy(&p[0], x->s.P0);
                     v3_copy(&p[3], x->s.H0);
                     memcpy(&p[6], x->s.Ha, sizeof(double) * (size_t)x->m.n);
-                    msd_stage_solve(w, p, p);
+                    msd_stage_solve(&x->m, w, p, p);
                     break;
                 case ST_MOMENTA:
                     msd_stage_velocities_from(&x->m, w->rates.v_base, w);

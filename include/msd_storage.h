@@ -63,7 +63,8 @@ typedef struct msd_articulated {
  * 0 <= n <= MSD_MAX_LINKS and 0 <= n_wheels <= MSD_MAX_WHEELS; rates_method is CHOLESKY or
  * ARTICULATED and form PAPER or ORBIT; for every joint, axis_kind, U_identity and the kinds of
  * turn_gamma and turn_alpha are in range; parent[k] is in 0..k-1, type[k] in range and chain
- * and n_prismatic agree with them; mass_composite[k] is exactly the sum, inward, of the
+ * and n_prismatic agree with them; the child lists (child_first, child_next) are ascending,
+ * in range and name children of their body (so that every pass over them ends); mass_composite[k] is exactly the sum, inward, of the
  * body masses of the subtree of k (as built: a body mass changed without a rebuild is caught)
  * and positive and finite; inertia_scale[k] is positive and finite; every wheel's inertia is positive and finite
  * and its friction finite and >= 0. Nothing else is checked at each call: the precomputed
@@ -107,6 +108,8 @@ struct msd_model {
     /* topology and joint types */
     int chain;                                  /* 1: parent[k] = k - 1 for every link */
     int n_prismatic;                            /* number of prismatic joints */
+    int child_first[MSD_MAX_LINKS + 1];         /* lowest-index child of body k (0: none) */
+    int child_next[MSD_MAX_LINKS + 1];          /* next child of the same parent (0: none) */
     msd_joint_type type[MSD_MAX_LINKS + 1];     /* joint type of link k (index 0 unused) */
     double slide_int[MSD_MAX_LINKS + 1][3];     /* prismatic: A'_k e_z, the axis in the parent's
                                                    internal frame (b_k' = b_int + theta slide_int) */

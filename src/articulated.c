@@ -8,8 +8,10 @@
  *   base:              IA_0 V_0 = p_0 - z_0 (6 x 6);
  *   outward, k = 1..N: V'_k = X_k V_{k-1}, thetadot_k = (u_k - U_k . V'_k) / D_k,
  *                      V_k = V'_k + S thetadot_k.
- * Spatial vectors are (linear, angular) about the body origin in the internal frame, where the
- * joint axis S is the angular z. The outward pass also yields the body velocities. Two
+ * Over a tree, every body's IA and z collect the terms of all its children, and the outward
+ * pass starts each link from its parent. Spatial vectors are (linear, angular) about the body
+ * origin in the internal frame, where the joint axis S is the angular z (revolute) or the
+ * linear z (prismatic). The outward pass also yields the body velocities. Two
  * stages: the inward pass (msd_stage_articulated, the position stage of this path, which
  * carries the momenta along) and the base and outward pass (msd_stage_rates_articulated). */
 #include "msd_internal.h"
@@ -69,7 +71,7 @@ static void add_to_parent(const msd_model *m, const msd_work *w, int k, const ms
         Mc.m[1][j] = r[1];
         Mc.m[2][j] = r[2];
     }
-    const double *b = m->b_int[k];
+    const double *b = joint_b(m, w, k);
     msd_mat3 Mcn;
     for (int j = 0; j < 3; ++j) { /* column j of b^ Ml is b x (column j of Ml) */
         const double col[3] = {Ml.m[0][j], Ml.m[1][j], Ml.m[2][j]};
@@ -101,7 +103,7 @@ static void momentum_to_parent(const msd_model *m, const msd_work *w, int k, con
 {
     joint_apply(m, w, k, &z[0], &out[0]);
     joint_apply(m, w, k, &z[3], &out[3]);
-    v3_add_cross(&out[3], m->b_int[k], &out[0]);
+    v3_add_cross(&out[3], joint_b(m, w, k), &out[0]);
 }
 
 /* Solve the 6 x 6 symmetric positive definite IA x = r (LDL^T, in place on a copy); a pivot
@@ -155,26 +157,46 @@ static msd_status solve6(const msd_articulated *I, double mass, double inertia, 
     return MSD_OK;
 }
 
-/* Inward, k = N..1: U_k, 1 / D_k, the articulated inertias IA_{k-1} and, in the same pass
- * (the two chains overlap in the processor), u_k and the momenta z_{k-1}. */
+/* Inward, k = N..1: U_k, 1 / D_k, the articulated inertias IA of the parents and, in the same
+ * pass (the two chains overlap in the processor), u_k and the momenta z of the parents. A
+ * parent's IA and z are started by its last child, the first the pass visits (in a chain:
+ * IA_{k-1} = I_{k-1} + ..., z_{k-1} = X^T (...), as the recursion reads). */
 msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *w)
 {
     const int n = m->n;
     msd_articulated Ia;
     double zc[6];
     w->dof = 6 + n;
-    body_inertia(m, n, &w->IA[n]);
-    memset(w->z_art[n], 0, sizeof(w->z_art[n]));
+    if (n == 0) {
+        body_inertia(m, 0, &w->IA[0]);
+        memset(w->z_art[0], 0, sizeof(w->z_art[0]));
+    }
     for (int k = n; k >= 1; --k) {
+        if (CHILD_FIRST(m, k) == 0) { /* a leaf */
+            body_inertia(m, k, &w->IA[k]);
+            memset(w->z_art[k], 0, sizeof(w->z_art[k]));
+        }
         msd_articulated *I = &w->IA[k];
         double *U = w->U_art[k], *Us = w->U_scaled[k];
-        /* U = IA S: the column of the angular z velocity */
-        for (int i = 0; i < 3; ++i) {
-            U[i] = I->Mc.m[2][i];
-            U[3 + i] = I->Ma.m[i][2];
+        double D, scale;
+        if (m->type[k] == MSD_JOINT_PRISMATIC) {
+            /* U = IA S: the column of the linear z velocity */
+            for (int i = 0; i < 3; ++i) {
+                U[i] = I->Ml.m[i][2];
+                U[3 + i] = I->Mc.m[i][2];
+            }
+            D = U[2];
+            scale = m->mass_composite[k];
+        } else {
+            /* U = IA S: the column of the angular z velocity */
+            for (int i = 0; i < 3; ++i) {
+                U[i] = I->Mc.m[2][i];
+                U[3 + i] = I->Ma.m[i][2];
+            }
+            D = U[5];
+            scale = m->inertia_scale[k];
         }
-        const double D = U[5];
-        if (!(D > PIVOT_REL_TOL * m->inertia_scale[k])) {
+        if (!(D > PIVOT_REL_TOL * scale)) {
             return MSD_ERR_SINGULAR; /* also catches NaN */
         }
         const double invD = 1.0 / D;
@@ -182,15 +204,28 @@ msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *
         for (int i = 0; i < 6; ++i) {
             Us[i] = U[i] * invD;
         }
-        w->u_art[k] = p[5 + k] - w->z_art[k][5];
+        const double Sz = m->type[k] == MSD_JOINT_PRISMATIC ? w->z_art[k][2] : w->z_art[k][5];
+        w->u_art[k] = p[5 + k] - Sz;
         Ia = *I;
         downdate(&Ia, U, Us);
-        body_inertia(m, k - 1, &w->IA[k - 1]);
-        add_to_parent(m, w, k, &Ia, &w->IA[k - 1]);
+        const int par = m->parent[k];
+        const int first = CHILD_NEXT(m, k) == 0; /* the parent's last child: visited first */
+        if (first) {
+            body_inertia(m, par, &w->IA[par]);
+        }
+        add_to_parent(m, w, k, &Ia, &w->IA[par]);
         for (int i = 0; i < 6; ++i) {
             zc[i] = w->z_art[k][i] + Us[i] * w->u_art[k];
         }
-        momentum_to_parent(m, w, k, zc, w->z_art[k - 1]);
+        if (first) {
+            momentum_to_parent(m, w, k, zc, w->z_art[par]);
+        } else {
+            double zp[6];
+            momentum_to_parent(m, w, k, zc, zp);
+            for (int i = 0; i < 6; ++i) {
+                w->z_art[par][i] += zp[i];
+            }
+        }
     }
     return MSD_OK;
 }
@@ -215,10 +250,11 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_
     v3_copy(w->w[0], &V0[3]);
     /* outward: the joint rates and, on the way, every body's velocity */
     for (int k = 1; k <= n; ++k) {
+        const int par = m->parent[k];
         double t[3];
-        joint_apply_t(m, w, k, w->w[k - 1], w->w[k]);
-        v3_copy(t, w->v[k - 1]);
-        v3_add_cross(t, w->w[k - 1], m->b_int[k]);
+        joint_apply_t(m, w, k, w->w[par], w->w[k]);
+        v3_copy(t, w->v[par]);
+        v3_add_cross(t, w->w[par], joint_b(m, w, k));
         joint_apply_t(m, w, k, t, w->v[k]);
         const double *Us = w->U_scaled[k];
         double td = w->u_art[k] * w->D_art_inv[k];
@@ -226,7 +262,11 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_
             td -= Us[i] * w->v[k][i] + Us[3 + i] * w->w[k][i];
         }
         w->rates.thetadot[k - 1] = td;
-        w->w[k][2] += td;
+        if (m->type[k] == MSD_JOINT_PRISMATIC) {
+            w->v[k][2] += td;
+        } else {
+            w->w[k][2] += td;
+        }
     }
     return MSD_OK;
 }

@@ -40,8 +40,9 @@ static void add_projection(const msd_model *m, const double *theta, int k, const
         p[i] += sg * Pb[i];
         p[3 + i] += sg * H[i];
     }
-    /* joint j <= k: a_j . (moment about O_j), in base components */
-    for (int j = 1; j <= k; ++j) {
+    /* the joints j from k to the base: a_j . (moment about O_j) (revolute) or a_j . Pb
+     * (prismatic), in base components */
+    for (int j = k; j >= 1; j = m->parent[j]) {
         double Rj[3][3], oj[3], aj[3], d[3], Hj[3];
         body_pose(m, theta, j, Rj, oj);
         const double *a = m->axis[j];
@@ -53,7 +54,7 @@ static void add_projection(const msd_model *m, const double *theta, int k, const
         for (int i = 0; i < 3; ++i) {
             Hj[i] += hb[i];
         }
-        p[5 + j] += sg * v3_dot(aj, Hj);
+        p[5 + j] += sg * v3_dot(aj, m->type[j] == MSD_JOINT_PRISMATIC ? Pb : Hj);
     }
 }
 

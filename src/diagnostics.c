@@ -131,7 +131,8 @@ msd_status msd_axial_inertias(const msd_model *model, const msd_state *state, ms
     msd_stage_composites(model, w);
     double out[MSD_MAX_LINKS];
     for (int k = 1; k <= model->n; ++k) {
-        out[k - 1] = w->J[k].m[2][2];
+        out[k - 1] = model->type[k] == MSD_JOINT_PRISMATIC ? model->mass_composite[k]
+                                                            : w->J[k].m[2][2];
         if (!isfinite(out[k - 1])) {
             return MSD_ERR_NONFINITE;
         }

@@ -45,7 +45,7 @@ msd_status msd_eval(const msd_model *m, const msd_state *s, const msd_loads *loa
     } else {
         msd_stage_composites(m, w);            /* C_k, J_k, inward (Eqs. 37-38) */
         msd_stage_mass_matrix(m, w);           /* M (Eqs. 39, 46-47) */
-        st = msd_stage_cholesky(w);            /* M = L D L^T */
+        st = msd_stage_cholesky(m, w);         /* M = L D L^T (trees: L^T D L) */
     }
     if (st != MSD_OK) {
         return st;
@@ -163,7 +163,7 @@ msd_status msd_rates_get(const msd_model *model, const msd_state *state, msd_wor
     } else {
         msd_stage_composites(model, w);
         msd_stage_mass_matrix(model, w);
-        st = msd_stage_cholesky(w);
+        st = msd_stage_cholesky(model, w);
         if (st == MSD_OK) {
             msd_stage_rates(model, p, w);
         }

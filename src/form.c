@@ -75,16 +75,14 @@ static void uniform_field_loads(const msd_model *m, const double a_base[3], msd_
     if (m->rates_method == MSD_RATES_ARTICULATED) {
         msd_stage_first_moments(m, w); /* the articulated path did not form C_k */
     }
-    double a[3];
-    v3_copy(a, a_base);
+    double a[MSD_MAX_LINKS + 1][3]; /* a in the frame of each body, outward */
+    v3_copy(a[0], a_base);
     for (int k = 0; k <= m->n; ++k) {
         if (k > 0) {
-            double t[3];
-            joint_apply_t(m, w, k, a, t);
-            v3_copy(a, t);
+            joint_apply_t(m, w, k, a[m->parent[k]], a[k]);
         }
-        v3_add_cross(w->G[k], w->C[k], a);
-        v3_add_scaled(w->F[k], m->mass_composite[k], a);
+        v3_add_cross(w->G[k], w->C[k], a[k]);
+        v3_add_scaled(w->F[k], m->mass_composite[k], a[k]);
     }
 }
 
@@ -102,17 +100,18 @@ static void centre_of_mass_frame_loads(const msd_model *m, msd_work *w)
         msd_stage_first_moments(m, w); /* the articulated path did not form C_k */
     }
     const double inv_mass = 1.0 / m->mass_composite[0];
-    double a[3] = {F0[0] * inv_mass, F0[1] * inv_mass, F0[2] * inv_mass};
+    double a[MSD_MAX_LINKS + 1][3]; /* a_cm in the frame of each body, outward */
+    for (int i = 0; i < 3; ++i) {
+        a[0][i] = F0[i] * inv_mass;
+    }
     for (int k = 0; k <= m->n; ++k) {
         if (k > 0) {
-            double t[3];
-            joint_apply_t(m, w, k, a, t);
-            v3_copy(a, t);
+            joint_apply_t(m, w, k, a[m->parent[k]], a[k]);
         }
         const double Mk = m->mass_composite[k];
-        v3_sub_cross(w->G[k], w->C[k], a);
+        v3_sub_cross(w->G[k], w->C[k], a[k]);
         for (int i = 0; i < 3; ++i) {
-            w->F[k][i] -= Mk * a[i];
+            w->F[k][i] -= Mk * a[k][i];
         }
     }
 }
@@ -292,10 +291,14 @@ void msd_form_body_velocity(const msd_model *m, const msd_work *w, int body, dou
     }
     /* ORBIT: the outward pass ran on the velocities relative to the centre of mass,
      * v_k = v'_k + A_{0k}^T v_cm (a translation adds the same velocity to every point) */
+    int path[MSD_MAX_LINKS + 1], depth = 0; /* the bodies from body back to the base */
+    for (int k = body; k >= 1; k = m->parent[k]) {
+        path[depth++] = k;
+    }
     double c[3], t[3];
     v3_copy(c, w->v_cm); /* base frame = internal frame 0' */
-    for (int k = 1; k <= body; ++k) {
-        joint_apply_t(m, w, k, c, t);
+    while (depth > 0) {
+        joint_apply_t(m, w, path[--depth], c, t);
         v3_copy(c, t);
     }
     for (int i = 0; i < 3; ++i) {

@@ -54,12 +54,13 @@ static int outermost_loaded(const msd_model *m, const msd_loads *ld)
     return -1;
 }
 
-/* Inward pass, k = N..0, with A = A_{k+1}, b = b_{k+1}:
- *   F_k = f_k + A F_{k+1}
- *   G_k = g_k + A G_{k+1} + b x (A F_{k+1})
- * and the joint torques u_k = motor - k (theta - theta0) - c thetadot. A NULL ld means no
- * external loads and no motors. Composites outboard of the outermost loaded body are zero:
- * the pass starts there (no work at all for a system without external loads). */
+/* Inward pass, k = N..0: body k's own loads plus, for every child c, with A = A_c, b = b_c:
+ *   F_k = f_k + sum_c A F_c
+ *   G_k = g_k + sum_c (A G_c + b x (A F_c))
+ * and the joint torques (forces) u_k = motor - k (theta - theta0) - c thetadot. A NULL ld
+ * means no external loads and no motors. Composites of the bodies beyond the outermost loaded
+ * body (a higher index: so is every body of their subtrees) are zero: the pass starts there
+ * (no work at all for a system without external loads). */
 void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *theta, msd_work *w)
 {
     const int outer = outermost_loaded(m, ld);
@@ -76,15 +77,15 @@ void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *thet
             m3t_mul_v(F, &m->U[k], ld->force[k]);
             m3t_mul_v(G, &m->U[k], ld->moment[k]);
         }
-        if (k < outer) {
+        for (int c = CHILD_FIRST(m, k); c != 0 && c <= outer; c = CHILD_NEXT(m, c)) {
             double AF[3], AG[3];
-            joint_apply(m, w, k + 1, w->F[k + 1], AF);
-            joint_apply(m, w, k + 1, w->G[k + 1], AG);
+            joint_apply(m, w, c, w->F[c], AF);
+            joint_apply(m, w, c, w->G[c], AG);
             for (int i = 0; i < 3; ++i) {
                 F[i] += AF[i];
                 G[i] += AG[i];
             }
-            v3_add_cross(G, m->b_int[k + 1], AF);
+            v3_add_cross(G, joint_b(m, w, c), AF);
         }
     }
     for (int k = 0; k < m->n; ++k) {

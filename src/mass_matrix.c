@@ -32,29 +32,52 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
         }
     }
 
-    /* joint columns: f and n are the linear momentum and the angular momentum about the
-     * current origin of bodies m..N per unit rate of joint m, carried inward with 3-vectors.
-     * In the internal frames every joint axis is z: f = z x C_m, n = J_m z (a column of J_m)
-     * and a_k . n = n_z cost nothing. */
+    /* joint columns: f and h are the linear momentum and the angular momentum about the
+     * current origin of the subtree of joint col per unit rate of it, carried inward with
+     * 3-vectors over its ancestors (no other joint row has an entry in a tree). In the
+     * internal frames every joint axis is z: revolute f = z x C_col, h = J_col z (a column of
+     * J_col); prismatic f = M_col z, h = C_col x z; the row entry of an ancestor k is the
+     * projection a_k . h = h_z (revolute) or a_k . f = f_z (prismatic). */
+    if (!m->chain) {
+        for (int i = 6; i < 6 + n; ++i) {
+            for (int j = 6; j < 6 + n; ++j) {
+                M[i][j] = 0.0;
+            }
+        }
+    }
     for (int col = 1; col <= n; ++col) {
         double f[3], h[3], t[3];
-        z_cross(w->C[col], f);
-        for (int i = 0; i < 3; ++i) {
-            h[i] = w->J[col].m[i][2];
+        double diag;
+        if (m->type[col] == MSD_JOINT_PRISMATIC) {
+            const double *C = w->C[col];
+            const double Mc = m->mass_composite[col];
+            f[0] = 0.0;
+            f[1] = 0.0;
+            f[2] = Mc;
+            h[0] = C[1];
+            h[1] = -C[0];
+            h[2] = 0.0;
+            diag = Mc;
+        } else {
+            z_cross(w->C[col], f);
+            for (int i = 0; i < 3; ++i) {
+                h[i] = w->J[col].m[i][2];
+            }
+            diag = h[2];
         }
-        const double diag = h[2];
         M[JOINT_DOF(col)][JOINT_DOF(col)] = diag;
         w->Ja[col - 1] = diag;
-        for (int k = col - 1; k >= 0; --k) {
-            joint_apply(m, w, k + 1, f, t);
+        for (int k = col; k >= 1; k = m->parent[k]) {
+            joint_apply(m, w, k, f, t);
             v3_copy(f, t);
-            joint_apply(m, w, k + 1, h, t);
+            joint_apply(m, w, k, h, t);
             v3_copy(h, t);
-            v3_add_cross(h, m->b_int[k + 1], f); /* b_{k+1} x f, with f already rotated */
-            if (k >= 1) {
-                const double e = h[2];
-                M[JOINT_DOF(k)][JOINT_DOF(col)] = e;
-                M[JOINT_DOF(col)][JOINT_DOF(k)] = e;
+            v3_add_cross(h, joint_b(m, w, k), f); /* b_k x f, with f already rotated */
+            const int p = m->parent[k];
+            if (p >= 1) {
+                const double e = m->type[p] == MSD_JOINT_PRISMATIC ? f[2] : h[2];
+                M[JOINT_DOF(p)][JOINT_DOF(col)] = e;
+                M[JOINT_DOF(col)][JOINT_DOF(p)] = e;
             }
         }
         for (int i = 0; i < 3; ++i) {
@@ -89,6 +112,76 @@ static double row_residual(const msd_work *w, int i, int j, double m)
     return s;
 }
 
+/* The dof before dof i in the elimination order of a tree: its parent joint's, the base's
+ * last for a joint on the base, and i - 1 within the base block (a dense 6 x 6 block is a
+ * chain of six); -1 for the first. */
+static int dof_parent(const msd_model *m, int i)
+{
+    if (i < 6) {
+        return i - 1;
+    }
+    const int p = m->parent[i - 5];
+    return p == 0 ? 5 : JOINT_DOF(p);
+}
+
+/* Trees: M = L^T D L with L unit lower triangular, leaves first (Featherstone's LTDL): a
+ * joint's row has entries only at its ancestors' dofs and the base's, and eliminating it
+ * changes only entries among those, so there is no fill-in and the cost follows the depth
+ * (sum over joints of depth^2) instead of N^3. L (below the diagonal) and D^-1 are kept in
+ * w->L and w->D_inv; the pivot test is the chain path's, against the diagonal of M. */
+static msd_status tree_factor(const msd_model *m, msd_work *w)
+{
+    const int dof = w->dof;
+    double(*L)[MSD_MAX_DOF] = w->L;
+    for (int i = 0; i < dof; ++i) {
+        for (int j = 0; j <= i; ++j) {
+            L[i][j] = w->M[i][j];
+        }
+    }
+    for (int k = dof - 1; k >= 0; --k) {
+        const double d = L[k][k];
+        if (!(d > PIVOT_REL_TOL * w->M[k][k])) {
+            return MSD_ERR_SINGULAR; /* also catches NaN */
+        }
+        const double inv = 1.0 / d;
+        w->D_inv[k] = inv;
+        for (int i = dof_parent(m, k); i >= 0; i = dof_parent(m, i)) {
+            const double a = L[k][i] * inv;
+            for (int j = i; j >= 0; j = dof_parent(m, j)) {
+                L[i][j] -= a * L[k][j];
+            }
+            L[k][i] = a;
+        }
+    }
+    return MSD_OK;
+}
+
+/* x = (L^T D L)^{-1} b for the tree factor: L^T y = b leaves first, D, then L x = z root first. */
+static void tree_solve(const msd_model *m, const msd_work *w, const double *b, double *x)
+{
+    const int dof = w->dof;
+    double y[MSD_MAX_DOF];
+    for (int i = 0; i < dof; ++i) {
+        y[i] = b[i];
+    }
+    for (int k = dof - 1; k >= 0; --k) {
+        for (int i = dof_parent(m, k); i >= 0; i = dof_parent(m, i)) {
+            y[i] -= w->L[k][i] * y[k];
+        }
+    }
+    for (int k = 0; k < dof; ++k) {
+        y[k] *= w->D_inv[k];
+    }
+    for (int k = 0; k < dof; ++k) {
+        for (int i = dof_parent(m, k); i >= 0; i = dof_parent(m, i)) {
+            y[k] -= w->L[k][i] * y[i];
+        }
+    }
+    for (int i = 0; i < dof; ++i) {
+        x[i] = y[i];
+    }
+}
+
 /* M = L D L^T with L unit lower triangular, by columns (Crout), keeping E = L D.
  * Why LDL^T and not L L^T: no square roots, one division per pivot; the pivots are the
  * factorisation's critical path, and the solves need no scaling inside their loops.
@@ -96,8 +189,11 @@ static double row_residual(const msd_work *w, int i, int j, double m)
  * independent of each other (the dependency chain is O(dof) long).
  * Base block (M_vv = M_0 1): the first three columns are known in closed form,
  * D_jj = M_0, E_ij = M_ij, L_ij = M_ij / M_0, with L_ij = 0 for i, j < 3, i != j. */
-msd_status msd_stage_cholesky(msd_work *w)
+msd_status msd_stage_cholesky(const msd_model *m, msd_work *w)
 {
+    if (!m->chain) {
+        return tree_factor(m, w);
+    }
     const int dof = w->dof;
     double *inv = w->D_inv;
     const double M0 = w->M[0][0];
@@ -136,8 +232,12 @@ msd_status msd_stage_cholesky(msd_work *w)
 /* x = (L D L^T)^{-1} b: L y = b, z = D^{-1} y, L^T x = z, both substitutions in the column
  * (axpy) order so that the updates after each solved entry are independent; L has a unit
  * diagonal, so nothing is scaled inside the loops. x may alias b. */
-void msd_stage_solve(const msd_work *w, const double *b, double *x)
+void msd_stage_solve(const msd_model *m, const msd_work *w, const double *b, double *x)
 {
+    if (!m->chain) {
+        tree_solve(m, w, b, x);
+        return;
+    }
     const int dof = w->dof;
     double y[MSD_MAX_DOF];
     for (int i = 0; i < dof; ++i) {
@@ -179,5 +279,5 @@ msd_status msd_factor_mass_matrix(const msd_model *m, const double *theta, msd_w
     msd_stage_rotations(m, theta, w);
     msd_stage_composites(m, w);
     msd_stage_mass_matrix(m, w);
-    return msd_stage_cholesky(w);
+    return msd_stage_cholesky(m, w);
 }

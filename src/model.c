@@ -294,6 +294,11 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
         model->type[k] = links[k - 1].type;
         model->n_prismatic += links[k - 1].type == MSD_JOINT_PRISMATIC;
     }
+    for (int k = n; k >= 1; --k) { /* child lists, ascending: prepend in decreasing order */
+        const int p = model->parent[k];
+        model->child_next[k] = model->child_first[p];
+        model->child_first[p] = k;
+    }
     model->base = *base;
     model->base.name[MSD_NAME_MAX - 1] = '\0'; /* names are always terminated */
     for (int k = 1; k <= n; ++k) {
@@ -485,6 +490,11 @@ msd_status msd_check_model(const msd_model *m)
         }
         chain &= p == k - 1;
         n_prismatic += m->type[k] == MSD_JOINT_PRISMATIC;
+        const int next = m->child_next[k], first = m->child_first[k];
+        if ((next != 0 && (next <= k || next > m->n || m->parent[next] != p)) ||
+            (first != 0 && (first <= k || first > m->n || m->parent[first] != k))) {
+            return MSD_ERR_MODEL;
+        }
         acc[k] += m->link[k - 1].body.mass;
         const double mass = acc[k];
         acc[p] += mass;
@@ -495,6 +505,10 @@ msd_status msd_check_model(const msd_model *m)
             (unsigned)m->turn_alpha[k].kind > (unsigned)MSD_TURN_GENERAL) {
             return MSD_ERR_MODEL;
         }
+    }
+    const int first0 = m->child_first[0];
+    if ((m->n == 0) != (first0 == 0) || (first0 != 0 && (first0 > m->n || m->parent[first0] != 0))) {
+        return MSD_ERR_MODEL;
     }
     const double mass = acc[0] + m->base.mass;
     if (chain != m->chain || n_prismatic != m->n_prismatic || m->parent[0] != -1 ||

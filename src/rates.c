@@ -7,7 +7,7 @@
 void msd_stage_rates(const msd_model *m, const double *p, msd_work *w)
 {
     double V[MSD_MAX_DOF];
-    msd_stage_solve(w, p, V);
+    msd_stage_solve(m, w, p, V);
     v3_copy(w->rates.v_base, &V[0]);
     v3_copy(w->rates.w_base, &V[3]);
     for (int k = 0; k < m->n; ++k) {
@@ -15,20 +15,25 @@ void msd_stage_rates(const msd_model *m, const double *p, msd_work *w)
     }
 }
 
-/* Outward pass, k = 1..N:
- *   w_k = A_k^T w_{k-1} + a_k thetadot_k
- *   v_k = A_k^T (v_{k-1} + w_{k-1} x b_k) */
+/* Outward pass, k = 1..N, from the parent p of each link:
+ *   w_k = A_k^T w_p + a_k thetadot_k                     (revolute)
+ *   v_k = A_k^T (v_p + w_p x b_k) + a_k thetadot_k       (prismatic: w_k = A_k^T w_p) */
 void msd_stage_velocities_from(const msd_model *m, const double v0[3], msd_work *w)
 {
     v3_copy(w->v[0], v0);
     v3_copy(w->w[0], w->rates.w_base);
     for (int k = 1; k <= m->n; ++k) {
+        const int p = m->parent[k];
         double t[3];
-        joint_apply_t(m, w, k, w->w[k - 1], w->w[k]);
-        w->w[k][2] += w->rates.thetadot[k - 1]; /* the joint axis is z */
-        v3_copy(t, w->v[k - 1]);
-        v3_add_cross(t, w->w[k - 1], m->b_int[k]);
+        joint_apply_t(m, w, k, w->w[p], w->w[k]);
+        v3_copy(t, w->v[p]);
+        v3_add_cross(t, w->w[p], joint_b(m, w, k));
         joint_apply_t(m, w, k, t, w->v[k]);
+        if (m->type[k] == MSD_JOINT_PRISMATIC) { /* the joint axis is z */
+            w->v[k][2] += w->rates.thetadot[k - 1];
+        } else {
+            w->w[k][2] += w->rates.thetadot[k - 1];
+        }
     }
 }
 

@@ -154,7 +154,7 @@ static msd_status so_accel(const so_reference *ref, const double *y, const doubl
     if (st != MSD_OK) {
         return st;
     }
-    msd_stage_solve(&w, b, Vd);
+    msd_stage_solve(m, &w, b, Vd);
     double oxd[3];
     v3_cross(oxd, ref->omega, yd);
     for (int i = 0; i < 3; ++i) {

@@ -29,9 +29,9 @@ void msd_stage_first_moments(const msd_model *m, msd_work *w);
 /* mass matrix M from the composites (base block, joint columns Eqs. 39, 46-47; src/mass_matrix.c) */
 void msd_stage_mass_matrix(const msd_model *m, msd_work *w);
 /* Cholesky factorisation M = L D L^T; MSD_ERR_SINGULAR if M is not numerically positive definite */
-msd_status msd_stage_cholesky(msd_work *w);
+msd_status msd_stage_cholesky(const msd_model *m, msd_work *w);
 /* solve L D L^T x = b (dof entries) */
-void msd_stage_solve(const msd_work *w, const double *b, double *x);
+void msd_stage_solve(const msd_model *m, const msd_work *w, const double *b, double *x);
 /* the O(N) path's inward pass (rotations done): articulated inertias, M factorised without
  * forming it, and in the same pass the momenta p carried inward; MSD_ERR_SINGULAR for a joint
  * pivot (src/articulated.c) */

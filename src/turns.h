@@ -174,6 +174,17 @@ static inline void joint_sym(const msd_model *m, const msd_work *w, int k, const
     }
 }
 
+/* b_k of joint k in its parent's internal frame, at the evaluated displacement (msd_work.b
+ * when the model has prismatic joints) */
+static inline const double *joint_b(const msd_model *m, const msd_work *w, int k)
+{
+    return m->n_prismatic > 0 ? w->b[k] : m->b_int[k];
+}
+
+/* the children of body k, ascending: for (int c = CHILD_FIRST(m, k); c != 0; c = CHILD_NEXT(m, c)) */
+#define CHILD_FIRST(m, k) ((m)->child_first[k])
+#define CHILD_NEXT(m, c) ((m)->child_next[c])
+
 /* out = e_z x x (the internal joint axis is z) */
 static inline void z_cross(const double x[3], double out[3])
 {

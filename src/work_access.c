@@ -100,7 +100,8 @@ msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work,
     msd_stage_composites(model, &local);
     double out[MSD_MAX_LINKS];
     for (int k = 1; k <= model->n && k <= MSD_MAX_LINKS; ++k) {
-        out[k - 1] = local.J[k].m[2][2];
+        out[k - 1] = model->type[k] == MSD_JOINT_PRISMATIC ? model->mass_composite[k]
+                                                            : local.J[k].m[2][2];
     }
     if (!msd_all_finite(out, model->n)) {
         return MSD_ERR_NONFINITE;
