@@ -1,8 +1,10 @@
 /* test_model.c - model building (src/model.c, src/frames.c): rebuilding a model from its own
  * fields gives the same model bit for bit; the internal joint frames reproduce the user's joint
  * rotations, U_{k-1}^T A_k U_k = Rz(gamma) Rx(alpha) Rz(theta + offset), for random, coordinate
- * and 90-degree-aligned geometries; axisymmetric inertias are accepted in any orientation; the
- * setters refuse a model that was not built. */
+ * and 90-degree-aligned geometries, also over trees (U_p^T A_k U_k for the parent p, gamma = 0
+ * for every first child of a link) and for prismatic joints (constant A'_k, the slide direction
+ * A'_k e_z); axisymmetric inertias are accepted in any orientation; the setters refuse a model
+ * that was not built. */
 #include "msd_internal.h"
 #include "test_chains.h"
 
@@ -82,6 +84,71 @@ static void internal_frames_reproduce_the_joint_rotations(void)
     CHECK(worst < 3e-14);
 }
 
+/* Over a tree the frames are those of each link's parent: U_p A'_k U_k^T = A_k, and the z turn
+ * is absorbed into the parent for its first child only. Prismatic joints: A'_k is constant
+ * and slide_int[k] = A'_k e_z is U_p^T of the user's slide direction R(q_k) axis_k. */
+static void tree_frames_reproduce_the_joint_rotations(void)
+{
+    tu_rng r = {8086};
+    double worst = 0.0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const int n = 1 + (int)(tu_next(&r) % MSD_MAX_LINKS);
+        msd_body base;
+        msd_link links[MSD_MAX_LINKS];
+        int parent[MSD_MAX_LINKS];
+        tu_random_model(&r, n, trial % 4, &base, links);
+        for (int k = 1; k <= n; ++k) {
+            parent[k - 1] = (int)(tu_next(&r) % (unsigned)k);
+            links[k - 1].type = (tu_next(&r) % 3) == 0 ? MSD_JOINT_PRISMATIC : MSD_JOINT_REVOLUTE;
+        }
+        msd_model m;
+        CHECK_STATUS(msd_model_build_tree(&m, &base, links, parent, n), MSD_OK);
+        int first_seen[MSD_MAX_LINKS + 1] = {0};
+        for (int k = 1; k <= n; ++k) {
+            const int p = parent[k - 1];
+            const int prismatic = links[k - 1].type == MSD_JOINT_PRISMATIC;
+            const double theta = tu_uniform(&r, -3.0, 3.0);
+            double A[3][3], Ai[3][3];
+            CHECK_STATUS(msd_joint_rotation(&m, k, theta, A), MSD_OK);
+            internal_rotation(&m, k, theta, Ai);
+            for (int i = 0; i < 3; ++i) {
+                for (int j = 0; j < 3; ++j) {
+                    double s = 0.0;
+                    for (int a = 0; a < 3; ++a) {
+                        for (int b = 0; b < 3; ++b) {
+                            s += m.U[p].m[i][a] * Ai[a][b] * m.U[k].m[j][b];
+                        }
+                    }
+                    /* a prismatic joint does not turn: A_k = R(q_k) at any theta */
+                    const double want = prismatic ? m.R_fixed[k].m[i][j] : A[i][j];
+                    worst = fmax(worst, fabs(s - want));
+                    worst = fmax(worst, fabs(A[i][j] - (prismatic ? m.R_fixed[k].m[i][j] : A[i][j])));
+                }
+                worst = fmax(worst, fabs(m.U[k].m[i][2] - m.axis[k][i]));
+            }
+            if (prismatic) {
+                double s_user[3], s_int[3];
+                for (int i = 0; i < 3; ++i) {
+                    s_user[i] = m.R_fixed[k].m[i][0] * m.axis[k][0] +
+                                m.R_fixed[k].m[i][1] * m.axis[k][1] +
+                                m.R_fixed[k].m[i][2] * m.axis[k][2];
+                }
+                for (int i = 0; i < 3; ++i) {
+                    s_int[i] = m.U[p].m[0][i] * s_user[0] + m.U[p].m[1][i] * s_user[1] +
+                               m.U[p].m[2][i] * s_user[2];
+                    worst = fmax(worst, fabs(s_int[i] - m.slide_int[k][i]));
+                }
+            }
+            if (p >= 1 && !first_seen[p]) {
+                CHECK(m.turn_gamma[k].kind == MSD_TURN_0);
+            }
+            first_seen[p] = 1;
+        }
+    }
+    printf("  worst |U_p A' U^T - A|, |slide - U_p^T R a| = %.2e\n", worst);
+    CHECK(worst < 3e-14);
+}
+
 /* Aligned geometries give exact permutation turns (no multiplications). */
 static void aligned_geometry_gives_exact_turns(void)
 {
@@ -154,6 +221,7 @@ int main(void)
 {
     RUN(rebuilding_a_model_from_its_fields_is_bit_identical);
     RUN(internal_frames_reproduce_the_joint_rotations);
+    RUN(tree_frames_reproduce_the_joint_rotations);
     RUN(aligned_geometry_gives_exact_turns);
     RUN(axisymmetric_inertias_in_any_orientation_are_accepted);
     RUN(setters_refuse_a_model_that_was_not_built);

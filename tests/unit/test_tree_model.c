@@ -1,0 +1,246 @@
+/* test_tree_model.c - building trees (msd_model_build_tree): a chain given as a tree is the
+ * chain's model bit for bit; every bad topology, a zero-length prismatic axis, a joint type out
+ * of range, a massless subtree, a zero body that is not exactly zero and a mass matrix singular
+ * at zero angles get their own status with the model untouched; a tree is rebuilt with its
+ * parents (and refused with another n); the checks of every call catch a parent or a child
+ * list changed in storage. Public API only (the storage fields named in msd.h). */
+#include "test_util.h"
+
+static void fill(void *p, size_t size)
+{
+    memset(p, 0xA5, size);
+}
+
+static int untouched(const void *p, size_t size)
+{
+    const unsigned char *c = (const unsigned char *)p;
+    for (size_t i = 0; i < size; ++i) {
+        if (c[i] != 0xA5) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static void random_tree(tu_rng *r, int n, msd_body *base, msd_link *links, int *parent)
+{
+    tu_random_model(r, n, TU_AXES_MIXED, base, links);
+    for (int k = 1; k <= n; ++k) {
+        parent[k - 1] = (int)(tu_next(r) % (unsigned)k);
+        links[k - 1].type = (tu_next(r) % 3) == 0 ? MSD_JOINT_PRISMATIC : MSD_JOINT_REVOLUTE;
+    }
+}
+
+static void a_chain_given_as_a_tree_is_the_chain_bit_for_bit(void)
+{
+    tu_rng r = {2024};
+    int same = 0, total = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const int n = (int)(tu_next(&r) % (MSD_MAX_LINKS + 1));
+        msd_body base;
+        msd_link links[MSD_MAX_LINKS];
+        int parent[MSD_MAX_LINKS];
+        tu_random_model(&r, n, trial % 4, &base, links);
+        for (int k = 0; k < n; ++k) {
+            parent[k] = k;
+        }
+        static msd_model a, b, c;
+        memset(&a, 0, sizeof(a));
+        memset(&b, 0xFF, sizeof(b));
+        memset(&c, 0x11, sizeof(c));
+        CHECK_STATUS(msd_model_build(&a, &base, links, n), MSD_OK);
+        CHECK_STATUS(msd_model_build_tree(&b, &base, links, parent, n), MSD_OK);
+        CHECK_STATUS(msd_model_build_tree(&c, &base, links, NULL, n), MSD_OK);
+        same += memcmp(&a, &b, sizeof(a)) == 0 && memcmp(&a, &c, sizeof(a)) == 0;
+        ++total;
+        CHECK(a.parent[0] == -1);
+        for (int k = 1; k <= n; ++k) {
+            CHECK(a.parent[k] == k - 1);
+        }
+    }
+    CHECK_MSG(same == total, "%d of %d chains built as trees differ", total - same, total);
+}
+
+/* One bad input: the status, and the model not written. */
+static void refused(const msd_body *base, const msd_link *links, const int *parent, int n,
+                    msd_status want)
+{
+    static msd_model m;
+    fill(&m, sizeof(m));
+    CHECK_STATUS(msd_model_build_tree(&m, base, links, parent, n), want);
+    CHECK(untouched(&m, sizeof(m)));
+}
+
+static void bad_topologies_are_refused_and_the_model_untouched(void)
+{
+    tu_rng r = {77};
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    int parent[MSD_MAX_LINKS];
+    const int n = MSD_MAX_LINKS < 5 ? MSD_MAX_LINKS : 5;
+    random_tree(&r, n, &base, links, parent);
+    static msd_model ok;
+    CHECK_STATUS(msd_model_build_tree(&ok, &base, links, parent, n), MSD_OK);
+    const int bad[] = {-1, -7, n, n + 1, 1000};
+    for (int k = 1; k <= n; ++k) {
+        for (size_t b = 0; b < sizeof(bad) / sizeof(bad[0]); ++b) {
+            int p[MSD_MAX_LINKS];
+            memcpy(p, parent, sizeof(p));
+            p[k - 1] = bad[b]; /* out of range */
+            refused(&base, links, p, n, MSD_ERR_TOPOLOGY);
+        }
+        int p[MSD_MAX_LINKS];
+        memcpy(p, parent, sizeof(p));
+        p[k - 1] = k; /* itself: a cycle of one */
+        refused(&base, links, p, n, MSD_ERR_TOPOLOGY);
+        if (k < n) {
+            p[k - 1] = k + 1; /* a later body: what would close a cycle */
+            refused(&base, links, p, n, MSD_ERR_TOPOLOGY);
+        }
+    }
+    msd_model m;
+    CHECK_STATUS(msd_model_build_tree(NULL, &base, links, parent, n), MSD_ERR_NULL);
+    CHECK_STATUS(msd_model_build_tree(&m, &base, NULL, parent, n), MSD_ERR_NULL);
+    CHECK_STATUS(msd_model_build_tree(&m, &base, links, parent, MSD_MAX_LINKS + 1),
+                 MSD_ERR_LINK_COUNT);
+}
+
+static void bad_joints_and_bodies_are_refused_and_the_model_untouched(void)
+{
+    tu_rng r = {78};
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    int parent[MSD_MAX_LINKS];
+    if (MSD_MAX_LINKS < 3) {
+        return;
+    }
+    random_tree(&r, 3, &base, links, parent);
+    parent[0] = 0;
+    parent[1] = 1;
+    parent[2] = 1; /* body 1 has two children */
+    msd_link l[3];
+    /* a zero-length prismatic axis */
+    memcpy(l, links, sizeof(l));
+    l[1].type = MSD_JOINT_PRISMATIC;
+    l[1].axis[0] = l[1].axis[1] = l[1].axis[2] = 0.0;
+    refused(&base, l, parent, 3, MSD_ERR_AXIS);
+    /* a joint type out of range */
+    memcpy(l, links, sizeof(l));
+    l[2].type = (msd_joint_type)7;
+    refused(&base, l, parent, 3, MSD_ERR_OPTION);
+    /* a massless leaf: its joint moves nothing */
+    memcpy(l, links, sizeof(l));
+    memset(&l[2].body, 0, sizeof(l[2].body));
+    refused(&base, l, parent, 3, MSD_ERR_MASS);
+    /* a zero mass with an inertia is not a zero body */
+    memcpy(l, links, sizeof(l));
+    l[0].body.mass = 0.0;
+    refused(&base, l, parent, 3, MSD_ERR_MASS);
+    /* a zero body inside (a gimbal frame) is fine */
+    memcpy(l, links, sizeof(l));
+    memset(&l[0].body, 0, sizeof(l[0].body));
+    static msd_model m;
+    CHECK_STATUS(msd_model_build_tree(&m, &base, l, parent, 3), MSD_OK);
+    /* two revolute joints on one axis with a zero body between them: the same column twice */
+    msd_link g[2];
+    memcpy(g, links, sizeof(g));
+    memset(&g[0].body, 0, sizeof(g[0].body));
+    for (int i = 0; i < 3; ++i) {
+        g[1].b[i] = 0.0;
+        g[0].axis[i] = g[1].axis[i] = i == 2 ? 1.0 : 0.0;
+    }
+    g[0].type = g[1].type = MSD_JOINT_REVOLUTE;
+    g[1].q[0] = 1.0;
+    g[1].q[1] = g[1].q[2] = g[1].q[3] = 0.0;
+    const int chain[2] = {0, 1};
+    refused(&base, g, chain, 2, MSD_ERR_SINGULAR);
+    /* the same with two prismatic joints */
+    g[0].type = g[1].type = MSD_JOINT_PRISMATIC;
+    refused(&base, g, chain, 2, MSD_ERR_SINGULAR);
+    /* turned apart, the gimbal is fine */
+    g[0].type = g[1].type = MSD_JOINT_REVOLUTE;
+    g[1].axis[2] = 0.0;
+    g[1].axis[0] = 1.0;
+    CHECK_STATUS(msd_model_build_tree(&m, &base, g, chain, 2), MSD_OK);
+}
+
+static void a_tree_is_rebuilt_with_its_parents(void)
+{
+    tu_rng r = {79};
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    int parent[MSD_MAX_LINKS];
+    const int n = MSD_MAX_LINKS;
+    random_tree(&r, n, &base, links, parent);
+    if (n >= 2) {
+        parent[1] = 0; /* not a chain */
+    }
+    static msd_model m, copy, again;
+    CHECK_STATUS(msd_model_build_tree(&m, &base, links, parent, n), MSD_OK);
+    CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_ARTICULATED), MSD_OK);
+    copy = m;
+    CHECK_STATUS(msd_model_rebuild(&m, &m.base, m.link, m.n), MSD_OK);
+    CHECK(memcmp(&m, &copy, sizeof(m)) == 0);
+    for (int k = 1; k <= n; ++k) {
+        CHECK(m.parent[k] == parent[k - 1]);
+    }
+    if (n >= 2) {
+        again = m;
+        CHECK_STATUS(msd_model_rebuild(&m, &m.base, m.link, n - 1), MSD_ERR_TOPOLOGY);
+        CHECK(memcmp(&m, &again, sizeof(m)) == 0);
+    }
+}
+
+/* Storage changed after the build: a parent after its child, a child list that runs backward
+ * or out of range would make a pass index outside the arrays or never end. */
+static void every_call_catches_a_changed_topology(void)
+{
+    tu_rng r = {80};
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    int parent[MSD_MAX_LINKS];
+    const int n = MSD_MAX_LINKS < 4 ? MSD_MAX_LINKS : 4;
+    random_tree(&r, n, &base, links, parent);
+    static msd_model m, bad;
+    static msd_work w;
+    CHECK_STATUS(msd_model_build_tree(&m, &base, links, parent, n), MSD_OK);
+    msd_state s, d;
+    CHECK_STATUS(msd_state_set(&m, NULL, (const double[4]){1, 0, 0, 0}, NULL, NULL, 0.0, &s),
+                 MSD_ERR_NULL);
+    const double r0[3] = {0, 0, 0}, q0[4] = {1, 0, 0, 0};
+    CHECK_STATUS(msd_state_set(&m, r0, q0, NULL, NULL, 0.0, &s), MSD_OK);
+    CHECK_STATUS(msd_derivatives(&m, &s, NULL, &w, &d), MSD_OK);
+    for (int k = 1; k <= n; ++k) {
+        bad = m;
+        bad.parent[k] = k;
+        CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL);
+        bad = m;
+        bad.parent[k] = -1;
+        CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL);
+        bad = m;
+        bad.child_next[k] = k;
+        CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL);
+        bad = m;
+        bad.child_first[k] = k > 1 ? 1 : n + 1;
+        CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL);
+        bad = m;
+        bad.type[k] = (msd_joint_type)5;
+        CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL);
+        bad = m;
+        bad.type[k] = bad.type[k] == MSD_JOINT_PRISMATIC ? MSD_JOINT_REVOLUTE : MSD_JOINT_PRISMATIC;
+        CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL); /* n_prismatic */
+    }
+    bad = m;
+    bad.child_first[0] = n + 1;
+    CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL);
+}
+
+int main(void)
+{
+    RUN(a_chain_given_as_a_tree_is_the_chain_bit_for_bit);
+    RUN(bad_topologies_are_refused_and_the_model_untouched);
+    RUN(bad_joints_and_bodies_are_refused_and_the_model_untouched);
+    RUN(a_tree_is_rebuilt_with_its_parents);
+    RUN(every_call_catches_a_changed_topology);
+    return TU_RESULT();
+}
