@@ -204,6 +204,24 @@ add_test(NAME results_are_identical_at_march_native
 set_tests_properties(results_are_identical_at_march_native PROPERTIES SKIP_RETURN_CODE 77
   TIMEOUT 300)
 
+# The exact bits of serial-chain results as the code computed them before the generalisation
+# to trees (tests/regress/README.md: regenerate only with a stated reason in the commit).
+add_executable(chain_bits regress/chain_bits.c)
+target_include_directories(chain_bits PRIVATE ${PROJECT_SOURCE_DIR}/models)
+target_compile_options(chain_bits PRIVATE ${MSD_TEST_FLAGS})
+target_compile_definitions(chain_bits PRIVATE CHAIN_BITS_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_link_libraries(chain_bits PRIVATE msd_static m)
+# The record holds N = 0..16: made with the default capacity only.
+if(MSD_MAX_LINKS EQUAL 16)
+  add_test(NAME chain_results_match_recorded_bits
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:chain_bits>
+            -DRECORD=${CMAKE_CURRENT_SOURCE_DIR}/regress/chain_bits.txt
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/chain_bits_work
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/regress/compare_chain_bits.cmake)
+else()
+  message(STATUS "chain_results_match_recorded_bits not added: the record is of MSD_MAX_LINKS 16")
+endif()
+
 # msd-mc: the sampler's unit test links its sources; the end-to-end tests run the programs.
 if(TARGET tools_msd_mc_dispersion)
   target_sources(tools_msd_mc_dispersion PRIVATE ${PROJECT_SOURCE_DIR}/tools/msd_mc/dispersion.c

@@ -1,0 +1,52 @@
+# Runs tests/regress/chain_bits and compares its output with the record, line by line.
+# Arguments: PROGRAM (the chain_bits executable), RECORD (tests/regress/chain_bits.txt),
+# WORK_DIR (a folder of the build tree: the output is written there, nowhere else).
+# Fails naming the first case whose line differs (or the first missing or extra line).
+file(MAKE_DIRECTORY ${WORK_DIR})
+set(out ${WORK_DIR}/chain_bits.out)
+execute_process(COMMAND ${PROGRAM} OUTPUT_FILE ${out} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "chain_bits failed (${rc}); its output so far: ${out}")
+endif()
+file(STRINGS ${RECORD} want)
+list(LENGTH want nwant)
+if(nwant EQUAL 0)
+  message(FATAL_ERROR "the record ${RECORD} is empty")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${RECORD} ${out} RESULT_VARIABLE same)
+if(same EQUAL 0)
+  message(STATUS "chain results match the recorded bits (${nwant} lines)")
+  return()
+endif()
+# they differ: find the first differing line (only now: the walk is slow in cmake)
+file(STRINGS ${out} got)
+list(LENGTH got ngot)
+set(n ${nwant})
+if(ngot LESS n)
+  set(n ${ngot})
+endif()
+if(n GREATER 0)
+  math(EXPR last "${n} - 1")
+  foreach(i RANGE ${last})
+    list(GET want ${i} w)
+    list(GET got ${i} g)
+    if(NOT w STREQUAL g)
+      math(EXPR line "${i} + 1")
+      string(REGEX REPLACE " .*" "" case "${w}")
+      message(FATAL_ERROR "chain results differ from the recorded bits; the first differing "
+                          "case is ${case} (line ${line}):\n  recorded: ${w}\n  computed: ${g}\n"
+                          "(output: ${out}; see tests/regress/README.md)")
+    endif()
+  endforeach()
+endif()
+if(ngot GREATER nwant)
+  list(GET got ${n} extra)
+  message(FATAL_ERROR "chain_bits printed ${ngot} lines, the record has ${nwant}: the first "
+                      "unrecorded line is '${extra}' (output: ${out})")
+elseif(ngot LESS nwant)
+  list(GET want ${n} missing)
+  message(FATAL_ERROR "chain_bits printed ${ngot} lines, the record has ${nwant}: the first "
+                      "missing case is '${missing}' (output: ${out})")
+endif()
+message(FATAL_ERROR "the output ${out} differs from the record ${RECORD} outside its lines "
+                    "(line endings or blank lines)")
