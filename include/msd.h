@@ -378,6 +378,18 @@ msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_lin
 msd_status msd_model_build_tree(msd_model *model, const msd_body *base, const msd_link *links,
                                 const int *parent, int n);
 
+/* Which body the inputs of msd_model_build_tree fail on, for a message that names it (a joint,
+ * a link): returns what msd_model_build_tree would return and sets *body to the link k = 1..n
+ * (its joint: MSD_ERR_TOPOLOGY, MSD_ERR_AXIS, MSD_ERR_OPTION, MSD_ERR_QUATERNION; its body:
+ * MSD_ERR_MASS for a massless subtree (the innermost such link), MSD_ERR_INERTIA; either:
+ * MSD_ERR_NONFINITE for a NaN or Inf in it; MSD_ERR_SINGULAR: the joint whose pivot failed in
+ * the factorisation at zero angles, one of the joints that move the same inertia), 0 for the
+ * base, -1 on success or when the error is about no one body (MSD_ERR_NULL,
+ * MSD_ERR_LINK_COUNT, MSD_ERR_NONFINITE of constants that overflow). body may not be NULL (MSD_ERR_NULL). Builds
+ * nothing (a model on the stack). */
+msd_status msd_model_diagnose(const msd_body *base, const msd_link *links, const int *parent,
+                              int n, int *body);
+
 /* Add a reaction wheel to a built model (before states are set): spin axis in the base frame
  * (any finite non-zero length; normalised), axial inertia > 0 (kg m^2; the base's inertia must
  * already hold the wheel's transverse inertia and not its axial one), viscous friction >= 0

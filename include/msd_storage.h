@@ -142,6 +142,7 @@ struct msd_work {
     double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* M = L D L^T: L unit lower triangular */
     double E[MSD_MAX_DOF][MSD_MAX_DOF];            /* E = L D (lower triangle) */
     double D_inv[MSD_MAX_DOF];                     /* 1 / D_jj */
+    int singular_dof;                              /* the pivot that failed (MSD_ERR_SINGULAR) */
     double Ja[MSD_MAX_LINKS];                      /* composite axial inertia J^a_k = M(k,k), kg m^2
                                                       (set by the Cholesky path) */
     msd_rates rates;                               /* rates recovered from the state */

@@ -141,6 +141,7 @@ static msd_status tree_factor(const msd_model *m, msd_work *w)
     for (int k = dof - 1; k >= 0; --k) {
         const double d = L[k][k];
         if (!(d > PIVOT_REL_TOL * w->M[k][k])) {
+            w->singular_dof = k;
             return MSD_ERR_SINGULAR; /* also catches NaN */
         }
         const double inv = 1.0 / d;
@@ -198,6 +199,7 @@ msd_status msd_stage_cholesky(const msd_model *m, msd_work *w)
     double *inv = w->D_inv;
     const double M0 = w->M[0][0];
     if (!(M0 > 0.0)) {
+        w->singular_dof = 0;
         return MSD_ERR_SINGULAR; /* also catches NaN */
     }
     const double inv0 = 1.0 / M0;
@@ -215,6 +217,7 @@ msd_status msd_stage_cholesky(const msd_model *m, msd_work *w)
     for (int j = 3; j < dof; ++j) {
         const double d = row_residual(w, j, j, w->M[j][j]);
         if (!(d > PIVOT_REL_TOL * w->M[j][j])) {
+            w->singular_dof = j;
             return MSD_ERR_SINGULAR; /* also catches NaN */
         }
         w->E[j][j] = d;

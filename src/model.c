@@ -198,7 +198,7 @@ static void inertia_scales(msd_model *m)
 
 /* With a body of zero mass, the mass matrix at zero joint angles must factor (a joint that
  * moves only massless bodies, or only mass on its own axis, has no inertia). */
-static msd_status check_pivots(const msd_model *m)
+static msd_status check_pivots(const msd_model *m, int *body)
 {
     int zero = 0;
     for (int k = 1; k <= m->n; ++k) {
@@ -209,7 +209,11 @@ static msd_status check_pivots(const msd_model *m)
     }
     msd_work w;
     const double theta[MSD_MAX_LINKS] = {0.0};
-    return msd_factor_mass_matrix(m, theta, &w);
+    const msd_status st = msd_factor_mass_matrix(m, theta, &w);
+    if (st != MSD_OK) { /* the pivot's dof: the base's, or joint dof - 5 */
+        *body = w.singular_dof < 6 ? 0 : w.singular_dof - 5;
+    }
+    return st;
 }
 
 msd_status msd_model_build(msd_model *model, const msd_body *base, const msd_link *links, int n)
@@ -236,10 +240,13 @@ static int subtree_masses(const msd_body *base, const msd_link *links, const int
     return massive;
 }
 
-msd_status msd_model_build_tree(msd_model *model, const msd_body *base, const msd_link *links,
-                                const int *parent, int n)
+/* msd_model_build_tree into *model (written only on success), and the body the inputs fail on
+ * (msd_model_diagnose): 1..n a link (its joint), 0 the base, -1 none in particular. */
+static msd_status build_checked(msd_model *model, const msd_body *base, const msd_link *links,
+                                const int *parent, int n, int *body)
 {
-    if (model == NULL || base == NULL || (n > 0 && links == NULL)) {
+    *body = -1;
+    if (base == NULL || (n > 0 && links == NULL)) {
         return MSD_ERR_NULL;
     }
     if (n < 0 || n > MSD_MAX_LINKS) {
@@ -248,20 +255,29 @@ msd_status msd_model_build_tree(msd_model *model, const msd_body *base, const ms
     /* validate everything before writing anything */
     for (int k = 1; k <= n && parent != NULL; ++k) {
         if (parent[k - 1] < 0 || parent[k - 1] >= k) {
+            *body = k;
             return MSD_ERR_TOPOLOGY;
         }
     }
     msd_status s = msd_check_body(base);
+    *body = 0;
     for (int i = 0; i < n && s == MSD_OK; ++i) {
         s = check_link(&links[i]);
+        *body = i + 1;
     }
     if (s != MSD_OK) {
         return s;
     }
     double M[MSD_MAX_LINKS + 1];
     if (!subtree_masses(base, links, parent, n, M)) {
+        for (int k = n; k >= 1; --k) { /* the innermost link whose subtree has no mass */
+            if (!(M[k] > 0.0)) {
+                *body = k;
+            }
+        }
         return MSD_ERR_MASS; /* a subtree without mass: its joint would move nothing */
     }
+    *body = -1;
 
     /* build into a local model, so that the inputs may alias *model (rebuilding a model from
      * its own fields) and *model is written only on success */
@@ -272,12 +288,35 @@ msd_status msd_model_build_tree(msd_model *model, const msd_body *base, const ms
         built = MSD_ERR_NONFINITE; /* finite inputs whose moments or scales overflow */
     }
     if (built == MSD_OK) {
-        built = check_pivots(&local);
+        built = check_pivots(&local, body);
     }
     if (built == MSD_OK) {
         *model = local;
     }
     return built;
+}
+
+msd_status msd_model_build_tree(msd_model *model, const msd_body *base, const msd_link *links,
+                                const int *parent, int n)
+{
+    if (model == NULL) {
+        return MSD_ERR_NULL;
+    }
+    int body;
+    return build_checked(model, base, links, parent, n, &body);
+}
+
+msd_status msd_model_diagnose(const msd_body *base, const msd_link *links, const int *parent,
+                              int n, int *body)
+{
+    if (body == NULL) {
+        return MSD_ERR_NULL;
+    }
+    msd_model scratch;
+    int b;
+    const msd_status st = build_checked(&scratch, base, links, parent, n, &b);
+    *body = st == MSD_OK ? -1 : b;
+    return st;
 }
 
 /* The body of msd_model_build, on validated inputs. */

@@ -1,7 +1,8 @@
 /* test_tree_model.c - building trees (msd_model_build_tree): a chain given as a tree is the
  * chain's model bit for bit; every bad topology, a zero-length prismatic axis, a joint type out
  * of range, a massless subtree, a zero body that is not exactly zero and a mass matrix singular
- * at zero angles get their own status with the model untouched; a tree is rebuilt with its
+ * at zero angles get their own status with the model untouched, and msd_model_diagnose names
+ * the link; a tree is rebuilt with its
  * parents (and refused with another n); the checks of every call catch a parent or a child
  * list changed in storage. Public API only (the storage fields named in msd.h). */
 #include "test_util.h"
@@ -61,15 +62,19 @@ static void a_chain_given_as_a_tree_is_the_chain_bit_for_bit(void)
     CHECK_MSG(same == total, "%d of %d chains built as trees differ", total - same, total);
 }
 
-/* One bad input: the status, and the model not written. */
-static void refused(const msd_body *base, const msd_link *links, const int *parent, int n,
-                    msd_status want)
+/* One bad input: the status, the model not written, and msd_model_diagnose naming the body. */
+static void refused_at(const msd_body *base, const msd_link *links, const int *parent, int n,
+                       msd_status want, int where)
 {
     static msd_model m;
     fill(&m, sizeof(m));
     CHECK_STATUS(msd_model_build_tree(&m, base, links, parent, n), want);
     CHECK(untouched(&m, sizeof(m)));
+    int body = -7;
+    CHECK_STATUS(msd_model_diagnose(base, links, parent, n, &body), want);
+    CHECK_MSG(body == where, "diagnosed body %d, want %d", body, where);
 }
+
 
 static void bad_topologies_are_refused_and_the_model_untouched(void)
 {
@@ -87,15 +92,15 @@ static void bad_topologies_are_refused_and_the_model_untouched(void)
             int p[MSD_MAX_LINKS];
             memcpy(p, parent, sizeof(p));
             p[k - 1] = bad[b]; /* out of range */
-            refused(&base, links, p, n, MSD_ERR_TOPOLOGY);
+            refused_at(&base, links, p, n, MSD_ERR_TOPOLOGY, k);
         }
         int p[MSD_MAX_LINKS];
         memcpy(p, parent, sizeof(p));
         p[k - 1] = k; /* itself: a cycle of one */
-        refused(&base, links, p, n, MSD_ERR_TOPOLOGY);
+        refused_at(&base, links, p, n, MSD_ERR_TOPOLOGY, k);
         if (k < n) {
             p[k - 1] = k + 1; /* a later body: what would close a cycle */
-            refused(&base, links, p, n, MSD_ERR_TOPOLOGY);
+            refused_at(&base, links, p, n, MSD_ERR_TOPOLOGY, k);
         }
     }
     msd_model m;
@@ -123,19 +128,24 @@ static void bad_joints_and_bodies_are_refused_and_the_model_untouched(void)
     memcpy(l, links, sizeof(l));
     l[1].type = MSD_JOINT_PRISMATIC;
     l[1].axis[0] = l[1].axis[1] = l[1].axis[2] = 0.0;
-    refused(&base, l, parent, 3, MSD_ERR_AXIS);
+    refused_at(&base, l, parent, 3, MSD_ERR_AXIS, 2);
     /* a joint type out of range */
     memcpy(l, links, sizeof(l));
     l[2].type = (msd_joint_type)7;
-    refused(&base, l, parent, 3, MSD_ERR_OPTION);
+    refused_at(&base, l, parent, 3, MSD_ERR_OPTION, 3);
     /* a massless leaf: its joint moves nothing */
     memcpy(l, links, sizeof(l));
     memset(&l[2].body, 0, sizeof(l[2].body));
-    refused(&base, l, parent, 3, MSD_ERR_MASS);
+    refused_at(&base, l, parent, 3, MSD_ERR_MASS, 3);
+    memset(&l[1].body, 0, sizeof(l[1].body)); /* and 2 below 1, whose subtree 1-2-3 has 1's mass */
+    refused_at(&base, l, parent, 3, MSD_ERR_MASS, 2);
     /* a zero mass with an inertia is not a zero body */
     memcpy(l, links, sizeof(l));
     l[0].body.mass = 0.0;
-    refused(&base, l, parent, 3, MSD_ERR_MASS);
+    refused_at(&base, l, parent, 3, MSD_ERR_MASS, 1);
+    msd_body heavy_nan = base;
+    heavy_nan.com[1] = NAN;
+    refused_at(&heavy_nan, links, parent, 3, MSD_ERR_NONFINITE, 0);
     /* a zero body inside (a gimbal frame) is fine */
     memcpy(l, links, sizeof(l));
     memset(&l[0].body, 0, sizeof(l[0].body));
@@ -153,15 +163,27 @@ static void bad_joints_and_bodies_are_refused_and_the_model_untouched(void)
     g[1].q[0] = 1.0;
     g[1].q[1] = g[1].q[2] = g[1].q[3] = 0.0;
     const int chain[2] = {0, 1};
-    refused(&base, g, chain, 2, MSD_ERR_SINGULAR);
+    refused_at(&base, g, chain, 2, MSD_ERR_SINGULAR, 2); /* L D L^T, base first: joint 2 */
+    /* in a tree (a third link on the base), L^T D L leaves first: joint 1 */
+    msd_link g3[3];
+    memcpy(g3, g, sizeof(g));
+    g3[2] = links[2];
+    const int tree[3] = {0, 1, 0};
+    refused_at(&base, g3, tree, 3, MSD_ERR_SINGULAR, 1);
     /* the same with two prismatic joints */
     g[0].type = g[1].type = MSD_JOINT_PRISMATIC;
-    refused(&base, g, chain, 2, MSD_ERR_SINGULAR);
+    refused_at(&base, g, chain, 2, MSD_ERR_SINGULAR, 2);
     /* turned apart, the gimbal is fine */
     g[0].type = g[1].type = MSD_JOINT_REVOLUTE;
     g[1].axis[2] = 0.0;
     g[1].axis[0] = 1.0;
     CHECK_STATUS(msd_model_build_tree(&m, &base, g, chain, 2), MSD_OK);
+    int body = 3;
+    CHECK_STATUS(msd_model_diagnose(&base, g, chain, 2, &body), MSD_OK);
+    CHECK(body == -1);
+    CHECK_STATUS(msd_model_diagnose(&base, g, chain, 2, NULL), MSD_ERR_NULL);
+    CHECK_STATUS(msd_model_diagnose(NULL, g, chain, 2, &body), MSD_ERR_NULL);
+    CHECK(body == -1);
 }
 
 static void a_tree_is_rebuilt_with_its_parents(void)
