@@ -38,7 +38,7 @@ static void body_inertia(const msd_model *m, int k, msd_articulated *I)
 }
 
 /* IA - U U^T / D, with Us = U / D; symmetric blocks computed once and mirrored. */
-static void downdate(msd_articulated *I, const double U[6], const double Us[6])
+MSD_KERNEL void downdate(msd_articulated *I, const double U[6], const double Us[6])
 {
     for (int i = 0; i < 3; ++i) {
         for (int j = i; j < 3; ++j) {
@@ -54,8 +54,8 @@ static void downdate(msd_articulated *I, const double U[6], const double Us[6])
 /* out += X_k^T I X_k: the inertia of body k's subtree seen from the parent origin, in the
  * parent's internal frame. Rotate by A'_k, then move the reference point by b = b_k:
  *   Mc <- b^ Ml + Mc,  Ma <- Ma + b^ Mc^T - Mc_new b^   (Ml unchanged by the shift). */
-static void add_to_parent(const msd_model *m, const msd_work *w, int k, const msd_articulated *I,
-                          msd_articulated *out)
+MSD_KERNEL void add_to_parent(const msd_model *m, const msd_work *w, int k,
+                              const msd_articulated *I, msd_articulated *out, const int plain)
 {
     msd_mat3 Ml, Ma, T, Mc;
     joint_sym(m, w, k, &I->Ml, &Ml);
@@ -71,7 +71,7 @@ static void add_to_parent(const msd_model *m, const msd_work *w, int k, const ms
         Mc.m[1][j] = r[1];
         Mc.m[2][j] = r[2];
     }
-    const double *b = joint_b(m, w, k);
+    const double *b = joint_b(m, w, plain, k);
     msd_mat3 Mcn;
     for (int j = 0; j < 3; ++j) { /* column j of b^ Ml is b x (column j of Ml) */
         const double col[3] = {Ml.m[0][j], Ml.m[1][j], Ml.m[2][j]};
@@ -98,19 +98,19 @@ static void add_to_parent(const msd_model *m, const msd_work *w, int k, const ms
 }
 
 /* z_parent = X_k^T z: p' = A p, h' = A h + b x p'. */
-static void momentum_to_parent(const msd_model *m, const msd_work *w, int k, const double z[6],
-                               double out[6])
+MSD_KERNEL void momentum_to_parent(const msd_model *m, const msd_work *w, int k,
+                                   const double z[6], double out[6], const int plain)
 {
     joint_apply(m, w, k, &z[0], &out[0]);
     joint_apply(m, w, k, &z[3], &out[3]);
-    v3_add_cross(&out[3], joint_b(m, w, k), &out[0]);
+    v3_add_cross(&out[3], joint_b(m, w, plain, k), &out[0]);
 }
 
 /* Solve the 6 x 6 symmetric positive definite IA x = r (LDL^T, in place on a copy); a pivot
  * below PIVOT_REL_TOL of the system's scale (its mass for the translational pivots, its
  * inertia bound for the rotational ones) means singular: comparing with the pivot's own
  * diagonal would miss a base far lighter than what it carries. */
-static msd_status solve6(const msd_articulated *I, double mass, double inertia, const double r[6],
+MSD_KERNEL msd_status solve6(const msd_articulated *I, double mass, double inertia, const double r[6],
                          double x[6])
 {
     double A[6][6], d[6], y[6];
@@ -161,7 +161,8 @@ static msd_status solve6(const msd_articulated *I, double mass, double inertia, 
  * pass (the two chains overlap in the processor), u_k and the momenta z of the parents. A
  * parent's IA and z are started by its last child, the first the pass visits (in a chain:
  * IA_{k-1} = I_{k-1} + ..., z_{k-1} = X^T (...), as the recursion reads). */
-msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *w)
+MSD_KERNEL msd_status articulated(const msd_model *m, const double *p, msd_work *w,
+                                  const int plain)
 {
     const int n = m->n;
     msd_articulated Ia;
@@ -172,14 +173,14 @@ msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *
         memset(w->z_art[0], 0, sizeof(w->z_art[0]));
     }
     for (int k = n; k >= 1; --k) {
-        if (CHILD_FIRST(m, k) == 0) { /* a leaf */
+        if (tree_first_child(m, plain, k) == 0) { /* a leaf */
             body_inertia(m, k, &w->IA[k]);
             memset(w->z_art[k], 0, sizeof(w->z_art[k]));
         }
         msd_articulated *I = &w->IA[k];
         double *U = w->U_art[k], *Us = w->U_scaled[k];
         double D, scale;
-        if (m->type[k] == MSD_JOINT_PRISMATIC) {
+        if (joint_slides(m, plain, k)) {
             /* U = IA S: the column of the linear z velocity */
             for (int i = 0; i < 3; ++i) {
                 U[i] = I->Ml.m[i][2];
@@ -204,24 +205,24 @@ msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *
         for (int i = 0; i < 6; ++i) {
             Us[i] = U[i] * invD;
         }
-        const double Sz = m->type[k] == MSD_JOINT_PRISMATIC ? w->z_art[k][2] : w->z_art[k][5];
+        const double Sz = joint_slides(m, plain, k) ? w->z_art[k][2] : w->z_art[k][5];
         w->u_art[k] = p[5 + k] - Sz;
         Ia = *I;
         downdate(&Ia, U, Us);
-        const int par = m->parent[k];
-        const int first = CHILD_NEXT(m, k) == 0; /* the parent's last child: visited first */
+        const int par = tree_parent(m, plain, k);
+        const int first = tree_next_child(m, plain, k) == 0; /* the parent's last child: first */
         if (first) {
             body_inertia(m, par, &w->IA[par]);
         }
-        add_to_parent(m, w, k, &Ia, &w->IA[par]);
+        add_to_parent(m, w, k, &Ia, &w->IA[par], plain);
         for (int i = 0; i < 6; ++i) {
             zc[i] = w->z_art[k][i] + Us[i] * w->u_art[k];
         }
         if (first) {
-            momentum_to_parent(m, w, k, zc, w->z_art[par]);
+            momentum_to_parent(m, w, k, zc, w->z_art[par], plain);
         } else {
             double zp[6];
-            momentum_to_parent(m, w, k, zc, zp);
+            momentum_to_parent(m, w, k, zc, zp, plain);
             for (int i = 0; i < 6; ++i) {
                 w->z_art[par][i] += zp[i];
             }
@@ -231,7 +232,8 @@ msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *
 }
 
 /* The base, IA_0 V_0 = p_0 - z_0, then outward the joint rates and the body velocities. */
-msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_work *w)
+MSD_KERNEL msd_status rates_articulated(const msd_model *m, const double *p, msd_work *w,
+                                        const int plain)
 {
     const int n = m->n;
     /* base: IA_0 V_0 = p_0 - z_0 */
@@ -250,11 +252,11 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_
     v3_copy(w->w[0], &V0[3]);
     /* outward: the joint rates and, on the way, every body's velocity */
     for (int k = 1; k <= n; ++k) {
-        const int par = m->parent[k];
+        const int par = tree_parent(m, plain, k);
         double t[3];
         joint_apply_t(m, w, k, w->w[par], w->w[k]);
         v3_copy(t, w->v[par]);
-        v3_add_cross(t, w->w[par], joint_b(m, w, k));
+        v3_add_cross(t, w->w[par], joint_b(m, w, plain, k));
         joint_apply_t(m, w, k, t, w->v[k]);
         const double *Us = w->U_scaled[k];
         double td = w->u_art[k] * w->D_art_inv[k];
@@ -262,11 +264,21 @@ msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_
             td -= Us[i] * w->v[k][i] + Us[3 + i] * w->w[k][i];
         }
         w->rates.thetadot[k - 1] = td;
-        if (m->type[k] == MSD_JOINT_PRISMATIC) {
+        if (joint_slides(m, plain, k)) {
             w->v[k][2] += td;
         } else {
             w->w[k][2] += td;
         }
     }
     return MSD_OK;
+}
+
+msd_status msd_stage_articulated(const msd_model *m, const double *p, msd_work *w)
+{
+    return model_plain(m) ? articulated(m, p, w, 1) : articulated(m, p, w, 0);
+}
+
+msd_status msd_stage_rates_articulated(const msd_model *m, const double *p, msd_work *w)
+{
+    return model_plain(m) ? rates_articulated(m, p, w, 1) : rates_articulated(m, p, w, 0);
 }

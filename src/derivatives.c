@@ -10,12 +10,12 @@
  * (the internal axis is z: only z components of the cross products are needed)
  * wheels: dh_i/dt = motor torque - friction Omega_i (axisymmetric rotors on fixed axes);
  * kinematics: dq_0/dt = 1/2 q_0 (x) [0; w_0], dtheta/dt = thetadot. */
-void msd_stage_derivatives(const msd_model *m, const msd_state *s, const msd_loads *ld,
-                           const msd_work *w, msd_state *d)
+MSD_KERNEL void derivatives(const msd_model *m, const msd_state *s, const msd_loads *ld,
+                            const msd_work *w, msd_state *d, const int plain)
 {
     for (int k = 1; k <= m->n; ++k) {
         const double *wk = w->w[k], *vk = w->v[k], *H = w->H[k], *Q = w->Q[k];
-        if (m->type[k] == MSD_JOINT_PRISMATIC) {
+        if (joint_slides(m, plain, k)) {
             /* dPa_k/dt = a_k . (F_k - w_k x P_k) + u_k, P_k = Q_k + M_k v_k */
             const double Mk = m->mass_composite[k];
             const double Px = Q[0] + Mk * vk[0], Py = Q[1] + Mk * vk[1];
@@ -39,4 +39,14 @@ void msd_stage_derivatives(const msd_model *m, const msd_state *s, const msd_loa
     }
     d->t = 1.0;
     d->form = s->form;
+}
+
+void msd_stage_derivatives(const msd_model *m, const msd_state *s, const msd_loads *ld,
+                           const msd_work *w, msd_state *d)
+{
+    if (model_plain(m)) {
+        derivatives(m, s, ld, w, d, 1);
+    } else {
+        derivatives(m, s, ld, w, d, 0);
+    }
 }

@@ -61,7 +61,8 @@ static int outermost_loaded(const msd_model *m, const msd_loads *ld)
  * means no external loads and no motors. Composites of the bodies beyond the outermost loaded
  * body (a higher index: so is every body of their subtrees) are zero: the pass starts there
  * (no work at all for a system without external loads). */
-void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *theta, msd_work *w)
+MSD_KERNEL void composite_loads(const msd_model *m, const msd_loads *ld, const double *theta,
+                                msd_work *w, const int plain)
 {
     const int outer = outermost_loaded(m, ld);
     for (int k = m->n; k > outer; --k) {
@@ -77,7 +78,8 @@ void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *thet
             m3t_mul_v(F, &m->U[k], ld->force[k]);
             m3t_mul_v(G, &m->U[k], ld->moment[k]);
         }
-        for (int c = CHILD_FIRST(m, k); c != 0 && c <= outer; c = CHILD_NEXT(m, c)) {
+        for (int c = tree_first_child(m, plain, k); c != 0 && c <= outer;
+             c = tree_next_child(m, plain, c)) {
             double AF[3], AG[3];
             joint_apply(m, w, c, w->F[c], AF);
             joint_apply(m, w, c, w->G[c], AG);
@@ -85,7 +87,7 @@ void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *thet
                 F[i] += AF[i];
                 G[i] += AG[i];
             }
-            v3_add_cross(G, joint_b(m, w, c), AF);
+            v3_add_cross(G, joint_b(m, w, plain, c), AF);
         }
     }
     for (int k = 0; k < m->n; ++k) {
@@ -98,5 +100,14 @@ void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *thet
             u -= l->damper_c * w->rates.thetadot[k];
         }
         w->u_joint[k] = u;
+    }
+}
+
+void msd_stage_loads(const msd_model *m, const msd_loads *ld, const double *theta, msd_work *w)
+{
+    if (model_plain(m)) {
+        composite_loads(m, ld, theta, w, 1);
+    } else {
+        composite_loads(m, ld, theta, w, 0);
     }
 }

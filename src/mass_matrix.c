@@ -9,7 +9,7 @@
 /* dof index of joint k (k = 1..N): after v_0 (0..2) and w_0 (3..5) */
 #define JOINT_DOF(k) (5 + (k))
 
-void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
+MSD_KERNEL void mass_matrix(const msd_model *m, msd_work *w, const int plain)
 {
     const int n = m->n;
     double(*M)[MSD_MAX_DOF] = w->M;
@@ -38,7 +38,7 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
      * internal frames every joint axis is z: revolute f = z x C_col, h = J_col z (a column of
      * J_col); prismatic f = M_col z, h = C_col x z; the row entry of an ancestor k is the
      * projection a_k . h = h_z (revolute) or a_k . f = f_z (prismatic). */
-    if (!m->chain) {
+    if (!plain && !m->chain) {
         for (int i = 6; i < 6 + n; ++i) {
             for (int j = 6; j < 6 + n; ++j) {
                 M[i][j] = 0.0;
@@ -48,7 +48,7 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
     for (int col = 1; col <= n; ++col) {
         double f[3], h[3], t[3];
         double diag;
-        if (m->type[col] == MSD_JOINT_PRISMATIC) {
+        if (joint_slides(m, plain, col)) {
             const double *C = w->C[col];
             const double Mc = m->mass_composite[col];
             f[0] = 0.0;
@@ -67,15 +67,15 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
         }
         M[JOINT_DOF(col)][JOINT_DOF(col)] = diag;
         w->Ja[col - 1] = diag;
-        for (int k = col; k >= 1; k = m->parent[k]) {
+        for (int k = col; k >= 1; k = tree_parent(m, plain, k)) {
             joint_apply(m, w, k, f, t);
             v3_copy(f, t);
             joint_apply(m, w, k, h, t);
             v3_copy(h, t);
-            v3_add_cross(h, joint_b(m, w, k), f); /* b_k x f, with f already rotated */
-            const int p = m->parent[k];
+            v3_add_cross(h, joint_b(m, w, plain, k), f); /* b_k x f, with f already rotated */
+            const int p = tree_parent(m, plain, k);
             if (p >= 1) {
-                const double e = m->type[p] == MSD_JOINT_PRISMATIC ? f[2] : h[2];
+                const double e = joint_slides(m, plain, p) ? f[2] : h[2];
                 M[JOINT_DOF(p)][JOINT_DOF(col)] = e;
                 M[JOINT_DOF(col)][JOINT_DOF(p)] = e;
             }
@@ -86,6 +86,15 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
             M[3 + i][JOINT_DOF(col)] = h[i];
             M[JOINT_DOF(col)][3 + i] = h[i];
         }
+    }
+}
+
+void msd_stage_mass_matrix(const msd_model *m, msd_work *w)
+{
+    if (model_plain(m)) {
+        mass_matrix(m, w, 1);
+    } else {
+        mass_matrix(m, w, 0);
     }
 }
 

@@ -10,13 +10,14 @@
  * z = M_c b + y, the shift is
  *   (b.z + b.y) 1 - (z b^T + b y^T)        (symmetric; 18 multiplications).
  * In a chain (one child each) these are the sums of the paper's Eqs. 37-38, bit for bit. */
-void msd_stage_composites(const msd_model *m, msd_work *w)
+MSD_KERNEL void composites(const msd_model *m, msd_work *w, const int plain)
 {
     for (int k = m->n; k >= 0; --k) {
-        v3_copy(w->C[k], m->c_int[k]);
-        w->J[k] = m->j_int[k];
-        for (int c = CHILD_FIRST(m, k); c != 0; c = CHILD_NEXT(m, c)) {
-            const double *b = joint_b(m, w, c);
+        /* the sums so far: body k's own moments, then (from the first child on) w's */
+        const double *C = m->c_int[k];
+        const msd_mat3 *J = &m->j_int[k];
+        for (int c = tree_first_child(m, plain, k); c != 0; c = tree_next_child(m, plain, c)) {
+            const double *b = joint_b(m, w, plain, c);
             const double Mo = m->mass_composite[c];
             double y[3], z[3], zy[3];
             msd_mat3 S;
@@ -24,14 +25,14 @@ void msd_stage_composites(const msd_model *m, msd_work *w)
             for (int i = 0; i < 3; ++i) {
                 z[i] = Mo * b[i] + y[i];
                 zy[i] = z[i] + y[i];
-                w->C[k][i] = w->C[k][i] + z[i];
+                w->C[k][i] = C[i] + z[i];
             }
             joint_sym(m, w, c, &w->J[c], &S);
             const double diag = v3_dot(b, zy);
             for (int i = 0; i < 3; ++i) {
                 for (int j = i; j < 3; ++j) {
                     const double off = z[i] * b[j] + b[i] * y[j];
-                    double v = w->J[k].m[i][j] + S.m[i][j] - off;
+                    double v = J->m[i][j] + S.m[i][j] - off;
                     if (i == j) {
                         v += diag;
                     }
@@ -39,23 +40,49 @@ void msd_stage_composites(const msd_model *m, msd_work *w)
                     w->J[k].m[j][i] = v;
                 }
             }
+            C = w->C[k];
+            J = &w->J[k];
+        }
+        if (C == m->c_int[k]) { /* a leaf */
+            v3_copy(w->C[k], m->c_int[k]);
+            w->J[k] = m->j_int[k];
         }
     }
 }
 
+void msd_stage_composites(const msd_model *m, msd_work *w)
+{
+    if (model_plain(m)) {
+        composites(m, w, 1);
+    } else {
+        composites(m, w, 0);
+    }
+}
+
 /* C_k only (the J_k are not needed on the articulated path): C_k = c_k + sum_c (A C_c + M_c b). */
-void msd_stage_first_moments(const msd_model *m, msd_work *w)
+MSD_KERNEL void first_moments(const msd_model *m, msd_work *w, const int plain)
 {
     for (int k = m->n; k >= 0; --k) {
-        v3_copy(w->C[k], m->c_int[k]);
-        for (int c = CHILD_FIRST(m, k); c != 0; c = CHILD_NEXT(m, c)) {
-            const double *b = joint_b(m, w, c);
+        double C[3];
+        v3_copy(C, m->c_int[k]);
+        for (int c = tree_first_child(m, plain, k); c != 0; c = tree_next_child(m, plain, c)) {
+            const double *b = joint_b(m, w, plain, c);
             const double Mo = m->mass_composite[c];
             double y[3];
             joint_apply(m, w, c, w->C[c], y);
             for (int i = 0; i < 3; ++i) {
-                w->C[k][i] = w->C[k][i] + y[i] + Mo * b[i];
+                C[i] = C[i] + y[i] + Mo * b[i];
             }
         }
+        v3_copy(w->C[k], C);
+    }
+}
+
+void msd_stage_first_moments(const msd_model *m, msd_work *w)
+{
+    if (model_plain(m)) {
+        first_moments(m, w, 1);
+    } else {
+        first_moments(m, w, 0);
     }
 }

@@ -514,44 +514,57 @@ msd_status msd_check_model(const msd_model *m)
         (m->form != MSD_FORM_PAPER && m->form != MSD_FORM_ORBIT)) {
         return MSD_ERR_MODEL;
     }
-    /* inward, as msd_model_build sums them, bit for bit; per joint the parent before it, the
-     * kinds in range; every M_k and inertia scale positive and finite */
-    double acc[MSD_MAX_LINKS + 1];
-    int chain = 1, n_prismatic = 0;
-    for (int k = 0; k <= m->n; ++k) {
-        acc[k] = 0.0;
-    }
+    /* per joint: the parent before it, the type and kinds in range, the inertia scale
+     * positive and finite; the topology flags as they follow from these; and, inward, the
+     * subtree masses of a chain (M_k = M_{k+1} + m_k, as msd_model_build sums them, bit for
+     * bit), each positive (a tree's are summed below) */
+    int chain = 1, n_prismatic = 0, masses = 1;
+    double mass = 0.0;
     for (int k = m->n; k >= 1; --k) {
         const int p = m->parent[k];
-        if (p < 0 || p >= k ||
-            (m->type[k] != MSD_JOINT_REVOLUTE && m->type[k] != MSD_JOINT_PRISMATIC)) {
-            return MSD_ERR_MODEL;
-        }
-        chain &= p == k - 1;
-        n_prismatic += m->type[k] == MSD_JOINT_PRISMATIC;
-        const int next = m->child_next[k], first = m->child_first[k];
-        if ((next != 0 && (next <= k || next > m->n || m->parent[next] != p)) ||
-            (first != 0 && (first <= k || first > m->n || m->parent[first] != k))) {
-            return MSD_ERR_MODEL;
-        }
-        acc[k] += m->link[k - 1].body.mass;
-        const double mass = acc[k];
-        acc[p] += mass;
-        if (m->mass_composite[k] != mass || !positive_finite(mass) ||
+        const unsigned type = (unsigned)m->type[k];
+        if ((unsigned)p >= (unsigned)k || type > (unsigned)MSD_JOINT_PRISMATIC ||
             !positive_finite(m->inertia_scale[k]) ||
             (unsigned)m->axis_kind[k] > (unsigned)MSD_AXIS_Z || (unsigned)m->U_identity[k] > 1u ||
             (unsigned)m->turn_gamma[k].kind > (unsigned)MSD_TURN_GENERAL ||
             (unsigned)m->turn_alpha[k].kind > (unsigned)MSD_TURN_GENERAL) {
             return MSD_ERR_MODEL;
         }
+        chain &= p == k - 1;
+        n_prismatic += (int)type; /* MSD_JOINT_PRISMATIC is 1 */
+        mass += m->link[k - 1].body.mass;
+        masses &= m->mass_composite[k] == mass && positive_finite(mass);
     }
-    const int first0 = m->child_first[0];
-    if ((m->n == 0) != (first0 == 0) || (first0 != 0 && (first0 > m->n || m->parent[first0] != 0))) {
+    if (chain != m->chain || n_prismatic != m->n_prismatic || m->parent[0] != -1) {
         return MSD_ERR_MODEL;
     }
-    const double mass = acc[0] + m->base.mass;
-    if (chain != m->chain || n_prismatic != m->n_prismatic || m->parent[0] != -1 ||
-        m->mass_composite[0] != mass || !positive_finite(mass) ||
+    if (!chain) { /* M_k = m_k + the M_c of its children */
+        double acc[MSD_MAX_LINKS + 1] = {0.0};
+        masses = 1;
+        for (int k = m->n; k >= 1; --k) {
+            acc[k] += m->link[k - 1].body.mass;
+            acc[m->parent[k]] += acc[k];
+            masses &= m->mass_composite[k] == acc[k] && positive_finite(acc[k]);
+        }
+        mass = acc[0];
+    }
+    if (!masses) {
+        return MSD_ERR_MODEL;
+    }
+    /* the child lists, where a kernel reads them (not a plain chain's, model_plain): ascending,
+     * in range, children of their body, so that every pass over them ends */
+    if (!chain || n_prismatic > 0) {
+        for (int k = 0; k <= m->n; ++k) {
+            const int next = k > 0 ? m->child_next[k] : 0, first = m->child_first[k];
+            if ((next != 0 && (next <= k || next > m->n || m->parent[next] != m->parent[k])) ||
+                (first != 0 && (first <= k || first > m->n || m->parent[first] != k)) ||
+                (k == 0 && (m->n == 0) != (first == 0))) {
+                return MSD_ERR_MODEL;
+            }
+        }
+    }
+    mass += m->base.mass;
+    if (m->mass_composite[0] != mass || !positive_finite(mass) ||
         !positive_finite(m->inertia_scale[0])) {
         return MSD_ERR_MODEL;
     }

@@ -10,7 +10,7 @@
  *   A P_c = A Q_c + M_c (v_k + u).
  * Q holds no v at all, so v_k x Q_k (= v_k x P_k) has no cancellation at orbital speed.
  * H_0 is a state: it is not recomputed here (the form sets w->H[0], msd_form_loads). */
-void msd_stage_momenta(const msd_model *m, msd_work *w)
+MSD_KERNEL void momenta(const msd_model *m, msd_work *w, const int plain)
 {
     for (int k = m->n; k >= 0; --k) {
         const double *wk = w->w[k], *vk = w->v[k], *c = m->c_int[k];
@@ -24,13 +24,13 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
                 H[i] += jw[i];
             }
         }
-        for (int ch = CHILD_FIRST(m, k); ch != 0; ch = CHILD_NEXT(m, ch)) {
-            const double *b = joint_b(m, w, ch);
+        for (int ch = tree_first_child(m, plain, k); ch != 0; ch = tree_next_child(m, plain, ch)) {
+            const double *b = joint_b(m, w, plain, ch);
             const double Mo = m->mass_composite[ch];
             double AQ[3], wb[3];
             joint_apply(m, w, ch, w->Q[ch], AQ);
             v3_cross(wb, wk, b);
-            if (m->type[ch] == MSD_JOINT_PRISMATIC) { /* O_c also slides: + s_c thetadot_c */
+            if (joint_slides(m, plain, ch)) { /* O_c also slides: + s_c thetadot_c */
                 v3_add_scaled(wb, w->rates.thetadot[ch - 1], m->slide_int[ch]);
             }
             for (int i = 0; i < 3; ++i) {
@@ -46,5 +46,14 @@ void msd_stage_momenta(const msd_model *m, msd_work *w)
                 v3_add_cross(H, b, AP);
             }
         }
+    }
+}
+
+void msd_stage_momenta(const msd_model *m, msd_work *w)
+{
+    if (model_plain(m)) {
+        momenta(m, w, 1);
+    } else {
+        momenta(m, w, 0);
     }
 }

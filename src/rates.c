@@ -18,22 +18,32 @@ void msd_stage_rates(const msd_model *m, const double *p, msd_work *w)
 /* Outward pass, k = 1..N, from the parent p of each link:
  *   w_k = A_k^T w_p + a_k thetadot_k                     (revolute)
  *   v_k = A_k^T (v_p + w_p x b_k) + a_k thetadot_k       (prismatic: w_k = A_k^T w_p) */
-void msd_stage_velocities_from(const msd_model *m, const double v0[3], msd_work *w)
+MSD_KERNEL void velocities_from(const msd_model *m, const double v0[3], msd_work *w,
+                                const int plain)
 {
     v3_copy(w->v[0], v0);
     v3_copy(w->w[0], w->rates.w_base);
     for (int k = 1; k <= m->n; ++k) {
-        const int p = m->parent[k];
+        const int p = tree_parent(m, plain, k);
         double t[3];
         joint_apply_t(m, w, k, w->w[p], w->w[k]);
         v3_copy(t, w->v[p]);
-        v3_add_cross(t, w->w[p], joint_b(m, w, k));
+        v3_add_cross(t, w->w[p], joint_b(m, w, plain, k));
         joint_apply_t(m, w, k, t, w->v[k]);
-        if (m->type[k] == MSD_JOINT_PRISMATIC) { /* the joint axis is z */
+        if (joint_slides(m, plain, k)) { /* the joint axis is z */
             w->v[k][2] += w->rates.thetadot[k - 1];
         } else {
             w->w[k][2] += w->rates.thetadot[k - 1];
         }
+    }
+}
+
+void msd_stage_velocities_from(const msd_model *m, const double v0[3], msd_work *w)
+{
+    if (model_plain(m)) {
+        velocities_from(m, v0, w, 1);
+    } else {
+        velocities_from(m, v0, w, 0);
     }
 }
 

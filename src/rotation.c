@@ -51,25 +51,34 @@ void msd_quat_to_matrix_homogeneous(const double q[4], msd_mat3 *R, double *inv)
 
 /* The only trigonometry of an evaluation: one sincos per joint, of the internal angle
  * theta_k + theta_offset_k, and the double angle for the rotated inertias. */
-void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w)
+MSD_KERNEL void rotations(const msd_model *m, const double *theta, msd_work *w, const int plain)
 {
-    w->eval_magic = 0u; /* every workspace writer starts here: the evaluation held is gone */
     for (int k = 1; k <= m->n; ++k) {
         /* a prismatic joint's rotation is constant (its z turn is the offset alone) */
-        const double t = m->type[k] == MSD_JOINT_PRISMATIC ? m->theta_offset[k]
-                                                            : theta[k - 1] + m->theta_offset[k];
+        const double t = joint_slides(m, plain, k) ? m->theta_offset[k]
+                                                    : theta[k - 1] + m->theta_offset[k];
         const double c = cos(t), s = sin(t);
         w->cos_theta[k] = c;
         w->sin_theta[k] = s;
         w->cos_2theta[k] = c * c - s * s;
         w->sin_2theta[k] = 2.0 * (c * s);
     }
-    if (m->n_prismatic > 0) { /* the joint offsets at the displacements */
+    if (!plain && m->n_prismatic > 0) { /* the joint offsets at the displacements */
         for (int k = 1; k <= m->n; ++k) {
             const double d = m->type[k] == MSD_JOINT_PRISMATIC ? theta[k - 1] : 0.0;
             for (int i = 0; i < 3; ++i) {
                 w->b[k][i] = m->b_int[k][i] + d * m->slide_int[k][i];
             }
         }
+    }
+}
+
+void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w)
+{
+    w->eval_magic = 0u; /* every workspace writer starts here: the evaluation held is gone */
+    if (model_plain(m)) {
+        rotations(m, theta, w, 1);
+    } else {
+        rotations(m, theta, w, 0);
     }
 }

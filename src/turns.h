@@ -8,10 +8,18 @@
 
 #include "vec.h"
 
+/* A function that must be inlined: each kernel instance (see "the topology as a kernel sees
+ * it" below) and the joint rotations it is made of. */
+#if defined(__GNUC__) || defined(__clang__)
+#define MSD_KERNEL static inline __attribute__((always_inline))
+#else
+#define MSD_KERNEL static inline
+#endif
+
 /* ---- joint rotations in the internal frames (msd_model): A'_k = Rz(gamma) Rx(alpha) Rz(theta') ---- */
 
 /* y = R x for a turn about coordinate axis i by (c, s): e_i1 -> c e_i1 + s e_i2 */
-static inline void turn_by(int i, double c, double s, const double x[3], double y[3])
+MSD_KERNEL void turn_by(int i, double c, double s, const double x[3], double y[3])
 {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     y[i] = x[i];
@@ -21,7 +29,7 @@ static inline void turn_by(int i, double c, double s, const double x[3], double 
 
 /* S = R J R^T for symmetric J and a turn about axis i by (c, s), with (c2, s2) of twice the
  * angle: the (i1, i2) block turns by the double angle (10 multiplications). S may alias J. */
-static inline void sym_turn_by(int i, double c, double s, double c2, double s2,
+MSD_KERNEL void sym_turn_by(int i, double c, double s, double c2, double s2,
                                const msd_mat3 *J, msd_mat3 *S)
 {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
@@ -38,7 +46,7 @@ static inline void sym_turn_by(int i, double c, double s, double c2, double s2,
 }
 
 /* y = Rx(t) x, or Rx(t)^T x when tr (a constant at every call site); y may not alias x */
-static inline void rx_apply(const msd_turn *t, int tr, const double x[3], double y[3])
+MSD_KERNEL void rx_apply(const msd_turn *t, int tr, const double x[3], double y[3])
 {
     y[0] = x[0];
     switch (t->kind) {
@@ -65,7 +73,7 @@ static inline void rx_apply(const msd_turn *t, int tr, const double x[3], double
 }
 
 /* y = Rz(t) x, or Rz(t)^T x when tr; y may not alias x */
-static inline void rz_apply(const msd_turn *t, int tr, const double x[3], double y[3])
+MSD_KERNEL void rz_apply(const msd_turn *t, int tr, const double x[3], double y[3])
 {
     y[2] = x[2];
     switch (t->kind) {
@@ -92,7 +100,7 @@ static inline void rz_apply(const msd_turn *t, int tr, const double x[3], double
 }
 
 /* Symmetric S = P J P^T from six entries of J: S_ij = e_ij J_(pi_i pi_j), filled symmetrically. */
-static inline void sym_set(msd_mat3 *S, double s00, double s11, double s22, double s01,
+MSD_KERNEL void sym_set(msd_mat3 *S, double s00, double s11, double s22, double s01,
                            double s02, double s12)
 {
     S->m[0][0] = s00;
@@ -104,7 +112,7 @@ static inline void sym_set(msd_mat3 *S, double s00, double s11, double s22, doub
 }
 
 /* S = Rx(t) J Rx(t)^T for symmetric J (S may not alias J) */
-static inline void rx_sym(const msd_turn *t, const msd_mat3 *J, msd_mat3 *S)
+MSD_KERNEL void rx_sym(const msd_turn *t, const msd_mat3 *J, msd_mat3 *S)
 {
     const double(*j)[3] = (const double(*)[3])J->m;
     switch (t->kind) {
@@ -117,7 +125,7 @@ static inline void rx_sym(const msd_turn *t, const msd_mat3 *J, msd_mat3 *S)
 }
 
 /* S = Rz(t) J Rz(t)^T for symmetric J (S may not alias J) */
-static inline void rz_sym(const msd_turn *t, const msd_mat3 *J, msd_mat3 *S)
+MSD_KERNEL void rz_sym(const msd_turn *t, const msd_mat3 *J, msd_mat3 *S)
 {
     const double(*j)[3] = (const double(*)[3])J->m;
     switch (t->kind) {
@@ -130,7 +138,7 @@ static inline void rz_sym(const msd_turn *t, const msd_mat3 *J, msd_mat3 *S)
 }
 
 /* y = A'_k x: link k' -> parent (k-1)' */
-static inline void joint_apply(const msd_model *m, const msd_work *w, int k, const double x[3],
+MSD_KERNEL void joint_apply(const msd_model *m, const msd_work *w, int k, const double x[3],
                                double y[3])
 {
     double a[3];
@@ -145,7 +153,7 @@ static inline void joint_apply(const msd_model *m, const msd_work *w, int k, con
 }
 
 /* y = A'_k^T x: parent (k-1)' -> link k' */
-static inline void joint_apply_t(const msd_model *m, const msd_work *w, int k, const double x[3],
+MSD_KERNEL void joint_apply_t(const msd_model *m, const msd_work *w, int k, const double x[3],
                                  double y[3])
 {
     double a[3];
@@ -160,7 +168,7 @@ static inline void joint_apply_t(const msd_model *m, const msd_work *w, int k, c
 }
 
 /* S = A'_k J A'_k^T for symmetric J (S may not alias J) */
-static inline void joint_sym(const msd_model *m, const msd_work *w, int k, const msd_mat3 *J,
+MSD_KERNEL void joint_sym(const msd_model *m, const msd_work *w, int k, const msd_mat3 *J,
                              msd_mat3 *S)
 {
     msd_mat3 a;
@@ -174,19 +182,51 @@ static inline void joint_sym(const msd_model *m, const msd_work *w, int k, const
     }
 }
 
-/* b_k of joint k in its parent's internal frame, at the evaluated displacement (msd_work.b
- * when the model has prismatic joints) */
-static inline const double *joint_b(const msd_model *m, const msd_work *w, int k)
+/* ---- the topology as a kernel sees it ----
+ * Each stage is written once for trees and compiled twice: the kernel takes `plain` and its
+ * stage function calls it with the constant 1 for a plain model (a serial chain of revolute
+ * joints: the parent of k is k - 1, its one child k + 1, nothing slides), whose instance is
+ * then the chain's loops, and with 0 for any other (parent[], the child lists, joint types). */
+
+/* 1 for a serial chain of revolute joints */
+static inline int model_plain(const msd_model *m)
 {
-    return m->n_prismatic > 0 ? w->b[k] : m->b_int[k];
+    return m->chain && m->n_prismatic == 0;
 }
 
-/* the children of body k, ascending: for (int c = CHILD_FIRST(m, k); c != 0; c = CHILD_NEXT(m, c)) */
-#define CHILD_FIRST(m, k) ((m)->child_first[k])
-#define CHILD_NEXT(m, c) ((m)->child_next[c])
+/* the parent body of link k */
+static inline int tree_parent(const msd_model *m, int plain, int k)
+{
+    return plain ? k - 1 : m->parent[k];
+}
+
+/* the children of body k, ascending:
+ *   for (int c = tree_first_child(m, plain, k); c != 0; c = tree_next_child(m, plain, c)) */
+static inline int tree_first_child(const msd_model *m, int plain, int k)
+{
+    return plain ? (k < m->n ? k + 1 : 0) : m->child_first[k];
+}
+
+static inline int tree_next_child(const msd_model *m, int plain, int c)
+{
+    return plain ? 0 : m->child_next[c];
+}
+
+/* 1 when joint k is prismatic */
+static inline int joint_slides(const msd_model *m, int plain, int k)
+{
+    return !plain && m->type[k] == MSD_JOINT_PRISMATIC;
+}
+
+/* b_k of joint k in its parent's internal frame, at the evaluated displacement (msd_work.b
+ * when the model has prismatic joints) */
+static inline const double *joint_b(const msd_model *m, const msd_work *w, int plain, int k)
+{
+    return !plain && m->n_prismatic > 0 ? w->b[k] : m->b_int[k];
+}
 
 /* out = e_z x x (the internal joint axis is z) */
-static inline void z_cross(const double x[3], double out[3])
+MSD_KERNEL void z_cross(const double x[3], double out[3])
 {
     out[0] = -x[1];
     out[1] = x[0];
