@@ -49,6 +49,7 @@ static double sp_dot(const double a[6], const double b[6])
 }
 
 typedef struct spatial_model {
+    const msd_model *model;       /* its parent[] (the tree) */
     int n, dof;
     double S[MSD_MAX_DOF][6];     /* columns of V as spatial motion vectors */
     msd_mat6 Ic[MSD_MAX_LINKS + 1]; /* composite spatial inertia of bodies m..n about O_0 */
@@ -57,6 +58,15 @@ typedef struct spatial_model {
 static int column_body(int a)
 {
     return a < 6 ? 0 : a - 5;
+}
+
+/* 1 if body i is body j or one of its ancestors (parents come before their children) */
+static int on_path(const msd_model *model, int i, int j)
+{
+    for (int hops = 0; j > i && hops < MSD_MAX_LINKS; ++hops) {
+        j = model->parent[j];
+    }
+    return j == i;
 }
 
 static msd_status spatial_setup(const msd_model *model, const double *theta, spatial_model *sm)
@@ -69,6 +79,7 @@ static msd_status spatial_setup(const msd_model *model, const double *theta, spa
         return st;
     }
     const int n = model->n;
+    sm->model = model;
     sm->n = n;
     sm->dof = 6 + n;
     memset(sm->S, 0, sizeof(sm->S));
@@ -77,6 +88,13 @@ static msd_status spatial_setup(const msd_model *model, const double *theta, spa
         sm->S[3 + j][j] = 1.0;
     }
     for (int k = 1; k <= n; ++k) {
+        if (model->type[k] == MSD_JOINT_PRISMATIC) { /* a slide: [0; a_k] */
+            for (int i = 0; i < 3; ++i) {
+                sm->S[5 + k][i] = 0.0;
+                sm->S[5 + k][3 + i] = K.axis[k][i];
+            }
+            continue;
+        }
         double m[3];
         v3_cross(m, K.r[k], K.axis[k]);
         for (int i = 0; i < 3; ++i) {
@@ -84,7 +102,8 @@ static msd_status spatial_setup(const msd_model *model, const double *theta, spa
             sm->S[5 + k][3 + i] = m[i];
         }
     }
-    /* body inertias about O_0: [[I_c - m c^ c^, m c^], [-m c^, m 1]], inward sums */
+    /* body inertias about O_0: [[I_c - m c^ c^, m c^], [-m c^, m 1]], summed inward over the
+     * subtree: Ic_k = B_k + sum of Ic_c over the children c of k (done before k) */
     for (int k = n; k >= 0; --k) {
         const msd_body *bd = k == 0 ? &model->base : &model->link[k - 1].body;
         double c[3], Ic[3][3];
@@ -113,24 +132,50 @@ static msd_status spatial_setup(const msd_model *model, const double *theta, spa
                 B[3 + i][3 + j] = i == j ? m : 0.0;
             }
         }
+        const int first = model->child_first[k];
         for (int i = 0; i < 6; ++i) {
             for (int j = 0; j < 6; ++j) {
-                sm->Ic[k].m[i][j] = B[i][j] + (k < n ? sm->Ic[k + 1].m[i][j] : 0.0);
+                sm->Ic[k].m[i][j] = B[i][j] + (first != 0 ? sm->Ic[first].m[i][j] : 0.0);
+            }
+        }
+        for (int ch = first != 0 ? model->child_next[first] : 0, hops = 0;
+             ch != 0 && hops < MSD_MAX_LINKS; ch = model->child_next[ch], ++hops) {
+            for (int i = 0; i < 6; ++i) {
+                for (int j = 0; j < 6; ++j) {
+                    sm->Ic[k].m[i][j] += sm->Ic[ch].m[i][j];
+                }
             }
         }
     }
     return MSD_OK;
 }
 
-/* dM/dtheta_k into dM (row-major dof x dof) */
+/* The bodies of subtree(m) that joint k moves, as the composite that holds them: subtree(m)
+ * when k is m or above it, subtree(k) when m is above k, none (-1) otherwise. */
+static int moved_composite(const msd_model *model, int m, int k)
+{
+    if (on_path(model, k, m)) {
+        return m;
+    }
+    return on_path(model, m, k) ? k : -1;
+}
+
+/* dM/dtheta_k into dM (row-major dof x dof). In a tree M_ab = s_a . Ic_c s_b with c the
+ * deeper of the two columns' bodies when one is on the other's path to the base, else 0; s_a
+ * turns with joint k when its body is below k. */
 static void spatial_dM(const spatial_model *sm, int k, double *dM)
 {
+    const msd_model *model = sm->model;
     const int dof = sm->dof, n = sm->n;
     msd_mat6 X, D[MSD_MAX_LINKS + 1];
     spatial_crm(sm->S[5 + k], &X);
-    /* D_m = -X^T Ic_m' - Ic_m' X (s x* = -(s x)^T) */
+    /* D_m = -X^T Ic_m' - Ic_m' X (s x* = -(s x)^T), Ic_m' the part of Ic_m that k moves */
     for (int m = 0; m <= n; ++m) {
-        const int mm = m > k ? m : k;
+        const int mm = moved_composite(model, m, k);
+        if (mm < 0) {
+            memset(&D[m], 0, sizeof(D[m]));
+            continue;
+        }
         for (int i = 0; i < 6; ++i) {
             for (int j = 0; j < 6; ++j) {
                 double s = 0.0;
@@ -143,7 +188,8 @@ static void spatial_dM(const spatial_model *sm, int k, double *dM)
     }
     double dS[MSD_MAX_DOF][6];
     for (int a = 0; a < dof; ++a) {
-        if (column_body(a) > k) {
+        const int ba = column_body(a);
+        if (ba != k && on_path(model, k, ba)) {
             sp_mul_v(dS[a], &X, sm->S[a]);
         } else {
             memset(dS[a], 0, sizeof(dS[a]));
@@ -152,7 +198,12 @@ static void spatial_dM(const spatial_model *sm, int k, double *dM)
     for (int a = 0; a < dof; ++a) {
         for (int b = a; b < dof; ++b) {
             const int ba = column_body(a), bb = column_body(b);
-            const int m = ba > bb ? ba : bb;
+            const int m = on_path(model, ba, bb) ? bb : (on_path(model, bb, ba) ? ba : -1);
+            if (m < 0) { /* neither body on the other's path: M_ab = 0 at every angle */
+                dM[a * dof + b] = 0.0;
+                dM[b * dof + a] = 0.0;
+                continue;
+            }
             double IS[6], DS[6], IdS[6];
             sp_mul_v(IS, &sm->Ic[m], sm->S[b]);
             sp_mul_v(DS, &D[m], sm->S[b]);

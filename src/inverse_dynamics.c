@@ -44,22 +44,33 @@ static void newton_euler(const msd_model *model, const msd_kinematics *K, const 
     for (int i = 0; i < 3; ++i) {
         acc[0][i] += tmp[i];
     }
-    /* outward: w_k = w_{k-1} + a_k thd, alpha_k = alpha_{k-1} + a_k thdd + w_{k-1} x a_k thd,
-     * a_Ok = a_O(k-1) + alpha_{k-1} x b + w_{k-1} x (w_{k-1} x b) */
+    /* outward, from each body's parent p (b = r_k - r_p): a_Ok = a_Op + alpha_p x b +
+     * w_p x (w_p x b); revolute w_k = w_p + a_k thd, alpha_k = alpha_p + a_k thdd +
+     * w_p x a_k thd; prismatic (b holds a_k theta_k) w_k = w_p, alpha_k = alpha_p,
+     * a_Ok += a_k thdd + 2 w_p x a_k thd (sliding and Coriolis) */
     for (int k = 1; k <= n; ++k) {
+        const int p = model->parent[k];
         const double *a = K->axis[k];
         const double td = V->thetadot[k - 1], tdd = A->thetadot[k - 1];
-        const double b[3] = {K->r[k][0] - K->r[k - 1][0], K->r[k][1] - K->r[k - 1][1],
-                             K->r[k][2] - K->r[k - 1][2]};
+        const double b[3] = {K->r[k][0] - K->r[p][0], K->r[k][1] - K->r[p][1],
+                             K->r[k][2] - K->r[p][2]};
         double wa[3], ab[3], wb[3], wwb[3];
-        v3_cross(wa, w[k - 1], a);
-        v3_cross(ab, al[k - 1], b);
-        v3_cross(wb, w[k - 1], b);
-        v3_cross(wwb, w[k - 1], wb);
+        v3_cross(wa, w[p], a);
+        v3_cross(ab, al[p], b);
+        v3_cross(wb, w[p], b);
+        v3_cross(wwb, w[p], wb);
+        if (model->type[k] == MSD_JOINT_PRISMATIC) {
+            for (int i = 0; i < 3; ++i) {
+                w[k][i] = w[p][i];
+                al[k][i] = al[p][i];
+                acc[k][i] = acc[p][i] + ab[i] + wwb[i] + (a[i] * tdd + 2.0 * wa[i] * td);
+            }
+            continue;
+        }
         for (int i = 0; i < 3; ++i) {
-            w[k][i] = w[k - 1][i] + a[i] * td;
-            al[k][i] = al[k - 1][i] + a[i] * tdd + wa[i] * td;
-            acc[k][i] = acc[k - 1][i] + ab[i] + wwb[i];
+            w[k][i] = w[p][i] + a[i] * td;
+            al[k][i] = al[p][i] + a[i] * tdd + wa[i] * td;
+            acc[k][i] = acc[p][i] + ab[i] + wwb[i];
         }
     }
     /* per body: f = m a_c - F_ext, g (about O_k) = I_c alpha + w x I_c w + c x m a_c - G_ext */
@@ -99,20 +110,24 @@ static void newton_euler(const msd_model *model, const msd_kinematics *K, const 
             f[k][i] -= fe[i];
         }
     }
-    /* inward: F_k = f_k + F_{k+1}, G_k = g_k + G_{k+1} + b_{k+1} x F_{k+1} */
+    /* inward, leaves first (children after their parent): F_p += F_k, G_p += G_k + b x F_k
+     * (b = r_k - r_p); joint k takes a_k . G_k (revolute, a torque) or a_k . F_k (prismatic,
+     * a force) */
     for (int k = n; k >= 1; --k) {
-        const double b[3] = {K->r[k][0] - K->r[k - 1][0], K->r[k][1] - K->r[k - 1][1],
-                             K->r[k][2] - K->r[k - 1][2]};
+        const int p = model->parent[k];
+        const double b[3] = {K->r[k][0] - K->r[p][0], K->r[k][1] - K->r[p][1],
+                             K->r[k][2] - K->r[p][2]};
         double bf[3];
         v3_cross(bf, b, f[k]);
         for (int i = 0; i < 3; ++i) {
-            f[k - 1][i] += f[k][i];
-            g[k - 1][i] += g[k][i] + bf[i];
+            f[p][i] += f[k][i];
+            g[p][i] += g[k][i] + bf[i];
         }
         const msd_link *lk = &model->link[k - 1];
         const double spring = -lk->spring_k * (theta[k - 1] - lk->spring_theta0) -
                               lk->damper_c * V->thetadot[k - 1];
-        q[5 + k] = v3_dot(K->axis[k], g[k]) - L->u[k - 1] - spring;
+        const double *load = model->type[k] == MSD_JOINT_PRISMATIC ? f[k] : g[k];
+        q[5 + k] = v3_dot(K->axis[k], load) - L->u[k - 1] - spring;
     }
     m3t_mul_v(q, R0, f[0]);
     m3t_mul_v(q + 3, R0, g[0]);

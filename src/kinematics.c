@@ -121,8 +121,8 @@ msd_status msd_point_pose(const msd_model *model, const msd_state *state, int bo
 
 /* ---- Jacobians (msd_kinematics.h Eq. 1) ---- */
 
-static void jacobians(const msd_kinematics *K, int body, const double point[3], double Jb[6][6],
-                      double J[6][MSD_MAX_LINKS])
+static void jacobians(const msd_model *model, const msd_kinematics *K, int body,
+                      const double point[3], double Jb[6][6], double J[6][MSD_MAX_LINKS])
 {
     double rp[3];
     point_position(K, body, point, rp);
@@ -140,8 +140,17 @@ static void jacobians(const msd_kinematics *K, int body, const double point[3], 
             Jb[3 + i][3 + j] = col[i];
         }
     }
-    /* joint j <= body: v_p += a_j x (r_p - r_j) thetadot_j, w += a_j thetadot_j */
-    for (int j = 1; j <= body; ++j) {
+    /* the joints j on the path from the body to the base (its ancestors and its own joint;
+     * the other columns are zero): revolute v_p += a_j x (r_p - r_j) thetadot_j,
+     * w += a_j thetadot_j; prismatic v_p += a_j thetadot_j */
+    for (int j = body, hops = 0; j >= 1 && hops < MSD_MAX_LINKS; j = model->parent[j], ++hops) {
+        if (model->type[j] == MSD_JOINT_PRISMATIC) {
+            for (int i = 0; i < 3; ++i) {
+                J[i][j - 1] = K->axis[j][i];
+                J[3 + i][j - 1] = 0.0;
+            }
+            continue;
+        }
         const double d[3] = {rp[0] - K->r[j][0], rp[1] - K->r[j][1], rp[2] - K->r[j][2]};
         double c[3];
         v3_cross(c, K->axis[j], d);
@@ -161,7 +170,7 @@ msd_status msd_point_jacobian(const msd_model *model, const msd_state *state, in
         return st;
     }
     double jb[6][6], jm[6][MSD_MAX_LINKS];
-    jacobians(&K, body, point, jb, jm);
+    jacobians(model, &K, body, point, jb, jm);
     for (int i = 0; i < 6; ++i) {
         if (!msd_all_finite(jb[i], 6) || !msd_all_finite(jm[i], model->n)) {
             return MSD_ERR_NONFINITE; /* offsets so large that r_p - r_j overflows */
