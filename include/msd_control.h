@@ -7,8 +7,9 @@
  * THE LAW (paper Eqs. 44-45, docs/equations.md section 11). At every derivative evaluation
  * (every RK stage) the controller adds to the motor torque of each enabled joint n
  *     u_n = J^a_n [ thetaddot_d - K_theta,n (theta_n - theta_d) - K_w,n (thetadot_n - thetadot_d) ]
- * where J^a_n = a_n^T J_n a_n is the composite axial inertia of bodies n..N about joint n at
- * the stage's joint angles (msd_axial_inertias; time-varying), and theta_d, thetadot_d,
+ * where J^a_n = a_n^T J_n a_n is the composite axial inertia of the bodies the joint moves
+ * (its subtree: link n and its descendants) about joint n at the stage's joint angles
+ * (msd_axial_inertias; time-varying), and theta_d, thetadot_d,
  * thetaddot_d are the joint's reference at the stage's time (see REFERENCE). Two limits apply:
  *  - commanded rate: the law is the rate form u = J^a [thetaddot_d + K_w (w_c - thetadot)]
  *    of the same expression, with the commanded rate w_c = thetadot_d - (K_theta/K_w) e,
@@ -17,8 +18,12 @@
  *    rate that grows with the error. thetadot_d itself is clipped to +-rate_max first. Inside
  *    the limit the paper's expression is evaluated as written (bit for bit). With K_w = 0
  *    there is no rate term and w_c = thetadot_d (clipped).
- *  - torque: u_n is clipped to +-u_max.
+ *  - torque (force): u_n is clipped to +-u_max.
  * Angles are not wrapped: joints are unlimited and a set point 2 pi away is a full turn.
+ * PRISMATIC JOINTS are force-controlled with their effective mass: J^a_n is then the mass of
+ * the subtree (kg), u_n a force (N) along the slide, and theta, rates, set points and the
+ * limits rate_max, accel_max are in m, m/s, m/s^2 (u_max in N) wherever this header says
+ * rad, rad/s, rad/s^2 (N m); the gains K_theta (1/s^2), K_w (1/s) are the same.
  * LIMITS OF THE LAW (as in the paper): the scaling by J^a alone neglects the coupling between
  * joints and with the free base (off-diagonal terms of the mass matrix), the gyroscopic terms
  * of Eq. 44 (second order in the rates) and external disturbances. It relies on low joint
@@ -132,7 +137,7 @@ typedef struct msd_control_segment {
 typedef struct msd_control_joint {
     double k_theta;    /* proportional gain K_theta, 1/s^2 (>= 0) */
     double k_w;        /* rate gain K_w, 1/s (>= 0) */
-    double u_max;      /* torque limit, N m (> 0; INFINITY = none, the default) */
+    double u_max;      /* torque limit, N m (prismatic N) (> 0; INFINITY = none, default) */
     double rate_max;   /* commanded-rate and profile rate limit, rad/s (> 0; INFINITY default) */
     double accel_max;  /* profile acceleration limit, rad/s^2 (> 0; INFINITY default) */
     int enabled;       /* 1: the law applies (default); 0: no control torque */
@@ -161,12 +166,13 @@ typedef struct msd_control {
      * write them) */
     int has_last;                       /* 0 until the first evaluation */
     double t_last;                      /* its state time, s */
-    double u_last[MSD_MAX_LINKS];       /* control torques, N m */
+    double u_last[MSD_MAX_LINKS];       /* control torques, N m (prismatic: forces, N) */
     double theta_d_last[MSD_MAX_LINKS]; /* reference angle, rad */
     double thetadot_d_last[MSD_MAX_LINKS];  /* reference rate (after the clip), rad/s */
     double thetaddot_d_last[MSD_MAX_LINKS]; /* reference acceleration, rad/s^2 */
     double rate_cmd_last[MSD_MAX_LINKS];    /* commanded rate w_c (after the clip), rad/s */
-    double Ja_last[MSD_MAX_LINKS];      /* composite axial inertias used, kg m^2 */
+    double Ja_last[MSD_MAX_LINKS];      /* composite axial inertias used, kg m^2 (prismatic:
+                                           subtree masses, kg) */
     int flags_last[MSD_MAX_LINKS];      /* MSD_CONTROL_TORQUE_SATURATED | _RATE_LIMITED */
     msd_work work;                      /* the callback's scratch for msd_axial_inertias (contents
                                            unspecified) */
@@ -215,7 +221,8 @@ msd_status msd_control_reference(const msd_control *ctrl, double t, double *thet
 msd_status msd_control_end_time(const msd_control *ctrl, int joint, double *t_end);
 
 /* The control torques at a state and its rates (from msd_rates_get, or those given to a load
- * callback): n entries into u_out (N m; 0 for disabled joints). Uses the state's t and theta
+ * callback): n entries into u_out (N m, prismatic N; 0 for disabled joints). Uses the
+ * state's t and theta
  * (J^a from them, in a local workspace on the stack) and the rates' thetadot only. A pure
  * function of its arguments: the controller is not written (its *_last fields keep what the
  * last msd_control_load_callback recorded), so it may be called for any state, e.g. to log or

@@ -7,12 +7,18 @@
  * body 0 is the base, links 1..n; V = [v_0; w_0; thetadot] with v_0, w_0 in base-frame
  * components; M = M(theta) from msd_mass_matrix, rows/columns in the order of V; joint k is
  * at array index k-1. A "point of body k" is given from O_k in body-k frame components
- * (NULL means O_k itself). Results marked "inertial" are in inertial components.
+ * (NULL means O_k itself). Results marked "inertial" are in inertial components. The model
+ * may be a tree (msd_model_build_tree) with revolute and prismatic joints: path(k) below is
+ * body k's own joint and those of its ancestors (parent[k], parent[parent[k]], ... up to the
+ * base). The rate, acceleration and generalised force of a prismatic joint are m/s, m/s^2
+ * and a force (N) along its axis where a revolute joint has rad/s, rad/s^2 and N m.
  *
  * SPATIAL VELOCITY of a point p of body k (inertial components):
  *     [v_p; w_k] = J_b [v_0; w_0] + J thetadot                                   (1)
- *     J_b = [ R_0   -(r_p - r_0)^ R_0 ]     J(:, j) = [ a_j x (r_p - r_j) ]  j <= k,
- *           [ 0      R_0              ]                [ a_j             ]  0 for j > k,
+ *     J_b = [ R_0   -(r_p - r_0)^ R_0 ]     J(:, j) = [ a_j x (r_p - r_j) ]  revolute j,
+ *           [ 0      R_0              ]                [ a_j             ]
+ *                                            J(:, j) = [ a_j ; 0 ]           prismatic j,
+ *     for j in path(k);                      J(:, j) = 0                     j not in path(k),
  * with R_0 inertial <- base, r_j the inertial position of O_j, a_j joint j's axis (inertial).
  *
  * FREE FLOATING (no external loads): the first six rows of p = M V give
@@ -28,9 +34,9 @@
  *     M Vdot + C(theta, V) V + [0; sum_i dh_i/dt a_i; 0] = Q_motor + Q_ext + Q_spring   (3)
  * where Vdot = [dv_0/dt; dw_0/dt; thetaddot] are time derivatives of the components,
  * Q_motor = [F_0; G_0; u] is a force on the base at O_0 and a moment about O_0 (base frame;
- * exactly msd_loads.force[0], .moment[0]) and the joint motor torques (msd_loads.u), Q_ext the
- * generalised forces of other external loads and Q_spring the joint springs and dampers; the
- * wheel term (dh_i/dt = u_wheel_i - friction_i Omega_i) is zero without wheels.
+ * exactly msd_loads.force[0], .moment[0]) and the joint motor torques or forces (msd_loads.u),
+ * Q_ext the generalised forces of other external loads and Q_spring the joint springs and
+ * dampers; the wheel term (dh_i/dt = u_wheel_i - friction_i Omega_i) is zero without wheels.
  * C is built as (docs in src/coriolis.c)
  *     C = 1/2 Mdot + 1/2 (Y - Y^T) + S(V),   Y(:, j) = dM/dtheta_j V (0 for base columns),
  *     S = [ 0     -P_0^   0 ]   (base block; P_0, H_0 the state's momenta, base frame)
@@ -81,8 +87,8 @@ msd_status msd_point_velocity(const msd_model *model, const msd_state *state, in
                               const double point[3], double v_inertial[3], double w_inertial[3]);
 
 /* Jacobians of msd_kinematics.h Eq. (1): Jb (6 x 6, w.r.t. [v_0; w_0] in base components) and
- * J (6 x n, w.r.t. thetadot; columns n.. are set to zero). Rows: [v_p; w_k], inertial. Either
- * output may be NULL. */
+ * J (6 x n, w.r.t. thetadot; columns n.. and those of joints off path(k) are set to zero).
+ * Rows: [v_p; w_k], inertial. Either output may be NULL. */
 msd_status msd_point_jacobian(const msd_model *model, const msd_state *state, int body,
                               const double point[3], double Jb[6][6], double J[6][MSD_MAX_LINKS]);
 
@@ -105,15 +111,16 @@ msd_status msd_generalized_jacobian(const msd_model *model, const msd_state *sta
  * q = [F_0 (3, base frame, at O_0); G_0 (3, about O_0, base frame); u (n)] that, added to
  * the loads ext (may be NULL; its callback, if any, is evaluated at the state) and the joint
  * springs/dampers, gives the acceleration accel = [dv_0/dt; dw_0/dt; thetaddot] (msd_rates
- * layout: v_base, w_base, thetadot). q has 6 + n entries. Apply it as loads.force[0] = F_0,
- * loads.moment[0] = G_0, loads.u = u. An end-effector wrench goes into ext
- * (msd_loads_add_force on body n). */
+ * layout: v_base, w_base, thetadot). q has 6 + n entries (u_k: N m about a revolute axis, N
+ * along a prismatic one). Apply it as loads.force[0] = F_0, loads.moment[0] = G_0,
+ * loads.u = u. An end-effector wrench goes into ext (msd_loads_add_force on its body). */
 msd_status msd_inverse_dynamics(const msd_model *model, const msd_state *state,
                                 const msd_rates *accel, const msd_loads *ext, double *q);
 
 /* Free-floating inverse dynamics: zero base wrench (beyond ext), joint accelerations
  * thetaddot (n entries): the base acceleration base_accel = [dv_0/dt; dw_0/dt] (base frame)
- * and the joint motor torques u (n entries; u may be thetaddot, in place). */
+ * and the joint motor torques (forces on prismatic joints) u (n entries; u may be thetaddot,
+ * in place). */
 msd_status msd_inverse_dynamics_free_floating(const msd_model *model, const msd_state *state,
                                               const double *thetaddot, const msd_loads *ext,
                                               double base_accel[6], double *u);

@@ -15,8 +15,8 @@ extern "C" {
 
 /* Sizes of the linearised system: the state x = [P0 (3); H0 (3); Ha (n); r_inertial (3);
  * q_base (4); theta (n); hw (wheels)] (the integrated fields of msd_state, in that order) and the
- * input u = [joint torques (n); base force F_0 (3, base frame, at O_0); base moment G_0 (3,
- * about O_0, base frame); wheel torques (wheels)]. */
+ * input u = [joint torques or forces (n; N m, prismatic N); base force F_0 (3, base frame,
+ * at O_0); base moment G_0 (3, about O_0, base frame); wheel torques (wheels)]. */
 #define MSD_LIN_MAX_X (17 + 2 * MSD_MAX_LINKS + MSD_MAX_WHEELS)
 #define MSD_LIN_MAX_U (6 + MSD_MAX_LINKS + MSD_MAX_WHEELS)
 msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu);

@@ -26,12 +26,14 @@ extern "C" {
  *     M y'' + (D + G) y' + (K + N) y = h,   h = h0 + H u                              (4)
  * hold with M (the reduced mass matrix, NEWEUL Eq. 16: the Schur complement of the
  * translational block of msd's M), D and K symmetric (damping; stiffness incl. centrifugal),
- * G and N skew-symmetric (gyroscopic; circulatory). u is msd_linearize's input (joint torques, base
- * force F_0, base moment G_0; not wheel torques) as a change from the loads given; h0 = M y''(0) is
- * the residual generalised force of the reference motion: zero (to round-off) when it is a
- * steady motion (a relative equilibrium), so check it. Every coordinate is an angle: M in
- * kg m^2, D and G in N m s/rad, K and N in N m/rad, h0 in N m; H is 1 for joint torques and
- * base moments and m for base forces. Wheels keep their axial momenta (a dual-spin body); a
+ * G and N skew-symmetric (gyroscopic; circulatory). u is msd_linearize's input (joint torques
+ * or forces, base force F_0, base moment G_0; not wheel torques) as a change from the loads
+ * given; h0 = M y''(0) is the residual generalised force of the reference motion: zero (to
+ * round-off) when it is a steady motion (a relative equilibrium), so check it. Every coordinate
+ * but a prismatic joint's displacement (m) is an angle: M in kg m^2, D and G in N m s/rad, K
+ * and N in N m/rad, h0 in N m, with a slide's row and column in kg m, N s and N (M(i, i) kg,
+ * D(i, i) N s/m, K(i, i) N/m, h0 N); H is 1 for joint torques or forces and base moments and m
+ * for base forces. Wheels keep their axial momenta (a dual-spin body); a
  * wheel whose momentum would change (friction, motor torque) gives MSD_ERR_UNSUPPORTED. Loads,
  * springs, dampers and the load callback (which sees PAPER-form states; e.g. a controller,
  * whose gains then appear in D and K) enter at the state's time; loads that depend on attitude

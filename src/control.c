@@ -1,7 +1,9 @@
 /* control.c - the joint controller of paper Eqs. 44-45 (docs/equations.md section 11):
  * closed-form trapezoidal references per joint (a timeline of segments), the PD +
- * feed-forward law scaled by the composite axial inertia J^a_n, its commanded-rate and torque
- * limits, and the load callback that adds the torques to the joint motors. */
+ * feed-forward law scaled by the composite axial inertia J^a_n (a prismatic joint's: the mass
+ * of its subtree, so the law gives a force), its commanded-rate and torque limits, and the
+ * load callback that adds the torques to the joint motors. Nothing here depends on the
+ * topology or the joint type: J^a carries both. */
 #include "msd_control.h"
 #include "msd_internal.h"
 

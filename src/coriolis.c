@@ -6,10 +6,14 @@
 
 /* ---- analytic dM/dtheta_k: spatial vectors about O_0 in base components ----
  * Motion vectors s = [w; v] (v: velocity of the body point at O_0), forces [n; f]. Columns
- * of V: v_0 -> [0; e_j], w_0 -> [e_j; 0], joint j -> [a_j; r_j x a_j]. With the composite
- * spatial inertia Ic_m of bodies m..n, M_ab = s_a . Ic_max(b(a), b(b)) s_b (b() = body of a
- * column). Joint k turns the joint columns j > k and bodies i >= k:
- *     ds_a = s_k x s_a (j > k),   dIc_m = (s_k x*) Ic_m' - Ic_m' (s_k x),  m' = max(m, k). */
+ * of V: v_0 -> [0; e_j], w_0 -> [e_j; 0], revolute joint j -> [a_j; r_j x a_j], prismatic
+ * joint j -> [0; a_j]. With the composite spatial inertia Ic_m of the subtree of body m,
+ * M_ab = s_a . Ic_c s_b when one of the columns' bodies b(a), b(b) is on the other's path to
+ * the base, c the deeper of the two (chain: c = max(b(a), b(b))), and M_ab = 0 otherwise.
+ * Joint k moves the columns of the bodies below k and the bodies of its subtree:
+ *     ds_a = s_k x s_a (b(a) below k),   dIc_m = (s_k x*) Ic_m' - Ic_m' (s_k x),
+ * Ic_m' the composite of subtree(m) and subtree(k) together: Ic_m when k is on m's path,
+ * Ic_k when m is on k's, 0 otherwise (chain: m' = max(m, k)). */
 
 /* crm(s) = [w^ 0; v^ w^] */
 static void spatial_crm(const double s[6], msd_mat6 *Xm)
@@ -52,7 +56,7 @@ typedef struct spatial_model {
     const msd_model *model;       /* its parent[] (the tree) */
     int n, dof;
     double S[MSD_MAX_DOF][6];     /* columns of V as spatial motion vectors */
-    msd_mat6 Ic[MSD_MAX_LINKS + 1]; /* composite spatial inertia of bodies m..n about O_0 */
+    msd_mat6 Ic[MSD_MAX_LINKS + 1]; /* composite spatial inertia of subtree m about O_0 */
 } spatial_model;
 
 static int column_body(int a)

@@ -119,12 +119,13 @@ static void gradient_couple(const msd_gravity *g, const msd_mat3 *J, const doubl
 
 /* ---- where the bodies are ---- */
 
-/* Forward kinematics from the state (user frames, msd_chain_pose): C_k = C_{k-1} A_k,
- * O_k = O_{k-1} + C_{k-1} b_k, c_k = O_k + C_k com_k; the system centre of mass
- * r_cm = sum m_k c_k / M and the offsets rho_k = c_k - r_cm, all relative vectors in the base
- * frame, so no offset is the difference of two large inertial positions. Then the system
- * centre of mass R_inertial, and R = R(q0)^T R_inertial in the base frame, from the state's
- * position (msd_form_centre_of_mass: PAPER r_inertial is O_0, ORBIT the centre of mass). */
+/* Forward kinematics of the tree from the state (user frames, msd_chain_pose), from each
+ * body's parent p: C_k = C_p A_k, O_k = O_p + C_p b_k, c_k = O_k + C_k com_k; the system
+ * centre of mass r_cm = sum m_k c_k / M and the offsets rho_k = c_k - r_cm, all relative
+ * vectors in the base frame, so no offset is the difference of two large inertial positions.
+ * Then the system centre of mass R_inertial, and R = R(q0)^T R_inertial in the base frame,
+ * from the state's position (msd_form_centre_of_mass: PAPER r_inertial is O_0, ORBIT the
+ * centre of mass). */
 static msd_status gravity_geometry_make(const msd_model *m, const msd_state *s,
                                         gravity_geometry *geo)
 {

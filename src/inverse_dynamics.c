@@ -1,6 +1,8 @@
 /* inverse_dynamics.c - Newton-Euler inverse dynamics of the free-flying and the free-floating
- * robot (msd_kinematics.h Eq. 3): outward accelerations, inward composite forces and moments,
- * projections on the base and the joint axes; the wheels' rate and gyroscopic terms. */
+ * robot (msd_kinematics.h Eq. 3) over the tree: accelerations outward from each parent,
+ * composite forces and moments inward into each parent, projections on the base and the joint
+ * axes (a moment for a revolute joint, a force for a prismatic one); the wheels' rate and
+ * gyroscopic terms. */
 #include "analysis.h"
 
 #include <string.h>
@@ -26,7 +28,8 @@ static msd_status loads_at_state(const msd_model *model, const msd_state *state,
 
 /* Generalised force q (6 + n) needed beyond the loads L and the joint springs/dampers for
  * the acceleration A at the rates V. Outward: accelerations of O_k and of body k; inward:
- * composite force and moment about O_k; projection on the base (base frame) and axes. */
+ * composite force and moment of the subtree about O_k; projection on the base (base frame)
+ * and axes. Children come after their parents, so the index order is a valid pass order. */
 static void newton_euler(const msd_model *model, const msd_kinematics *K, const double *theta,
                          const msd_rates *V, const msd_rates *A, const msd_loads *L,
                          const double wheel_moment[3], double *q)

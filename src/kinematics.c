@@ -1,4 +1,4 @@
-/* kinematics.c - kinematics of points of the chain (msd_kinematics.h Eqs. 1-2): body poses,
+/* kinematics.c - kinematics of points of the tree (msd_kinematics.h Eqs. 1-2): body poses,
  * the pose, velocity and Jacobians of a point, and the generalised Jacobian of the
  * free-floating robot (Umetani and Yoshida) with the base-block factor it shares with the
  * inverse dynamics. Reads the model's link data through the public API of msd.h (argument
@@ -30,7 +30,8 @@ static msd_status check_body_point(const msd_model *model, int body, const doubl
     return MSD_OK;
 }
 
-/* ---- position kinematics: outward pass R_k = R_{k-1} A_k, r_k = r_{k-1} + R_{k-1} b_k ---- */
+/* ---- position kinematics: outward from each parent p, R_k = R_p A_k, r_k = r_p + R_p b_k
+ *      (a prismatic joint's b_k holds its displacement; src/pose.c) ---- */
 
 msd_status msd_chain_kinematics(const msd_model *model, const double *theta,
                                 const msd_mat3 *R_root, const double r_root[3], msd_kinematics *K)

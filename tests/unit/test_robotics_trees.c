@@ -757,9 +757,10 @@ static void tree_second_order_form_at_rest_is_the_springs_and_dampers(void)
 }
 
 /* A spinning base (inertia Iz about its centre of mass O_0) with a mass m (its own inertia
- * about z added to Iz below) on a slide along its x axis at r0 (spring k, neutral point where k (r0 - r_s) = mu r0 W^2): with the
- * translation separated (reduced mass mu = m M0 / (M0 + m)) the planar motion has
- * T = 1/2 mu r'^2 + 1/2 (Iz + mu r^2) (W + phi')^2, so in y = (phi_z, r)
+ * about z added to Iz below) on a slide along its x axis at r0 (spring k, neutral point where
+ * k (r0 - r_s) = mu r0 W^2): with the translation separated (reduced mass
+ * mu = m M0 / (M0 + m)) the planar motion has T = 1/2 mu r'^2 + 1/2 (Iz + mu r^2) (W + phi')^2,
+ * so in y = (phi_z, r)
  *     M = diag(Iz + mu r0^2, mu), G(phi_z, r) = 2 mu r0 W = -G(r, phi_z), K(r, r) = k - mu W^2,
  * and with phi_z eliminated (angular momentum kept) the slide oscillates at
  *     w^2 = (k - mu W^2 + 4 mu^2 r0^2 W^2 / (Iz + mu r0^2)) / mu. */
