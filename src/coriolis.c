@@ -67,6 +67,9 @@ static int column_body(int a)
 /* 1 if body i is body j or one of its ancestors (parents come before their children) */
 static int on_path(const msd_model *model, int i, int j)
 {
+    if (model->chain) {
+        return i <= j;
+    }
     for (int hops = 0; j > i && hops < MSD_MAX_LINKS; ++hops) {
         j = model->parent[j];
     }
