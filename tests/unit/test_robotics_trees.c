@@ -393,6 +393,100 @@ static void tree_free_floating_inverse_dynamics_needs_no_base_wrench(void)
     }
 }
 
+/* Reaction wheels on the base of a tree: the inverse dynamics holds their momentum rates and
+ * the Coriolis matrix their gyroscopic term: p' = M Vdot + Mdot V + [0; sum h_i' a_i; 0]. */
+static void tree_with_wheels_inverse_dynamics_and_coriolis_match_forward_dynamics(void)
+{
+    tu_rng r = {1411};
+    double worst = 0.0;
+    for (int trial = 0; trial < 10; ++trial) {
+        const int n = 1 + trial % 9, nw = 1 + trial % MSD_MAX_WHEELS;
+        static msd_model m;
+        msd_state s0, s;
+        random_tree(&r, n, AXES[trial % 4], trial % 3, 1.0, &m, &s0);
+        for (int i = 0; i < nw; ++i) {
+            double a[3];
+            random_point(&r, a);
+            CHECK_STATUS(msd_model_add_wheel(&m, a, tu_uniform(&r, 0.05, 0.5),
+                                             0.01 * (double)(trial % 2)),
+                         MSD_OK);
+        }
+        msd_rates V0;
+        tu_random_rates(&r, n, 1.0, &V0);
+        for (int i = 0; i < nw; ++i) {
+            V0.wheel_rate[i] = tu_uniform(&r, -50.0, 50.0);
+        }
+        CHECK_STATUS(msd_state_set(&m, s0.r_inertial, s0.q_base, s0.theta, &V0, 0.0, &s), MSD_OK);
+        const int dof = 6 + n;
+        msd_rates A;
+        tu_random_rates(&r, n, 2.0, &A);
+        msd_loads ext;
+        CHECK_STATUS(msd_loads_zero(&ext), MSD_OK);
+        for (int i = 0; i < nw; ++i) {
+            ext.u_wheel[i] = tu_uniform(&r, -0.5, 0.5);
+        }
+        double q[DOFMAX];
+        CHECK_STATUS(msd_inverse_dynamics(&m, &s, &A, &ext, q), MSD_OK);
+        msd_loads L = ext;
+        for (int i = 0; i < 3; ++i) {
+            L.force[0][i] += q[i];
+            L.moment[0][i] += q[3 + i];
+        }
+        for (int k = 0; k < n; ++k) {
+            L.u[k] += q[6 + k];
+        }
+        static msd_work w;
+        msd_state d;
+        CHECK_STATUS(msd_derivatives(&m, &s, &L, &w, &d), MSD_OK);
+        double pdot[DOFMAX], Vd[DOFMAX], V[DOFMAX], M[DOFMAX * DOFMAX], mdv[DOFMAX];
+        memcpy(pdot, d.P0, 3 * sizeof(double));
+        memcpy(pdot + 3, d.H0, 3 * sizeof(double));
+        memcpy(pdot + 6, d.Ha, (size_t)n * sizeof(double));
+        vec_of(&A, n, Vd);
+        msd_rates Vr;
+        CHECK_STATUS(msd_rates_get(&m, &s, NULL, &Vr), MSD_OK);
+        vec_of(&Vr, n, V);
+        CHECK_STATUS(msd_mass_matrix(&m, &s, NULL, M), MSD_OK);
+        mdot_v_fd(&m, &s, V, mdv);
+        double hw[3] = {0.0, 0.0, 0.0};
+        for (int i = 0; i < nw; ++i) {
+            const double hdot = ext.u_wheel[i] - m.wheel_friction[i] * Vr.wheel_rate[i];
+            for (int c = 0; c < 3; ++c) {
+                hw[c] += hdot * m.wheel_axis[i][c];
+            }
+        }
+        const double scale = max_abs(pdot, dof);
+        for (int i = 0; i < dof; ++i) {
+            double lhs = mdv[i] + (i >= 3 && i < 6 ? hw[i - 3] : 0.0);
+            for (int j = 0; j < dof; ++j) {
+                lhs += M[i * dof + j] * Vd[j];
+            }
+            CHECK_CLOSE(pdot[i], lhs, 1e-9, scale);
+            worst = fmax(worst, fabs(pdot[i] - lhs) / scale);
+        }
+        /* no loads: M Vdot + C V + [0; sum h_i' a_i; 0] = 0 and p' = M Vdot + Mdot V +
+         * [0; sum h_i' a_i; 0] (H_0 holds the wheels' momenta), so p' - Mdot V + C V = 0 */
+        double C[DOFMAX * DOFMAX], Md[DOFMAX * DOFMAX];
+        CHECK_STATUS(msd_coriolis_matrix(&m, &s, C, Md), MSD_OK);
+        CHECK_STATUS(msd_derivatives(&m, &s, NULL, &w, &d), MSD_OK);
+        memcpy(pdot, d.P0, 3 * sizeof(double));
+        memcpy(pdot + 3, d.H0, 3 * sizeof(double));
+        memcpy(pdot + 6, d.Ha, (size_t)n * sizeof(double));
+        const double s2 = max_abs(pdot, dof);
+        for (int i = 0; i < dof; ++i) {
+            double cv = 0.0;
+            for (int j = 0; j < dof; ++j) {
+                cv += C[i * dof + j] * V[j];
+            }
+            const double e = pdot[i] - mdv[i] + cv;
+            CHECK(fabs(e) <= 1e-9 * s2);
+            worst = fmax(worst, fabs(e) / s2);
+        }
+    }
+    printf("  10 random trees with 1-%d wheels: inverse dynamics, C V vs forward: %.1e\n",
+           MSD_MAX_WHEELS, worst);
+}
+
 /* A slider on a spinning base, in closed form: base (mass M0, com at O_0) turning at w about
  * z, a point mass m sliding along the base's x axis at r, rate rd and slide acceleration
  * rdd, nothing else moving (v_0 = 0, base accelerations 0). The base must be held by
@@ -988,6 +1082,7 @@ int main(void)
     RUN(slider_on_a_spinning_base_matches_newton);
     RUN(tree_inverse_dynamics_round_trips_through_forward_dynamics);
     RUN(tree_free_floating_inverse_dynamics_needs_no_base_wrench);
+    RUN(tree_with_wheels_inverse_dynamics_and_coriolis_match_forward_dynamics);
     RUN(tree_mass_matrix_derivative_matches_finite_differences);
     RUN(tree_coriolis_matrix_is_passive_and_matches_forward_dynamics);
     RUN(tree_generalized_jacobian_predicts_free_floating_motion);
