@@ -850,6 +850,192 @@ static void tree_second_order_form_at_rest_is_the_springs_and_dampers(void)
     printf("  6 random trees at rest: K vs the springs %.1e relative\n", worst);
 }
 
+/* x = A^-1 b by Gauss-Jordan with partial pivoting (test side; dof <= MSD_MAX_DOF) */
+static void solve_dense(const double *A, int dof, const double *b, double *x)
+{
+    double G[DOFMAX][DOFMAX + 1];
+    for (int i = 0; i < dof; ++i) {
+        for (int j = 0; j < dof; ++j) {
+            G[i][j] = A[i * dof + j];
+        }
+        G[i][dof] = b[i];
+    }
+    for (int c = 0; c < dof; ++c) {
+        int p = c;
+        for (int i = c + 1; i < dof; ++i) {
+            if (fabs(G[i][c]) > fabs(G[p][c])) {
+                p = i;
+            }
+        }
+        for (int j = 0; j <= dof; ++j) {
+            const double t = G[c][j];
+            G[c][j] = G[p][j];
+            G[p][j] = t;
+        }
+        for (int i = 0; i < dof; ++i) {
+            if (i != c) {
+                const double f = G[i][c] / G[c][c];
+                for (int j = c; j <= dof; ++j) {
+                    G[i][j] -= f * G[c][j];
+                }
+            }
+        }
+    }
+    for (int i = 0; i < dof; ++i) {
+        x[i] = G[i][dof] / G[i][i];
+    }
+}
+
+/* The reference of msd_second_order.h Eq. (4) rebuilt from the public API: y = [phi; dtheta],
+ * y' the rates; the base turns to q0 exp(phi^), w_0 = Omega + Omega x phi + phi', v_0 keeps the
+ * total linear momentum (inertial) P_I, and y'' = [dw_0/dt - Omega x phi'; thetaddot] with
+ * Vdot = M^-1 (p' - Mdot V), Mdot V by differences of msd_mass_matrix (not
+ * msd_mass_matrix_derivative). */
+typedef struct so_check_ref {
+    const msd_model *m;
+    double r0[3], q0[4], theta0[MSD_MAX_LINKS], omega[3], P_inertial[3];
+} so_check_ref;
+
+static void so_check_accel(const so_check_ref *ref, const double *y, const double *yd,
+                           double *ydd)
+{
+    const msd_model *m = ref->m;
+    const int n = m->n, dof = 6 + n;
+    double q[4], theta[MSD_MAX_LINKS];
+    memcpy(q, ref->q0, sizeof(q));
+    quat_turn(q, y, 1.0);
+    for (int k = 0; k < n; ++k) {
+        theta[k] = ref->theta0[k] + y[3 + k];
+    }
+    msd_state s;
+    CHECK_STATUS(msd_state_set(m, ref->r0, q, theta, NULL, 0.0, &s), MSD_OK);
+    double M[DOFMAX * DOFMAX], V[DOFMAX], R[3][3], P0[3];
+    CHECK_STATUS(msd_mass_matrix(m, &s, NULL, M), MSD_OK);
+    const double *w = ref->omega;
+    V[3] = w[0] + (w[1] * y[2] - w[2] * y[1]) + yd[0];
+    V[4] = w[1] + (w[2] * y[0] - w[0] * y[2]) + yd[1];
+    V[5] = w[2] + (w[0] * y[1] - w[1] * y[0]) + yd[2];
+    for (int k = 0; k < n; ++k) {
+        V[6 + k] = yd[3 + k];
+    }
+    tu_quat_matrix(q, R);
+    for (int i = 0; i < 3; ++i) {
+        P0[i] = R[0][i] * ref->P_inertial[0] + R[1][i] * ref->P_inertial[1] +
+                R[2][i] * ref->P_inertial[2];
+    }
+    for (int i = 0; i < 3; ++i) {
+        double x = P0[i];
+        for (int j = 3; j < dof; ++j) {
+            x -= M[i * dof + j] * V[j];
+        }
+        V[i] = x / M[0];
+    }
+    msd_rates rates;
+    memset(&rates, 0, sizeof(rates));
+    memcpy(rates.v_base, V, 3 * sizeof(double));
+    memcpy(rates.w_base, V + 3, 3 * sizeof(double));
+    memcpy(rates.thetadot, V + 6, (size_t)n * sizeof(double));
+    CHECK_STATUS(msd_state_set(m, ref->r0, q, theta, &rates, 0.0, &s), MSD_OK);
+    static msd_work work;
+    msd_state d;
+    CHECK_STATUS(msd_derivatives(m, &s, NULL, &work, &d), MSD_OK);
+    double b[DOFMAX], mdv[DOFMAX], Vd[DOFMAX];
+    mdot_v_fd(m, &s, V, mdv);
+    for (int i = 0; i < 3; ++i) {
+        b[i] = d.P0[i] - mdv[i];
+        b[3 + i] = d.H0[i] - mdv[3 + i];
+    }
+    for (int k = 0; k < n; ++k) {
+        b[6 + k] = d.Ha[k] - mdv[6 + k];
+    }
+    solve_dense(M, dof, b, Vd);
+    ydd[0] = Vd[3] - (w[1] * yd[2] - w[2] * yd[1]);
+    ydd[1] = Vd[4] - (w[2] * yd[0] - w[0] * yd[2]);
+    ydd[2] = Vd[5] - (w[0] * yd[1] - w[1] * yd[0]);
+    for (int k = 0; k < n; ++k) {
+        ydd[3 + k] = Vd[6 + k];
+    }
+}
+
+/* On a spinning random tree with springs and dampers the form's D + G and K + N are -M F_y'
+ * and -M F_y of the rebuilt reference, differenced here (Richardson, steps 1e-3). */
+static void tree_second_order_form_of_a_spinning_tree_matches_its_rebuilt_reference(void)
+{
+    tu_rng r = {1412};
+    double worst = 0.0;
+    for (int trial = 0; trial < 4; ++trial) {
+        const int n = 2 + trial;
+        static msd_model m;
+        msd_state s0;
+        random_tree(&r, n, AXES[trial % 4], trial % 3, 0.5, &m, &s0);
+        random_springs(&r, &m);
+        msd_rates V0;
+        tu_random_rates(&r, n, 0.6, &V0);
+        memset(V0.thetadot, 0, sizeof(V0.thetadot));
+        msd_state s;
+        CHECK_STATUS(msd_state_set(&m, s0.r_inertial, s0.q_base, s0.theta, &V0, 0.0, &s),
+                     MSD_OK);
+        static msd_second_order so;
+        CHECK_STATUS(msd_second_order_form(&m, &s, NULL, &so), MSD_OK);
+        so_check_ref ref;
+        ref.m = &m;
+        memcpy(ref.r0, s.r_inertial, sizeof(ref.r0));
+        memcpy(ref.q0, s.q_base, sizeof(ref.q0));
+        memcpy(ref.theta0, s.theta, sizeof(ref.theta0));
+        memcpy(ref.omega, V0.w_base, sizeof(ref.omega));
+        double R[3][3];
+        tu_quat_matrix(s.q_base, R);
+        for (int i = 0; i < 3; ++i) {
+            ref.P_inertial[i] = R[i][0] * s.P0[0] + R[i][1] * s.P0[1] + R[i][2] * s.P0[2];
+        }
+        const int f = 3 + n;
+        double C[MSD_SO_MAX][MSD_SO_MAX], K[MSD_SO_MAX][MSD_SO_MAX];
+        for (int j = 0; j < 2 * f; ++j) {
+            double col[MSD_SO_MAX] = {0.0};
+            const double h = 1e-3;
+            const double step[2] = {h, 0.5 * h}, wt[2] = {-1.0 / 3.0, 4.0 / 3.0};
+            for (int l = 0; l < 2; ++l) {
+                double yp[2 * MSD_SO_MAX] = {0.0}, ym[2 * MSD_SO_MAX] = {0.0};
+                yp[j] = step[l];
+                ym[j] = -step[l];
+                double Fp[MSD_SO_MAX], Fm[MSD_SO_MAX];
+                so_check_accel(&ref, yp, yp + f, Fp);
+                so_check_accel(&ref, ym, ym + f, Fm);
+                for (int i = 0; i < f; ++i) {
+                    col[i] += wt[l] * (Fp[i] - Fm[i]) / (2.0 * step[l]);
+                }
+            }
+            for (int i = 0; i < f; ++i) {
+                double x = 0.0;
+                for (int a = 0; a < f; ++a) {
+                    x -= so.M[i][a] * col[a];
+                }
+                if (j < f) {
+                    K[i][j] = x;
+                } else {
+                    C[i][j - f] = x;
+                }
+            }
+        }
+        double cs = 0.0, ks = 0.0;
+        for (int i = 0; i < f; ++i) {
+            for (int j = 0; j < f; ++j) {
+                cs = fmax(cs, fabs(C[i][j]));
+                ks = fmax(ks, fabs(K[i][j]));
+            }
+        }
+        for (int i = 0; i < f; ++i) {
+            for (int j = 0; j < f; ++j) {
+                CHECK_CLOSE(so.D[i][j] + so.G[i][j], C[i][j], 1e-7, cs);
+                CHECK_CLOSE(so.K[i][j] + so.N[i][j], K[i][j], 1e-7, ks);
+                worst = fmax(worst, fabs(so.D[i][j] + so.G[i][j] - C[i][j]) / cs);
+                worst = fmax(worst, fabs(so.K[i][j] + so.N[i][j] - K[i][j]) / ks);
+            }
+        }
+    }
+    printf("  4 spinning random trees: D + G, K + N vs the rebuilt reference: %.1e\n", worst);
+}
+
 /* A spinning base (inertia Iz about its centre of mass O_0) with a mass m (its own inertia
  * about z added to Iz below) on a slide along its x axis at r0 (spring k, neutral point where
  * k (r0 - r_s) = mu r0 W^2): with the translation separated (reduced mass
@@ -1088,6 +1274,7 @@ int main(void)
     RUN(tree_generalized_jacobian_predicts_free_floating_motion);
     RUN(tree_linearisation_has_the_inverse_mass_matrix_and_unit_inputs);
     RUN(tree_second_order_form_at_rest_is_the_springs_and_dampers);
+    RUN(tree_second_order_form_of_a_spinning_tree_matches_its_rebuilt_reference);
     RUN(slider_on_a_spinning_base_has_the_closed_form_second_order_form);
     RUN(controller_drives_a_prismatic_joint_to_its_set_point);
     RUN(tree_gravity_torque_matches_the_bodies_positions);
