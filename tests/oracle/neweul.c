@@ -566,6 +566,12 @@ int nw_second_order_form(const orc_model *model, const nw_reference *ref, const 
     cplx y[NW_MAX] = {0.0}, yd[NW_MAX] = {0.0}, u[NW_MAX_U] = {0.0};
     cplx Mc[NW_MAX * NW_MAX], kc[NW_MAX], qc[NW_MAX];
     if (n < 0 || n > ORC_MAX) return 1;
+    /* serial chains of revolute joints only */
+    if (model->tree)
+        for (int k = 1; k <= n; k++)
+            if (model->parent[k] != k - 1) return 1;
+    for (int k = 1; k <= n; k++)
+        if (model->type[k] != ORC_REVOLUTE) return 1;
     memset(out, 0, sizeof *out);
     out->f = f;
     out->nu = nu;

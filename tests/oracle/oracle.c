@@ -3,9 +3,11 @@
  *
  * Every quantity is computed in the base frame frozen at the current instant, which is a
  * valid inertial frame for velocities and accelerations at that instant (no gravity, so the
- * dynamics do not depend on the base pose). Kinematics: C_k = C_{k-1} A_k (base <- k),
- * p_k = p_{k-1} + C_{k-1} b_k. Dynamics: Kane's equations with partial velocities from
- * the same kinematics. The mass-matrix derivative uses complex-step differentiation.
+ * dynamics do not depend on the base pose). Kinematics over the tree, parent p before child
+ * k: C_k = C_p A_k (base <- k); revolute p_k = p_p + C_p b_k, prismatic
+ * p_k = p_p + C_p (b_k + R(q_k) a_k theta_k). Dynamics: Kane's equations with partial
+ * velocities from the same kinematics (joint j moves exactly the bodies of its subtree).
+ * The mass-matrix derivative uses complex-step differentiation.
  */
 #include "oracle.h"
 
@@ -116,6 +118,34 @@ int orc_dof(const orc_model *model)
     return 6 + model->n;
 }
 
+int orc_parent(const orc_model *model, int k)
+{
+    return model->tree ? model->parent[k] : k - 1;
+}
+
+/* Parents come before their children, so walking up from k meets j iff k is in j's subtree. */
+int orc_in_subtree(const orc_model *model, int j, int k)
+{
+    while (k > j) k = orc_parent(model, k);
+    return k == j;
+}
+
+int orc_model_valid(const orc_model *model)
+{
+    if (model->n < 0 || model->n > ORC_MAX) return 0;
+    for (int k = 1; k <= model->n; k++) {
+        int p = orc_parent(model, k);
+        if (p < 0 || p >= k) return 0;
+        if (model->type[k] != ORC_REVOLUTE && model->type[k] != ORC_PRISMATIC) return 0;
+    }
+    return 1;
+}
+
+static int prismatic(const orc_model *m, int k)
+{
+    return m->type[k] == ORC_PRISMATIC;
+}
+
 /* ---- complex kinematics and mass matrix (real use: zero imaginary parts) ---- */
 
 /* Rodrigues: Rot(a, th) = cos th 1 + sin th [a x] + (1 - cos th) a a^T, a unit. */
@@ -155,7 +185,8 @@ static void c_cross(const cplx a[3], const cplx b[3], cplx c[3])
 }
 
 /* Base-frame kinematics: C[k] base <- k, p[k] = O_k from O_0, c[k] = centre of mass from
- * O_0, n[k] = joint axis k in base components. */
+ * O_0, n[k] = joint axis k in base components (revolute: rotation axis; prismatic: slide
+ * direction). */
 typedef struct {
     cmat3 C[NB];
     cplx p[NB][3];
@@ -169,18 +200,30 @@ static void c_kinematics(const orc_model *m, const cplx *theta, ckin *K)
     for (int i = 0; i < 3; i++) K->C[0].e[i][i] = 1.0;
     for (int k = 0; k <= m->n; k++) {
         if (k > 0) {
+            const int p = orc_parent(m, k);
             mat3 Rq = quat_mat(m->q[k]);
             double a[3];
             cmat3 Rc, Rot, A;
+            cplx off[3] = {0.0, 0.0, 0.0};
             unit_axis(m->axis[k], a);
             for (int i = 0; i < 3; i++)
                 for (int j = 0; j < 3; j++) Rc.e[i][j] = Rq.e[i][j];
-            Rot = c_rodrigues(a, theta[k - 1]);
-            A = c_mul(&Rc, &Rot);
-            K->C[k] = c_mul(&K->C[k - 1], &A);
+            if (prismatic(m, k)) {
+                /* A = R(q), offset b + R(q) a theta in the parent frame */
+                A = Rc;
+                for (int i = 0; i < 3; i++)
+                    off[i] = m->b[k][i] + (Rq.e[i][0] * a[0] + Rq.e[i][1] * a[1] + Rq.e[i][2] * a[2]) * theta[k - 1];
+            } else {
+                Rot = c_rodrigues(a, theta[k - 1]);
+                A = c_mul(&Rc, &Rot);
+            }
+            K->C[k] = c_mul(&K->C[p], &A);
             for (int i = 0; i < 3; i++) {
-                K->p[k][i] = K->p[k - 1][i];
-                for (int j = 0; j < 3; j++) K->p[k][i] += K->C[k - 1].e[i][j] * m->b[k][j];
+                K->p[k][i] = K->p[p][i];
+                if (prismatic(m, k))
+                    for (int j = 0; j < 3; j++) K->p[k][i] += K->C[p].e[i][j] * off[j];
+                else
+                    for (int j = 0; j < 3; j++) K->p[k][i] += K->C[p].e[i][j] * m->b[k][j];
                 K->n[k][i] = K->C[k].e[i][0] * a[0] + K->C[k].e[i][1] * a[1] + K->C[k].e[i][2] * a[2];
             }
         }
@@ -193,7 +236,8 @@ static void c_kinematics(const orc_model *m, const cplx *theta, ckin *K)
 
 /* Analytic Jacobian of body k: v_cm = Jv V, w = Jw V (base components).
  * v_0 columns: v = e_i; w_0 columns: w = e_i, v = e_i x c_k;
- * joint j <= k: w = n_j, v = n_j x (c_k - p_j). */
+ * joint j on the path from the base to k (k in the subtree of j): revolute w = n_j,
+ * v = n_j x (c_k - p_j); prismatic w = 0, v = n_j. Other joints: zero columns. */
 static void c_jacobian(const orc_model *m, const ckin *K, int k, cplx Jv[3][ORC_MAX_DOF],
                        cplx Jw[3][ORC_MAX_DOF])
 {
@@ -210,6 +254,11 @@ static void c_jacobian(const orc_model *m, const ckin *K, int k, cplx Jv[3][ORC_
     }
     for (int j = 1; j <= k; j++) {
         cplx d[3], col[3];
+        if (!orc_in_subtree(m, j, k)) continue;
+        if (prismatic(m, j)) {
+            for (int r = 0; r < 3; r++) Jv[r][5 + j] = K->n[j][r];
+            continue;
+        }
         for (int r = 0; r < 3; r++) d[r] = K->c[k][r] - K->p[j][r];
         c_cross(K->n[j], d, col);
         for (int r = 0; r < 3; r++) {
@@ -284,17 +333,26 @@ static void kinematics(const orc_model *m, const double *theta, kin *K)
     for (int k = 0; k <= m->n; k++) {
         mat3 Jk = m_from(m->inertia[k]);
         if (k > 0) {
+            const int p = orc_parent(m, k);
             mat3 Rq = quat_mat(m->q[k]), Rot, A;
-            double a[3], d[3];
+            double a[3], d[3], off[3];
             cmat3 Rc;
             unit_axis(m->axis[k], a);
-            Rc = c_rodrigues(a, theta[k - 1]);
-            for (int i = 0; i < 3; i++)
-                for (int j = 0; j < 3; j++) Rot.e[i][j] = creal(Rc.e[i][j]);
-            A = m_mul(&Rq, &Rot);
-            K->C[k] = m_mul(&K->C[k - 1], &A);
-            m_vec(&K->C[k - 1], m->b[k], d);
-            v_add(K->p[k - 1], d, K->p[k]);
+            if (prismatic(m, k)) {
+                double ra[3];
+                A = Rq;
+                m_vec(&Rq, a, ra);
+                for (int i = 0; i < 3; i++) off[i] = m->b[k][i] + ra[i] * theta[k - 1];
+            } else {
+                Rc = c_rodrigues(a, theta[k - 1]);
+                for (int i = 0; i < 3; i++)
+                    for (int j = 0; j < 3; j++) Rot.e[i][j] = creal(Rc.e[i][j]);
+                A = m_mul(&Rq, &Rot);
+                memcpy(off, m->b[k], sizeof off);
+            }
+            K->C[k] = m_mul(&K->C[p], &A);
+            m_vec(&K->C[p], off, d);
+            v_add(K->p[p], d, K->p[k]);
             m_vec(&K->C[k], a, K->n[k]);
         }
         m_vec(&K->C[k], m->com[k], K->s[k]);
@@ -303,12 +361,14 @@ static void kinematics(const orc_model *m, const double *theta, kin *K)
     }
 }
 
-/* Body velocities (base components): w_k = w_{k-1} + thetadot_k n_k,
- * v(O_k) = v(O_{k-1}) + w_{k-1} x (p_k - p_{k-1}), v_cm = v(O_k) + w_k x s_k. */
+/* Body velocities (base components), parent p of k: revolute w_k = w_p + thetadot_k n_k,
+ * v(O_k) = v(O_p) + w_p x (p_k - p_p); prismatic w_k = w_p,
+ * v(O_k) = v(O_p) + w_p x (p_k - p_p) + thetadot_k n_k; v_cm = v(O_k) + w_k x s_k. */
 typedef struct {
     double w[NB][3];
     double vo[NB][3];
     double vc[NB][3];
+    double rate[NB];   /* thetadot_k (rate[0] unused) */
 } vel;
 
 static void velocities(const orc_model *m, const kin *K, const double *V, vel *W)
@@ -317,12 +377,21 @@ static void velocities(const orc_model *m, const kin *K, const double *V, vel *W
         W->vo[0][i] = V[i];
         W->w[0][i] = V[3 + i];
     }
+    W->rate[0] = 0.0;
+    for (int k = 1; k <= m->n; k++) W->rate[k] = V[5 + k];
     for (int k = 1; k <= m->n; k++) {
+        const int p = orc_parent(m, k);
         double d[3], t[3];
-        for (int i = 0; i < 3; i++) W->w[k][i] = W->w[k - 1][i] + V[5 + k] * K->n[k][i];
-        v_sub(K->p[k], K->p[k - 1], d);
-        v_cross(W->w[k - 1], d, t);
-        v_add(W->vo[k - 1], t, W->vo[k]);
+        if (prismatic(m, k)) {
+            for (int i = 0; i < 3; i++) W->w[k][i] = W->w[p][i];
+        } else {
+            for (int i = 0; i < 3; i++) W->w[k][i] = W->w[p][i] + V[5 + k] * K->n[k][i];
+        }
+        v_sub(K->p[k], K->p[p], d);
+        v_cross(W->w[p], d, t);
+        v_add(W->vo[p], t, W->vo[k]);
+        if (prismatic(m, k))
+            for (int i = 0; i < 3; i++) W->vo[k][i] += V[5 + k] * K->n[k][i];
     }
     for (int k = 0; k <= m->n; k++) {
         double t[3];
@@ -362,7 +431,8 @@ void orc_forward_kinematics(const orc_model *model, const double R0[3], const do
 
 /* Transpose-Jacobian projection of per-body wrenches (force F_k through the centre of mass,
  * moment T_k; base components) onto the generalised speeds:
- * Q_v0 = sum F_k, Q_w0 = sum (c_k x F_k + T_k), Q_j = n_j . sum_{k>=j} ((c_k - p_j) x F_k + T_k). */
+ * Q_v0 = sum F_k, Q_w0 = sum (c_k x F_k + T_k), sums over the subtree of j:
+ * revolute Q_j = n_j . sum ((c_k - p_j) x F_k + T_k), prismatic Q_j = n_j . sum F_k. */
 typedef struct {
     double F[NB][3];
     double T[NB][3];
@@ -384,6 +454,11 @@ static void project(const orc_model *m, const kin *K, const wrenches *X, double 
         double sum[3] = {0.0, 0.0, 0.0};
         for (int k = j; k <= m->n; k++) {
             double d[3], mo[3];
+            if (!orc_in_subtree(m, j, k)) continue;
+            if (prismatic(m, j)) {
+                for (int i = 0; i < 3; i++) sum[i] += F[k][i];
+                continue;
+            }
             v_sub(K->c[k], K->p[j], d);
             v_cross(d, F[k], mo);
             for (int i = 0; i < 3; i++) sum[i] += mo[i] + T[k][i];
@@ -393,7 +468,8 @@ static void project(const orc_model *m, const kin *K, const wrenches *X, double 
 }
 
 /* Applied loads as wrenches at the centres of mass: F = C f, T = C tau + (C rho - s) x F;
- * joint torques act only on their own generalised speed (equal and opposite on k-1, k). */
+ * joint torques and forces act only on their own generalised speed (equal and opposite on
+ * the parent and the child: their power is u_k thetadot_k). */
 static void applied_force(const orc_model *m, const kin *K, const orc_loads *L, double *Q)
 {
     wrenches X = {{{0.0}}, {{0.0}}};
@@ -424,9 +500,11 @@ void orc_generalized_force(const orc_model *model, const double *theta, const or
 }
 
 /* Velocity-dependent inertia forces b = sum_k J_k^T [m a_k; I alpha_k + w_k x I w_k] with the
- * accelerations at Vdot = 0: a(O_0) = w_0 x v_0, alpha_0 = 0,
- * alpha_k = alpha_{k-1} + thetadot_k w_{k-1} x n_k = alpha_{k-1} + w_{k-1} x w_k,
- * a(O_k) = a(O_{k-1}) + alpha_{k-1} x d + w_{k-1} x (w_{k-1} x d), d = p_k - p_{k-1},
+ * accelerations at Vdot = 0, parent p of k, d = p_k - p_p: a(O_0) = w_0 x v_0, alpha_0 = 0;
+ * revolute: alpha_k = alpha_p + thetadot_k w_p x n_k = alpha_p + w_p x w_k,
+ *   a(O_k) = a(O_p) + alpha_p x d + w_p x (w_p x d);
+ * prismatic (d' = w_p x d + thetadot n_k, n_k' = w_p x n_k): alpha_k = alpha_p,
+ *   a(O_k) = a(O_p) + alpha_p x d + w_p x (w_p x d) + 2 thetadot_k w_p x n_k;
  * a_cm = a(O_k) + alpha_k x s_k + w_k x (w_k x s_k). */
 static void bias_force(const orc_model *m, const kin *K, const vel *W, double *b)
 {
@@ -436,14 +514,20 @@ static void bias_force(const orc_model *m, const kin *K, const vel *W, double *b
     v_cross(W->w[0], W->vo[0], ao[0]);
     for (int i = 0; i < 3; i++) al[0][i] = 0.0;
     for (int k = 1; k <= m->n; k++) {
+        const int p = orc_parent(m, k);
         double d[3], t1[3], t2[3], ww[3];
-        v_cross(W->w[k - 1], W->w[k], ww);
-        v_add(al[k - 1], ww, al[k]);
-        v_sub(K->p[k], K->p[k - 1], d);
-        v_cross(al[k - 1], d, t1);
-        v_cross(W->w[k - 1], d, t2);
-        v_cross(W->w[k - 1], t2, t2);
-        for (int i = 0; i < 3; i++) ao[k][i] = ao[k - 1][i] + t1[i] + t2[i];
+        v_cross(W->w[p], W->w[k], ww);
+        v_add(al[p], ww, al[k]);
+        v_sub(K->p[k], K->p[p], d);
+        v_cross(al[p], d, t1);
+        v_cross(W->w[p], d, t2);
+        v_cross(W->w[p], t2, t2);
+        for (int i = 0; i < 3; i++) ao[k][i] = ao[p][i] + t1[i] + t2[i];
+        if (prismatic(m, k)) {
+            double wn[3];
+            v_cross(W->w[p], K->n[k], wn);
+            for (int i = 0; i < 3; i++) ao[k][i] += 2.0 * W->rate[k] * wn[i];
+        }
     }
     for (int k = 0; k <= m->n; k++) {
         double t1[3], t2[3], Iw[3], Ia[3], gyro[3];
@@ -609,13 +693,14 @@ void orc_mass_matrix_fd(const orc_model *model, const double *theta, double *M)
 
 /* ---- momenta and energy from body velocities ---- */
 
-/* Angular momentum about point o of bodies k0..n: sum (c_k - o) x m_k v_k + I_k w_k. */
+/* Angular momentum about point o of the subtree of k0: sum (c_k - o) x m_k v_k + I_k w_k. */
 static void angular_momentum(const orc_model *m, const kin *K, const vel *W, int k0,
                              const double o[3], double H[3])
 {
     H[0] = H[1] = H[2] = 0.0;
     for (int k = k0; k <= m->n; k++) {
         double d[3], mv[3], t[3], Iw[3];
+        if (!orc_in_subtree(m, k0, k)) continue;
         v_sub(K->c[k], o, d);
         for (int i = 0; i < 3; i++) mv[i] = m->mass[k] * W->vc[k][i];
         v_cross(d, mv, t);
@@ -635,8 +720,15 @@ void orc_momentum(const orc_model *model, const double *theta, const double *V, 
         for (int i = 0; i < 3; i++) p[i] += model->mass[k] * W.vc[k][i];
     angular_momentum(model, &K, &W, 0, K.p[0], p + 3);
     for (int j = 1; j <= model->n; j++) {
-        double H[3];
-        angular_momentum(model, &K, &W, j, K.p[j], H);
+        double H[3] = {0.0, 0.0, 0.0};
+        if (prismatic(model, j)) {
+            /* linear momentum of the subtree of j along the slide direction */
+            for (int k = j; k <= model->n; k++)
+                if (orc_in_subtree(model, j, k))
+                    for (int i = 0; i < 3; i++) H[i] += model->mass[k] * W.vc[k][i];
+        } else {
+            angular_momentum(model, &K, &W, j, K.p[j], H);
+        }
         p[5 + j] = v_dot(K.n[j], H);
     }
 }
@@ -776,7 +868,7 @@ int orc_integrate(const orc_model *model, orc_state *state, const orc_loads *loa
     ode o;
     double y[NY], t0 = state->t, span = t_end - state->t, hh;
     long steps;
-    if (model->n < 0 || model->n > ORC_MAX || !(h > 0.0) || !(span >= 0.0)) return 1;
+    if (!orc_model_valid(model) || !(h > 0.0) || !(span >= 0.0)) return 1;
     if (!(span > 0.0)) return 0;
     o.m = model;
     o.loads = loads;

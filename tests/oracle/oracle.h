@@ -1,21 +1,28 @@
 /*
- * oracle.h - independent test oracle for a free-flying base carrying a serial chain of
- * revolute links. Written from rigid-body mechanics only (Newton-Euler, Kane's equations);
- * it shares no code or derivation with the library under test.
+ * oracle.h - independent test oracle for a free-flying base carrying a tree of links on
+ * revolute and prismatic joints (a serial chain of revolute links is the special case).
+ * Written from rigid-body mechanics only (Newton-Euler, Kane's equations); it shares no code
+ * or derivation with the library under test.
  *
  * Conventions (SI units):
- *  - Bodies: 0 = base, k = 1..n = link k (parent of k is k-1). Per-body arrays use index k.
- *  - Link k: b[k] = O_k from O_{k-1} in frame k-1; q[k] = fixed unit quaternion (w,x,y,z,
- *    Hamilton) parent <- link at theta 0; axis[k] = joint axis in frame k. The rotation
- *    frame k -> frame k-1 is A_k = R(q[k]) Rot(axis[k], theta_k). The oracle normalises
- *    q[k] and axis[k] itself.
- *  - Joint angles theta[k-1] = joint k (arrays of n entries).
+ *  - Bodies: 0 = base, k = 1..n = link k. The parent p(k) of link k is k-1 when tree == 0
+ *    (serial chain; parent[] ignored), parent[k] (0 = base .. k-1) when tree != 0. Per-body
+ *    arrays use index k. "The subtree of k" is body k and all its descendants.
+ *  - Link k: b[k] = joint location from O_p in frame p; q[k] = fixed unit quaternion
+ *    (w,x,y,z, Hamilton) parent <- link at theta 0; axis[k] = joint axis in frame k;
+ *    type[k] = ORC_REVOLUTE (0, the default of a zeroed model) or ORC_PRISMATIC.
+ *    Revolute: frame k -> frame p is A_k = R(q[k]) Rot(axis[k], theta_k), O_k = O_p + b_k.
+ *    Prismatic: A_k = R(q[k]), O_k = O_p + b_k + R(q[k]) axis[k] theta_k (frame p).
+ *    The oracle normalises q[k] and axis[k] itself.
+ *  - Joint coordinates theta[k-1] = joint k (arrays of n entries): angle (rad) or
+ *    displacement (m).
  *  - Generalised velocity V (dof = 6 + n): V[0..2] = inertial velocity of O_0 and V[3..5] =
  *    inertial angular velocity of the base, both in base components; V[5+k] = thetadot_k.
  *  - Vdot = time derivatives of the components of V.
  *  - Momentum vector p = [P_0; H_0; Ha_1..n]: total linear momentum (base components),
- *    total angular momentum about O_0 (base components), and Ha_k = axis_k . H_k with H_k
- *    the angular momentum of bodies k..n about O_k (frame k). p = M(theta) V.
+ *    total angular momentum about O_0 (base components), and Ha_k = axis_k . H_k (revolute;
+ *    H_k the angular momentum of the subtree of k about O_k, frame k) or Ha_k = axis_k . P_k
+ *    (prismatic; P_k the linear momentum of the subtree of k). p = M(theta) V.
  *  - Matrices are row-major arrays of dof*dof doubles.
  */
 #ifndef ORC_ORACLE_H
@@ -24,7 +31,13 @@
 #define ORC_MAX 16
 #define ORC_MAX_DOF (6 + ORC_MAX)
 
-/* Mass properties and joints. Index 0 = base; b, q, axis are used for k >= 1. */
+#define ORC_REVOLUTE 0
+#define ORC_PRISMATIC 1
+
+/* Mass properties, joints and topology. Index 0 = base; b, q, axis, type, parent are used
+ * for k >= 1. A zeroed model with n, masses, ... filled in is a serial chain of revolute
+ * joints (tree = 0, type[] = 0). Bodies may have zero mass and zero inertia (gimbal frames)
+ * as long as M stays positive definite. */
 typedef struct orc_model {
     int n;                                /* number of links, 0..ORC_MAX */
     double mass[ORC_MAX + 1];             /* kg */
@@ -33,11 +46,14 @@ typedef struct orc_model {
     double b[ORC_MAX + 1][3];             /* O_k from O_{k-1}, frame k-1, m */
     double q[ORC_MAX + 1][4];             /* parent <- link k at theta 0, scalar first */
     double axis[ORC_MAX + 1][3];          /* joint axis, frame k */
+    int tree;                             /* 0: serial chain (parent k-1); else parent[] */
+    int parent[ORC_MAX + 1];              /* parent body of link k, 0..k-1 (tree != 0) */
+    int type[ORC_MAX + 1];                /* ORC_REVOLUTE or ORC_PRISMATIC, joint k */
 } orc_model;
 
 /* Loads. Per body k: force f[k] at point rho[k] (both frame k, rho from O_k) and couple
- * tau[k] (frame k). u[k] = torque of joint k about axis_k on body k by body k-1 (u[0]
- * unused; body k-1 feels -u[k] axis_k). */
+ * tau[k] (frame k). u[k] = torque (revolute) or force (prismatic) of joint k along axis_k on
+ * body k by its parent (u[0] unused; the parent feels the reaction). */
 typedef struct orc_loads {
     double f[ORC_MAX + 1][3];
     double rho[ORC_MAX + 1][3];
@@ -63,6 +79,17 @@ typedef void (*orc_torque_fn)(double t, const double *theta, const double *theta
 /* Number of degrees of freedom, 6 + n. */
 int orc_dof(const orc_model *model);
 
+/* Parent body of link k (k = 1..n): k - 1 for a chain, parent[k] for a tree. */
+int orc_parent(const orc_model *model, int k);
+
+/* 1 if body k is in the subtree of body j (k == j or a descendant; every body is in the
+ * subtree of the base), else 0. */
+int orc_in_subtree(const orc_model *model, int j, int k);
+
+/* 1 if n is in 0..ORC_MAX, every parent is in 0..k-1 and every type is revolute or
+ * prismatic; else 0. The functions below assume a valid model (orc_integrate checks). */
+int orc_model_valid(const orc_model *model);
+
 /* Rotation matrix of a quaternion (normalised first): x_parent = R x_child. */
 void orc_quat_to_matrix(const double q[4], double R[3][3]);
 
@@ -71,13 +98,13 @@ void orc_forward_kinematics(const orc_model *model, const double R0[3], const do
                             const double *theta, double pos[][3], double rot[][3][3]);
 
 /* Inertial angular velocity w[k] and centre-of-mass velocity vcm[k] of every body, in
- * base-frame components, by outward velocity propagation. */
+ * base-frame components, by outward velocity propagation (parent to child). */
 void orc_body_velocities(const orc_model *model, const double *theta, const double *V,
                          double w[][3], double vcm[][3]);
 
 /* Mass matrix sum_k J_k^T diag(m_k 1, I_k) J_k with the joint columns of the body Jacobians
- * from 4th-order central differences of forward kinematics (step 1e-3 rad); base columns
- * exact. Measured accuracy: 5e-13 relative to max |M| (worst of 28 random models). */
+ * from 4th-order central differences of forward kinematics (step 1e-3 rad or m); base columns
+ * exact. Measured accuracy: see README.md (about 1e-12 relative to max |M|). */
 void orc_mass_matrix_fd(const orc_model *model, const double *theta, double *M);
 
 /* The same sum with analytic Jacobians: exact to round-off. */
