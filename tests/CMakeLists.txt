@@ -95,6 +95,7 @@ msd_test_suite(system_orbit_form system/test_orbit_form.c)
 msd_test_suite(system_resolved_rate system/test_resolved_rate.c)
 msd_test_suite(system_second_order_oracle system/test_second_order_oracle.c)
 msd_test_suite(system_threads system/test_threads.c)
+msd_test_suite(system_tree_oracle system/test_tree_oracle.c)
 
 # ---- tools/: the installed programs (msd-sim, msd-mc, msd-mc-merge) and their output ----
 msd_test_suite(tools_msd_mc_dispersion tools/test_msd_mc_dispersion.c)
