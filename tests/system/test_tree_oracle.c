@@ -140,11 +140,17 @@ static void to_oracle(const tcase *c, orc_model *o)
 
 /* ---- small helpers ---- */
 
+/* the larger of a and b, NaN if either is (fmax drops a NaN: a NaN result must fail) */
+static double worse(double a, double b)
+{
+    return (b > a || isnan(b) || isnan(a)) ? (isnan(a) ? a : b) : a;
+}
+
 static double max_abs(const double *x, int count)
 {
     double m = 0.0;
     for (int i = 0; i < count; ++i) {
-        m = fmax(m, fabs(x[i]));
+        m = worse(m, fabs(x[i]));
     }
     return m;
 }
@@ -153,7 +159,7 @@ static double max_diff(const double *a, const double *b, int count)
 {
     double m = 0.0;
     for (int i = 0; i < count; ++i) {
-        m = fmax(m, fabs(a[i] - b[i]));
+        m = worse(m, fabs(a[i] - b[i]));
     }
     return m;
 }
@@ -162,7 +168,7 @@ static double max_diff(const double *a, const double *b, int count)
 static double rel_diff(const double *a, const double *b, int count)
 {
     const double s = max_abs(b, count), d = max_diff(a, b, count);
-    return d == 0.0 ? 0.0 : d / fmax(s, 1e-300);
+    return d == 0.0 ? 0.0 : d / worse(s, 1e-300);
 }
 
 static void mat_vec(int n, const double *M, const double *x, double *y)
@@ -384,18 +390,18 @@ typedef struct worst {
 
 static void worst_max(worst *a, const worst *b)
 {
-    a->M = fmax(a->M, b->M);
-    a->p = fmax(a->p, b->p);
-    a->T = fmax(a->T, b->T);
-    a->mom = fmax(a->mom, b->mom);
-    a->V = fmax(a->V, b->V);
-    a->Vo = fmax(a->Vo, b->Vo);
-    a->pdot = fmax(a->pdot, b->pdot);
-    a->thd = fmax(a->thd, b->thd);
-    a->acc = fmax(a->acc, b->acc);
-    a->kin = fmax(a->kin, b->kin);
-    a->acc_raw = fmax(a->acc_raw, b->acc_raw);
-    a->kappa = fmax(a->kappa, b->kappa);
+    a->M = worse(a->M, b->M);
+    a->p = worse(a->p, b->p);
+    a->T = worse(a->T, b->T);
+    a->mom = worse(a->mom, b->mom);
+    a->V = worse(a->V, b->V);
+    a->Vo = worse(a->Vo, b->Vo);
+    a->pdot = worse(a->pdot, b->pdot);
+    a->thd = worse(a->thd, b->thd);
+    a->acc = worse(a->acc, b->acc);
+    a->kin = worse(a->kin, b->kin);
+    a->acc_raw = worse(a->acc_raw, b->acc_raw);
+    a->kappa = worse(a->kappa, b->kappa);
 }
 
 #define TOL_STATIC 1e-13 /* M, momenta, energy, inertial momenta */
@@ -420,6 +426,69 @@ static void print_worst(const char *what, int cases, const worst *w)
            w->acc_raw, w->kappa);
 }
 
+/* comparisons outside the tolerances in the current group, and how many were shown */
+static int group_failed = 0;
+#define SHOW_FAILED 12
+
+static int group_status_failed;
+static int build_failures_shown;
+
+static void group_start(void)
+{
+    group_failed = 0;
+    group_status_failed = 0;
+    build_failures_shown = 0;
+}
+
+static void group_end(int count)
+{
+    if (group_failed > SHOW_FAILED) {
+        fprintf(stderr, "  ... %d more comparisons outside the tolerances\n",
+                group_failed - SHOW_FAILED);
+    }
+    if (group_failed > 0) {
+        printf("  %d of %d comparisons outside the tolerances (%d calls failed)\n",
+               group_failed, count, group_status_failed);
+    }
+}
+
+/* A status that must be MSD_OK, counted as a check; the first SHOW_FAILED failures of a group
+ * are shown (a kernel that is wrong everywhere would print thousands). */
+#define EXPECT_OK(expr) expect_ok((expr), #expr, __LINE__)
+
+static int expect_ok(msd_status st, const char *what, int line)
+{
+    ++tu_checks;
+    if (st == MSD_OK) {
+        return 1;
+    }
+    ++tu_failures;
+    if (++group_status_failed <= SHOW_FAILED) {
+        fprintf(stderr, "%s:%d: [%s] %s returned %s\n", __FILE__, line, tu_current, what,
+                msd_status_name(st));
+    }
+    return 0;
+}
+
+/* A model the oracle finds regular that msd_model_build_tree rejects: say how regular (the
+ * condition number of the oracle's M at zero joint angles, what the build checks). */
+
+static void report_build_failure(const tcase *c, msd_status st)
+{
+    orc_model o;
+    double M[ORC_MAX_DOF * ORC_MAX_DOF];
+    const double zero[MSD_MAX_LINKS] = {0};
+    if (build_failures_shown++ >= SHOW_FAILED) {
+        return;
+    }
+    to_oracle(c, &o);
+    orc_mass_matrix(&o, zero, M);
+    fprintf(stderr, "  msd_model_build_tree: %s for n=%d depth=%d prismatic=%d gimbals=%d; the "
+                    "oracle's M at zero angles has condition number %.2e\n",
+            msd_status_name(st), c->n, c->depth, c->prismatic, c->gimbals,
+            condition_number(6 + c->n, M));
+}
+
 /* form_mode: 0 PAPER; 1 ORBIT set on the model before msd_state_set; 2 PAPER state converted
  * by msd_state_convert. build_null: build a chain with parent NULL. */
 static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int form_mode,
@@ -429,8 +498,9 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
     msd_model m;
     memset(wst, 0, sizeof(*wst));
     msd_status st = msd_model_build_tree(&m, &c->base, c->links, build_null ? NULL : c->parent, n);
-    CHECK_STATUS(st, MSD_OK);
+    EXPECT_OK(st);
     if (st != MSD_OK) {
+        report_build_failure(c, st);
         wst->M = 1.0;
         return;
     }
@@ -438,9 +508,9 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
     for (int k = 1; k <= n; ++k) {
         CHECK(m.parent[k] == c->parent[k - 1]);
     }
-    CHECK_STATUS(msd_model_set_rates_method(&m, method), MSD_OK);
+    EXPECT_OK(msd_model_set_rates_method(&m, method));
     if (form_mode == 1) {
-        CHECK_STATUS(msd_model_set_form(&m, MSD_FORM_ORBIT), MSD_OK);
+        EXPECT_OK(msd_model_set_form(&m, MSD_FORM_ORBIT));
     }
     orc_model o;
     to_oracle(c, &o);
@@ -461,10 +531,10 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
     msd_state s;
     static msd_work w;
     st = msd_state_set(&m, pos, q, theta, &rates, 0.0, &s);
-    CHECK_STATUS(st, MSD_OK);
+    EXPECT_OK(st);
     if (form_mode == 2 && st == MSD_OK) {
         st = msd_state_convert(&m, &s, MSD_FORM_ORBIT);
-        CHECK_STATUS(st, MSD_OK);
+        EXPECT_OK(st);
     }
     if (st != MSD_OK) {
         wst->p = 1.0;
@@ -475,7 +545,7 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
 
     /* mass matrix */
     double Mm[ORC_MAX_DOF * ORC_MAX_DOF], Mo[ORC_MAX_DOF * ORC_MAX_DOF];
-    CHECK_STATUS(msd_mass_matrix(&m, &s, &w, Mm), MSD_OK);
+    EXPECT_OK(msd_mass_matrix(&m, &s, &w, Mm));
     orc_mass_matrix(&o, theta, Mo);
     wst->M = rel_diff(Mm, Mo, dof * dof);
 
@@ -502,9 +572,9 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
             tau[i] = tu_uniform(r, -3.0, 3.0);
             half[i] = 0.5 * f[i];
         }
-        CHECK_STATUS(msd_loads_add_force(&ld, &m, body, rho, half), MSD_OK);
-        CHECK_STATUS(msd_loads_add_force(&ld, &m, body, rho, half), MSD_OK);
-        CHECK_STATUS(msd_loads_add_couple(&ld, &m, body, tau), MSD_OK);
+        EXPECT_OK(msd_loads_add_force(&ld, &m, body, rho, half));
+        EXPECT_OK(msd_loads_add_force(&ld, &m, body, rho, half));
+        EXPECT_OK(msd_loads_add_couple(&ld, &m, body, tau));
         memcpy(ol.f[body], f, sizeof(f));
         memcpy(ol.rho[body], rho, sizeof(rho));
         memcpy(ol.tau[body], tau, sizeof(tau));
@@ -529,7 +599,7 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
         pack_msd_orbit(&s, n, pm);
         pack_orbit_states(&orf, n, pref);
         /* momenta and the centre of mass apart: different units */
-        wst->p = fmax(rel_diff(pm, pref, dof), rel_diff(pm + dof, pref + dof, 3));
+        wst->p = worse(rel_diff(pm, pref, dof), rel_diff(pm + dof, pref + dof, 3));
     } else {
         pack_momenta(&s, n, pm);
         wst->p = rel_diff(pm, po, dof);
@@ -537,17 +607,17 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
 
     /* kinetic energy, inertial momenta */
     double T = 0.0, pin[3], hin[3], poi[3], hoi[3];
-    CHECK_STATUS(msd_kinetic_energy(&m, &s, &w, &T), MSD_OK);
+    EXPECT_OK(msd_kinetic_energy(&m, &s, &w, &T));
     const double To = orc_kinetic_energy(&o, theta, V);
     wst->T = fabs(T - To) / To;
-    CHECK_STATUS(msd_momentum_inertial(&m, &s, pin, hin), MSD_OK);
+    EXPECT_OK(msd_momentum_inertial(&m, &s, pin, hin));
     orc_inertial_momentum(&o, pos, q, theta, V, poi, hoi);
-    wst->mom = fmax(rel_diff(pin, poi, 3), rel_diff(hin, hoi, 3));
+    wst->mom = worse(rel_diff(pin, poi, 3), rel_diff(hin, hoi, 3));
 
     /* rates back from msd's momenta and from the oracle's */
     msd_rates rr;
     double Vr[ORC_MAX_DOF];
-    CHECK_STATUS(msd_rates_get(&m, &s, &w, &rr), MSD_OK);
+    EXPECT_OK(msd_rates_get(&m, &s, &w, &rr));
     pack_rates(&rr, n, Vr);
     wst->V = rel_diff(Vr, V, dof);
     msd_state so = s;
@@ -557,18 +627,18 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
     } else {
         unpack_momenta(po, n, &so);
     }
-    CHECK_STATUS(msd_rates_get(&m, &so, &w, &rr), MSD_OK);
+    EXPECT_OK(msd_rates_get(&m, &so, &w, &rr));
     pack_rates(&rr, n, Vr);
     wst->Vo = rel_diff(Vr, V, dof);
 
     /* derivatives */
     msd_state d;
-    CHECK_STATUS(msd_derivatives(&m, &s, &ld, &w, &d), MSD_OK);
+    EXPECT_OK(msd_derivatives(&m, &s, &ld, &w, &d));
     double dm[ORC_MAX_DOF + 3], dref[ORC_MAX_DOF + 3];
     if (orbit) {
         pack_msd_orbit(&d, n, dm);
         pack_orbit_rates(&orf, n, dref);
-        wst->pdot = fmax(rel_diff(dm, dref, dof), rel_diff(dm + dof, dref + dof, 3));
+        wst->pdot = worse(rel_diff(dm, dref, dof), rel_diff(dm + dof, dref + dof, 3));
     } else {
         pack_momenta(&d, n, dm);
         wst->pdot = rel_diff(dm, pdo, dof);
@@ -590,7 +660,9 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
         wst->acc = wst->acc_raw;
         if (wst->acc > TOL_DYN) {
             wst->kappa = condition_number(dof, Mo);
-            wst->acc = wst->acc_raw / fmax(1.0, wst->kappa / 1e3);
+            if (isfinite(wst->kappa)) {
+                wst->acc = wst->acc_raw / worse(1.0, wst->kappa / 1e3);
+            }
         }
         /* dR_0/dt = R(q) v_0 */
         double R[3][3], dr[3];
@@ -605,10 +677,17 @@ static void compare_case(tu_rng *r, const tcase *c, msd_rates_method method, int
                           0.5 * (qq[0] * ww[0] + qq[2] * ww[2] - qq[3] * ww[1]),
                           0.5 * (qq[0] * ww[1] + qq[3] * ww[0] - qq[1] * ww[2]),
                           0.5 * (qq[0] * ww[2] + qq[1] * ww[1] - qq[2] * ww[0])};
-    wst->kin = fmax(wst->kin, max_diff(d.q_base, dq, 4) / max_abs(V, dof));
+    wst->kin = worse(wst->kin, max_diff(d.q_base, dq, 4) / max_abs(V, dof));
 }
 
 static const msd_rates_method METHODS[2] = {MSD_RATES_CHOLESKY, MSD_RATES_ARTICULATED};
+
+/* a step that fails ends the run (one message, not one per step) */
+static int step_ok(msd_status st)
+{
+    CHECK_STATUS(st, MSD_OK);
+    return st == MSD_OK;
+}
 
 /* Every case with both rate methods and the three ways to a form; returns the case's worst. */
 static void compare_all_ways(tu_rng *r, const tcase *c, int build_null, const char *label,
@@ -618,13 +697,24 @@ static void compare_all_ways(tu_rng *r, const tcase *c, int build_null, const ch
         for (int form_mode = 0; form_mode < 3; ++form_mode) {
             worst wc;
             compare_case(r, c, METHODS[mi], form_mode, build_null, &wc);
-            CHECK_MSG(worst_ok(&wc),
-                      "%s n=%d depth=%d prismatic=%d gimbals=%d method=%s form=%s: M %.2e p %.2e "
-                      "T %.2e mom %.2e V %.2e Vo %.2e pdot %.2e thd %.2e acc %.2e kin %.2e",
-                      label, c->n, c->depth, c->prismatic, c->gimbals,
-                      mi ? "articulated" : "cholesky",
-                      form_mode == 0 ? "paper" : form_mode == 1 ? "orbit" : "converted",
-                      wc.M, wc.p, wc.T, wc.mom, wc.V, wc.Vo, wc.pdot, wc.thd, wc.acc, wc.kin);
+            ++tu_checks;
+            if (!worst_ok(&wc)) {
+                ++tu_failures;
+                ++group_failed;
+                if (group_failed <= SHOW_FAILED) {
+                    fprintf(stderr,
+                            "%s:%d: [%s] outside the tolerances: %s n=%d depth=%d prismatic=%d "
+                            "gimbals=%d method=%s form=%s: M %.2e p %.2e T %.2e mom %.2e V %.2e "
+                            "Vo %.2e pdot %.2e thd %.2e acc %.2e kin %.2e\n",
+                            __FILE__, __LINE__, tu_current, label, c->n, c->depth, c->prismatic,
+                            c->gimbals, mi ? "articulated" : "cholesky",
+                            form_mode == 0   ? "paper"
+                            : form_mode == 1 ? "orbit"
+                                             : "converted",
+                            wc.M, wc.p, wc.T, wc.mom, wc.V, wc.Vo, wc.pdot, wc.thd, wc.acc,
+                            wc.kin);
+                }
+            }
             worst_max(all, &wc);
             ++*count;
         }
@@ -639,6 +729,7 @@ static void chains_of_revolute_joints_agree_with_oracle(void)
     worst all;
     memset(&all, 0, sizeof(all));
     int count = 0;
+    group_start();
     for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
         for (int rep = 0; rep < 2; ++rep) {
             tcase c;
@@ -647,6 +738,7 @@ static void chains_of_revolute_joints_agree_with_oracle(void)
         }
     }
     print_worst("revolute chains", count, &all);
+    group_end(count);
 }
 
 /* Chains of revolute joints with zero-mass gimbal frames. */
@@ -656,6 +748,7 @@ static void chains_with_gimbal_frames_agree_with_oracle(void)
     worst all;
     memset(&all, 0, sizeof(all));
     int count = 0, gimbals = 0;
+    group_start();
     for (int n = 2; n <= MSD_MAX_LINKS; ++n) {
         for (int rep = 0; rep < 2; ++rep) {
             tcase c;
@@ -675,6 +768,7 @@ static void chains_with_gimbal_frames_agree_with_oracle(void)
     }
     printf("  (%d gimbals)\n", gimbals);
     print_worst("revolute chains with gimbal frames", count, &all);
+    group_end(count);
 }
 
 /* Random trees, every shape, mixed joint types, gimbals, N = 0..MSD_MAX_LINKS. */
@@ -685,6 +779,7 @@ static void trees_and_prismatic_joints_agree_with_oracle(void)
     memset(&all, 0, sizeof(all));
     memset(by_shape, 0, sizeof(by_shape));
     int count = 0, prism = 0, gimbals = 0, depth_seen[MSD_MAX_LINKS + 1] = {0}, depths = 0;
+    group_start();
     for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
         for (int shape = 0; shape < NSHAPES; ++shape) {
             for (int rep = 0; rep < 2; ++rep) {
@@ -708,6 +803,7 @@ static void trees_and_prismatic_joints_agree_with_oracle(void)
                by_shape[shape].thd, by_shape[shape].acc, by_shape[shape].kin);
     }
     print_worst("trees, mixed revolute/prismatic, gimbals", count, &all);
+    group_end(count);
 }
 
 /* Prismatic-only trees (every joint a slide) and revolute-only trees: the two kinds apart. */
@@ -718,6 +814,7 @@ static void single_kind_trees_agree_with_oracle(void)
     memset(&all_p, 0, sizeof(all_p));
     memset(&all_r, 0, sizeof(all_r));
     int count_p = 0, count_r = 0;
+    group_start();
     for (int n = 1; n <= MSD_MAX_LINKS; n += 3) {
         for (int shape = 0; shape < NSHAPES; ++shape) {
             tcase c;
@@ -734,6 +831,7 @@ static void single_kind_trees_agree_with_oracle(void)
     }
     print_worst("revolute-only trees", count_r, &all_r);
     print_worst("prismatic-only trees", count_p, &all_p);
+    group_end(count_p + count_r);
 }
 
 /* ---- runs ---- */
@@ -759,7 +857,12 @@ static void sample_tree(tu_rng *r, int springs, tcase *c)
 
 static int build_case(const tcase *c, msd_form form, msd_rates_method method, msd_model *m)
 {
-    if (msd_model_build_tree(m, &c->base, c->links, c->parent, c->n) != MSD_OK ||
+    const msd_status st = msd_model_build_tree(m, &c->base, c->links, c->parent, c->n);
+    if (st != MSD_OK) {
+        report_build_failure(c, st);
+        return 0;
+    }
+    if (
         msd_model_set_rates_method(m, method) != MSD_OK || msd_model_set_form(m, form) != MSD_OK) {
         return 0;
     }
@@ -794,7 +897,10 @@ static void tree_conserves_momentum_and_energy(void)
     for (int mi = 0; mi < 2; ++mi) {
         for (int fi = 0; fi < 2; ++fi) {
             msd_model m;
-            CHECK(build_case(&c, fi ? MSD_FORM_ORBIT : MSD_FORM_PAPER, METHODS[mi], &m));
+            if (!build_case(&c, fi ? MSD_FORM_ORBIT : MSD_FORM_PAPER, METHODS[mi], &m)) {
+                CHECK(0 /* build */);
+                continue;
+            }
             msd_state s;
             static msd_work w;
             CHECK_STATUS(msd_state_set(&m, pos, q, theta, &v, 0.0, &s), MSD_OK);
@@ -804,7 +910,9 @@ static void tree_conserves_momentum_and_energy(void)
             const double Ps = sqrt(P0[0] * P0[0] + P0[1] * P0[1] + P0[2] * P0[2]);
             const double Hs = sqrt(H0[0] * H0[0] + H0[1] * H0[1] + H0[2] * H0[2]);
             for (int step = 0; step < 2500; ++step) {
-                CHECK_STATUS(msd_step(&m, &s, NULL, 0.002, NULL, &w, NULL), MSD_OK);
+                if (!step_ok(msd_step(&m, &s, NULL, 0.002, NULL, &w, NULL))) {
+                    break;
+                }
                 if (step % 250 != 249) {
                     continue;
                 }
@@ -812,13 +920,13 @@ static void tree_conserves_momentum_and_energy(void)
                 CHECK_STATUS(msd_momentum_inertial(&m, &s, P, H), MSD_OK);
                 CHECK_STATUS(msd_kinetic_energy(&m, &s, &w, &E), MSD_OK);
                 if (fi) {
-                    worst_Po = fmax(worst_Po, max_diff(P, P0, 3) / Ps);
-                    worst_Ho = fmax(worst_Ho, max_diff(H, H0, 3) / Hs);
+                    worst_Po = worse(worst_Po, max_diff(P, P0, 3) / Ps);
+                    worst_Ho = worse(worst_Ho, max_diff(H, H0, 3) / Hs);
                 } else {
-                    worst_P = fmax(worst_P, max_diff(P, P0, 3) / Ps);
-                    worst_H = fmax(worst_H, max_diff(H, H0, 3) / Hs);
+                    worst_P = worse(worst_P, max_diff(P, P0, 3) / Ps);
+                    worst_H = worse(worst_H, max_diff(H, H0, 3) / Hs);
                 }
-                worst_E = fmax(worst_E, fabs(E - E0) / E0);
+                worst_E = worse(worst_E, fabs(E - E0) / E0);
             }
         }
     }
@@ -852,13 +960,13 @@ static double state_vs_oracle(const msd_model *m, const msd_state *s, const orc_
     CHECK_STATUS(msd_rates_get(m, s, NULL, &v), MSD_OK);
     CHECK_STATUS(msd_base_position(m, s, NULL, r0), MSD_OK);
     pack_rates(&v, n, V);
-    double d = fmax(max_diff(V, os->V, 6 + n), max_diff(s->theta, os->theta, n));
+    double d = worse(max_diff(V, os->V, 6 + n), max_diff(s->theta, os->theta, n));
     double dq = 0.0, dqm = 0.0;
     for (int i = 0; i < 4; ++i) {
-        dq = fmax(dq, fabs(s->q_base[i] - os->q0[i]));
-        dqm = fmax(dqm, fabs(s->q_base[i] + os->q0[i]));
+        dq = worse(dq, fabs(s->q_base[i] - os->q0[i]));
+        dqm = worse(dqm, fabs(s->q_base[i] + os->q0[i]));
     }
-    return fmax(fmax(d, fmin(dq, dqm)), max_diff(r0, os->R0, 3));
+    return worse(worse(d, fmin(dq, dqm)), max_diff(r0, os->R0, 3));
 }
 
 /* msd's RK4 trajectory against the oracle's (different state variables: momenta against
@@ -900,7 +1008,10 @@ static void tree_trajectory_matches_oracle(void)
     for (int mi = 0; mi < 2; ++mi) {
         for (int fi = 0; fi < 2; ++fi) {
             msd_model m;
-            CHECK(build_case(&c, fi ? MSD_FORM_ORBIT : MSD_FORM_PAPER, METHODS[mi], &m));
+            if (!build_case(&c, fi ? MSD_FORM_ORBIT : MSD_FORM_PAPER, METHODS[mi], &m)) {
+                CHECK(0 /* build */);
+                continue;
+            }
             msd_loads ld;
             msd_loads_zero(&ld);
             for (int body = 0; body <= c.n; ++body) {
@@ -917,7 +1028,9 @@ static void tree_trajectory_matches_oracle(void)
                 CHECK_STATUS(msd_state_set(&m, pos, q, theta, &v, 0.0, &s), MSD_OK);
                 const int steps = hi ? 4000 : 2000;
                 for (int step = 0; step < steps; ++step) {
-                    CHECK_STATUS(msd_step(&m, &s, &ld, 2.0 / steps, NULL, &w, NULL), MSD_OK);
+                    if (!step_ok(msd_step(&m, &s, &ld, 2.0 / steps, NULL, &w, NULL))) {
+                        break;
+                    }
                 }
                 e[hi] = state_vs_oracle(&m, &s, &os);
             }
@@ -925,8 +1038,8 @@ static void tree_trajectory_matches_oracle(void)
                    "at 0.5 ms %.2e (ratio %.1f)\n",
                    mi ? "articulated" : "cholesky", fi ? "orbit" : "paper", e[0], e[1],
                    e[0] / e[1]);
-            worst_h2 = fmax(worst_h2, e[1]);
-            worst_ratio = fmin(worst_ratio, e[0] / e[1]);
+            worst_h2 = worse(worst_h2, e[1]);
+            worst_ratio = isnan(e[0] / e[1]) ? 0.0 : fmin(worst_ratio, e[0] / e[1]);
         }
     }
     CHECK(worst_h2 < 1e-9);
@@ -942,7 +1055,10 @@ static void tree_rk4_order_is_four(void)
     sample_tree(&r, 1, &c);
     for (int mi = 0; mi < 2; ++mi) {
         msd_model m;
-        CHECK(build_case(&c, MSD_FORM_PAPER, METHODS[mi], &m));
+        if (!build_case(&c, MSD_FORM_PAPER, METHODS[mi], &m)) {
+            CHECK(0 /* build */);
+            continue;
+        }
         double pos[3], q[4], theta[MSD_MAX_LINKS];
         msd_rates v;
         random_start(&r, &c, 0.5, pos, q, theta, &v);
@@ -954,7 +1070,9 @@ static void tree_rk4_order_is_four(void)
             s[i] = s0;
             const int steps = (int)lround(2.0 / h[i]);
             for (int j = 0; j < steps; ++j) {
-                CHECK_STATUS(msd_step(&m, &s[i], NULL, h[i], NULL, &w, NULL), MSD_OK);
+                if (!step_ok(msd_step(&m, &s[i], NULL, h[i], NULL, &w, NULL))) {
+                    break;
+                }
             }
         }
         double e[3];
@@ -965,8 +1083,8 @@ static void tree_rk4_order_is_four(void)
             CHECK_STATUS(msd_rates_get(&m, &s[3], NULL, &vb), MSD_OK);
             pack_rates(&va, c.n, a);
             pack_rates(&vb, c.n, b);
-            e[i] = fmax(max_diff(a, b, 6 + c.n), max_diff(s[i].theta, s[3].theta, c.n));
-            e[i] = fmax(e[i], max_diff(s[i].q_base, s[3].q_base, 4));
+            e[i] = worse(max_diff(a, b, 6 + c.n), max_diff(s[i].theta, s[3].theta, c.n));
+            e[i] = worse(e[i], max_diff(s[i].q_base, s[3].q_base, 4));
         }
         const double r1 = e[0] / e[1], r2 = e[1] / e[2];
         printf("  method %s: errors %.3e %.3e %.3e, ratios %.2f %.2f (16 for order 4)\n",
@@ -1065,7 +1183,10 @@ static void prismatic_slider_on_spinning_base_closed_form(void)
                 }
                 const int steps = (int)lround(T_end / h);
                 for (int i = 1; i <= steps; ++i) {
-                    CHECK_STATUS(msd_step(&m, &s, &ld, h, NULL, &w, NULL), MSD_OK);
+                    if (!step_ok(msd_step(&m, &s, &ld, h, NULL, &w, NULL))) {
+                        e_r = NAN;
+                        break;
+                    }
                     if (i % 50 != 0) {
                         continue;
                     }
@@ -1074,29 +1195,29 @@ static void prismatic_slider_on_spinning_base_closed_form(void)
                     double P[3], H[3];
                     CHECK_STATUS(msd_rates_get(&m, &s, &w, &vr), MSD_OK);
                     CHECK_STATUS(msd_momentum_inertial(&m, &s, P, H), MSD_OK);
-                    e_H = fmax(e_H, fmax(fabs(H[2] - sl.H), fmax(fabs(H[0]), fabs(H[1]))) / sl.H);
+                    e_H = worse(e_H, worse(fabs(H[2] - sl.H), worse(fabs(H[0]), fabs(H[1]))) / sl.H);
                     /* w = H / (Iz + mu r^2) along msd's own r(t); planar */
                     const double wr = sl.H / (sl.Iz + sl.mu * r * r);
-                    e_rel = fmax(e_rel, fmax(fabs(vr.w_base[2] - wr),
-                                             fmax(fabs(vr.w_base[0]), fabs(vr.w_base[1]))) / w0);
+                    e_rel = worse(e_rel, worse(fabs(vr.w_base[2] - wr),
+                                             worse(fabs(vr.w_base[0]), fabs(vr.w_base[1]))) / w0);
                     if (variant) {
                         r_min = fmin(r_min, r);
-                        r_max = fmax(r_max, r);
+                        r_max = worse(r_max, r);
                         continue;
                     }
                     const double re = r0 + v * t, a = sqrt(sl.mu / sl.Iz);
                     const double we = sl.H / (sl.Iz + sl.mu * re * re);
                     const double phi = sl.H / (v * sqrt(sl.Iz * sl.mu)) * (atan(a * re) - atan(a * r0));
                     const double qe[4] = {cos(0.5 * phi), 0.0, 0.0, sin(0.5 * phi)};
-                    e_r = fmax(e_r, fmax(fabs(r - re), fabs(vr.thetadot[0] - v)) / re);
-                    e_w = fmax(e_w, fmax(fabs(vr.w_base[2] - we),
-                                         fmax(fabs(vr.w_base[0]), fabs(vr.w_base[1]))) / w0);
+                    e_r = worse(e_r, worse(fabs(r - re), fabs(vr.thetadot[0] - v)) / re);
+                    e_w = worse(e_w, worse(fabs(vr.w_base[2] - we),
+                                         worse(fabs(vr.w_base[0]), fabs(vr.w_base[1]))) / w0);
                     double dq = 0.0, dqm = 0.0;
                     for (int j = 0; j < 4; ++j) {
-                        dq = fmax(dq, fabs(s.q_base[j] - qe[j]));
-                        dqm = fmax(dqm, fabs(s.q_base[j] + qe[j]));
+                        dq = worse(dq, fabs(s.q_base[j] - qe[j]));
+                        dqm = worse(dqm, fabs(s.q_base[j] + qe[j]));
                     }
-                    e_phi = fmax(e_phi, fmin(dq, dqm));
+                    e_phi = worse(e_phi, fmin(dq, dqm));
                 }
             }
         }
@@ -1160,6 +1281,7 @@ static void bad_tree_input_is_rejected_and_model_untouched(void)
 
     good_tree(&base, links, parent);
     expect_build("the good tree itself", &base, links, parent, 4, MSD_OK);
+    bad_cases = 0;
     parent[2] = 3;
     expect_build("parent of link 3 is body 3 (itself)", &base, links, parent, 4,
                  MSD_ERR_TOPOLOGY);
@@ -1237,8 +1359,9 @@ static void bad_tree_input_is_rejected_and_model_untouched(void)
     CHECK_STATUS(got, MSD_ERR_TOPOLOGY);
     CHECK(memcmp(&m, &copy, sizeof(m)) == 0);
     printf("    %-58s %s\n", "msd_model_rebuild of the tree with n = 3", msd_status_name(got));
-    printf("  %d bad-input cases, each against a model left bit for bit untouched\n",
-           bad_cases + 1);
+    printf("  %d bad-input cases (and the good tree), each against a model left bit for bit "
+           "untouched\n",
+           bad_cases);
 }
 
 int main(void)
