@@ -18,9 +18,15 @@
  *     M^-1 (dp/dt - dM/dt V) vs Kane's Vdot                   1e-11 relative to max |Vdot|
  * The ORBIT form's states and derivatives are formed here from the oracle (docs/orbit_form.md:
  * R_cm, P_I, L_I about the centre of mass, Ha' of the motion relative to the centre of mass).
- * Then: momentum and energy conservation over RK4 runs on trees; msd's RK4 trajectory
- * against the oracle's; the RK4 order on a tree; a prismatic closed form (a mass sliding
- * radially on a spinning base); bad tree input, each with the model untouched.
+ * (The implied accelerations carry the conditioning of M, kappa up to 2e4 here: beyond
+ * kappa 1e3 they are held to 1e-11 kappa / 1e3; dp/dt itself, msd's output, to 1e-11.)
+ * Then, on a 10-link tree (three branches' worth: a branch off the base, one off body 2, a
+ * 3-axis gimbal, three prismatic joints): momentum and energy over 5 s of RK4 at 2 ms
+ * (PAPER 1e-11 relative; ORBIT's total momenta 1e-13); msd's RK4 trajectory against the
+ * oracle's (1e-11 at 0.5 ms, and converging at order 4); the RK4 order (error ratio 16 per
+ * halving, 2^(4 +- 0.3)); a prismatic closed form (a mass sliding radially on a spinning
+ * base: slide and spin to 1e-12, attitude to 1e-10, w = H / (Iz + mu r^2) along msd's own
+ * r(t) with a spring and a damper to 1e-12); bad tree input, each with the model untouched.
  * The worst error of every comparison is printed. */
 #include "oracle.h"
 #include "test_util.h"
@@ -933,9 +939,9 @@ static void tree_conserves_momentum_and_energy(void)
     printf("  10-link tree (3 prismatic, 3-axis gimbal), 5 s RK4 at 2 ms, relative drift:\n"
            "    PAPER: P %.2e, H about origin %.2e; ORBIT: P %.2e, H %.2e; energy %.2e\n",
            worst_P, worst_H, worst_Po, worst_Ho, worst_E);
-    CHECK(worst_P < 1e-9 && worst_H < 1e-9);
+    CHECK(worst_P < 1e-11 && worst_H < 1e-11);
     CHECK(worst_Po < 1e-13 && worst_Ho < 1e-13);
-    CHECK(worst_E < 1e-9);
+    CHECK(worst_E < 1e-11);
 }
 
 /* The oracle's joint springs and dampers (user: the tcase). */
@@ -971,9 +977,10 @@ static double state_vs_oracle(const msd_model *m, const msd_state *s, const orc_
 
 /* msd's RK4 trajectory against the oracle's (different state variables: momenta against
  * velocities; both converge to the same motion) over 2 s, with springs, dampers and constant
- * joint and body loads, from one random start: msd at 1 ms and 0.5 ms, the oracle at
- * 0.25 ms. msd's difference from the oracle must be small and fall by about 16 when msd's
- * step halves (it converges to the oracle's motion at order 4). */
+ * joint and body loads, from one random start: the oracle at 0.25 ms, msd at 4, 2 and
+ * 0.5 ms. At 0.5 ms msd must agree with the oracle; from 4 to 2 ms (where msd's truncation
+ * error is far above the oracle's and round-off) the difference must fall by about 16: msd
+ * converges to the oracle's motion at order 4. */
 static void tree_trajectory_matches_oracle(void)
 {
     tu_rng r = {909};
@@ -1004,7 +1011,7 @@ static void tree_trajectory_matches_oracle(void)
         ol.u[k] = tu_uniform(&r, -1.0, 1.0);
     }
     CHECK(orc_integrate(&o, &os, &ol, spring_damper, &c, 2.0, 0.00025) == 0);
-    double worst_h2 = 0.0, worst_ratio = 1e300;
+    double worst_fine = 0.0, worst_ratio = 1e300;
     for (int mi = 0; mi < 2; ++mi) {
         for (int fi = 0; fi < 2; ++fi) {
             msd_model m;
@@ -1021,12 +1028,12 @@ static void tree_trajectory_matches_oracle(void)
             for (int k = 1; k <= c.n; ++k) {
                 ld.u[k - 1] = ol.u[k];
             }
-            double e[2];
-            for (int hi = 0; hi < 2; ++hi) {
+            double e[3];
+            for (int hi = 0; hi < 3; ++hi) {
                 msd_state s;
                 static msd_work w;
                 CHECK_STATUS(msd_state_set(&m, pos, q, theta, &v, 0.0, &s), MSD_OK);
-                const int steps = hi ? 4000 : 2000;
+                const int steps = hi == 0 ? 500 : hi == 1 ? 1000 : 4000;
                 for (int step = 0; step < steps; ++step) {
                     if (!step_ok(msd_step(&m, &s, &ld, 2.0 / steps, NULL, &w, NULL))) {
                         break;
@@ -1034,19 +1041,19 @@ static void tree_trajectory_matches_oracle(void)
                 }
                 e[hi] = state_vs_oracle(&m, &s, &os);
             }
-            printf("  method %s, form %s: state after 2 s vs the oracle's, msd at 1 ms %.2e, "
-                   "at 0.5 ms %.2e (ratio %.1f)\n",
+            printf("  method %s, form %s: state after 2 s vs the oracle's, msd at 4 ms %.2e, "
+                   "at 2 ms %.2e (ratio %.1f), at 0.5 ms %.2e\n",
                    mi ? "articulated" : "cholesky", fi ? "orbit" : "paper", e[0], e[1],
-                   e[0] / e[1]);
-            worst_h2 = worse(worst_h2, e[1]);
+                   e[0] / e[1], e[2]);
+            worst_fine = worse(worst_fine, e[2]);
             worst_ratio = isnan(e[0] / e[1]) ? 0.0 : fmin(worst_ratio, e[0] / e[1]);
         }
     }
-    CHECK(worst_h2 < 1e-9);
+    CHECK(worst_fine < 1e-11);
     CHECK(worst_ratio > 8.0);
 }
 
-/* RK4 order on a tree: errors of steps 0.1, 0.05, 0.025 s over 2 s against 0.00625 s; each
+/* RK4 order on a tree: errors of steps 0.05, 0.025, 0.0125 s over 2 s against 0.003125 s; each
  * halving divides the error by about 16. */
 static void tree_rk4_order_is_four(void)
 {
@@ -1065,7 +1072,7 @@ static void tree_rk4_order_is_four(void)
         msd_state s0, s[4];
         static msd_work w;
         CHECK_STATUS(msd_state_set(&m, pos, q, theta, &v, 0.0, &s0), MSD_OK);
-        const double h[4] = {0.1, 0.05, 0.025, 0.00625};
+        const double h[4] = {0.05, 0.025, 0.0125, 0.003125};
         for (int i = 0; i < 4; ++i) {
             s[i] = s0;
             const int steps = (int)lround(2.0 / h[i]);
@@ -1230,11 +1237,11 @@ static void prismatic_slider_on_spinning_base_closed_form(void)
            "either variant %.2e; inertial H vs H e_z %.2e\n",
            sl.m0, sl.m1, sl.Iz, rf, w0, sl.H / (sl.Iz + sl.mu * rf * rf), h, e_r, e_w, e_phi,
            r_min, r_max, e_rel, e_H);
-    CHECK(e_r < 1e-10);
-    CHECK(e_w < 1e-10);
-    CHECK(e_phi < 1e-9);
-    CHECK(e_rel < 1e-10);
-    CHECK(e_H < 1e-10);
+    CHECK(e_r < 1e-12);
+    CHECK(e_w < 1e-12);
+    CHECK(e_phi < 1e-10);
+    CHECK(e_rel < 1e-12);
+    CHECK(e_H < 1e-12);
 }
 
 /* ---- bad tree input: a specific status, the model untouched ---- */
