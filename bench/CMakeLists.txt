@@ -19,9 +19,14 @@ if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
   target_include_directories(msd_vs_mujoco PRIVATE ${PROJECT_SOURCE_DIR}/models ${MUJOCO_INCLUDE_DIR})
   target_compile_options(msd_vs_mujoco PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
   target_link_libraries(msd_vs_mujoco PRIVATE msd_static ${MUJOCO_LIBRARY} m)
-  message(STATUS "MuJoCo found: building msd_vs_mujoco")
+  # The same on trees with revolute and prismatic joints (bench/tree_models.h).
+  add_executable(msd_vs_mujoco_tree tree_peer.c)
+  target_include_directories(msd_vs_mujoco_tree PRIVATE ${PROJECT_SOURCE_DIR}/models ${MUJOCO_INCLUDE_DIR})
+  target_compile_options(msd_vs_mujoco_tree PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+  target_link_libraries(msd_vs_mujoco_tree PRIVATE msd_static ${MUJOCO_LIBRARY} m)
+  message(STATUS "MuJoCo found: building msd_vs_mujoco and msd_vs_mujoco_tree")
 else()
-  message(STATUS "MuJoCo not found: msd_vs_mujoco is not built (optional)")
+  message(STATUS "MuJoCo not found: msd_vs_mujoco and msd_vs_mujoco_tree are not built (optional)")
 endif()
 
 # Instrumented build of the same sources: counts operations (bench/ops_count.c). The counting
