@@ -43,8 +43,8 @@ if(TARGET msd_counted)
 endif()
 list(TRANSFORM MSD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE MSD_SOURCES_ABS)
 
-# Cholesky against articulated rates, with room for 64 links (the library's sources built again
-# with MSD_MAX_LINKS=64 for this program only).
+# Cholesky against articulated rates on chains and (--trees) on trees, with room for 64 links
+# (the library's sources built again with MSD_MAX_LINKS=64 for this program only).
 add_executable(msd_crossover crossover.c ${MSD_SOURCES_ABS})
 target_include_directories(msd_crossover PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
                                                  ${PROJECT_SOURCE_DIR}/models)
