@@ -3,12 +3,16 @@
  * and the split between the stages of an evaluation. Never run by ctest (timing is noisy on
  * shared machines: read medians, and ratios measured in one run).
  *
- *   msd_bench [--csv] [--calls K] [--nmin A] [--nmax B]
+ * With --trees, the same for the two 16-body trees of bench/tree_models.h (the force at the
+ * deepest body).
+ *
+ *   msd_bench [--csv] [--calls K] [--nmin A] [--nmax B] [--trees]
  */
 #define _POSIX_C_SOURCE 199309L
 #include "msd.h"
 #include "msd_internal.h"
 #include "test_models.h"
+#include "tree_models.h"
 #include "bench_util.h"
 
 #include <stdio.h>
@@ -52,6 +56,25 @@ static void make_system(int n, int axes, sys *x)
     }
     const double p[3] = {0.1, 0.0, 0.2}, f[3] = {1.0, 2.0, -1.0};
     msd_loads_add_force(&x->ld, &x->m, n, p, f);
+}
+
+/* A tree system of bench/tree_models.h: joint torques and a force at the deepest body. */
+static void make_tree(const bt_tree *t, int axes, int seed, sys *x)
+{
+    tu_rng r = {(uint64_t)seed};
+    if (!bt_random_system(&r, t, axes, 0.3, &x->m, &x->s)) {
+        fprintf(stderr, "bench: could not build the %s tree\n", t->name);
+        exit(1);
+    }
+    msd_loads_zero(&x->ld);
+    int deepest = 1, depth[MSD_MAX_LINKS + 1] = {0};
+    for (int k = 1; k <= t->n; ++k) {
+        x->ld.u[k - 1] = 0.1 * k;
+        depth[k] = depth[t->parent[k - 1]] + 1;
+        deepest = depth[k] > depth[deepest] ? k : deepest;
+    }
+    const double p[3] = {0.1, 0.0, 0.2}, f[3] = {1.0, 2.0, -1.0};
+    msd_loads_add_force(&x->ld, &x->m, deepest, p, f);
 }
 
 static volatile double sink;
@@ -147,7 +170,7 @@ static void time_stages(sys *x, int samples, double out[ST_COUNT])
 
 int main(int argc, char **argv)
 {
-    int csv = 0, samples = 4000, nmin = 1, nmax = MSD_MAX_LINKS;
+    int csv = 0, samples = 4000, nmin = 1, nmax = MSD_MAX_LINKS, trees = 0;
     for (int i = 1; i < argc; ++i) {
         if (strcmp(argv[i], "--csv") == 0) {
             csv = 1;
@@ -157,8 +180,10 @@ int main(int argc, char **argv)
             nmin = atoi(argv[++i]);
         } else if (strcmp(argv[i], "--nmax") == 0 && i + 1 < argc) {
             nmax = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--trees") == 0) {
+            trees = 1;
         } else {
-            fprintf(stderr, "usage: msd_bench [--csv] [--calls K] [--nmin A] [--nmax B]\n");
+            fprintf(stderr, "usage: msd_bench [--csv] [--calls K] [--nmin A] [--nmax B] [--trees]\n");
             return 2;
         }
     }
@@ -188,9 +213,23 @@ int main(int argc, char **argv)
         printf("\n");
     }
     static sys x;
+#if MSD_MAX_LINKS >= 15
+    const bt_tree *named[2] = {&BT_TREE3, &BT_SPACECRAFT};
+#else
+    const bt_tree *named[2] = {&BT_TREE7, &BT_TREE6};
+#endif
+    if (trees) { /* the rows below: one per tree and axis family, named by the tree */
+        nmin = 0;
+        nmax = 1;
+    }
     for (int n = nmin; n <= nmax; ++n) {
         for (int axes = 0; axes < 2; ++axes) {
-            make_system(n, axes == 0 ? TU_AXES_RANDOM : TU_AXES_ALIGNED, &x);
+            if (trees) {
+                make_tree(named[n], axes == 0 ? TU_AXES_RANDOM : TU_AXES_ALIGNED,
+                          7000 + 101 * n + axes, &x);
+            } else {
+                make_system(n, axes == 0 ? TU_AXES_RANDOM : TU_AXES_ALIGNED, &x);
+            }
             time_derivatives(&x, samples / 4); /* warm up */
             const stats d = time_derivatives(&x, samples);
             const stats s4 = time_step(&x, samples / 2, NULL);
@@ -198,15 +237,20 @@ int main(int argc, char **argv)
             double st[ST_COUNT];
             time_stages(&x, samples / 2, st);
             const char *kind = axes == 0 ? "random" : "aligned";
+            char label[16];
+            snprintf(label, sizeof(label), "%s", trees ? named[n]->name : "");
+            if (!trees) {
+                snprintf(label, sizeof(label), csv ? "%d" : "%3d", n);
+            }
             if (csv) {
-                printf("%d,%s,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.3f", n, kind, d.median, d.p99,
+                printf("%s,%s,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.3f", label, kind, d.median, d.p99,
                        s4.median, s4.p99, s5.median, s5.p99, s4.median / d.median);
                 for (int s = 0; s < ST_COUNT; ++s) {
                     printf(",%.1f", st[s]);
                 }
                 printf("\n");
             } else {
-                printf("%3d %-6s %7.0f /%6.0f %7.0f /%6.0f %7.0f /%6.0f %7.2f |", n, kind,
+                printf("%s %-6s %7.0f /%6.0f %7.0f /%6.0f %7.0f /%6.0f %7.2f |", label, kind,
                        d.median, d.p99, s4.median, s4.p99, s5.median, s5.p99,
                        s4.median / d.median);
                 for (int s = 0; s < ST_COUNT; ++s) {
