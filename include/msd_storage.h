@@ -113,6 +113,8 @@ struct msd_model {
     msd_joint_type type[MSD_MAX_LINKS + 1];     /* joint type of link k (index 0 unused) */
     double slide_int[MSD_MAX_LINKS + 1][3];     /* prismatic: A'_k e_z, the axis in the parent's
                                                    internal frame (b_k' = b_int + theta slide_int) */
+    double slide_cs[MSD_MAX_LINKS + 1][2];      /* prismatic: cos, sin of theta_offset (its
+                                                   constant z turn) */
     msd_rates_method rates_method;              /* as chosen (never AUTO) */
     msd_form form;                              /* given to new states (msd_state_set) */
     /* reaction wheels on the base (msd_model_add_wheel): balanced rotors about fixed base
@@ -143,6 +145,10 @@ struct msd_work {
     double E[MSD_MAX_DOF][MSD_MAX_DOF];            /* E = L D (lower triangle) */
     double D_inv[MSD_MAX_DOF];                     /* 1 / D_jj */
     int singular_dof;                              /* the pivot that failed (MSD_ERR_SINGULAR) */
+    int tree_anc[MSD_MAX_DOF][MSD_MAX_LINKS];      /* trees: the joint dofs before joint dof i
+                                                      in the factorisation's order, nearest
+                                                      first (the base's 5..0 follow) */
+    int tree_anc_count[MSD_MAX_DOF];
     double Ja[MSD_MAX_LINKS];                      /* composite axial inertia J^a_k = M(k,k), kg m^2
                                                       (set by the Cholesky path) */
     msd_rates rates;                               /* rates recovered from the state */

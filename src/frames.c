@@ -206,6 +206,8 @@ void msd_build_frames(msd_model *m)
             const msd_turn *ta = &m->turn_alpha[k], *tg = &m->turn_gamma[k];
             const double e[3] = {0.0, -ta->s, ta->c};
             v3_zero(m->slide_int[k]);
+            m->slide_cs[k][0] = cos(m->theta_offset[k]);
+            m->slide_cs[k][1] = sin(m->theta_offset[k]);
             if (m->type[k] == MSD_JOINT_PRISMATIC) {
                 m->slide_int[k][0] = tg->c * e[0] - tg->s * e[1];
                 m->slide_int[k][1] = tg->s * e[0] + tg->c * e[1];

@@ -136,13 +136,21 @@ static int dof_parent(const msd_model *m, int i)
 /* Trees: M = L^T D L with L unit lower triangular, leaves first (Featherstone's LTDL): a
  * joint's row has entries only at its ancestors' dofs and the base's, and eliminating it
  * changes only entries among those, so there is no fill-in and the cost follows the depth
- * (sum over joints of depth^2) instead of N^3. L (below the diagonal) and D^-1 are kept in
- * w->L and w->D_inv; the pivot test is the chain path's, against the diagonal of M. */
+ * (sum over joints of depth^2) instead of N^3. The joint ancestors of dof k, nearest first,
+ * are listed once per factorisation (w->tree_anc; the base's dofs 5..0 follow every list and
+ * are ancestors of everything); those of an ancestor i are the rest of k's list after i. L (below
+ * the diagonal) and D^-1 are kept in w->L and w->D_inv; the pivot test is the chain path's,
+ * against the diagonal of M. */
 static msd_status tree_factor(const msd_model *m, msd_work *w)
 {
     const int dof = w->dof;
     double(*L)[MSD_MAX_DOF] = w->L;
     for (int i = 0; i < dof; ++i) {
+        int count = 0;
+        for (int j = dof_parent(m, i); j >= 6; j = dof_parent(m, j)) {
+            w->tree_anc[i][count++] = j; /* the joint ancestors; then always the base's 5..0 */
+        }
+        w->tree_anc_count[i] = count;
         for (int j = 0; j <= i; ++j) {
             L[i][j] = w->M[i][j];
         }
@@ -155,19 +163,36 @@ static msd_status tree_factor(const msd_model *m, msd_work *w)
         }
         const double inv = 1.0 / d;
         w->D_inv[k] = inv;
-        for (int i = dof_parent(m, k); i >= 0; i = dof_parent(m, i)) {
-            const double a = L[k][i] * inv;
-            for (int j = i; j >= 0; j = dof_parent(m, j)) {
-                L[i][j] -= a * L[k][j];
+        double *Lk = L[k];
+        const int *anc = w->tree_anc[k];
+        const int count = k >= 6 ? w->tree_anc_count[k] : 0;
+        for (int q = 0; q < count; ++q) { /* the joint ancestors i, nearest first */
+            const int i = anc[q];
+            double *Li = L[i];
+            const double a = Lk[i] * inv;
+            for (int r = q; r < count; ++r) { /* i and its joint ancestors */
+                const int j = anc[r];
+                Li[j] -= a * Lk[j];
             }
-            L[k][i] = a;
+            for (int j = 5; j >= 0; --j) { /* and the base */
+                Li[j] -= a * Lk[j];
+            }
+            Lk[i] = a;
+        }
+        for (int i = (k >= 6 ? 5 : k - 1); i >= 0; --i) { /* the base's dofs, a dense block */
+            double *Li = L[i];
+            const double a = Lk[i] * inv;
+            for (int j = i; j >= 0; --j) {
+                Li[j] -= a * Lk[j];
+            }
+            Lk[i] = a;
         }
     }
     return MSD_OK;
 }
 
 /* x = (L^T D L)^{-1} b for the tree factor: L^T y = b leaves first, D, then L x = z root first. */
-static void tree_solve(const msd_model *m, const msd_work *w, const double *b, double *x)
+static void tree_solve(const msd_work *w, const double *b, double *x)
 {
     const int dof = w->dof;
     double y[MSD_MAX_DOF];
@@ -175,16 +200,28 @@ static void tree_solve(const msd_model *m, const msd_work *w, const double *b, d
         y[i] = b[i];
     }
     for (int k = dof - 1; k >= 0; --k) {
-        for (int i = dof_parent(m, k); i >= 0; i = dof_parent(m, i)) {
-            y[i] -= w->L[k][i] * y[k];
+        const double *Lk = w->L[k];
+        const int count = k >= 6 ? w->tree_anc_count[k] : 0;
+        for (int q = 0; q < count; ++q) {
+            const int i = w->tree_anc[k][q];
+            y[i] -= Lk[i] * y[k];
+        }
+        for (int i = (k >= 6 ? 5 : k - 1); i >= 0; --i) {
+            y[i] -= Lk[i] * y[k];
         }
     }
     for (int k = 0; k < dof; ++k) {
         y[k] *= w->D_inv[k];
     }
     for (int k = 0; k < dof; ++k) {
-        for (int i = dof_parent(m, k); i >= 0; i = dof_parent(m, i)) {
-            y[k] -= w->L[k][i] * y[i];
+        const double *Lk = w->L[k];
+        const int count = k >= 6 ? w->tree_anc_count[k] : 0;
+        for (int q = 0; q < count; ++q) {
+            const int i = w->tree_anc[k][q];
+            y[k] -= Lk[i] * y[i];
+        }
+        for (int i = (k >= 6 ? 5 : k - 1); i >= 0; --i) {
+            y[k] -= Lk[i] * y[i];
         }
     }
     for (int i = 0; i < dof; ++i) {
@@ -247,7 +284,7 @@ msd_status msd_stage_cholesky(const msd_model *m, msd_work *w)
 void msd_stage_solve(const msd_model *m, const msd_work *w, const double *b, double *x)
 {
     if (!m->chain) {
-        tree_solve(m, w, b, x);
+        tree_solve(w, b, x);
         return;
     }
     const int dof = w->dof;

@@ -54,10 +54,15 @@ void msd_quat_to_matrix_homogeneous(const double q[4], msd_mat3 *R, double *inv)
 MSD_KERNEL void rotations(const msd_model *m, const double *theta, msd_work *w, const int plain)
 {
     for (int k = 1; k <= m->n; ++k) {
-        /* a prismatic joint's rotation is constant (its z turn is the offset alone) */
-        const double t = joint_slides(m, plain, k) ? m->theta_offset[k]
-                                                    : theta[k - 1] + m->theta_offset[k];
-        const double c = cos(t), s = sin(t);
+        double c, s;
+        if (joint_slides(m, plain, k)) { /* a constant rotation: the offset's turn alone */
+            c = m->slide_cs[k][0];
+            s = m->slide_cs[k][1];
+        } else {
+            const double t = theta[k - 1] + m->theta_offset[k];
+            c = cos(t);
+            s = sin(t);
+        }
         w->cos_theta[k] = c;
         w->sin_theta[k] = s;
         w->cos_2theta[k] = c * c - s * s;
