@@ -12,6 +12,14 @@ add_executable(nutation_damper nutation_damper.c)
 target_compile_options(nutation_damper PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(nutation_damper PRIVATE msd_analysis m)
 
+# Trees (msd_model_build_tree): a spacecraft with solar-array drives, an antenna gimbal and an
+# arm; a boom deploying on a spinner (prismatic joints; its closed form: tests/system).
+foreach(ex spacecraft_arrays_arm boom_deploy)
+  add_executable(${ex} ${ex}.c)
+  target_compile_options(${ex} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+  target_link_libraries(${ex} PRIVATE msd_core m)
+endforeach()
+
 # Examples that load URDF models from models/ (the fixtures shared with the tests).
 foreach(ex free_floating_7dof grapple_13 realtime_loop leo_grapple resolved_rate)
   add_executable(${ex} ${ex}.c)
@@ -26,7 +34,8 @@ find_program(GNUPLOT gnuplot)
 if(GNUPLOT)
   set(plot_dir ${CMAKE_CURRENT_BINARY_DIR}/plots)
   set(pngs "")
-  foreach(ex four_body free_floating_7dof grapple_13 leo_grapple resolved_rate nutation_damper)
+  foreach(ex four_body free_floating_7dof grapple_13 leo_grapple resolved_rate nutation_damper
+             spacecraft_arrays_arm boom_deploy)
     add_custom_command(OUTPUT ${plot_dir}/${ex}.png
       COMMAND ${CMAKE_COMMAND} -E make_directory ${plot_dir}
       COMMAND sh -c "$<TARGET_FILE:${ex}> > ${plot_dir}/${ex}.csv"
