@@ -20,6 +20,32 @@ foreach(ex spacecraft_arrays_arm boom_deploy)
   target_link_libraries(${ex} PRIVATE msd_core m)
 endforeach()
 
+# two_arm_manipulator has 21 links, more than the default capacity (MSD_MAX_LINKS 16). When the
+# build's MSD_MAX_LINKS is below 21, the core's sources are compiled a second time for this
+# example alone, with MSD_MAX_LINKS = MSD_TWO_ARM_MAX_LINKS, into msd_core_two_arm (not
+# installed, not used by anything else: the libraries, tests and other examples keep
+# MSD_MAX_LINKS); the definition is PUBLIC, so the example is compiled with the same value, and
+# it checks MSD_CAPACITY_OK() at run time. With -DMSD_MAX_LINKS=21 or more it links msd_core.
+set(MSD_TWO_ARM_MAX_LINKS 24 CACHE STRING "MSD_MAX_LINKS of the two_arm_manipulator example (>= 21)")
+if(MSD_MAX_LINKS GREATER_EQUAL 21)
+  set(two_arm_core msd_core)
+else()
+  if(MSD_TWO_ARM_MAX_LINKS LESS 21)
+    message(FATAL_ERROR "MSD_TWO_ARM_MAX_LINKS must be at least 21 (two_arm_manipulator has 21 links)")
+  endif()
+  list(TRANSFORM MSD_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE two_arm_sources)
+  add_library(msd_core_two_arm STATIC ${two_arm_sources})
+  target_include_directories(msd_core_two_arm PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                              PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(msd_core_two_arm PUBLIC MSD_MAX_LINKS=${MSD_TWO_ARM_MAX_LINKS})
+  target_compile_options(msd_core_two_arm PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+  target_link_libraries(msd_core_two_arm PUBLIC m)
+  set(two_arm_core msd_core_two_arm)
+endif()
+add_executable(two_arm_manipulator two_arm_manipulator.c)
+target_compile_options(two_arm_manipulator PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+target_link_libraries(two_arm_manipulator PRIVATE ${two_arm_core} m)
+
 # Examples that load URDF models from models/ (the fixtures shared with the tests).
 foreach(ex free_floating_7dof grapple_13 realtime_loop leo_grapple resolved_rate)
   add_executable(${ex} ${ex}.c)
@@ -35,7 +61,7 @@ if(GNUPLOT)
   set(plot_dir ${CMAKE_CURRENT_BINARY_DIR}/plots)
   set(pngs "")
   foreach(ex four_body free_floating_7dof grapple_13 leo_grapple resolved_rate nutation_damper
-             spacecraft_arrays_arm boom_deploy)
+             spacecraft_arrays_arm boom_deploy two_arm_manipulator)
     add_custom_command(OUTPUT ${plot_dir}/${ex}.png
       COMMAND ${CMAKE_COMMAND} -E make_directory ${plot_dir}
       COMMAND sh -c "$<TARGET_FILE:${ex}> > ${plot_dir}/${ex}.csv"

@@ -97,7 +97,8 @@ static void pointing_angles(const orbit *o, double t, double th[4])
 }
 
 /* The references with their rates and accelerations (central differences, h = 0.5 s: the
- * angles are smooth on the scale of the pass, their truncation error is below 1e-8 rad/s). */
+ * angles are smooth on the scale of the pass; the rates' truncation error h^2/6 |theta'''| is
+ * about 1e-7 rad/s against rates up to 1e-2 rad/s). */
 static void pointing_reference(const orbit *o, double t, double th[4], double thd[4],
                                double thdd[4])
 {

@@ -119,8 +119,9 @@ static inline int st_add_link(msd_link *links, int *parent, int n, int parent_bo
 }
 
 /* Appends the 7-joint arm on body mount (joint 1 at b, its frame turned by q from the mount's)
- * at link index n (body n + 1); returns the new number of links. Each joint gets a 1 N m s/rad
- * damper (gearbox friction), as in free_floating_7dof.urdf's wrist joints. */
+ * at link index n (body n + 1); returns the new number of links. No joint dampers: a damper
+ * would hold the wrist, whose axial inertia (0.005 kg m^2) scales msd_control's torque, against
+ * the law (a 1 N m s/rad damper lets it follow at 1e-4 rad/s). */
 static inline int st_add_arm7(msd_link *links, int *parent, int n, int mount, const double b[3],
                               const double q[4])
 {
@@ -138,7 +139,6 @@ static inline int st_add_arm7(msd_link *links, int *parent, int n, int mount, co
         const int p = j == 0 ? mount : n; /* body n is the previous link (index n - 1) */
         n = st_add_link(links, parent, n, p, j == 0 ? b : bj, j == 0 ? q : id,
                         j % 2 == 0 ? z : y, &body);
-        links[n - 1].damper_c = 1.0;
     }
     return n;
 }

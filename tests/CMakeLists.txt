@@ -114,6 +114,27 @@ if(TARGET nutation_damper)
   set_tests_properties(example_nutation_damper_runs PROPERTIES
     PASS_REGULAR_EXPRESSION "minor-axis spinner [^\n]*[(]unstable[)]" FAIL_REGULAR_EXPRESSION "failed")
 endif()
+# The tree examples run to their end with their claims in the summary: the momentum of the
+# bodies' motion conserved to round-off (spacecraft_arrays_arm, two_arm_manipulator, the latter
+# 14 joints deep at its own MSD_MAX_LINKS: examples/CMakeLists.txt), the spin rate on its closed
+# form (boom_deploy; its physics: system_boom_deploy).
+if(TARGET spacecraft_arrays_arm)
+  add_test(NAME example_spacecraft_arrays_arm_conserves_momentum COMMAND spacecraft_arrays_arm)
+  set_tests_properties(example_spacecraft_arrays_arm_conserves_momentum PROPERTIES
+    PASS_REGULAR_EXPRESSION "drift [^\n]*: [0-9.]+e-1[3-7] arm moving, [0-9.]+e-1[3-7] arm still"
+    FAIL_REGULAR_EXPRESSION "failed")
+endif()
+if(TARGET two_arm_manipulator)
+  add_test(NAME example_two_arm_manipulator_conserves_momentum COMMAND two_arm_manipulator)
+  set_tests_properties(example_two_arm_manipulator_conserves_momentum PROPERTIES
+    PASS_REGULAR_EXPRESSION "depth 14 [^\n]*\n(.*\n)*[^\n]*drift up to [0-9.]+e-1[3-7] N m s"
+    FAIL_REGULAR_EXPRESSION "failed|needs MSD_MAX_LINKS")
+endif()
+if(TARGET boom_deploy)
+  add_test(NAME example_boom_deploy_follows_closed_form COMMAND boom_deploy)
+  set_tests_properties(example_boom_deploy_follows_closed_form PROPERTIES
+    PASS_REGULAR_EXPRESSION "largest difference [0-9.]+e-1[4-7] of w_0" FAIL_REGULAR_EXPRESSION "failed")
+endif()
 if(TARGET msd-sim AND TARGET tools_msd_sim)
   target_compile_definitions(tools_msd_sim PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>")
   add_dependencies(tools_msd_sim msd-sim)
