@@ -26,12 +26,12 @@ endforeach()
 # installed, not used by anything else: the libraries, tests and other examples keep
 # MSD_MAX_LINKS); the definition is PUBLIC, so the example is compiled with the same value, and
 # it checks MSD_CAPACITY_OK() at run time. With -DMSD_MAX_LINKS=21 or more it links msd_core.
-set(MSD_TWO_ARM_MAX_LINKS 24 CACHE STRING "MSD_MAX_LINKS of the two_arm_manipulator example (>= 21)")
+set(MSD_TWO_ARM_MAX_LINKS 24 CACHE STRING "MSD_MAX_LINKS of two_arm_manipulator (>= 21)")
 if(MSD_MAX_LINKS GREATER_EQUAL 21)
   set(two_arm_core msd_core)
 else()
   if(MSD_TWO_ARM_MAX_LINKS LESS 21)
-    message(FATAL_ERROR "MSD_TWO_ARM_MAX_LINKS must be at least 21 (two_arm_manipulator has 21 links)")
+    message(FATAL_ERROR "MSD_TWO_ARM_MAX_LINKS must be at least 21 (the example has 21 links)")
   endif()
   list(TRANSFORM MSD_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE two_arm_sources)
   add_library(msd_core_two_arm STATIC ${two_arm_sources})

@@ -20,8 +20,10 @@
  * theta_3 = atan2(-d_y, d_z), theta_4 = asin(d_x); the pass is centred on t = 250 s.
  *
  * THE DYNAMICS are free-floating (ORBIT form, no external loads): the orbit enters only the
- * pointing geometry, the gravity-gradient torque (about 1e-3 N m on this bus) is left out, so
- * what moves the bus is the appendages alone and the total angular momentum is constant. The
+ * pointing geometry. The gravity-gradient torque is left out (zero at the ideal attitude, whose
+ * axes are nearly the principal ones; about 2e-4 N m at the 2 deg errors seen here, enough to
+ * add a fraction of a degree over the run), so what moves the bus is the appendages alone and
+ * the total angular momentum is constant. The
  * arm is driven by msd_control (joint controller, a scripted manoeuvre of trapezoidal moves; it
  * regulates the stowed pose in the still run); the four pointing joints track their
  * time-varying references with the same law in a chained callback (pointing_loads below:

@@ -40,7 +40,8 @@ static void build(msd_model *m)
     module.mass = 10000.0; /* the station module of grapple_13.urdf */
     module.com[0] = 0.1;
     module.com[1] = -0.05;
-    const double I[3][3] = {{15000.0, 120.0, -80.0}, {120.0, 20833.3, 45.0}, {-80.0, 45.0, 20833.3}};
+    const double I[3][3] = {
+        {15000.0, 120.0, -80.0}, {120.0, 20833.3, 45.0}, {-80.0, 45.0, 20833.3}};
     memcpy(module.inertia, I, sizeof(I));
     msd_link links[N];
     int parent[N];
@@ -166,8 +167,8 @@ int main(void)
             drift_max = fmax(drift_max, st_norm(dL));
             double hb[3]; /* the base's own angular momentum about its centre of mass */
             for (int a = 0; a < 3; ++a) {
-                hb[a] = model.base.inertia[a][0] * r.w_base[0] +
-                        model.base.inertia[a][1] * r.w_base[1] + model.base.inertia[a][2] * r.w_base[2];
+                const double *Ia = model.base.inertia[a];
+                hb[a] = Ia[0] * r.w_base[0] + Ia[1] * r.w_base[1] + Ia[2] * r.w_base[2];
             }
             hb_max = fmax(hb_max, st_norm(hb));
             att_max = fmax(att_max, att);

@@ -20,8 +20,8 @@
  * deployed alike),
  *     I(theta) = I_0z + sum_k (I_t + m_b d_k^2) - M x_cm^2                              (1)
  *     H = I(theta) w = I(theta(0)) w_0,    w(t) = H / I(theta(t))                       (2)
- * w falls from 1 rad/s to I(0) / I(3 m) = 0.4267 rad/s at a 3 m deployment. The kinetic
- * energy is T = I w^2 / 2 + m_b (thetadot_1^2 + thetadot_2^2) / 2, so booms released
+ * w falls from 1 rad/s to I(0) / I(3 m) = 715.03 / 1675.03 = 0.426876 rad/s at 3 m. The
+ * kinetic energy is T = I w^2 / 2 + m_b (thetadot_1^2 + thetadot_2^2) / 2, so booms released
  * free (no deployer force) from rest at theta = 0 fly out with
  *     thetadot(theta) = sqrt(H^2 / (2 m_b) (1 / I(0) - 1 / I(theta)))   (both alike)    (3)
  * (2) holds at every state msd integrates (H is a momentum state, constant to the bit in the

@@ -163,7 +163,8 @@ static inline int st_add_grapple6(msd_link *links, int *parent, int n, int mount
             /* merge the tool plate (80 kg, 0.15 m beyond the link's end, ixy 3.8, iz 6.4) */
             const double m1 = mass[j], z1 = 0.3, m2 = 80.0, z2 = 0.75, m = m1 + m2;
             const double zc = (m1 * z1 + m2 * z2) / m;
-            const double ixy_c = ixy[j] + m1 * (z1 - zc) * (z1 - zc) + 3.8 + m2 * (z2 - zc) * (z2 - zc);
+            const double ixy_c =
+                ixy[j] + m1 * (z1 - zc) * (z1 - zc) + 3.8 + m2 * (z2 - zc) * (z2 - zc);
             st_axial_body(&body, m, zc, ixy_c, iz[j] + 6.4);
         }
         const double bj[3] = {0.0, 0.0, j == 0 ? 0.0 : len[j - 1]};
@@ -182,7 +183,7 @@ static inline int st_add_grapple6(msd_link *links, int *parent, int n, int mount
 static inline void st_momentum_of_bodies(const msd_model *m, const msd_state *s, msd_work *work,
                                          double L[3])
 {
-    static msd_state deriv; /* not read */
+    msd_state deriv; /* not read */
     example_check(msd_derivatives(m, s, NULL, work, &deriv), "evaluation", s->t);
     L[0] = L[1] = L[2] = 0.0;
     for (int k = 0; k <= m->n; ++k) {

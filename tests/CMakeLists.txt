@@ -133,7 +133,8 @@ endif()
 if(TARGET boom_deploy)
   add_test(NAME example_boom_deploy_follows_closed_form COMMAND boom_deploy)
   set_tests_properties(example_boom_deploy_follows_closed_form PROPERTIES
-    PASS_REGULAR_EXPRESSION "largest difference [0-9.]+e-1[4-7] of w_0" FAIL_REGULAR_EXPRESSION "failed")
+    PASS_REGULAR_EXPRESSION "largest difference [0-9.]+e-1[4-7] of w_0"
+    FAIL_REGULAR_EXPRESSION "failed")
 endif()
 if(TARGET msd-sim AND TARGET tools_msd_sim)
   target_compile_definitions(tools_msd_sim PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>")
