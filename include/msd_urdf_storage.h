@@ -33,8 +33,9 @@ typedef struct msd_urdf_joint_rec {
     char name[MSD_NAME_MAX];      /* URDF name */
     char joint_name[MSD_NAME_MAX];/* name for msd_link.joint_name (msd_name, else name) */
     char parent[MSD_NAME_MAX], child[MSD_NAME_MAX]; /* link names */
-    int type;                     /* JOINT_REVOLUTE or JOINT_FIXED (src/urdf) */
-    int line, parent_line, child_line, origin_line, axis_line, dynamics_line;
+    char mimic[MSD_NAME_MAX];     /* <mimic joint>: the joint it mimics ("" if none) */
+    int type;                     /* JOINT_REVOLUTE, JOINT_PRISMATIC or JOINT_FIXED (src/urdf) */
+    int line, parent_line, child_line, origin_line, axis_line, dynamics_line, mimic_line;
     int parent_link, child_link;  /* indices into the link records */
     int has_quat;                 /* msd_quat given */
     double xyz[3], rpy[3], quat[4], axis[3];
@@ -71,8 +72,9 @@ typedef struct msd_urdf_parser {
     msd_urdf_joint_rec joint[MSD_URDF_MAX_ELEMENTS];
     /* the tree, the links' poses in their bodies, the model's parts (chain.c, merge.c) */
     int parent_joint[MSD_URDF_MAX_ELEMENTS], order[MSD_URDF_MAX_ELEMENTS];
-    int head[MSD_URDF_MAX_ELEMENTS], out_joint[MSD_URDF_MAX_ELEMENTS];
+    int head[MSD_URDF_MAX_ELEMENTS], body_of[MSD_URDF_MAX_ELEMENTS];
     double pose_pos[MSD_URDF_MAX_ELEMENTS][3], pose_quat[MSD_URDF_MAX_ELEMENTS][4];
+    int moving[MSD_MAX_LINKS], parent_body[MSD_MAX_LINKS]; /* joint and parent of link k-1 */
     msd_body base;
     msd_link links[MSD_MAX_LINKS];
     msd_model scratch;
@@ -80,6 +82,10 @@ typedef struct msd_urdf_parser {
      * messages show it and the first error (message.c) */
     char decimal_point[8], context[64 + 2 * MSD_NAME_MAX], label[72];
     msd_urdf_error err;
+    /* the options of the load (load.c) and its warnings (message.c), kept after it */
+    msd_urdf_options options;
+    int n_warnings;
+    char warning[MSD_URDF_MAX_WARNINGS][MSD_URDF_MESSAGE_MAX];
 } msd_urdf_parser;
 
 #ifdef __cplusplus

@@ -112,12 +112,27 @@ static void merged_body(const msd_urdf_parser *p, int h, double mass, const doub
     }
 }
 
+/* The first link of head h's body (in p->order) with an <inertial>, -1 if none. */
+int msd_urdf_first_inertial(const msd_urdf_parser *p, int h)
+{
+    for (int i = 0; i < p->n_links; ++i) {
+        const int l = p->order[i];
+        if (p->head[l] == h && p->link[l].inertial_line != 0) {
+            return l;
+        }
+    }
+    return -1;
+}
+
 /* The rigid body of head h and every link fixed to it, in h's frame: total mass, combined
- * centre of mass and inertia about it (merged_body); each link's inertia checked alone first.
- * A body of one link is that link's, exactly. */
+ * centre of mass and inertia about it (merged_body). A body of one link is that link's,
+ * exactly. Only the merged body is checked: a point mass or a small body on a fixed sensor
+ * frame is fine when the body it is merged into is physical. A massless body (no <inertial>,
+ * or masses 0) is a zero body: mass and inertia 0, com 0 or its one link's com; chain.c
+ * accepts it beyond the root where links beyond it carry mass. */
 msd_status msd_urdf_group_body(msd_urdf_parser *p, int h, msd_body *out)
 {
-    int count = 0, first = -1;
+    int count = 0;
     double mass = 0.0, moment[3] = {0.0, 0.0, 0.0};
     msd_body b;
     double c[3], I[3][3];
@@ -126,34 +141,24 @@ msd_status msd_urdf_group_body(msd_urdf_parser *p, int h, msd_body *out)
         if (p->head[l] != h || p->link[l].inertial_line == 0) {
             continue;
         }
-        link_body(p, l, &b);
-        if (b.mass > 0.0) {
-            const msd_status s = check_body(p, &b, l, "inertia");
-            if (s != MSD_OK) {
-                return s;
-            }
-        }
-        first = first < 0 ? l : first;
         ++count;
+        link_body(p, l, &b);
         body_in_head(p, l, &b, c, I);
         mass += b.mass;
         v3_add_scaled(moment, b.mass, c);
     }
-    if (count == 0) {
-        return msd_urdf_fail(p, MSD_ERR_MISSING, p->link[h].line,
-                             "link '%s' has no <inertial> "
-                             "(a massless link must be fixed to one with mass)", p->link[h].name);
-    }
-    if (!(mass > 0.0)) {
-        return msd_urdf_fail(p, MSD_ERR_MASS, p->link[first].mass_line,
-                             "link '%s': the body has zero mass", p->link[h].name);
-    }
+    const int first = msd_urdf_first_inertial(p, h);
     if (count == 1 && first == h) {
         link_body(p, h, out);
-    } else {
+    } else if (mass > 0.0) {
         merged_body(p, h, mass, moment, out);
+    } else {
+        memset(out, 0, sizeof(*out)); /* massless: a zero body */
     }
     memcpy(out->name, p->link[h].body_name, sizeof(out->name));
+    if (!(out->mass > 0.0)) {
+        return MSD_OK;
+    }
     return check_body(p, out, p->link[h].inertial_line != 0 ? h : first,
                       count == 1 ? "inertia" : "the inertia of the merged body");
 }

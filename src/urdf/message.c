@@ -1,5 +1,6 @@
 /* message.c - the error record of a failed load: the first error's status, line and one-line
- * message "<file>:<line>: <text>" (msd_urdf.h, ERRORS), and the quoting of input in it. */
+ * message "<file>:<line>: <text>" (msd_urdf.h, ERRORS); the warnings of a load, in the same
+ * form (msd_urdf.h, WARNINGS); the quoting of input in them. */
 #include "urdf_internal.h"
 
 #include <stdarg.h>
@@ -10,25 +11,19 @@ _Static_assert(MSD_URDF_MESSAGE_MAX >= LABEL_MAX + 1 + 10 + 2 + TEXT_MAX + 1,
                "msd_urdf_error.message cannot hold the longest message");
 _Static_assert(sizeof(((msd_urdf_parser *)0)->label) > LABEL_MAX, "label too small");
 
-/* Record the first error as "<label>:<line>: <text>" ("line <line>: <text>" without a file
- * label, "<label>: <text>" without a line); control bytes become '?' so that the message stays
- * on one line. MSD_URDF_MESSAGE_MAX holds the longest message whole; should a text ever be
+/* "<label>:<line>: <text>" into msg ("line <line>: <text>" without a file label,
+ * "<label>: <text>" without a line); control bytes become '?' so that the message stays on
+ * one line. MSD_URDF_MESSAGE_MAX holds the longest message whole; should a text ever be
  * longer, the message ends with "..." rather than being cut without a mark. */
-msd_status msd_urdf_fail(msd_urdf_parser *p, msd_status s, int line, const char *fmt, ...)
+static void format_message(const msd_urdf_parser *p, char msg[MSD_URDF_MESSAGE_MAX], int line,
+                           const char *fmt, va_list ap)
 {
-    if (p->err.status != MSD_OK) {
-        return p->err.status;
-    }
     char text[MSD_URDF_MESSAGE_MAX];
-    va_list ap;
-    va_start(ap, fmt);
     int n = vsnprintf(text, sizeof(text), fmt, ap);
-    va_end(ap);
     if (n < 0) {
         text[0] = '\0';
         n = 0;
     }
-    char *msg = p->err.message;
     int w = 0;
     if (line > 0 && p->label[0] != '\0') {
         w = snprintf(msg, MSD_URDF_MESSAGE_MAX, "%s:%d: ", p->label, line);
@@ -54,9 +49,33 @@ msd_status msd_urdf_fail(msd_urdf_parser *p, msd_status s, int line, const char 
             msg[i] = '?';
         }
     }
+}
+
+/* Record the first error of the load in p->err (later ones are ignored). */
+msd_status msd_urdf_fail(msd_urdf_parser *p, msd_status s, int line, const char *fmt, ...)
+{
+    if (p->err.status != MSD_OK) {
+        return p->err.status;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    format_message(p, p->err.message, line, fmt, ap);
+    va_end(ap);
     p->err.status = s;
     p->err.line = line;
     return s;
+}
+
+/* Record a warning: the first MSD_URDF_MAX_WARNINGS kept, every one counted. */
+void msd_urdf_warn(msd_urdf_parser *p, int line, const char *fmt, ...)
+{
+    if (p->n_warnings < MSD_URDF_MAX_WARNINGS) {
+        va_list ap;
+        va_start(ap, fmt);
+        format_message(p, p->warning[p->n_warnings], line, fmt, ap);
+        va_end(ap);
+    }
+    ++p->n_warnings; /* at most one per <joint>: no overflow */
 }
 
 /* Quoting a piece of the input in a message: "'%.*s%s'" with QUOTE(n, s) shows at most

@@ -1,5 +1,5 @@
 /* reader.c - URDF elements -> records: <robot>, <link> with <inertial> (origin, mass,
- * inertia), <joint> with parent, child, origin, axis, dynamics, into p->link and p->joint as
+ * inertia), <joint> with parent, child, origin, axis, dynamics, mimic, into p->link and p->joint as
  * written (msd_urdf.h, WHAT IS READ); unknown elements are skipped whole. Checks that need
  * only one element are made here; the tree and the model are chain.c's. */
 #include "urdf_internal.h"
@@ -70,10 +70,11 @@ static msd_status start_joint(msd_urdf_parser *p)
     }
     if (strcmp(type, "revolute") == 0 || strcmp(type, "continuous") == 0) {
         j->type = JOINT_REVOLUTE;
+    } else if (strcmp(type, "prismatic") == 0) {
+        j->type = JOINT_PRISMATIC;
     } else if (strcmp(type, "fixed") == 0) {
         j->type = JOINT_FIXED;
-    } else if (strcmp(type, "prismatic") == 0 || strcmp(type, "floating") == 0 ||
-               strcmp(type, "planar") == 0) {
+    } else if (strcmp(type, "floating") == 0 || strcmp(type, "planar") == 0) {
         return msd_urdf_fail(p, MSD_ERR_UNSUPPORTED, p->attr[t].line,
                              "%s: type '%s' not supported yet", p->context, type);
     } else {
@@ -212,8 +213,8 @@ static msd_status read_joint_origin(msd_urdf_parser *p, msd_urdf_joint_rec *j)
     return MSD_OK;
 }
 
-/* A child of <joint>: parent, child, origin, axis, dynamics; mimic is unsupported; anything
- * else (limit, safety_controller, calibration, ...) is skipped. */
+/* A child of <joint>: parent, child, origin, axis, dynamics, mimic (the joint it names, for
+ * chain.c); anything else (limit, safety_controller, calibration, ...) is skipped. */
 static msd_status joint_child(msd_urdf_parser *p, int *kind)
 {
     msd_urdf_joint_rec *j = &p->joint[p->n_joints - 1];
@@ -242,8 +243,9 @@ static msd_status joint_child(msd_urdf_parser *p, int *kind)
         }
         if (s == MSD_OK && j->damping < 0.0) {
             s = msd_urdf_fail(p, MSD_ERR_PARSE, msd_urdf_attr_line(p, "damping"),
-                              "%s: negative damping %g N m s/rad "
-                              "(a joint damper dissipates energy)", p->context, j->damping);
+                              "%s: negative damping %g %s (a joint damper dissipates energy)",
+                              p->context, j->damping,
+                              j->type == JOINT_PRISMATIC ? "N s/m" : "N m s/rad");
         }
         if (s == MSD_OK) {
             s = msd_urdf_read_numbers(p, "msd_spring_k", 1, &j->spring_k, NULL);
@@ -252,8 +254,10 @@ static msd_status joint_child(msd_urdf_parser *p, int *kind)
             s = msd_urdf_read_numbers(p, "msd_spring_theta0", 1, &j->spring_theta0, NULL);
         }
     } else if (msd_urdf_tag_is(p, "mimic")) {
-        s = msd_urdf_fail(p, MSD_ERR_UNSUPPORTED, p->tag_line, "%s: <mimic> not supported yet",
-                          p->context);
+        s = msd_urdf_once(p, &j->mimic_line);
+        if (s == MSD_OK) {
+            s = msd_urdf_read_name(p, "joint", 1, j->mimic, NULL);
+        }
     } else {
         *kind = EL_SKIP;
     }

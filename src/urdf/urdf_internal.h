@@ -6,10 +6,10 @@
  *   attribute.c  typed attribute values of the current tag: names, numbers, once-only elements
  *   number.c     decimal numbers in the C locale's syntax whatever the program's locale
  *   reader.c     URDF elements -> link and joint records (msd_urdf_link_rec, _joint_rec)
- *   chain.c      records -> tree -> serial chain -> msd_model_build
+ *   chain.c      records -> tree -> links in parents-first order -> msd_model_build_tree
  *   merge.c      fixed-joint merging: link poses in their body's frame, merged mass properties
  *   rpy.c        URDF rpy <-> quaternions, inertia rotation
- *   message.c    the error record: the one-line message "<file>:<line>: <text>"
+ *   message.c    the error record and the warnings: one-line messages "<file>:<line>: <text>"
  *   writer.c     msd_model -> URDF text (msd_urdf_write_string / _file, via src/out_file.c)
  * Every load works in the caller's msd_urdf_parser (include/msd_urdf_storage.h): no heap, no
  * recursion, no state between calls. The names below are private to src/urdf/. */
@@ -28,11 +28,11 @@
 #define SHOWN_MAX 40       /* longest piece of input quoted in a message, bytes */
 #define LABEL_MAX 63       /* longest path in a message; a longer one: "..." and its end */
 /* The longest text after "<label>:<line>: " (three names, 80 bytes of words and numbers:
- * "serial chains only: ..."); every message must fit MSD_URDF_MESSAGE_MAX whole. */
+ * "link ... is the child of two joints ..."); every message must fit MSD_URDF_MESSAGE_MAX whole. */
 #define TEXT_MAX (3 * (MSD_NAME_MAX - 1) + 80)
 
 /* msd_urdf_joint_rec.type */
-enum { JOINT_REVOLUTE = 1, JOINT_FIXED = 2 };
+enum { JOINT_REVOLUTE = 1, JOINT_FIXED = 2, JOINT_PRISMATIC = 3 };
 /* What an open element is (msd_urdf_open_rec.kind): it decides how its children are read. */
 enum { EL_NONE = 0, EL_ROBOT, EL_LINK, EL_INERTIAL, EL_JOINT, EL_LEAF, EL_SKIP };
 /* What msd_urdf_next_token found. */
@@ -52,6 +52,9 @@ enum { NUM_OK, NUM_MALFORMED, NUM_LONG, NUM_OVERFLOW, NUM_UNDERFLOW };
  * line in the message. */
 msd_status msd_urdf_fail(msd_urdf_parser *p, msd_status s, int line, const char *fmt, ...)
     MSD_PRINTF(4, 5);
+/* Record a warning of the load as "<label>:<line>: <text>" (the first MSD_URDF_MAX_WARNINGS
+ * kept, every one counted). */
+void msd_urdf_warn(msd_urdf_parser *p, int line, const char *fmt, ...) MSD_PRINTF(3, 4);
 /* p->label: path as shown in messages (NULL: none, "line N: ..." messages). */
 void msd_urdf_set_label(msd_urdf_parser *p, const char *path);
 /* Quoting a piece of the input: "'%.*s%s'" with QUOTE(n, s) shows at most SHOWN_MAX bytes of
@@ -121,12 +124,16 @@ msd_status msd_urdf_parse_document(msd_urdf_parser *p);
 /* For every link: its head (the first link of its rigid body) and its pose in the head's
  * frame (p->head, p->pose_pos, p->pose_quat); needs p->order. */
 void msd_urdf_place_links(msd_urdf_parser *p);
-/* The rigid body of head h and every link fixed to it, in h's frame, checked. */
+/* The rigid body of head h and every link fixed to it, in h's frame, checked as merged; a
+ * massless one is a zero body (mass and inertia 0), for chain.c to accept or refuse. */
 msd_status msd_urdf_group_body(msd_urdf_parser *p, int h, msd_body *out);
+/* The first link of head h's body (in p->order) with an <inertial>, -1 if none. */
+int msd_urdf_first_inertial(const msd_urdf_parser *p, int h);
 
 /* ---- chain.c ---- */
 
-/* Records -> base, links -> msd_model_build into *model (untouched on failure). */
+/* Records -> base, links and their parents -> msd_model_build_tree into *model (untouched on
+ * failure); warnings for <mimic> on moving joints. */
 msd_status msd_urdf_build_model(msd_urdf_parser *p, msd_model *model);
 
 #endif /* MSD_URDF_INTERNAL_H */

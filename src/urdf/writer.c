@@ -1,7 +1,9 @@
 /* writer.c - msd_model -> URDF text (msd_urdf_write_string, msd_urdf_write_file): every field
  * at %.17g with '.' whatever the locale, the msd_* extensions (msd_quat, springs, lower
  * inertia triangle, msd_name), rotations and axes chosen so that msd_model_build maps them
- * back to the model's bits; files through src/out_file.c (never a partial file). */
+ * back to the model's bits; the joints in the model's order with their parent bodies and
+ * types (the reader's link order is then the model's); files through src/out_file.c (never a
+ * partial file). */
 #include "urdf_internal.h"
 #include "out_file.h"
 
@@ -212,10 +214,12 @@ static void put_joint(sink *s, const msd_model *m, int k, const double q[4],
     char name[MSD_NAME_MAX];
     double rpy[3];
     msd_urdf_rpy_from_quat(l->q, rpy);
+    const int prismatic = l->type == MSD_JOINT_PRISMATIC;
     put_str(s, "  <joint");
     put_names(s, m, 1, k);
-    put_str(s, " type=\"continuous\">\n    <parent link=\"");
-    urdf_name(m, 0, k - 1, name);
+    put_str(s, prismatic ? " type=\"prismatic\">\n    <parent link=\""
+                         : " type=\"continuous\">\n    <parent link=\"");
+    urdf_name(m, 0, m->parent[k], name);
     put_escaped(s, name, name_len(name));
     put_str(s, "\"/>\n    <child link=\"");
     urdf_name(m, 0, k, name);
@@ -228,6 +232,10 @@ static void put_joint(sink *s, const msd_model *m, int k, const double q[4],
     put_numbers(s, q, 4);
     put_str(s, "\"/>\n    <axis xyz=\"");
     put_numbers(s, axis, 3);
+    if (prismatic) { /* URDF requires a limit; msd joints have none (the reader ignores it) */
+        put_str(s, "\"/>\n    <limit lower=\"-1e9\" upper=\"1e9\" effort=\"1e9\" "
+                   "velocity=\"1e9");
+    }
     put_str(s, "\"/>\n    <dynamics damping=\"");
     put_number(s, l->damper_c);
     put_str(s, "\" msd_spring_k=\"");
@@ -246,7 +254,8 @@ typedef struct exact_rotations {
 static void put_urdf(sink *s, const msd_model *m, const char *robot, const exact_rotations *x)
 {
     put_str(s, "<?xml version=\"1.0\"?>\n"
-               "<!-- Written by msd: a free-flying base and a serial chain of revolute joints.\n"
+               "<!-- Written by msd: a free-flying base and a tree of revolute and prismatic\n"
+               "     joints, each joint before its child link, parents first.\n"
                "     msd_* attributes are msd extensions that other tools ignore: msd_quat is\n"
                "     the exact joint rotation (w x y z), used instead of rpy; msd_spring_k and\n"
                "     msd_spring_theta0 are a joint spring; msd_name is the name msd keeps. -->\n"
@@ -299,12 +308,18 @@ static int exact_input(const msd_model *m, msd_model *scratch, msd_link *l, doub
 
 /* For every link, the q and axis to write: msd_model_build normalises them, and normalising
  * a normalised vector may change its last bit, so the stored values are not always their
- * own preimage; exact_input finds one. */
+ * own preimage; exact_input finds one, with the link alone on the base (a zero body, which
+ * cannot be built alone, replaced by a unit one: the normalisation does not depend on it). */
 static void exact_inputs(const msd_model *m, exact_rotations *x)
 {
     msd_model scratch;
     for (int k = 0; k < m->n; ++k) {
         msd_link l = m->link[k];
+        if (!(l.body.mass > 0.0)) {
+            memset(&l.body, 0, sizeof(l.body));
+            l.body.mass = 1.0;
+            l.body.inertia[0][0] = l.body.inertia[1][1] = l.body.inertia[2][2] = 1.0;
+        }
         exact_input(m, &scratch, &l, l.q, m->link[k].q, 4, 1);
         exact_input(m, &scratch, &l, l.axis, m->link[k].axis, 3, 0);
         memcpy(x->q[k], l.q, sizeof(l.q));

@@ -93,42 +93,20 @@ static void malformed_numbers_are_parse_errors(void)
 
 static void unsupported_constructs_are_reported(void)
 {
-    doc_variant(10, "  <joint name=\"elbow\" type=\"prismatic\">");
-    EXPECT("prismatic", MSD_ERR_UNSUPPORTED, 10,
-        "joint 'elbow': type 'prismatic' not supported yet");
     doc_variant(10, "  <joint name=\"elbow\" type=\"floating\">");
-    EXPECT("floating", MSD_ERR_UNSUPPORTED, 10, "type 'floating' not supported yet");
+    EXPECT("floating", MSD_ERR_UNSUPPORTED, 10,
+        "joint 'elbow': type 'floating' not supported yet");
     doc_variant(10, "  <joint name=\"elbow\" type=\"planar\">");
     EXPECT("planar", MSD_ERR_UNSUPPORTED, 10, "type 'planar' not supported yet");
     doc_variant(10, "  <joint name=\"elbow\" type=\"hinge\">");
     EXPECT("unknown type", MSD_ERR_PARSE, 10, "joint 'elbow': unknown type 'hinge'");
-    doc_variant(14, "    <mimic joint=\"other\"/>");
-    EXPECT("mimic", MSD_ERR_UNSUPPORTED, 14, "joint 'elbow': <mimic> not supported yet");
+    doc_variant(10, "  <joint name=\"elbow\" type=\"Prismatic\">");
+    EXPECT("types are case-sensitive", MSD_ERR_PARSE, 10, "joint 'elbow': unknown type 'Prismatic'");
 }
 
 static void topology_errors_name_the_joint_or_link(void)
 {
-    /* branching: two moving joints on the base */
-    doc_begin(&d);
-    doc_link(&d, "base", 100, 10, 10, 10);
-    doc_joint(&d, "left", "revolute", "base", "l", "xyz=\"0 1 0\"", "0 0 1");
-    doc_link(&d, "l", 1, 1, 1, 1);
-    int line = doc_joint(&d, "right", "revolute", "base", "r", "xyz=\"0 -1 0\"", "0 0 1");
-    doc_link(&d, "r", 1, 1, 1, 1);
-    doc_end(&d);
-    EXPECT("branch", MSD_ERR_TOPOLOGY, line, "serial chains only");
-    /* branching through a fixed joint: the body of base+plate carries two joints */
-    doc_begin(&d);
-    doc_link(&d, "base", 100, 10, 10, 10);
-    doc_joint(&d, "weld", "fixed", "base", "plate", "xyz=\"0 1 0\"", "0 0 1");
-    doc_link(&d, "plate", 1, 1, 1, 1);
-    doc_joint(&d, "a", "revolute", "plate", "l", "xyz=\"0 1 0\"", "0 0 1");
-    doc_link(&d, "l", 1, 1, 1, 1);
-    line = doc_joint(&d, "b", "revolute", "base", "r", "xyz=\"0 -1 0\"", "0 0 1");
-    doc_link(&d, "r", 1, 1, 1, 1);
-    doc_end(&d);
-    EXPECT("branch via fixed", MSD_ERR_TOPOLOGY, line,
-        "serial chains only: the body of link 'base'");
+    int line = 0;
     /* a fixed leaf (a sensor) beside the chain is not a branch */
     doc_begin(&d);
     doc_link(&d, "base", 100, 10, 10, 10);
@@ -258,9 +236,12 @@ static void missing_elements_and_attributes_are_reported(void)
     /* a moving link without inertial, and a massless root */
     doc_variant2(17, "    <!--", 20, "    -->");
     EXPECT("massless moving link", MSD_ERR_MISSING, 16,
-           "link 'l1' has no <inertial> (a massless link must be fixed to one with mass)");
+           "link 'l1' has no <inertial>: joint 'elbow' would move nothing");
     doc_variant2(4, "    <!--", 8, "    -->");
-    EXPECT("massless root", MSD_ERR_MISSING, 3, "link 'base' has no <inertial>");
+    EXPECT("massless root", MSD_ERR_MISSING, 3,
+           "root link 'base' has no <inertial>: msd's base is free-flying (a massless world or "
+           "base_link is a fixed-base convention): give it mass properties, or remove it and "
+           "its joint");
     doc_variant(17, "    <inertial/>");
     EXPECT("empty inertial", MSD_ERR_MISSING, 17, "<inertial> without <mass>");
     doc_variant(20, "    </inertial><inertial>");
@@ -279,7 +260,10 @@ static void unphysical_mass_properties_are_reported_at_their_line(void)
     EXPECT("zero mass with inertia", MSD_ERR_INERTIA, 19, "zero mass with a non-zero inertia");
     doc_variant2(18, "      <mass value=\"0\"/>", 19,
                  "      <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>");
-    EXPECT("zero mass", MSD_ERR_MASS, 18, "link 'l1': the body has zero mass");
+    EXPECT("zero mass", MSD_ERR_MASS, 18, "link 'l1' has zero mass: joint 'elbow' would move nothing");
+    doc_variant2(6, "      <mass value=\"0\"/>", 7,
+                 "      <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>");
+    EXPECT("zero-mass root", MSD_ERR_MASS, 6, "root link 'base' has zero mass: msd's base is free-flying");
     doc_variant(19,
         "      <inertia ixx=\"-1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>");
     EXPECT("not positive definite", MSD_ERR_INERTIA, 19, "link 'l1': inertia is not physical");
@@ -433,22 +417,19 @@ static void longest_messages_are_whole(void)
     }
     static char want[1024];
     size_t longest = 0;
-    /* 1: serial chains only, three names, at line > 100000 */
+    /* 1: a massless root, the longest text with one name, at line > 100000 */
     doc_begin(&d);
     for (int i = 0; i < 100000; ++i) {
         add(&d, "%s", "");
     }
-    doc_link(&d, base, 100, 10, 10, 10);
-    doc_joint(&d, j1, "revolute", base, l1, "xyz=\"0 1 0\"", "0 0 1");
-    doc_link(&d, l1, 1, 1, 1, 1);
-    int line = doc_joint(&d, j2, "revolute", base, l2, "xyz=\"0 -1 0\"", "0 0 1");
-    doc_link(&d, l2, 1, 1, 1, 1);
+    int line = add(&d, "  <link name=\"%s\"/>", base);
     doc_end(&d);
     snprintf(want, sizeof(want),
-             "%s:%d: serial chains only: the body of link '%s' carries joints '%s' and '%s'", label,
-             line, base, j1, j2);
+             "%s:%d: root link '%s' has no <inertial>: msd's base is free-flying (a massless "
+             "world or base_link is a fixed-base convention): give it mass properties, or "
+             "remove it and its joint", label, line, base);
     longest = strlen(want);
-    expect_file_message(path, MSD_ERR_TOPOLOGY, want);
+    expect_file_message(path, MSD_ERR_MISSING, want);
     /* 2: a link that is the child of two joints, three names */
     doc_begin(&d);
     for (int i = 0; i < 100000; ++i) {
@@ -604,8 +585,8 @@ static void value_errors_are_at_the_attribute_line(void)
 {
     doc_variant(18, "      <mass\n        value=\"-5\"/>");
     EXPECT("negative mass, next line", MSD_ERR_MASS, 19, "link 'l1': negative mass -5 kg");
-    doc_variant(10, "  <joint name=\"elbow\"\n      type=\"prismatic\">");
-    EXPECT("type, next line", MSD_ERR_UNSUPPORTED, 11, "type 'prismatic' not supported yet");
+    doc_variant(10, "  <joint name=\"elbow\"\n      type=\"planar\">");
+    EXPECT("type, next line", MSD_ERR_UNSUPPORTED, 11, "type 'planar' not supported yet");
 }
 
 /* Sums that overflow only for the whole chain (three bodies of 0.6e308 kg, any two fine) are
@@ -661,7 +642,7 @@ static void file_errors_name_the_file(void)
     CHECK(strcmp(e.message, "no_such_file.urdf: cannot open the file for reading") == 0);
     CHECK(memcmp(&m, &prefilled, sizeof(m)) == 0);
     /* the brief's example message, from a file */
-    doc_variant(10, "  <joint name=\"elbow\" type=\"prismatic\">");
+    doc_variant(10, "  <joint name=\"elbow\" type=\"floating\">");
     FILE *f = fopen(TMP_FILE, "wb");
     CHECK(f != NULL);
     if (f == NULL) {
@@ -671,7 +652,7 @@ static void file_errors_name_the_file(void)
     fclose(f);
     CHECK_STATUS(msd_urdf_load_file(&parser, TMP_FILE, &m, &e), MSD_ERR_UNSUPPORTED);
     CHECK(strcmp(e.message,
-        TMP_FILE ":10: joint 'elbow': type 'prismatic' not supported yet") == 0);
+        TMP_FILE ":10: joint 'elbow': type 'floating' not supported yet") == 0);
     CHECK(e.line == 10);
     CHECK(memcmp(&m, &prefilled, sizeof(m)) == 0);
     /* a long path is shortened to its end */
