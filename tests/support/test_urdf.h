@@ -85,6 +85,69 @@ static inline int doc_joint(doc *x, const char *name, const char *type, const ch
     return line;
 }
 
+/* A joint as doc_joint, with one more line `extra` before </joint> (at the returned line + 5),
+ * e.g. a <mimic> or a <dynamics>. */
+static inline int doc_joint_with(doc *x, const char *name, const char *type, const char *parent,
+                                 const char *child, const char *origin_attrs, const char *axis,
+                                 const char *extra)
+{
+    const int line = add(x, "  <joint name=\"%s\" type=\"%s\">", name, type);
+    add(x, "    <parent link=\"%s\"/>", parent);
+    add(x, "    <child link=\"%s\"/>", child);
+    add(x, "    <origin %s/>", origin_attrs);
+    add(x, "    <axis xyz=\"%s\"/>", axis);
+    add(x, "    %s", extra);
+    add(x, "  </joint>");
+    return line;
+}
+
+/* A link without <inertial> (a massless frame); returns its line. */
+static inline int doc_frame(doc *x, const char *name)
+{
+    return add(x, "  <link name=\"%s\"/>", name);
+}
+
+/* A link with a zero <inertial> (mass 0, inertia 0) whose centre of mass is com; returns its
+ * line (<mass> at +3). */
+static inline int doc_zero_link(doc *x, const char *name, const char *com)
+{
+    const int line = add(x, "  <link name=\"%s\">", name);
+    add(x, "    <inertial>");
+    add(x, "      <origin xyz=\"%s\"/>", com);
+    add(x, "      <mass value=\"0\"/>");
+    add(x, "      <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>");
+    add(x, "    </inertial>");
+    add(x, "  </link>");
+    return line;
+}
+
+/* The whole file at path into buf (cap bytes with the NUL); its length, 0 if unreadable. */
+static inline size_t read_text_file(const char *path, char *buf, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        return 0;
+    }
+    const size_t n = fread(buf, 1, cap - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    return n;
+}
+
+/* The 1-based line of the first occurrence of needle in text, 0 if absent. */
+static inline int line_of(const char *x, const char *needle)
+{
+    const char *at = strstr(x, needle);
+    if (at == NULL) {
+        return 0;
+    }
+    int line = 1;
+    for (const char *c = x; c < at; ++c) {
+        line += *c == '\n';
+    }
+    return line;
+}
+
 static inline void doc_end(doc *x)
 {
     add(x, "</robot>");

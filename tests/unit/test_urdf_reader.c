@@ -434,6 +434,462 @@ static void numbers_do_not_depend_on_the_locale(void)
     setlocale(LC_NUMERIC, "C");
 }
 
+/* ---- trees, prismatic joints, <mimic>, massless frames (issue 14) ---- */
+
+/* The moving joints become links in the file's order when it lists parents first, else
+ * reordered parents first: repeatedly the first joint of the file whose parent body is in
+ * place (msd_urdf.h, LINK ORDER); parents from the joint graph, also through fixed joints. */
+static void links_are_ordered_parents_first_keeping_the_file_order(void)
+{
+    static msd_model m;
+    msd_urdf_error e;
+    /* joints listed b2 (on b1), a1, b1, a2 (on a1): not parents first */
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    doc_joint(&d, "jb2", "revolute", "b1", "b2", "xyz=\"0 0 0.5\"", "0 1 0");
+    doc_joint(&d, "ja1", "revolute", "base", "a1", "xyz=\"0 1 0\"", "0 0 1");
+    doc_joint(&d, "jb1", "revolute", "base", "b1", "xyz=\"0 -1 0\"", "0 0 1");
+    doc_joint(&d, "ja2", "continuous", "a1", "a2", "xyz=\"0 0 0.5\"", "0 1 0");
+    doc_link(&d, "a1", 1, 1, 1, 1);
+    doc_link(&d, "a2", 2, 1, 1, 1);
+    doc_link(&d, "b1", 3, 1, 1, 1);
+    doc_link(&d, "b2", 4, 1, 1, 1);
+    doc_end(&d);
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+    CHECK_MSG(e.status == MSD_OK, "%s", e.message);
+    const char *const want[4] = {"ja1", "jb1", "jb2", "ja2"};
+    const char *const bodies[4] = {"a1", "b1", "b2", "a2"};
+    const int parents[5] = {-1, 0, 0, 2, 1};
+    CHECK(m.n == 4);
+    for (int k = 1; k <= 4 && m.n == 4; ++k) {
+        CHECK_MSG(strcmp(m.link[k - 1].joint_name, want[k - 1]) == 0, "link %d: %s", k,
+                  m.link[k - 1].joint_name);
+        CHECK_MSG(strcmp(m.link[k - 1].body.name, bodies[k - 1]) == 0, "body %d", k);
+        CHECK_MSG(m.parent[k] == parents[k], "parent of %d: %d", k, m.parent[k]);
+        CHECK(m.link[k - 1].type == MSD_JOINT_REVOLUTE);
+    }
+    CHECK(m.parent[0] == -1 && m.link[2].body.mass == 4.0 && m.link[3].body.mass == 2.0);
+    /* a breadth-first file and a depth-first file are both kept as they are */
+    for (int depth_first = 0; depth_first <= 1; ++depth_first) {
+        doc_begin(&d);
+        doc_link(&d, "base", 100, 10, 10, 10);
+        if (depth_first) {
+            doc_joint(&d, "ja1", "revolute", "base", "a1", "xyz=\"0 1 0\"", "0 0 1");
+            doc_joint(&d, "ja2", "revolute", "a1", "a2", "xyz=\"0 0 0.5\"", "0 1 0");
+            doc_joint(&d, "jb1", "revolute", "base", "b1", "xyz=\"0 -1 0\"", "0 0 1");
+            doc_joint(&d, "jb2", "revolute", "b1", "b2", "xyz=\"0 0 0.5\"", "0 1 0");
+        } else {
+            doc_joint(&d, "ja1", "revolute", "base", "a1", "xyz=\"0 1 0\"", "0 0 1");
+            doc_joint(&d, "jb1", "revolute", "base", "b1", "xyz=\"0 -1 0\"", "0 0 1");
+            doc_joint(&d, "ja2", "revolute", "a1", "a2", "xyz=\"0 0 0.5\"", "0 1 0");
+            doc_joint(&d, "jb2", "revolute", "b1", "b2", "xyz=\"0 0 0.5\"", "0 1 0");
+        }
+        doc_link(&d, "b2", 4, 1, 1, 1); /* link elements in any order */
+        doc_link(&d, "a1", 1, 1, 1, 1);
+        doc_link(&d, "b1", 3, 1, 1, 1);
+        doc_link(&d, "a2", 2, 1, 1, 1);
+        doc_end(&d);
+        CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+        const int p_df[5] = {-1, 0, 1, 0, 3}, p_bf[5] = {-1, 0, 0, 1, 2};
+        const char *const n_df[4] = {"ja1", "ja2", "jb1", "jb2"};
+        const char *const n_bf[4] = {"ja1", "jb1", "ja2", "jb2"};
+        for (int k = 1; k <= 4 && m.n == 4; ++k) {
+            CHECK(m.parent[k] == (depth_first ? p_df : p_bf)[k]);
+            CHECK(strcmp(m.link[k - 1].joint_name, (depth_first ? n_df : n_bf)[k - 1]) == 0);
+        }
+        CHECK(m.n == 4 && m.chain == 0);
+    }
+    /* a branch through a fixed joint: the plate is part of the base, both joints on body 0,
+     * the plate's joint at its composed origin */
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    doc_joint(&d, "weld", "fixed", "base", "plate", "xyz=\"0 1 0\" rpy=\"0 0 1.5707963267948966\"",
+              "0 0 1");
+    doc_frame(&d, "plate");
+    doc_joint(&d, "a", "revolute", "plate", "l", "xyz=\"0.5 0 0\"", "0 0 1");
+    doc_link(&d, "l", 1, 1, 1, 1);
+    doc_joint(&d, "b", "revolute", "base", "r", "xyz=\"0 -1 0\"", "0 0 1");
+    doc_link(&d, "r", 1, 1, 1, 1);
+    doc_end(&d);
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+    CHECK(m.n == 2 && m.parent[1] == 0 && m.parent[2] == 0);
+    CHECK(strcmp(m.link[0].joint_name, "a") == 0 && strcmp(m.link[1].joint_name, "b") == 0);
+    CHECK_CLOSE(m.link[0].b[0], 0.0, 1e-15, 1.0);
+    CHECK_CLOSE(m.link[0].b[1], 1.5, 1e-15, 1.0);
+    CHECK(m.link[1].b[1] == -1.0);
+}
+
+/* The issue's spacecraft with two arms: a bus carrying two 6-joint arms on fixed mounting
+ * plates and a star tracker (a point mass on a sensor frame, merged into the bus). */
+static void two_arm_spacecraft_urdf_is_a_tree_of_two_arms(void)
+{
+    static msd_model m;
+    msd_urdf_error e;
+    const msd_status s =
+        msd_urdf_load_file(&parser, MODELS_DIR "two_arm_spacecraft.urdf", &m, &e);
+    if (MSD_MAX_LINKS < 12) {
+        CHECK_STATUS(s, MSD_ERR_LINK_COUNT);
+        return;
+    }
+    CHECK_STATUS(s, MSD_OK);
+    CHECK_MSG(e.status == MSD_OK, "%s", e.message);
+    CHECK(msd_urdf_warning_count(&parser) == 0);
+    CHECK(m.n == 12 && m.chain == 0 && m.parent[0] == -1);
+    static const char *const joints[6] = {"shoulder_yaw", "shoulder_pitch", "elbow_pitch",
+                                          "wrist_pitch", "wrist_yaw", "wrist_roll"};
+    static const int kinds[6] = {MSD_AXIS_Z, MSD_AXIS_Y, MSD_AXIS_Y, MSD_AXIS_Y, MSD_AXIS_Z,
+                                 MSD_AXIS_X};
+    for (int k = 1; k <= 12 && m.n == 12; ++k) {
+        const int i = (k - 1) % 6;
+        char name[64];
+        snprintf(name, sizeof(name), "%s_%s", k <= 6 ? "left" : "right", joints[i]);
+        CHECK_MSG(strcmp(m.link[k - 1].joint_name, name) == 0, "link %d: %s", k,
+                  m.link[k - 1].joint_name);
+        CHECK_MSG(m.parent[k] == (i == 0 ? 0 : k - 1), "parent of %d: %d", k, m.parent[k]);
+        CHECK(m.link[k - 1].type == MSD_JOINT_REVOLUTE && m.link[k - 1].damper_c == 5.0);
+        CHECK_MSG(m.axis_kind[k] == kinds[i], "axis of %d", k);
+    }
+    /* each shoulder at its plate (0.8, +-1.1, 0.5) + Rx(-+90) (0, 0, 0.1), turned with it */
+    for (int side = 0; side < 2; ++side) {
+        const msd_link *l = &m.link[side * 6];
+        const double sign = side == 0 ? 1.0 : -1.0;
+        CHECK_CLOSE(l->b[0], 0.8, 1e-15, 1.0);
+        CHECK_CLOSE(l->b[1], sign * 1.2, 1e-15, 1.0);
+        CHECK_CLOSE(l->b[2], 0.5, 1e-15, 1.0);
+        double R[3][3], Rq[3][3];
+        rpy_matrix(-sign * PI / 2, 0, 0, R);
+        tu_quat_matrix(l->q, Rq);
+        for (int i = 0; i < 9; ++i) {
+            CHECK_CLOSE(Rq[i / 3][i % 3], R[i / 3][i % 3], 1e-15, 1.0);
+        }
+    }
+    /* the bus with its star tracker (0.5 kg at (0.6, 0.4, 0.9)) merged */
+    const double cb[3] = {0.02, 0.0, 0.05}, ct[3] = {0.6, 0.4, 0.9};
+    double c[3], dB[3], dT[3];
+    for (int i = 0; i < 3; ++i) {
+        c[i] = (1500.0 * cb[i] + 0.5 * ct[i]) / 1500.5;
+        dB[i] = cb[i] - c[i];
+        dT[i] = ct[i] - c[i];
+        CHECK_CLOSE(m.base.com[i], c[i], 1e-14, 1.0);
+    }
+    CHECK(strcmp(m.base.name, "bus") == 0 && m.base.mass == 1500.5);
+    const double Ixx = 900.0 + 1500.0 * (dB[1] * dB[1] + dB[2] * dB[2]) +
+                       0.5 * (dT[1] * dT[1] + dT[2] * dT[2]);
+    const double Ixy = -1500.0 * dB[0] * dB[1] - 0.5 * dT[0] * dT[1];
+    CHECK_CLOSE(m.base.inertia[0][0], Ixx, 1e-14, 1.0);
+    CHECK_CLOSE(m.base.inertia[0][1], Ixy, 1e-13, 1.0);
+    CHECK_CLOSE(msd_model_mass(&m), 1500.5 + 2 * (12 + 18 + 15 + 8 + 7 + 25), 1e-15, 1.0);
+}
+
+/* The issue's arm whose gripper has prismatic fingers, the second mimicking the first: it
+ * loads with both fingers on the hand (merged into link 7 with its flange, camera and tool
+ * frame) and a warning naming both joints; with mimic_error it is an error; without the
+ * fingers' <inertial> it is refused, naming the finger. */
+static void arm7_gripper_urdf_has_prismatic_fingers_and_a_mimic_warning(void)
+{
+    static msd_model m;
+    static char file[1 << 16];
+    msd_urdf_error e;
+    const char *path = MODELS_DIR "arm7_gripper.urdf";
+    CHECK(read_text_file(path, file, sizeof(file)) > 0);
+    CHECK_STATUS(msd_urdf_load_file(&parser, path, &m, &e), MSD_OK);
+    CHECK_MSG(e.status == MSD_OK, "%s", e.message);
+    CHECK(m.n == 9);
+    for (int k = 1; k <= 7 && m.n == 9; ++k) {
+        CHECK(m.parent[k] == k - 1 && m.link[k - 1].type == MSD_JOINT_REVOLUTE);
+        CHECK(m.axis_kind[k] == MSD_AXIS_Z && m.link[k - 1].damper_c == 0.1);
+    }
+    CHECK(m.parent[8] == 7 && m.parent[9] == 7);
+    const msd_link *f1 = &m.link[7], *f2 = &m.link[8];
+    CHECK(strcmp(f1->joint_name, "finger_joint1") == 0 && strcmp(f1->body.name, "left_finger") == 0);
+    CHECK(strcmp(f2->joint_name, "finger_joint2") == 0 && strcmp(f2->body.name, "right_finger") == 0);
+    CHECK(f1->type == MSD_JOINT_PRISMATIC && f2->type == MSD_JOINT_PRISMATIC);
+    CHECK(f1->axis[0] == 0.0 && f1->axis[1] == 1.0 && f1->axis[2] == 0.0);
+    CHECK(f2->axis[0] == 0.0 && f2->axis[1] == -1.0 && f2->axis[2] == 0.0);
+    CHECK(f1->damper_c == 0.3 && f1->body.mass == 0.015);
+    /* the fingers on the hand: (0, 0, 0.107) + Rz(-45 deg) (0, 0, 0.0584), turned with it */
+    CHECK_CLOSE(f2->b[2], 0.107 + 0.0584, 1e-15, 1.0);
+    CHECK(f2->b[0] == 0.0 && f2->b[1] == 0.0);
+    const double qz[4] = {cos(PI / 8), 0.0, 0.0, -sin(PI / 8)};
+    CHECK(same_rotation(f1->q, qz, 1e-16) && same_rotation(f2->q, qz, 1e-16));
+    /* link 7 carries the flange, the hand and the camera: 0.5 + 0.7 + 0.05 kg */
+    CHECK_CLOSE(m.link[6].body.mass, 1.25, 1e-15, 1.0);
+    CHECK(strcmp(m.link[6].body.name, "arm_link7") == 0);
+    CHECK(strcmp(m.base.name, "platform") == 0 && m.base.mass == 43.0);
+    /* the warning, at the <mimic> line */
+    const int mimic_line = line_of(file, "<mimic");
+    char want[MSD_URDF_MESSAGE_MAX];
+    snprintf(want, sizeof(want),
+             "%s:%d: joint 'finger_joint2' mimics joint 'finger_joint1': loaded as an "
+             "independent joint", path, mimic_line);
+    CHECK(mimic_line > 0 && msd_urdf_warning_count(&parser) == 1);
+    const char *w = msd_urdf_warning(&parser, 0);
+    CHECK_MSG(w != NULL && strcmp(w, want) == 0, "warning '%s'", w != NULL ? w : "(null)");
+    CHECK(msd_urdf_warning(&parser, 1) == NULL);
+    /* an error with the option, the model untouched */
+    msd_urdf_options opt;
+    memset(&opt, 0, sizeof(opt));
+    opt.mimic_error = 1;
+    m = prefilled;
+    CHECK_STATUS(msd_urdf_load_file_opt(&parser, path, &opt, &m, &e), MSD_ERR_UNSUPPORTED);
+    snprintf(want, sizeof(want),
+             "%s:%d: joint 'finger_joint2' mimics joint 'finger_joint1': an error with the "
+             "option mimic_error", path, mimic_line);
+    CHECK_MSG(strcmp(e.message, want) == 0, "'%s'", e.message);
+    CHECK(e.line == mimic_line && memcmp(&m, &prefilled, sizeof(m)) == 0);
+    CHECK(msd_urdf_warning_count(&parser) == 0);
+    CHECK_STATUS(msd_urdf_load_string_opt(&parser, file, strlen(file), &opt, &m, &e),
+                 MSD_ERR_UNSUPPORTED);
+    opt.mimic_error = 0;
+    CHECK_STATUS(msd_urdf_load_string_opt(&parser, file, strlen(file), &opt, &m, &e), MSD_OK);
+    CHECK(m.n == 9 && msd_urdf_warning_count(&parser) == 1);
+    /* a finger without <inertial> is refused, as MuJoCo refuses it */
+    char *finger = strstr(file, "<link name=\"right_finger\">");
+    CHECK(finger != NULL);
+    if (finger != NULL) {
+        const int line = line_of(file, "<link name=\"right_finger\">");
+        memcpy(strstr(finger, "<inertial>"), "<!--inert", 9);
+        memcpy(strstr(finger, "</inertial>"), "</inert-->", 10);
+        char what[160];
+        snprintf(what, sizeof(what),
+                 "line %d: link 'right_finger' has no <inertial>: joint 'finger_joint2' would "
+                 "move nothing", line);
+        expect_error("finger without inertial", file, strlen(file), MSD_ERR_MISSING, line, what);
+    }
+}
+
+/* A bus with a prismatic boom (damping as given) carrying a hinged plate. */
+static void boom_doc(const char *damping)
+{
+    char extra[256];
+    snprintf(extra, sizeof(extra),
+             "<limit lower=\"0\" upper=\"4\" effort=\"10\" velocity=\"0.01\"/><dynamics "
+             "damping=\"%s\" friction=\"1\" msd_spring_k=\"100\" msd_spring_theta0=\"0.5\"/>",
+             damping);
+    doc_begin(&d);
+    doc_link(&d, "bus", 500, 50, 60, 70);
+    doc_joint_with(&d, "boom", "prismatic", "bus", "tip",
+                   "xyz=\"0.5 0 1\" rpy=\"0 0 1.5707963267948966\"", "0 0 2", extra);
+    doc_link(&d, "tip", 3, 0.5, 0.5, 0.1);
+    doc_joint(&d, "tip_hinge", "revolute", "tip", "plate", "xyz=\"0 0 0.1\"", "1 0 0");
+    doc_link(&d, "plate", 1, 0.1, 0.1, 0.1);
+    doc_end(&d);
+}
+
+/* type="prismatic": b, q and the slide axis as a revolute joint's, the type, the damper in
+ * N s/m, springs; <limit> and friction ignored. */
+static void prismatic_joints_load_as_prismatic_links(void)
+{
+    static msd_model m;
+    msd_urdf_error e;
+    boom_doc("4");
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+    CHECK_MSG(e.status == MSD_OK, "%s", e.message);
+    CHECK(m.n == 2 && m.chain == 1);
+    const msd_link *l = &m.link[0];
+    CHECK(l->type == MSD_JOINT_PRISMATIC && m.link[1].type == MSD_JOINT_REVOLUTE);
+    CHECK(l->axis[0] == 0.0 && l->axis[1] == 0.0 && l->axis[2] == 1.0);
+    CHECK(l->b[0] == 0.5 && l->b[1] == 0.0 && l->b[2] == 1.0);
+    const double qz[4] = {cos(PI / 4), 0.0, 0.0, sin(PI / 4)};
+    CHECK(same_rotation(l->q, qz, 1e-16));
+    CHECK(l->damper_c == 4.0 && l->spring_k == 100.0 && l->spring_theta0 == 0.5);
+    CHECK(strcmp(l->joint_name, "boom") == 0 && strcmp(l->body.name, "tip") == 0);
+    /* a negative damping is refused in the joint's units */
+    boom_doc("-4");
+    EXPECT("negative prismatic damping", MSD_ERR_PARSE, 15,
+           "joint 'boom': negative damping -4 N s/m (a joint damper dissipates energy)");
+    /* a zero slide axis */
+    boom_doc("4");
+    memcpy(strstr(d.text, "<axis xyz=\"0 0 2\"/>"), "<axis xyz=\"0 0 0\"/>", 19);
+    EXPECT("zero prismatic axis", MSD_ERR_AXIS, 14, "joint 'boom': zero axis");
+}
+
+/* <mimic> on a fixed joint is ignored; on moving joints every one is a warning (counted, the
+ * first MSD_URDF_MAX_WARNINGS kept, in the order of the file); a load starts with none. */
+static void mimic_warnings_are_counted_and_kept(void)
+{
+    static msd_model m;
+    msd_urdf_error e;
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    doc_joint_with(&d, "weld", "fixed", "base", "camera", "xyz=\"0 0 1\"", "1 0 0",
+                   "<mimic joint=\"no_such_joint\"/>");
+    doc_link(&d, "camera", 0.5, 0.01, 0.01, 0.01);
+    doc_end(&d);
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+    CHECK(m.n == 0 && msd_urdf_warning_count(&parser) == 0 && msd_urdf_warning(&parser, 0) == NULL);
+    /* fingers 1..n on the base, each mimicking the one before */
+    const int count = MSD_URDF_MAX_WARNINGS + 3 <= MSD_MAX_LINKS ? MSD_URDF_MAX_WARNINGS + 3
+                                                                 : MSD_MAX_LINKS;
+    int lines[MSD_MAX_LINKS];
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    for (int k = 1; k <= count; ++k) {
+        char name[16], child[16], mimic[64];
+        snprintf(name, sizeof(name), "f%d", k);
+        snprintf(child, sizeof(child), "l%d", k);
+        snprintf(mimic, sizeof(mimic), "<mimic joint=\"f%d\" multiplier=\"-1\"/>", k == 1 ? count : k - 1);
+        lines[k - 1] = doc_joint_with(&d, name, k % 2 ? "prismatic" : "revolute", "base", child,
+                                      "xyz=\"0 0 1\"", "1 0 0", mimic) + 5;
+        doc_link(&d, child, 1, 1, 1, 1);
+    }
+    doc_end(&d);
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+    CHECK(m.n == count && msd_urdf_warning_count(&parser) == count);
+    for (int i = 0; i < count; ++i) {
+        const char *w = msd_urdf_warning(&parser, i);
+        if (i >= MSD_URDF_MAX_WARNINGS) {
+            CHECK(w == NULL);
+            continue;
+        }
+        char want[128];
+        snprintf(want, sizeof(want),
+                 "line %d: joint 'f%d' mimics joint 'f%d': loaded as an independent joint",
+                 lines[i], i + 1, i == 0 ? count : i);
+        CHECK_MSG(w != NULL && strcmp(w, want) == 0, "warning %d: '%s'", i, w != NULL ? w : "");
+    }
+    CHECK(msd_urdf_warning(&parser, -1) == NULL && msd_urdf_warning(&parser, count) == NULL);
+    CHECK(msd_urdf_warning(NULL, 0) == NULL && msd_urdf_warning_count(NULL) == 0);
+    /* a load refused for its arguments keeps them; the next load starts afresh */
+    CHECK_STATUS(msd_urdf_load_string(&parser, NULL, 0, &m, &e), MSD_ERR_NULL);
+    CHECK(msd_urdf_warning_count(&parser) == count);
+    CHECK_STATUS(load_text(arm3_urdf, &m, &e), MSD_OK);
+    CHECK(msd_urdf_warning_count(&parser) == 0 && msd_urdf_warning(&parser, 0) == NULL);
+    /* a failed load keeps the warnings up to its error */
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    const int mimic_line = doc_joint_with(&d, "a", "revolute", "base", "l", "xyz=\"0 0 1\"",
+                                          "1 0 0", "<mimic joint=\"b\"/>") + 5;
+    doc_link(&d, "l", 1, 1, 1, 1);
+    doc_joint(&d, "b", "revolute", "base", "r", "xyz=\"0 0 1\"", "0 0 0");
+    doc_link(&d, "r", 1, 1, 1, 1);
+    doc_end(&d);
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_ERR_AXIS);
+    CHECK(msd_urdf_warning_count(&parser) == 1);
+    char want[128];
+    snprintf(want, sizeof(want), "line %d: joint 'a' mimics joint 'b'", mimic_line);
+    CHECK(msd_urdf_warning(&parser, 0) != NULL &&
+          strncmp(msd_urdf_warning(&parser, 0), want, strlen(want)) == 0);
+}
+
+/* A two-axis gimbal whose inner frames are massless (no <inertial>; an <inertial> of mass 0
+ * with a centre of mass) loads: zero bodies, the com kept, where the dish beyond carries
+ * mass; beside it an arm, as a tree. */
+static void gimbal_with_massless_inner_frames_loads(void)
+{
+    static msd_model m;
+    msd_urdf_error e;
+    doc_begin(&d);
+    doc_link(&d, "bus", 800, 80, 90, 100);
+    doc_joint(&d, "azimuth", "continuous", "bus", "yoke", "xyz=\"0 0 1\"", "0 0 1");
+    doc_frame(&d, "yoke");
+    doc_joint(&d, "elevation", "revolute", "yoke", "cradle", "xyz=\"0 0 0.2\"", "0 1 0");
+    doc_zero_link(&d, "cradle", "0.1 -0.2 0.3");
+    doc_joint(&d, "dish_mount", "fixed", "cradle", "dish", "xyz=\"0 0 0.3\"", "1 0 0");
+    doc_link(&d, "dish", 20, 2, 2, 3.5);
+    doc_joint(&d, "arm", "revolute", "bus", "arm_link", "xyz=\"1 0 0\"", "1 0 0");
+    doc_link(&d, "arm_link", 10, 0.1, 1, 1);
+    doc_end(&d);
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+    CHECK_MSG(e.status == MSD_OK, "%s", e.message);
+    CHECK(m.n == 3 && m.parent[1] == 0 && m.parent[2] == 1 && m.parent[3] == 0);
+    const msd_body *yoke = &m.link[0].body, *cradle = &m.link[1].body;
+    static const double zero9[9];
+    CHECK(yoke->mass == 0.0 && memcmp(yoke->inertia, zero9, sizeof(zero9)) == 0);
+    CHECK(yoke->com[0] == 0.0 && yoke->com[1] == 0.0 && yoke->com[2] == 0.0);
+    CHECK(strcmp(yoke->name, "yoke") == 0);
+    /* the cradle with the dish merged: mass 20, com (0.1, 0, 0.3) from the dish alone */
+    CHECK(cradle->mass == 20.0 && strcmp(cradle->name, "cradle") == 0);
+    CHECK_CLOSE(cradle->com[0], 0.1, 1e-15, 1.0);
+    CHECK_CLOSE(cradle->com[2], 0.3, 1e-15, 1.0);
+    /* without the dish the cradle is a zero body with its com, and the gimbal moves nothing */
+    doc_begin(&d);
+    doc_link(&d, "bus", 800, 80, 90, 100);
+    doc_joint(&d, "azimuth", "continuous", "bus", "yoke", "xyz=\"0 0 1\"", "0 0 1");
+    doc_frame(&d, "yoke");
+    doc_joint(&d, "elevation", "revolute", "yoke", "cradle", "xyz=\"0 0 0.2\"", "0 1 0");
+    doc_zero_link(&d, "cradle", "0.1 -0.2 0.3");
+    doc_joint(&d, "roll", "revolute", "cradle", "dish", "xyz=\"0 0 0.3\"", "1 0 0");
+    doc_link(&d, "dish", 20, 2, 2, 3.5);
+    doc_end(&d);
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+    CHECK_MSG(e.status == MSD_OK, "%s", e.message);
+    CHECK(m.n == 3 && m.chain == 1);
+    CHECK(m.link[1].body.mass == 0.0 && m.link[1].body.com[0] == 0.1 &&
+          m.link[1].body.com[1] == -0.2 && m.link[1].body.com[2] == 0.3);
+    CHECK(memcmp(m.link[1].body.inertia, zero9, sizeof(zero9)) == 0);
+    CHECK(m.link[2].body.mass == 20.0);
+}
+
+/* A point mass or a small body (its inertia alone not physical) on a fixed sensor frame is
+ * merged before the check: the merged body is what must be physical. */
+static void point_mass_on_a_fixed_sensor_frame_is_merged_before_the_check(void)
+{
+    static msd_model m;
+    msd_urdf_error e;
+    /* a (2 kg, diag(1, 2, 3), com 0) with a 0.1 kg point mass at (0.5, 0, 0) on its sensor
+     * frame: m = 2.1, c = (0.05/2.1, 0, 0), Iyy = 2 + 2 c^2 + 0.1 (0.5 - c)^2, Izz likewise */
+    doc_begin(&d);
+    add(&d, "  <link name=\"a\"><inertial><mass value=\"2\"/>");
+    add(&d, "    <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"2\" iyz=\"0\" izz=\"3\"/></inertial></link>");
+    doc_joint(&d, "sensor_mount", "fixed", "a", "sensor", "xyz=\"0.5 0 0\" rpy=\"0.3 0.2 0.1\"", "1 0 0");
+    add(&d, "  <link name=\"sensor\"><inertial><mass value=\"0.1\"/>");
+    add(&d, "    <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>");
+    doc_end(&d);
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+    CHECK_MSG(e.status == MSD_OK, "%s", e.message);
+    const double c = 0.05 / 2.1;
+    CHECK(m.n == 0 && m.base.mass == 2.1);
+    CHECK_CLOSE(m.base.com[0], c, 1e-15, 1.0);
+    CHECK_CLOSE(m.base.inertia[0][0], 1.0, 1e-15, 1.0);
+    CHECK_CLOSE(m.base.inertia[1][1], 2.0 + 2.0 * c * c + 0.1 * (0.5 - c) * (0.5 - c), 1e-15, 1.0);
+    CHECK_CLOSE(m.base.inertia[2][2], 3.0 + 2.0 * c * c + 0.1 * (0.5 - c) * (0.5 - c), 1e-15, 1.0);
+    /* a small body breaking the triangle inequality alone (1, 1, 3 mg m^2) on a moving link */
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    doc_joint(&d, "j", "revolute", "base", "l", "xyz=\"1 0 0\"", "0 0 1");
+    doc_link(&d, "l", 1, 0.1, 0.1, 0.1);
+    doc_joint(&d, "imu_mount", "fixed", "l", "imu", "xyz=\"0.2 0 0\"", "1 0 0");
+    doc_link(&d, "imu", 0.01, 1e-6, 1e-6, 3e-6);
+    doc_end(&d);
+    CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
+    CHECK_MSG(e.status == MSD_OK, "%s", e.message);
+    CHECK(m.n == 1 && m.link[0].body.mass == 1.01);
+    /* a point mass alone is not a body: on a moving leaf, or on a massless frame */
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    doc_joint(&d, "j", "revolute", "base", "l", "xyz=\"1 0 0\"", "0 0 1");
+    const int line = add(&d, "  <link name=\"l\"><inertial><mass value=\"0.1\"/>");
+    add(&d, "    <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>");
+    doc_end(&d);
+    EXPECT("point mass on a moving link", MSD_ERR_INERTIA, line + 1,
+           "link 'l': inertia is not physical");
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    doc_joint(&d, "j", "revolute", "base", "frame", "xyz=\"1 0 0\"", "0 0 1");
+    doc_frame(&d, "frame");
+    doc_joint(&d, "f", "fixed", "frame", "pm", "xyz=\"0.1 0 0\"", "0 0 1");
+    add(&d, "  <link name=\"pm\"><inertial><mass value=\"0.1\"/>");
+    const int pm_line = add(&d, "    <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" "
+                                "izz=\"0\"/></inertial></link>");
+    doc_end(&d);
+    EXPECT("point mass on a massless frame", MSD_ERR_INERTIA, pm_line,
+           "link 'pm': inertia is not physical");
+    /* two point masses merged are still not physical (a line of mass) */
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    doc_joint(&d, "j", "revolute", "base", "frame", "xyz=\"1 0 0\"", "0 0 1");
+    add(&d, "  <link name=\"frame\"><inertial><mass value=\"0.1\"/>");
+    const int f_line = add(&d, "    <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" "
+                               "izz=\"0\"/></inertial></link>");
+    doc_joint(&d, "f", "fixed", "frame", "pm", "xyz=\"0.1 0 0\"", "0 0 1");
+    add(&d, "  <link name=\"pm\"><inertial><mass value=\"0.1\"/>");
+    add(&d, "    <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>");
+    doc_end(&d);
+    EXPECT("two point masses", MSD_ERR_INERTIA, f_line,
+           "link 'frame': the inertia of the merged body is not physical");
+}
+
 /* ---- the example models ---- */
 
 static void four_body_urdf_gives_the_four_body_model(void)
@@ -572,5 +1028,12 @@ int main(void)
     RUN(free_floating_7dof_urdf_is_a_plausible_arm);
     RUN(grapple_13_urdf_merges_its_tool_plate);
     RUN(cdata_sections_are_skipped_inside_the_root_only);
+    RUN(links_are_ordered_parents_first_keeping_the_file_order);
+    RUN(two_arm_spacecraft_urdf_is_a_tree_of_two_arms);
+    RUN(arm7_gripper_urdf_has_prismatic_fingers_and_a_mimic_warning);
+    RUN(prismatic_joints_load_as_prismatic_links);
+    RUN(mimic_warnings_are_counted_and_kept);
+    RUN(gimbal_with_massless_inner_frames_loads);
+    RUN(point_mass_on_a_fixed_sensor_frame_is_merged_before_the_check);
     return TU_RESULT();
 }
