@@ -854,6 +854,126 @@ static void mass_properties_and_origins_that_overflow_are_refused(void)
     cov_expect(MSD_ERR_NONFINITE, 5, "joint 'hinge'");
 }
 
+/* Massless roots, massless subtrees, singular gimbals, sums that overflow on a tree, too many
+ * joints on a tree: each a specific status at its line, the model untouched. */
+static void tree_and_mass_errors_name_the_link_or_joint(void)
+{
+    /* a fixed-base arm: a massless world, a moving joint on it */
+    doc_begin(&d);
+    int line = doc_frame(&d, "world");
+    doc_joint(&d, "joint1", "revolute", "world", "link1", "xyz=\"0 0 0.3\"", "0 0 1");
+    doc_link(&d, "link1", 4, 1, 1, 1);
+    doc_end(&d);
+    EXPECT("massless world", MSD_ERR_MISSING, line,
+           "root link 'world' has no <inertial>: msd's base is free-flying");
+    /* a massless world fixed to a massless base_link: the root body has no mass */
+    doc_begin(&d);
+    line = doc_frame(&d, "world");
+    doc_joint(&d, "world_joint", "fixed", "world", "base_link", "xyz=\"0 0 0\"", "1 0 0");
+    doc_zero_link(&d, "base_link", "0 0 0");
+    doc_joint(&d, "joint1", "revolute", "base_link", "link1", "xyz=\"0 0 0.3\"", "0 0 1");
+    doc_link(&d, "link1", 4, 1, 1, 1);
+    doc_end(&d);
+    EXPECT("massless world and base_link", MSD_ERR_MASS, line + 10,
+           "root link 'world' has zero mass: msd's base is free-flying");
+    /* massless frames with nothing beyond them: named at the first one */
+    for (int zero_mass = 0; zero_mass <= 1; ++zero_mass) {
+        doc_begin(&d);
+        doc_link(&d, "bus", 800, 80, 90, 100);
+        doc_joint(&d, "azimuth", "continuous", "bus", "yoke", "xyz=\"0 0 1\"", "0 0 1");
+        line = zero_mass ? doc_zero_link(&d, "yoke", "0 0 0") + 3 : doc_frame(&d, "yoke");
+        doc_joint(&d, "elevation", "revolute", "yoke", "cradle", "xyz=\"0 0 0.2\"", "0 1 0");
+        doc_frame(&d, "cradle");
+        doc_joint(&d, "arm", "revolute", "bus", "arm_link", "xyz=\"1 0 0\"", "1 0 0");
+        doc_link(&d, "arm_link", 10, 0.1, 1, 1);
+        doc_end(&d);
+        EXPECT("massless subtree", zero_mass ? MSD_ERR_MASS : MSD_ERR_MISSING, line,
+               zero_mass ? "link 'yoke' has zero mass, and so has every link beyond it: joint "
+                           "'azimuth' would move nothing"
+                         : "link 'yoke' has no <inertial>, nor has any link beyond it: joint "
+                           "'azimuth' would move nothing");
+    }
+    /* two gimbal axes in line through a massless frame: a singular mass matrix */
+    doc_begin(&d);
+    doc_link(&d, "bus", 800, 80, 90, 100);
+    doc_joint(&d, "j1", "continuous", "bus", "frame", "xyz=\"0 0 1\"", "0 0 1");
+    doc_frame(&d, "frame");
+    line = doc_joint(&d, "j2", "continuous", "frame", "dish", "xyz=\"0 0 0\"", "0 0 1");
+    doc_link(&d, "dish", 20, 2, 2, 3.5);
+    doc_end(&d);
+    EXPECT("singular gimbal", MSD_ERR_SINGULAR, line,
+           "joint 'j2': the mass matrix is singular at zero joint angles");
+    /* sums that overflow on a tree: two branches of 0.6e308 kg on a base of 0.6e308 kg */
+    doc_begin(&d);
+    doc_link(&d, "base", 0.6e308, 1, 1, 1);
+    doc_joint(&d, "j1", "revolute", "base", "a", "xyz=\"0 0 0\"", "0 0 1");
+    doc_link(&d, "a", 0.6e308, 1, 1, 1);
+    line = doc_joint(&d, "j2", "revolute", "base", "b", "xyz=\"0 0 0\"", "0 0 1");
+    doc_link(&d, "b", 0.6e308, 1, 1, 1);
+    doc_joint(&d, "j3", "revolute", "a", "c", "xyz=\"0 0 0\"", "0 0 1");
+    doc_link(&d, "c", 1, 1, 1, 1);
+    doc_end(&d);
+    EXPECT("tree overflow", MSD_ERR_NONFINITE, line,
+           "joint 'j2': the links up to this one: MSD_ERR_NONFINITE");
+    /* a star of MSD_MAX_LINKS + 1 joints on the base */
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    for (int k = 1; k <= MSD_MAX_LINKS + 1; ++k) {
+        char name[16], child[16];
+        snprintf(name, sizeof(name), "j%d", k);
+        snprintf(child, sizeof(child), "l%d", k);
+        line = doc_joint(&d, name, k % 2 ? "prismatic" : "revolute", "base", child,
+                         "xyz=\"0.5 0 0\"", "0 0 1");
+        doc_link(&d, child, 1, 1, 1, 1);
+    }
+    doc_end(&d);
+    EXPECT("tree link count", MSD_ERR_LINK_COUNT, line, "more than");
+}
+
+/* <mimic> on a moving joint: the joint it names must exist and differ; one <mimic>, with a
+ * joint; the option mimic_error in range; the options outside the parser. */
+static void mimic_errors_are_reported_at_the_mimic(void)
+{
+    doc_variant(14, "    <axis xyz=\"0 0 1\"/><mimic joint=\"other\"/>");
+    EXPECT("mimic of nothing", MSD_ERR_MISSING, 14,
+           "joint 'elbow': <mimic> names joint 'other', which does not exist");
+    doc_variant(14, "    <axis xyz=\"0 0 1\"/><mimic joint=\"elbow\" multiplier=\"2\"/>");
+    EXPECT("mimic of itself", MSD_ERR_PARSE, 14, "joint 'elbow' mimics itself");
+    doc_variant(14, "    <axis xyz=\"0 0 1\"/><mimic multiplier=\"2\"/>");
+    EXPECT("mimic without joint", MSD_ERR_MISSING, 14, "joint 'elbow': <mimic> without joint");
+    doc_variant(14, "    <mimic joint=\"a\"/><mimic joint=\"b\"/>");
+    EXPECT("two mimics", MSD_ERR_PARSE, 14, "joint 'elbow': a second <mimic> (first at line 14)");
+    /* the option out of range, before anything is read */
+    static msd_model m;
+    m = prefilled;
+    msd_urdf_error e;
+    msd_urdf_options opt;
+    memset(&opt, 0, sizeof(opt));
+    opt.mimic_error = 2;
+    doc_variant(0, NULL);
+    CHECK_STATUS(msd_urdf_load_string_opt(&parser, d.text, d.len, &opt, &m, &e), MSD_ERR_OPTION);
+    CHECK(e.status == MSD_ERR_OPTION && e.line == 0);
+    CHECK_MSG(strcmp(e.message, "msd_urdf_options.mimic_error is 2, not 0 or 1") == 0, "'%s'",
+              e.message);
+    CHECK_STATUS(msd_urdf_load_file_opt(&parser, "no_such_file.urdf", &opt, &m, &e),
+                 MSD_ERR_OPTION);
+    CHECK(strcmp(e.message, "no_such_file.urdf: msd_urdf_options.mimic_error is 2, not 0 or 1") == 0);
+    CHECK(memcmp(&m, &prefilled, sizeof(m)) == 0);
+    /* options are an input: not in the parser */
+    const msd_urdf_options *in_parser = (const msd_urdf_options *)(const void *)(parser.text + 64);
+    memset(parser.text + 64, 0, sizeof(opt));
+    CHECK_STATUS(msd_urdf_load_string_opt(&parser, d.text, d.len, in_parser, &m, &e), MSD_ERR_ALIAS);
+    CHECK(e.status == MSD_ERR_ALIAS);
+    CHECK_STATUS(msd_urdf_load_file_opt(&parser, "x.urdf", in_parser, &m, &e), MSD_ERR_ALIAS);
+    CHECK(memcmp(&m, &prefilled, sizeof(m)) == 0);
+    /* NULL options are the defaults */
+    doc_variant(14, "    <axis xyz=\"0 0 1\"/><mimic joint=\"shoulder\"/>");
+    add(&d, "%s", "");
+    CHECK_STATUS(msd_urdf_load_string_opt(&parser, d.text, d.len, NULL, &m, &e), MSD_ERR_MISSING);
+    CHECK_STATUS(msd_urdf_load_string_opt(NULL, d.text, d.len, NULL, &m, &e), MSD_ERR_NULL);
+    CHECK_STATUS(msd_urdf_load_file_opt(&parser, NULL, NULL, &m, &e), MSD_ERR_NULL);
+}
+
 int main(void)
 {
     set_prefilled();
@@ -881,5 +1001,7 @@ int main(void)
     RUN(too_many_joint_elements_is_a_capacity_error);
     RUN(over_long_numeric_values_are_refused);
     RUN(mass_properties_and_origins_that_overflow_are_refused);
+    RUN(tree_and_mass_errors_name_the_link_or_joint);
+    RUN(mimic_errors_are_reported_at_the_mimic);
     return TU_RESULT();
 }

@@ -537,8 +537,8 @@ static void two_arm_spacecraft_urdf_is_a_tree_of_two_arms(void)
     CHECK(m.n == 12 && m.chain == 0 && m.parent[0] == -1);
     static const char *const joints[6] = {"shoulder_yaw", "shoulder_pitch", "elbow_pitch",
                                           "wrist_pitch", "wrist_yaw", "wrist_roll"};
-    static const int kinds[6] = {MSD_AXIS_Z, MSD_AXIS_Y, MSD_AXIS_Y, MSD_AXIS_Y, MSD_AXIS_Z,
-                                 MSD_AXIS_X};
+    static const msd_axis_kind kinds[6] = {MSD_AXIS_Z, MSD_AXIS_Y, MSD_AXIS_Y, MSD_AXIS_Y, MSD_AXIS_Z,
+                                           MSD_AXIS_X};
     for (int k = 1; k <= 12 && m.n == 12; ++k) {
         const int i = (k - 1) % 6;
         char name[64];
