@@ -157,6 +157,142 @@ static void written_rpy_is_the_same_rotation_for_other_tools(void)
     }
 }
 
+/* Random trees (random parents, depth 1 to n, revolute and prismatic joints, zero bodies as
+ * inner frames) write and load back to the identical model, parents and types included,
+ * and the loaded model writes the same text. */
+static void round_trip_gives_identical_model_for_random_trees(void)
+{
+    static msd_model m1, m2, m3;
+    tu_rng r = {20261224u};
+    int trips = 0, tried = 0, prismatic = 0, zero = 0, branched = 0;
+    for (int rep = 0; rep < 12; ++rep) {
+        for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
+            msd_body base;
+            msd_link links[MSD_MAX_LINKS];
+            int parent[MSD_MAX_LINKS], children[MSD_MAX_LINKS + 1] = {0};
+            tu_random_model(&r, n, rep % 3, &base, links);
+            for (int k = 1; k <= n; ++k) {
+                parent[k - 1] = rep % 4 == 1 ? k - 1 : (int)(tu_next(&r) % (uint64_t)k);
+                ++children[parent[k - 1]];
+                msd_link *l = &links[k - 1];
+                l->type = tu_next(&r) % 3 == 0 ? MSD_JOINT_PRISMATIC : MSD_JOINT_REVOLUTE;
+                l->spring_k = rep % 2 ? tu_uniform(&r, 0.0, 100.0) : 0.0;
+                l->spring_theta0 = tu_uniform(&r, -3.0, 3.0);
+                l->damper_c = tu_uniform(&r, 0.0, 10.0);
+            }
+            /* some links with children become zero bodies (their com kept): an inner frame */
+            for (int k = 1; k <= n; ++k) {
+                if (children[k] > 0 && rep % 2 == 1 && tu_next(&r) % 3 == 0) {
+                    msd_body *b = &links[k - 1].body;
+                    b->mass = 0.0;
+                    memset(b->inertia, 0, sizeof(b->inertia));
+                }
+            }
+            ++tried;
+            const msd_status st = msd_model_build_tree(&m1, &base, links, parent, n);
+            if (st == MSD_ERR_SINGULAR) {
+                continue; /* zero frames between joints whose motions coincide (and, until the
+                             tree kernels land, zero frames in a tree: issue 14) */
+            }
+            CHECK_STATUS(st, MSD_OK);
+            if (st != MSD_OK) {
+                continue;
+            }
+            size_t len = 0, len2 = 0;
+            CHECK_STATUS(msd_urdf_write_string(&m1, "tree", text, sizeof(text), &len), MSD_OK);
+            msd_urdf_error e;
+            memset(&m2, 0, sizeof(m2));
+            CHECK_STATUS(msd_urdf_load_string(&parser, text, len, &m2, &e), MSD_OK);
+            CHECK_MSG(e.status == MSD_OK, "n = %d rep %d: %s", n, rep, e.message);
+            CHECK_MSG(memcmp(&m1, &m2, sizeof(m1)) == 0, "n = %d rep %d: models differ", n, rep);
+            for (int k = 1; k <= n; ++k) {
+                CHECK(m2.parent[k] == parent[k - 1] && m2.link[k - 1].type == links[k - 1].type);
+                prismatic += links[k - 1].type == MSD_JOINT_PRISMATIC;
+                zero += links[k - 1].body.mass == 0.0;
+                branched += parent[k - 1] != k - 1;
+            }
+            CHECK_STATUS(msd_urdf_write_string(&m2, "tree", text2, sizeof(text2), &len2), MSD_OK);
+            CHECK(len == len2 && strcmp(text, text2) == 0);
+            CHECK_STATUS(msd_urdf_load_string(&parser, text2, len2, &m3, &e), MSD_OK);
+            CHECK(memcmp(&m1, &m3, sizeof(m1)) == 0);
+            ++trips;
+        }
+    }
+    printf("    (%d of %d random trees round-tripped: %d prismatic joints, %d zero bodies, %d "
+           "links off the chain)\n", trips, tried, prismatic, zero, branched);
+    CHECK(trips >= tried / 2 && prismatic > 100 && zero > 10 && branched > 100);
+}
+
+/* Every model of models/ loads, writes and loads back to the same model bytes; the tree and
+ * prismatic fixtures write their parents, types and the prismatic joints' limits, and no
+ * <mimic> (the loaded joints are independent). */
+static void models_of_the_repository_round_trip(void)
+{
+    static const char *const files[] = {"four_body.urdf", "free_floating_7dof.urdf",
+                                        "grapple_13.urdf", "two_arm_spacecraft.urdf",
+                                        "arm7_gripper.urdf"};
+    static msd_model m1, m2;
+    for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); ++i) {
+        char path[512];
+        snprintf(path, sizeof(path), "%s%s", MODELS_DIR, files[i]);
+        msd_urdf_error e;
+        const msd_status st = msd_urdf_load_file(&parser, path, &m1, &e);
+        if (st == MSD_ERR_LINK_COUNT) {
+            continue; /* built with a small MSD_MAX_LINKS */
+        }
+        CHECK_MSG(st == MSD_OK, "%s: %s", files[i], e.message);
+        size_t len = 0, len2 = 0;
+        CHECK_STATUS(msd_urdf_write_string(&m1, files[i], text, sizeof(text), &len), MSD_OK);
+        CHECK_STATUS(msd_urdf_load_string(&parser, text, len, &m2, &e), MSD_OK);
+        CHECK_MSG(memcmp(&m1, &m2, sizeof(m1)) == 0, "%s: models differ", files[i]);
+        CHECK(msd_urdf_warning_count(&parser) == 0 && strstr(text, "<mimic") == NULL);
+        CHECK_STATUS(msd_urdf_write_string(&m2, files[i], text2, sizeof(text2), &len2), MSD_OK);
+        CHECK(len == len2 && strcmp(text, text2) == 0);
+        if (strcmp(files[i], "arm7_gripper.urdf") == 0) {
+            CHECK(strstr(text, "<joint name=\"finger_joint2\" type=\"prismatic\">\n"
+                               "    <parent link=\"arm_link7\"/>\n"
+                               "    <child link=\"right_finger\"/>") != NULL);
+            CHECK(strstr(text, "<limit lower=\"-1e9\" upper=\"1e9\" effort=\"1e9\" "
+                               "velocity=\"1e9\"/>") != NULL);
+            CHECK(strstr(text, "<joint name=\"arm_joint1\" type=\"continuous\">") != NULL);
+        }
+        if (strcmp(files[i], "two_arm_spacecraft.urdf") == 0) {
+            CHECK(strstr(text, "<joint name=\"right_shoulder_yaw\" type=\"continuous\">\n"
+                               "    <parent link=\"bus\"/>") != NULL);
+            CHECK(strstr(text, "type=\"prismatic\"") == NULL && strstr(text, "<limit") == NULL);
+        }
+    }
+}
+
+/* A zero body (a gimbal's inner frame) is written as an <inertial> of mass 0 with its com,
+ * and loads back to the same bits. */
+static void zero_bodies_are_written_with_their_centre_of_mass(void)
+{
+    static msd_model m1, m2;
+    tu_rng r = {99u};
+    msd_body base;
+    msd_link links[4];
+    tu_random_model(&r, 4, TU_AXES_RANDOM, &base, links);
+    memset(&links[0].body, 0, sizeof(links[0].body));
+    links[0].body.com[0] = -0.0;
+    links[0].body.com[1] = 0.25;
+    snprintf(links[0].body.name, MSD_NAME_MAX, "inner_frame");
+    memset(&links[1].body.inertia, 0, sizeof(links[1].body.inertia));
+    links[1].body.mass = 0.0;
+    links[1].type = MSD_JOINT_PRISMATIC;
+    const int parent[4] = {0, 1, 2, 3}; /* the prismatic zero body carries links 3 and 4 */
+    CHECK_STATUS(msd_model_build_tree(&m1, &base, links, parent, 4), MSD_OK);
+    size_t len = 0;
+    CHECK_STATUS(msd_urdf_write_string(&m1, "zero", text, sizeof(text), &len), MSD_OK);
+    CHECK(strstr(text, "<link name=\"inner_frame\">\n    <inertial>\n      <origin xyz=\"-0 0.25 0\"") != NULL);
+    CHECK(strstr(text, "<mass value=\"0\"/>") != NULL);
+    msd_urdf_error e;
+    CHECK_STATUS(msd_urdf_load_string(&parser, text, len, &m2, &e), MSD_OK);
+    CHECK_MSG(e.status == MSD_OK, "%s", e.message);
+    CHECK(memcmp(&m1, &m2, sizeof(m1)) == 0);
+    CHECK(signbit(m2.link[0].body.com[0]) && m2.link[1].type == MSD_JOINT_PRISMATIC);
+}
+
 /* ---- files ---- */
 
 static void write_file_then_load_file_gives_the_same_model(void)
@@ -273,6 +409,9 @@ int main(void)
     set_prefilled();
     RUN(round_trip_gives_identical_model_for_random_models);
     RUN(round_trip_keeps_names_and_awkward_values);
+    RUN(round_trip_gives_identical_model_for_random_trees);
+    RUN(models_of_the_repository_round_trip);
+    RUN(zero_bodies_are_written_with_their_centre_of_mass);
     RUN(writer_output_is_deterministic_and_has_one_entry_per_field);
     RUN(written_rpy_is_the_same_rotation_for_other_tools);
     RUN(write_file_then_load_file_gives_the_same_model);
