@@ -12,9 +12,13 @@
  *  - on MSD_OK: err.line = 0, err.message = ""; the model is valid: msd_model_mass finite and
  *    positive, names NUL-terminated, msd_state_set at rest returns MSD_OK or a specific
  *    numerical status (MSD_ERR_SINGULAR or MSD_ERR_NONFINITE), never MSD_ERR_MODEL;
+ *  - warnings (a <mimic> on a moving joint): counted, the first MSD_URDF_MAX_WARNINGS kept, each
+ *    one line starting "line N: " with N a line of the input; the same on the second load;
+ *    with msd_urdf_options.mimic_error a load with warnings is MSD_ERR_UNSUPPORTED (model
+ *    untouched) and one without is the same load;
  *  - round trip: msd_urdf_write_string succeeds (the length query agrees with the text) and
- *    the text loads back to the same model (base and links bit for bit), whose text is the
- *    same again;
+ *    the text loads back to the same model (base, links and parents bit for bit), whose text
+ *    is the same again;
  *  - and no sanitizer report (ASan + UBSan), no timeout.
  *
  * MSD_FUZZ_STRICT_LINES=1 in the environment also requires every error but an oversized input
@@ -89,12 +93,35 @@ static void check_model(void)
     }
 }
 
-/* base and links bit for bit (msd_body and msd_link have no padding; the model's derived
- * fields follow from them through msd_model_build) */
+/* base, links and parents bit for bit (msd_body and msd_link have no padding; the model's
+ * derived fields follow from them through msd_model_build_tree) */
 static int same_model(const msd_model *a, const msd_model *b)
 {
     return a->n == b->n && memcmp(&a->base, &b->base, sizeof(a->base)) == 0 &&
-           memcmp(a->link, b->link, sizeof(a->link[0]) * (size_t)a->n) == 0;
+           memcmp(a->link, b->link, sizeof(a->link[0]) * (size_t)a->n) == 0 &&
+           memcmp(a->parent, b->parent, sizeof(a->parent[0]) * (size_t)(a->n + 1)) == 0;
+}
+
+/* The warnings of the last load: counted, at most MSD_URDF_MAX_WARNINGS kept, each one line
+ * with its line prefix as the errors' (a line of the input). */
+static void check_warnings(const uint8_t *data, size_t size)
+{
+    const int count = msd_urdf_warning_count(&parser);
+    FZ_REQUIRE(count >= 0 && count <= MSD_URDF_MAX_ELEMENTS);
+    for (int i = 0; i < count && i < MSD_URDF_MAX_WARNINGS; ++i) {
+        const char *w = msd_urdf_warning(&parser, i);
+        FZ_REQUIRE(w != NULL);
+        const char *nul = memchr(w, '\0', MSD_URDF_MESSAGE_MAX);
+        FZ_REQUIRE(nul != NULL && w[0] != '\0');
+        for (const char *c = w; c < nul; ++c) {
+            FZ_REQUIRE((unsigned char)*c >= 0x20);
+        }
+        int line = 0;
+        FZ_REQUIRE(sscanf(w, "line %d: ", &line) == 1 && line > 0 &&
+                   (size_t)line <= count_lines(data, size));
+    }
+    FZ_REQUIRE(msd_urdf_warning(&parser, count < MSD_URDF_MAX_WARNINGS ? count
+                                                                      : MSD_URDF_MAX_WARNINGS) == NULL);
 }
 
 static void check_round_trip(void)
@@ -128,6 +155,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memset(&e, 0x5a, sizeof(e));
     const msd_status st =
         FZ_STATUS(msd_urdf_load_string(&parser, (const char *)data, size, &model, &e));
+    check_warnings(data, size);
+    const int warnings = msd_urdf_warning_count(&parser);
     if (st != MSD_OK) {
         FZ_SAME(&model, &pattern, sizeof(model));
         check_error(data, size, st, &e);
@@ -141,6 +170,23 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FZ_REQUIRE(FZ_STATUS(msd_urdf_load_string(&parser, (const char *)data, size, &again, NULL)) ==
                st);
     FZ_SAME(&again, &model, sizeof(again));
+    FZ_REQUIRE(msd_urdf_warning_count(&parser) == warnings);
+    /* with mimic_error, a load with warnings fails at the first one, one without is the same */
+    static msd_model strict;
+    memset(&strict, 0x5a, sizeof(strict));
+    msd_urdf_options opt;
+    memset(&opt, 0, sizeof(opt));
+    opt.mimic_error = 1;
+    const msd_status ss = FZ_STATUS(
+        msd_urdf_load_string_opt(&parser, (const char *)data, size, &opt, &strict, NULL));
+    FZ_REQUIRE(msd_urdf_warning_count(&parser) == 0);
+    if (warnings == 0) {
+        FZ_REQUIRE(ss == st);
+        FZ_SAME(&strict, &model, sizeof(strict));
+    } else {
+        FZ_REQUIRE(ss == MSD_ERR_UNSUPPORTED);
+        FZ_SAME(&strict, &pattern, sizeof(strict));
+    }
     if (st == MSD_OK) {
         check_round_trip();
     }
