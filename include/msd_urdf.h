@@ -192,7 +192,8 @@ msd_status msd_urdf_check_sizes(size_t parser_size);
 /* Build *model from the URDF text xml[0..len) (no NUL needed; len <= MSD_URDF_MAX_BYTES,
  * else MSD_ERR_CAPACITY). err may be NULL. The model is built with msd_model_build_tree, so
  * its checks apply; an unphysical inertia is reported at the line of its link's <inertia>.
- * Warnings: msd_urdf_warning_count(p). The defaults of msd_urdf_options.
+ * Loads with the default msd_urdf_options (msd_urdf_load_string_opt chooses them); the
+ * warnings of the load: msd_urdf_warning_count(p), msd_urdf_warning(p, i).
  * The parser is the call's workspace (msd.h, ALIASING): the model, err and the text may not
  * lie in *p, except that the text may lie in p->text; else MSD_ERR_ALIAS (in err too, unless
  * err is the argument in *p). */
@@ -241,8 +242,8 @@ const char *msd_urdf_warning(const msd_urdf_parser *p, int i);
  * that require one (the reader ignores it); a zero body (a gimbal's inner frame) as an
  * <inertial> of mass 0, its com kept. robot_name may be NULL ("msd"). Pass
  * buf = NULL and size = 0 to get the length only. Too small a buffer: MSD_ERR_CAPACITY, buf
- * untouched. A model not built by msd_model_build(_tree): MSD_ERR_MODEL; a negative damper_c, which
- * the reader would refuse: MSD_ERR_UNSUPPORTED. Link names: the model's;
+ * untouched. A model not built by msd_model_build(_tree): MSD_ERR_MODEL; a negative
+ * damper_c, which the reader would refuse: MSD_ERR_UNSUPPORTED. Link names: the model's;
  * an empty, duplicated or "_msd_"-prefixed name is replaced by "base", "link<k>" or
  * "joint<k>" (or "_msd_link<k>", "_msd_joint<k>" if taken) and kept in msd_name. buf may not
  * overlap the model or robot_name, which it is written from: MSD_ERR_ALIAS. */

@@ -592,6 +592,10 @@ static void arm7_gripper_urdf_has_prismatic_fingers_and_a_mimic_warning(void)
     msd_urdf_error e;
     const char *path = MODELS_DIR "arm7_gripper.urdf";
     CHECK(read_text_file(path, file, sizeof(file)) > 0);
+    if (MSD_MAX_LINKS < 9) {
+        CHECK_STATUS(msd_urdf_load_file(&parser, path, &m, &e), MSD_ERR_LINK_COUNT);
+        return;
+    }
     CHECK_STATUS(msd_urdf_load_file(&parser, path, &m, &e), MSD_OK);
     CHECK_MSG(e.status == MSD_OK, "%s", e.message);
     CHECK(m.n == 9);
