@@ -722,6 +722,10 @@ static void mimic_warnings_are_counted_and_kept(void)
     doc_end(&d);
     CHECK_STATUS(load_text(d.text, &m, &e), MSD_OK);
     CHECK(m.n == 0 && msd_urdf_warning_count(&parser) == 0 && msd_urdf_warning(&parser, 0) == NULL);
+    msd_urdf_options strict;
+    memset(&strict, 0, sizeof(strict));
+    strict.mimic_error = 1; /* not an error either: the fixed joint moves nothing */
+    CHECK_STATUS(msd_urdf_load_string_opt(&parser, d.text, d.len, &strict, &m, &e), MSD_OK);
     /* fingers 1..n on the base, each mimicking the one before */
     const int count = MSD_URDF_MAX_WARNINGS + 3 <= MSD_MAX_LINKS ? MSD_URDF_MAX_WARNINGS + 3
                                                                  : MSD_MAX_LINKS;
