@@ -290,24 +290,27 @@ static msd_status check_subtree_masses(msd_urdf_parser *p, int n)
     return MSD_OK;
 }
 
-/* Every body and joint passed alone, the whole model did not (sums that overflow, a mass
- * matrix singular through massless frames): name the joint of the first prefix of the links
- * that fails (a prefix without the mass beyond a massless link is skipped). */
+/* Every body and joint passed alone, the whole model did not (a mass matrix singular through
+ * massless frames, sums that overflow): the joint msd_model_diagnose names, else (constants
+ * that overflow concern no one body) the joint of the first prefix of the links that fails (a
+ * prefix without the mass beyond a massless link is skipped). */
 static msd_status whole_model_failed(msd_urdf_parser *p, int n, msd_status s)
 {
     int chain = 1;
     for (int k = 1; k <= n; ++k) {
         chain &= p->parent_body[k - 1] == k - 1;
     }
-    int k = 1;
-    msd_status sk = s;
-    for (; k < n; ++k) {
-        sk = msd_model_build_tree(&p->scratch, &p->base, p->links, p->parent_body, k);
-        if (sk != MSD_OK && sk != MSD_ERR_MASS) {
-            break;
+    int k = -1;
+    msd_status sk = msd_model_diagnose(&p->base, p->links, p->parent_body, n, &k);
+    if (sk == MSD_OK || k < 1 || k > n) {
+        for (k = 1; k < n; ++k) {
+            sk = msd_model_build_tree(&p->scratch, &p->base, p->links, p->parent_body, k);
+            if (sk != MSD_OK && sk != MSD_ERR_MASS) {
+                break;
+            }
         }
+        sk = k < n ? sk : s;
     }
-    sk = k < n ? sk : s;
     const msd_urdf_joint_rec *jr = &p->joint[p->moving[k - 1]];
     if (sk == MSD_ERR_SINGULAR) {
         return msd_urdf_fail(p, sk, jr->line,

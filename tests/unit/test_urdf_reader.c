@@ -579,6 +579,7 @@ static void two_arm_spacecraft_urdf_is_a_tree_of_two_arms(void)
     CHECK_CLOSE(m.base.inertia[0][0], Ixx, 1e-14, 1.0);
     CHECK_CLOSE(m.base.inertia[0][1], Ixy, 1e-13, 1.0);
     CHECK_CLOSE(msd_model_mass(&m), 1500.5 + 2 * (12 + 18 + 15 + 8 + 7 + 25), 1e-15, 1.0);
+    check_steps(&m);
 }
 
 /* The issue's arm whose gripper has prismatic fingers, the second mimicking the first: it
@@ -660,6 +661,8 @@ static void arm7_gripper_urdf_has_prismatic_fingers_and_a_mimic_warning(void)
                  "move nothing", line);
         expect_error("finger without inertial", file, strlen(file), MSD_ERR_MISSING, line, what);
     }
+    CHECK_STATUS(msd_urdf_load_file(&parser, path, &m, &e), MSD_OK);
+    check_steps(&m);
 }
 
 /* A bus with a prismatic boom (damping as given) carrying a hinged plate. */
@@ -827,6 +830,7 @@ static void gimbal_with_massless_inner_frames_loads(void)
           m.link[1].body.com[1] == -0.2 && m.link[1].body.com[2] == 0.3);
     CHECK(memcmp(m.link[1].body.inertia, zero9, sizeof(zero9)) == 0);
     CHECK(m.link[2].body.mass == 20.0);
+    check_steps(&m);
 }
 
 /* A point mass or a small body (its inertia alone not physical) on a fixed sensor frame is

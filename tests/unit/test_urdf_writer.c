@@ -191,8 +191,7 @@ static void round_trip_gives_identical_model_for_random_trees(void)
             ++tried;
             const msd_status st = msd_model_build_tree(&m1, &base, links, parent, n);
             if (st == MSD_ERR_SINGULAR) {
-                continue; /* zero frames between joints whose motions coincide (and, until the
-                             tree kernels land, zero frames in a tree: issue 14) */
+                continue; /* zero frames between joints whose motions coincide */
             }
             CHECK_STATUS(st, MSD_OK);
             if (st != MSD_OK) {
@@ -220,7 +219,7 @@ static void round_trip_gives_identical_model_for_random_trees(void)
     }
     printf("    (%d of %d random trees round-tripped: %d prismatic joints, %d zero bodies, %d "
            "links off the chain)\n", trips, tried, prismatic, zero, branched);
-    CHECK(trips >= tried / 2 && prismatic > 100 && zero > 10 && branched > 100);
+    CHECK(trips >= tried * 9 / 10 && prismatic > 100 && zero > 10 && branched > 100);
 }
 
 /* Every model of models/ loads, writes and loads back to the same model bytes; the tree and
@@ -280,7 +279,7 @@ static void zero_bodies_are_written_with_their_centre_of_mass(void)
     memset(&links[1].body.inertia, 0, sizeof(links[1].body.inertia));
     links[1].body.mass = 0.0;
     links[1].type = MSD_JOINT_PRISMATIC;
-    const int parent[4] = {0, 1, 2, 3}; /* the prismatic zero body carries links 3 and 4 */
+    const int parent[4] = {0, 1, 2, 1}; /* the prismatic zero body carries link 3 */
     CHECK_STATUS(msd_model_build_tree(&m1, &base, links, parent, 4), MSD_OK);
     size_t len = 0;
     CHECK_STATUS(msd_urdf_write_string(&m1, "zero", text, sizeof(text), &len), MSD_OK);
