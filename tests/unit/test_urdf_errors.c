@@ -93,42 +93,20 @@ static void malformed_numbers_are_parse_errors(void)
 
 static void unsupported_constructs_are_reported(void)
 {
-    doc_variant(10, "  <joint name=\"elbow\" type=\"prismatic\">");
-    EXPECT("prismatic", MSD_ERR_UNSUPPORTED, 10,
-        "joint 'elbow': type 'prismatic' not supported yet");
     doc_variant(10, "  <joint name=\"elbow\" type=\"floating\">");
-    EXPECT("floating", MSD_ERR_UNSUPPORTED, 10, "type 'floating' not supported yet");
+    EXPECT("floating", MSD_ERR_UNSUPPORTED, 10,
+        "joint 'elbow': type 'floating' not supported yet");
     doc_variant(10, "  <joint name=\"elbow\" type=\"planar\">");
     EXPECT("planar", MSD_ERR_UNSUPPORTED, 10, "type 'planar' not supported yet");
     doc_variant(10, "  <joint name=\"elbow\" type=\"hinge\">");
     EXPECT("unknown type", MSD_ERR_PARSE, 10, "joint 'elbow': unknown type 'hinge'");
-    doc_variant(14, "    <mimic joint=\"other\"/>");
-    EXPECT("mimic", MSD_ERR_UNSUPPORTED, 14, "joint 'elbow': <mimic> not supported yet");
+    doc_variant(10, "  <joint name=\"elbow\" type=\"Prismatic\">");
+    EXPECT("types are case-sensitive", MSD_ERR_PARSE, 10, "joint 'elbow': unknown type 'Prismatic'");
 }
 
 static void topology_errors_name_the_joint_or_link(void)
 {
-    /* branching: two moving joints on the base */
-    doc_begin(&d);
-    doc_link(&d, "base", 100, 10, 10, 10);
-    doc_joint(&d, "left", "revolute", "base", "l", "xyz=\"0 1 0\"", "0 0 1");
-    doc_link(&d, "l", 1, 1, 1, 1);
-    int line = doc_joint(&d, "right", "revolute", "base", "r", "xyz=\"0 -1 0\"", "0 0 1");
-    doc_link(&d, "r", 1, 1, 1, 1);
-    doc_end(&d);
-    EXPECT("branch", MSD_ERR_TOPOLOGY, line, "serial chains only");
-    /* branching through a fixed joint: the body of base+plate carries two joints */
-    doc_begin(&d);
-    doc_link(&d, "base", 100, 10, 10, 10);
-    doc_joint(&d, "weld", "fixed", "base", "plate", "xyz=\"0 1 0\"", "0 0 1");
-    doc_link(&d, "plate", 1, 1, 1, 1);
-    doc_joint(&d, "a", "revolute", "plate", "l", "xyz=\"0 1 0\"", "0 0 1");
-    doc_link(&d, "l", 1, 1, 1, 1);
-    line = doc_joint(&d, "b", "revolute", "base", "r", "xyz=\"0 -1 0\"", "0 0 1");
-    doc_link(&d, "r", 1, 1, 1, 1);
-    doc_end(&d);
-    EXPECT("branch via fixed", MSD_ERR_TOPOLOGY, line,
-        "serial chains only: the body of link 'base'");
+    int line = 0;
     /* a fixed leaf (a sensor) beside the chain is not a branch */
     doc_begin(&d);
     doc_link(&d, "base", 100, 10, 10, 10);
@@ -258,9 +236,12 @@ static void missing_elements_and_attributes_are_reported(void)
     /* a moving link without inertial, and a massless root */
     doc_variant2(17, "    <!--", 20, "    -->");
     EXPECT("massless moving link", MSD_ERR_MISSING, 16,
-           "link 'l1' has no <inertial> (a massless link must be fixed to one with mass)");
+           "link 'l1' has no <inertial>: joint 'elbow' would move nothing");
     doc_variant2(4, "    <!--", 8, "    -->");
-    EXPECT("massless root", MSD_ERR_MISSING, 3, "link 'base' has no <inertial>");
+    EXPECT("massless root", MSD_ERR_MISSING, 3,
+           "root link 'base' has no <inertial>: msd's base is free-flying (a massless world or "
+           "base_link is a fixed-base convention): give it mass properties, or remove it and "
+           "its joint");
     doc_variant(17, "    <inertial/>");
     EXPECT("empty inertial", MSD_ERR_MISSING, 17, "<inertial> without <mass>");
     doc_variant(20, "    </inertial><inertial>");
@@ -279,7 +260,10 @@ static void unphysical_mass_properties_are_reported_at_their_line(void)
     EXPECT("zero mass with inertia", MSD_ERR_INERTIA, 19, "zero mass with a non-zero inertia");
     doc_variant2(18, "      <mass value=\"0\"/>", 19,
                  "      <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>");
-    EXPECT("zero mass", MSD_ERR_MASS, 18, "link 'l1': the body has zero mass");
+    EXPECT("zero mass", MSD_ERR_MASS, 18, "link 'l1' has zero mass: joint 'elbow' would move nothing");
+    doc_variant2(6, "      <mass value=\"0\"/>", 7,
+                 "      <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>");
+    EXPECT("zero-mass root", MSD_ERR_MASS, 6, "root link 'base' has zero mass: msd's base is free-flying");
     doc_variant(19,
         "      <inertia ixx=\"-1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>");
     EXPECT("not positive definite", MSD_ERR_INERTIA, 19, "link 'l1': inertia is not physical");
@@ -433,22 +417,19 @@ static void longest_messages_are_whole(void)
     }
     static char want[1024];
     size_t longest = 0;
-    /* 1: serial chains only, three names, at line > 100000 */
+    /* 1: a massless root, the longest text with one name, at line > 100000 */
     doc_begin(&d);
     for (int i = 0; i < 100000; ++i) {
         add(&d, "%s", "");
     }
-    doc_link(&d, base, 100, 10, 10, 10);
-    doc_joint(&d, j1, "revolute", base, l1, "xyz=\"0 1 0\"", "0 0 1");
-    doc_link(&d, l1, 1, 1, 1, 1);
-    int line = doc_joint(&d, j2, "revolute", base, l2, "xyz=\"0 -1 0\"", "0 0 1");
-    doc_link(&d, l2, 1, 1, 1, 1);
+    int line = add(&d, "  <link name=\"%s\"/>", base);
     doc_end(&d);
     snprintf(want, sizeof(want),
-             "%s:%d: serial chains only: the body of link '%s' carries joints '%s' and '%s'", label,
-             line, base, j1, j2);
+             "%s:%d: root link '%s' has no <inertial>: msd's base is free-flying (a massless "
+             "world or base_link is a fixed-base convention): give it mass properties, or "
+             "remove it and its joint", label, line, base);
     longest = strlen(want);
-    expect_file_message(path, MSD_ERR_TOPOLOGY, want);
+    expect_file_message(path, MSD_ERR_MISSING, want);
     /* 2: a link that is the child of two joints, three names */
     doc_begin(&d);
     for (int i = 0; i < 100000; ++i) {
@@ -604,8 +585,8 @@ static void value_errors_are_at_the_attribute_line(void)
 {
     doc_variant(18, "      <mass\n        value=\"-5\"/>");
     EXPECT("negative mass, next line", MSD_ERR_MASS, 19, "link 'l1': negative mass -5 kg");
-    doc_variant(10, "  <joint name=\"elbow\"\n      type=\"prismatic\">");
-    EXPECT("type, next line", MSD_ERR_UNSUPPORTED, 11, "type 'prismatic' not supported yet");
+    doc_variant(10, "  <joint name=\"elbow\"\n      type=\"planar\">");
+    EXPECT("type, next line", MSD_ERR_UNSUPPORTED, 11, "type 'planar' not supported yet");
 }
 
 /* Sums that overflow only for the whole chain (three bodies of 0.6e308 kg, any two fine) are
@@ -661,7 +642,7 @@ static void file_errors_name_the_file(void)
     CHECK(strcmp(e.message, "no_such_file.urdf: cannot open the file for reading") == 0);
     CHECK(memcmp(&m, &prefilled, sizeof(m)) == 0);
     /* the brief's example message, from a file */
-    doc_variant(10, "  <joint name=\"elbow\" type=\"prismatic\">");
+    doc_variant(10, "  <joint name=\"elbow\" type=\"floating\">");
     FILE *f = fopen(TMP_FILE, "wb");
     CHECK(f != NULL);
     if (f == NULL) {
@@ -671,7 +652,7 @@ static void file_errors_name_the_file(void)
     fclose(f);
     CHECK_STATUS(msd_urdf_load_file(&parser, TMP_FILE, &m, &e), MSD_ERR_UNSUPPORTED);
     CHECK(strcmp(e.message,
-        TMP_FILE ":10: joint 'elbow': type 'prismatic' not supported yet") == 0);
+        TMP_FILE ":10: joint 'elbow': type 'floating' not supported yet") == 0);
     CHECK(e.line == 10);
     CHECK(memcmp(&m, &prefilled, sizeof(m)) == 0);
     /* a long path is shortened to its end */
@@ -873,6 +854,126 @@ static void mass_properties_and_origins_that_overflow_are_refused(void)
     cov_expect(MSD_ERR_NONFINITE, 5, "joint 'hinge'");
 }
 
+/* Massless roots, massless subtrees, singular gimbals, sums that overflow on a tree, too many
+ * joints on a tree: each a specific status at its line, the model untouched. */
+static void tree_and_mass_errors_name_the_link_or_joint(void)
+{
+    /* a fixed-base arm: a massless world, a moving joint on it */
+    doc_begin(&d);
+    int line = doc_frame(&d, "world");
+    doc_joint(&d, "joint1", "revolute", "world", "link1", "xyz=\"0 0 0.3\"", "0 0 1");
+    doc_link(&d, "link1", 4, 1, 1, 1);
+    doc_end(&d);
+    EXPECT("massless world", MSD_ERR_MISSING, line,
+           "root link 'world' has no <inertial>: msd's base is free-flying");
+    /* a massless world fixed to a massless base_link: the root body has no mass */
+    doc_begin(&d);
+    line = doc_frame(&d, "world");
+    doc_joint(&d, "world_joint", "fixed", "world", "base_link", "xyz=\"0 0 0\"", "1 0 0");
+    doc_zero_link(&d, "base_link", "0 0 0");
+    doc_joint(&d, "joint1", "revolute", "base_link", "link1", "xyz=\"0 0 0.3\"", "0 0 1");
+    doc_link(&d, "link1", 4, 1, 1, 1);
+    doc_end(&d);
+    EXPECT("massless world and base_link", MSD_ERR_MASS, line + 10,
+           "root link 'world' has zero mass: msd's base is free-flying");
+    /* massless frames with nothing beyond them: named at the first one */
+    for (int zero_mass = 0; zero_mass <= 1; ++zero_mass) {
+        doc_begin(&d);
+        doc_link(&d, "bus", 800, 80, 90, 100);
+        doc_joint(&d, "azimuth", "continuous", "bus", "yoke", "xyz=\"0 0 1\"", "0 0 1");
+        line = zero_mass ? doc_zero_link(&d, "yoke", "0 0 0") + 3 : doc_frame(&d, "yoke");
+        doc_joint(&d, "elevation", "revolute", "yoke", "cradle", "xyz=\"0 0 0.2\"", "0 1 0");
+        doc_frame(&d, "cradle");
+        doc_joint(&d, "arm", "revolute", "bus", "arm_link", "xyz=\"1 0 0\"", "1 0 0");
+        doc_link(&d, "arm_link", 10, 0.1, 1, 1);
+        doc_end(&d);
+        EXPECT("massless subtree", zero_mass ? MSD_ERR_MASS : MSD_ERR_MISSING, line,
+               zero_mass ? "link 'yoke' has zero mass, and so has every link beyond it: joint "
+                           "'azimuth' would move nothing"
+                         : "link 'yoke' has no <inertial>, nor has any link beyond it: joint "
+                           "'azimuth' would move nothing");
+    }
+    /* two gimbal axes in line through a massless frame: a singular mass matrix */
+    doc_begin(&d);
+    doc_link(&d, "bus", 800, 80, 90, 100);
+    doc_joint(&d, "j1", "continuous", "bus", "frame", "xyz=\"0 0 1\"", "0 0 1");
+    doc_frame(&d, "frame");
+    line = doc_joint(&d, "j2", "continuous", "frame", "dish", "xyz=\"0 0 0\"", "0 0 1");
+    doc_link(&d, "dish", 20, 2, 2, 3.5);
+    doc_end(&d);
+    EXPECT("singular gimbal", MSD_ERR_SINGULAR, line,
+           "joint 'j2': the mass matrix is singular at zero joint angles");
+    /* sums that overflow on a tree: two branches of 0.6e308 kg on a base of 0.6e308 kg */
+    doc_begin(&d);
+    doc_link(&d, "base", 0.6e308, 1, 1, 1);
+    doc_joint(&d, "j1", "revolute", "base", "a", "xyz=\"0 0 0\"", "0 0 1");
+    doc_link(&d, "a", 0.6e308, 1, 1, 1);
+    line = doc_joint(&d, "j2", "revolute", "base", "b", "xyz=\"0 0 0\"", "0 0 1");
+    doc_link(&d, "b", 0.6e308, 1, 1, 1);
+    doc_joint(&d, "j3", "revolute", "a", "c", "xyz=\"0 0 0\"", "0 0 1");
+    doc_link(&d, "c", 1, 1, 1, 1);
+    doc_end(&d);
+    EXPECT("tree overflow", MSD_ERR_NONFINITE, line,
+           "joint 'j2': the links up to this one: MSD_ERR_NONFINITE");
+    /* a star of MSD_MAX_LINKS + 1 joints on the base */
+    doc_begin(&d);
+    doc_link(&d, "base", 100, 10, 10, 10);
+    for (int k = 1; k <= MSD_MAX_LINKS + 1; ++k) {
+        char name[16], child[16];
+        snprintf(name, sizeof(name), "j%d", k);
+        snprintf(child, sizeof(child), "l%d", k);
+        line = doc_joint(&d, name, k % 2 ? "prismatic" : "revolute", "base", child,
+                         "xyz=\"0.5 0 0\"", "0 0 1");
+        doc_link(&d, child, 1, 1, 1, 1);
+    }
+    doc_end(&d);
+    EXPECT("tree link count", MSD_ERR_LINK_COUNT, line, "more than");
+}
+
+/* <mimic> on a moving joint: the joint it names must exist and differ; one <mimic>, with a
+ * joint; the option mimic_error in range; the options outside the parser. */
+static void mimic_errors_are_reported_at_the_mimic(void)
+{
+    doc_variant(14, "    <axis xyz=\"0 0 1\"/><mimic joint=\"other\"/>");
+    EXPECT("mimic of nothing", MSD_ERR_MISSING, 14,
+           "joint 'elbow': <mimic> names joint 'other', which does not exist");
+    doc_variant(14, "    <axis xyz=\"0 0 1\"/><mimic joint=\"elbow\" multiplier=\"2\"/>");
+    EXPECT("mimic of itself", MSD_ERR_PARSE, 14, "joint 'elbow' mimics itself");
+    doc_variant(14, "    <axis xyz=\"0 0 1\"/><mimic multiplier=\"2\"/>");
+    EXPECT("mimic without joint", MSD_ERR_MISSING, 14, "joint 'elbow': <mimic> without joint");
+    doc_variant(14, "    <mimic joint=\"a\"/><mimic joint=\"b\"/>");
+    EXPECT("two mimics", MSD_ERR_PARSE, 14, "joint 'elbow': a second <mimic> (first at line 14)");
+    /* the option out of range, before anything is read */
+    static msd_model m;
+    m = prefilled;
+    msd_urdf_error e;
+    msd_urdf_options opt;
+    memset(&opt, 0, sizeof(opt));
+    opt.mimic_error = 2;
+    doc_variant(0, NULL);
+    CHECK_STATUS(msd_urdf_load_string_opt(&parser, d.text, d.len, &opt, &m, &e), MSD_ERR_OPTION);
+    CHECK(e.status == MSD_ERR_OPTION && e.line == 0);
+    CHECK_MSG(strcmp(e.message, "msd_urdf_options.mimic_error is 2, not 0 or 1") == 0, "'%s'",
+              e.message);
+    CHECK_STATUS(msd_urdf_load_file_opt(&parser, "no_such_file.urdf", &opt, &m, &e),
+                 MSD_ERR_OPTION);
+    CHECK(strcmp(e.message, "no_such_file.urdf: msd_urdf_options.mimic_error is 2, not 0 or 1") == 0);
+    CHECK(memcmp(&m, &prefilled, sizeof(m)) == 0);
+    /* options are an input: not in the parser */
+    const msd_urdf_options *in_parser = (const msd_urdf_options *)(const void *)(parser.text + 64);
+    memset(parser.text + 64, 0, sizeof(opt));
+    CHECK_STATUS(msd_urdf_load_string_opt(&parser, d.text, d.len, in_parser, &m, &e), MSD_ERR_ALIAS);
+    CHECK(e.status == MSD_ERR_ALIAS);
+    CHECK_STATUS(msd_urdf_load_file_opt(&parser, "x.urdf", in_parser, &m, &e), MSD_ERR_ALIAS);
+    CHECK(memcmp(&m, &prefilled, sizeof(m)) == 0);
+    /* NULL options are the defaults */
+    doc_variant(14, "    <axis xyz=\"0 0 1\"/><mimic joint=\"shoulder\"/>");
+    add(&d, "%s", "");
+    CHECK_STATUS(msd_urdf_load_string_opt(&parser, d.text, d.len, NULL, &m, &e), MSD_ERR_MISSING);
+    CHECK_STATUS(msd_urdf_load_string_opt(NULL, d.text, d.len, NULL, &m, &e), MSD_ERR_NULL);
+    CHECK_STATUS(msd_urdf_load_file_opt(&parser, NULL, NULL, &m, &e), MSD_ERR_NULL);
+}
+
 int main(void)
 {
     set_prefilled();
@@ -900,5 +1001,7 @@ int main(void)
     RUN(too_many_joint_elements_is_a_capacity_error);
     RUN(over_long_numeric_values_are_refused);
     RUN(mass_properties_and_origins_that_overflow_are_refused);
+    RUN(tree_and_mass_errors_name_the_link_or_joint);
+    RUN(mimic_errors_are_reported_at_the_mimic);
     return TU_RESULT();
 }
