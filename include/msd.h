@@ -202,15 +202,20 @@ typedef struct msd_link {
 
 /* How the rates are recovered from the momenta (msd_model_set_rates_method). */
 typedef enum msd_rates_method {
-    MSD_RATES_AUTO = 0,        /* the faster of the two for the model's N (the default) */
+    MSD_RATES_AUTO = 0,        /* the faster of the two for the model's N and depth (the
+                                  default; see MSD_ARTICULATED_FROM_N) */
     MSD_RATES_CHOLESKY = 1,    /* the paper's: form M (O(N^2)), factor it (O(N^3)), solve */
     MSD_RATES_ARTICULATED = 2  /* articulated-body factorisation, O(N): M V = p solved in one
                                   inward and one outward pass without forming M */
 } msd_rates_method;
 
-/* Number of links from which MSD_RATES_AUTO uses the articulated path (measured crossover,
- * bench/RESULTS.md). */
+/* MSD_RATES_AUTO uses the articulated path for a model of at least MSD_ARTICULATED_FROM_N
+ * links whose depth (the most joints between the base and a body) is at least
+ * MSD_ARTICULATED_FROM_DEPTH, the Cholesky path otherwise (measured crossovers,
+ * bench/RESULTS.md: the tree factorisation's cost follows the depth). A chain's depth is its
+ * N: chains switch at N = 11. */
 #define MSD_ARTICULATED_FROM_N 11
+#define MSD_ARTICULATED_FROM_DEPTH 8
 
 /* The two choices of momentum states (msd_model_set_form; docs/orbit_form.md).
  *  PAPER: the paper's states: P0, H0 about O_0 in the base frame, Ha_k, O_0's position.

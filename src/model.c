@@ -319,6 +319,20 @@ msd_status msd_model_diagnose(const msd_body *base, const msd_link *links, const
     return st;
 }
 
+/* MSD_RATES_AUTO's choice (msd.h): by the number of links and the depth of the tree. */
+static msd_rates_method auto_method(const msd_model *m)
+{
+    int depth[MSD_MAX_LINKS + 1], deepest = 0;
+    depth[0] = 0;
+    for (int k = 1; k <= m->n; ++k) {
+        depth[k] = depth[m->parent[k]] + 1;
+        deepest = depth[k] > deepest ? depth[k] : deepest;
+    }
+    return m->n >= MSD_ARTICULATED_FROM_N && deepest >= MSD_ARTICULATED_FROM_DEPTH
+               ? MSD_RATES_ARTICULATED
+               : MSD_RATES_CHOLESKY;
+}
+
 /* The body of msd_model_build, on validated inputs. */
 static msd_status build(msd_model *model, const msd_body *base, const msd_link *links,
                         const int *parent, int n)
@@ -381,7 +395,7 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
     /* composite masses, inward (Eq. 36): constant for fixed-mass systems */
     (void)subtree_masses(base, links, model->parent + 1, n, model->mass_composite);
     inertia_scales(model);
-    model->rates_method = n >= MSD_ARTICULATED_FROM_N ? MSD_RATES_ARTICULATED : MSD_RATES_CHOLESKY;
+    model->rates_method = auto_method(model);
     model->magic = MSD_MODEL_MAGIC;
     return MSD_OK;
 }
@@ -472,8 +486,7 @@ msd_status msd_model_set_rates_method(msd_model *model, msd_rates_method method)
     }
     switch (method) {
     case MSD_RATES_AUTO:
-        model->rates_method = model->n >= MSD_ARTICULATED_FROM_N ? MSD_RATES_ARTICULATED
-                                                                 : MSD_RATES_CHOLESKY;
+        model->rates_method = auto_method(model);
         return MSD_OK;
     case MSD_RATES_CHOLESKY:
     case MSD_RATES_ARTICULATED:

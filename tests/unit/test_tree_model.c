@@ -257,6 +257,36 @@ static void every_call_catches_a_changed_topology(void)
     CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL);
 }
 
+/* MSD_RATES_AUTO by N and depth: a star or a shallow tree keeps the Cholesky path at any N,
+ * a tree of depth MSD_ARTICULATED_FROM_DEPTH with MSD_ARTICULATED_FROM_N links or more takes
+ * the articulated one; a chain switches at MSD_ARTICULATED_FROM_N as before. */
+static void auto_method_picks_by_links_and_depth(void)
+{
+    tu_rng r = {81};
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    int parent[MSD_MAX_LINKS];
+    for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
+        for (int depth = 1; depth <= n; ++depth) {
+            random_tree(&r, n, &base, links, parent);
+            for (int k = 1; k <= n; ++k) { /* a branch of the given depth, the rest on the base */
+                parent[k - 1] = k <= depth ? k - 1 : 0;
+            }
+            static msd_model m;
+            CHECK_STATUS(msd_model_build_tree(&m, &base, links, parent, n), MSD_OK);
+            const msd_rates_method want =
+                n >= MSD_ARTICULATED_FROM_N && depth >= MSD_ARTICULATED_FROM_DEPTH
+                    ? MSD_RATES_ARTICULATED
+                    : MSD_RATES_CHOLESKY;
+            CHECK_MSG(m.rates_method == want, "n %d depth %d: method %d", n, depth,
+                      (int)m.rates_method);
+            CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_CHOLESKY), MSD_OK);
+            CHECK_STATUS(msd_model_set_rates_method(&m, MSD_RATES_AUTO), MSD_OK);
+            CHECK(m.rates_method == want);
+        }
+    }
+}
+
 int main(void)
 {
     RUN(a_chain_given_as_a_tree_is_the_chain_bit_for_bit);
@@ -264,5 +294,6 @@ int main(void)
     RUN(bad_joints_and_bodies_are_refused_and_the_model_untouched);
     RUN(a_tree_is_rebuilt_with_its_parents);
     RUN(every_call_catches_a_changed_topology);
+    RUN(auto_method_picks_by_links_and_depth);
     return TU_RESULT();
 }
