@@ -76,6 +76,64 @@ static int on_path(const msd_model *model, int i, int j)
     return j == i;
 }
 
+/* The motion vectors S of the dofs about O_0: the base's, a revolute joint's [a_k; r_k x a_k],
+ * a slide's [0; a_k]. */
+static void motion_vectors(const msd_model *model, const msd_kinematics *K, spatial_model *sm)
+{
+    memset(sm->S, 0, sizeof(sm->S));
+    for (int j = 0; j < 3; ++j) {
+        sm->S[j][3 + j] = 1.0;
+        sm->S[3 + j][j] = 1.0;
+    }
+    for (int k = 1; k <= model->n; ++k) {
+        if (model->type[k] == MSD_JOINT_PRISMATIC) { /* a slide: [0; a_k] */
+            for (int i = 0; i < 3; ++i) {
+                sm->S[5 + k][i] = 0.0;
+                sm->S[5 + k][3 + i] = K->axis[k][i];
+            }
+            continue;
+        }
+        double m[3];
+        v3_cross(m, K->r[k], K->axis[k]);
+        for (int i = 0; i < 3; ++i) {
+            sm->S[5 + k][i] = K->axis[k][i];
+            sm->S[5 + k][3 + i] = m[i];
+        }
+    }
+}
+
+/* Body k's spatial inertia about O_0: [[I_c - m c^ c^, m c^], [-m c^, m 1]]. */
+static void body_inertia_about_origin(const msd_model *model, const msd_kinematics *K, int k,
+                                      double B[6][6])
+{
+    const msd_body *bd = k == 0 ? &model->base : &model->link[k - 1].body;
+    double c[3], Ic[3][3];
+    msd_mat3 RI, In;
+    memcpy(In.m, bd->inertia, sizeof(In.m));
+    m3_mul_v(c, &K->R[k], bd->com);
+    for (int i = 0; i < 3; ++i) {
+        c[i] += K->r[k][i];
+    }
+    m3_mul(&RI, &K->R[k], &In);
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            Ic[i][j] = RI.m[i][0] * K->R[k].m[j][0] + RI.m[i][1] * K->R[k].m[j][1] +
+                       RI.m[i][2] * K->R[k].m[j][2];
+        }
+    }
+    const double m = bd->mass;
+    const double cx[3][3] = {{0.0, -c[2], c[1]}, {c[2], 0.0, -c[0]}, {-c[1], c[0], 0.0}};
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            const double cc = cx[i][0] * cx[0][j] + cx[i][1] * cx[1][j] + cx[i][2] * cx[2][j];
+            B[i][j] = Ic[i][j] - m * cc;
+            B[i][3 + j] = m * cx[i][j];
+            B[3 + i][j] = -m * cx[i][j];
+            B[3 + i][3 + j] = i == j ? m : 0.0;
+        }
+    }
+}
+
 static msd_status spatial_setup(const msd_model *model, const double *theta, spatial_model *sm)
 {
     const msd_mat3 I3 = {{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
@@ -89,56 +147,12 @@ static msd_status spatial_setup(const msd_model *model, const double *theta, spa
     sm->model = model;
     sm->n = n;
     sm->dof = 6 + n;
-    memset(sm->S, 0, sizeof(sm->S));
-    for (int j = 0; j < 3; ++j) {
-        sm->S[j][3 + j] = 1.0;
-        sm->S[3 + j][j] = 1.0;
-    }
-    for (int k = 1; k <= n; ++k) {
-        if (model->type[k] == MSD_JOINT_PRISMATIC) { /* a slide: [0; a_k] */
-            for (int i = 0; i < 3; ++i) {
-                sm->S[5 + k][i] = 0.0;
-                sm->S[5 + k][3 + i] = K.axis[k][i];
-            }
-            continue;
-        }
-        double m[3];
-        v3_cross(m, K.r[k], K.axis[k]);
-        for (int i = 0; i < 3; ++i) {
-            sm->S[5 + k][i] = K.axis[k][i];
-            sm->S[5 + k][3 + i] = m[i];
-        }
-    }
-    /* body inertias about O_0: [[I_c - m c^ c^, m c^], [-m c^, m 1]], summed inward over the
-     * subtree: Ic_k = B_k + sum of Ic_c over the children c of k (done before k) */
+    motion_vectors(model, &K, sm);
+    /* body inertias about O_0 summed inward over the subtree: Ic_k = B_k + sum of Ic_c over
+     * the children c of k (done before k) */
     for (int k = n; k >= 0; --k) {
-        const msd_body *bd = k == 0 ? &model->base : &model->link[k - 1].body;
-        double c[3], Ic[3][3];
-        msd_mat3 RI, In;
-        memcpy(In.m, bd->inertia, sizeof(In.m));
-        m3_mul_v(c, &K.R[k], bd->com);
-        for (int i = 0; i < 3; ++i) {
-            c[i] += K.r[k][i];
-        }
-        m3_mul(&RI, &K.R[k], &In);
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) {
-                Ic[i][j] = RI.m[i][0] * K.R[k].m[j][0] + RI.m[i][1] * K.R[k].m[j][1] +
-                           RI.m[i][2] * K.R[k].m[j][2];
-            }
-        }
-        const double m = bd->mass;
-        const double cx[3][3] = {{0.0, -c[2], c[1]}, {c[2], 0.0, -c[0]}, {-c[1], c[0], 0.0}};
         double B[6][6];
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) {
-                const double cc = cx[i][0] * cx[0][j] + cx[i][1] * cx[1][j] + cx[i][2] * cx[2][j];
-                B[i][j] = Ic[i][j] - m * cc;
-                B[i][3 + j] = m * cx[i][j];
-                B[3 + i][j] = -m * cx[i][j];
-                B[3 + i][3 + j] = i == j ? m : 0.0;
-            }
-        }
+        body_inertia_about_origin(model, &K, k, B);
         const int first = model->child_first[k];
         for (int i = 0; i < 6; ++i) {
             for (int j = 0; j < 6; ++j) {

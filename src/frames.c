@@ -127,6 +127,62 @@ static void decompose_zxz(const msd_mat3 *D, double *g1, double *alpha, double *
     }
 }
 
+/* The constants of body k in its internal frame (U_k fixed): c_int, j_int, b_int (in the
+ * parent's frame), a slide's direction and turn. */
+static void internal_constants(msd_model *m, int k)
+{
+    const msd_mat3 *U = &m->U[k];
+    int identity = 1;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            identity &= U->m[i][j] == (i == j ? 1.0 : 0.0);
+        }
+    }
+    m->U_identity[k] = identity;
+    const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
+    const double *r = b->com;
+    const double rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    double c[3];
+    msd_mat3 j, t;
+    for (int i = 0; i < 3; ++i) {
+        c[i] = b->mass * r[i];
+        for (int q = 0; q < 3; ++q) {
+            /* parallel axis: j = I - m r^ r^ = I + m ((r.r) 1 - r r^T) */
+            j.m[i][q] = b->inertia[i][q] + b->mass * ((i == q ? rr : 0.0) - r[i] * r[q]);
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        m->c_int[k][i] = U->m[0][i] * c[0] + U->m[1][i] * c[1] + U->m[2][i] * c[2];
+    }
+    m3t_mul(&t, U, &j);
+    m3_mul(&m->j_int[k], &t, U); /* U^T j U */
+    for (int i = 0; i < 3; ++i) { /* exact symmetry */
+        for (int q = i + 1; q < 3; ++q) {
+            const double avg = 0.5 * (m->j_int[k].m[i][q] + m->j_int[k].m[q][i]);
+            m->j_int[k].m[i][q] = avg;
+            m->j_int[k].m[q][i] = avg;
+        }
+    }
+    if (k >= 1 && k <= MSD_MAX_LINKS) {
+        const double *bk = m->link[k - 1].b;
+        const msd_mat3 *Up = &m->U[m->parent[k]];
+        for (int i = 0; i < 3; ++i) {
+            m->b_int[k][i] = Up->m[0][i] * bk[0] + Up->m[1][i] * bk[1] + Up->m[2][i] * bk[2];
+        }
+        /* slide direction of a prismatic joint: A'_k e_z = Rz(gamma) Rx(alpha) e_z */
+        const msd_turn *ta = &m->turn_alpha[k], *tg = &m->turn_gamma[k];
+        const double e[3] = {0.0, -ta->s, ta->c};
+        v3_zero(m->slide_int[k]);
+        m->slide_cs[k][0] = cos(m->theta_offset[k]);
+        m->slide_cs[k][1] = sin(m->theta_offset[k]);
+        if (m->type[k] == MSD_JOINT_PRISMATIC) {
+            m->slide_int[k][0] = tg->c * e[0] - tg->s * e[1];
+            m->slide_int[k][1] = tg->s * e[0] + tg->c * e[1];
+            m->slide_int[k][2] = e[2];
+        }
+    }
+}
+
 void msd_build_frames(msd_model *m)
 {
     const int n = m->n;
@@ -164,55 +220,6 @@ void msd_build_frames(msd_model *m)
     }
     /* constants in the internal frames */
     for (int k = 0; k <= n; ++k) {
-        const msd_mat3 *U = &m->U[k];
-        int identity = 1;
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) {
-                identity &= U->m[i][j] == (i == j ? 1.0 : 0.0);
-            }
-        }
-        m->U_identity[k] = identity;
-        const msd_body *b = k == 0 ? &m->base : &m->link[k - 1].body;
-        const double *r = b->com;
-        const double rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-        double c[3];
-        msd_mat3 j, t;
-        for (int i = 0; i < 3; ++i) {
-            c[i] = b->mass * r[i];
-            for (int q = 0; q < 3; ++q) {
-                /* parallel axis: j = I - m r^ r^ = I + m ((r.r) 1 - r r^T) */
-                j.m[i][q] = b->inertia[i][q] + b->mass * ((i == q ? rr : 0.0) - r[i] * r[q]);
-            }
-        }
-        for (int i = 0; i < 3; ++i) {
-            m->c_int[k][i] = U->m[0][i] * c[0] + U->m[1][i] * c[1] + U->m[2][i] * c[2];
-        }
-        m3t_mul(&t, U, &j);
-        m3_mul(&m->j_int[k], &t, U); /* U^T j U */
-        for (int i = 0; i < 3; ++i) { /* exact symmetry */
-            for (int q = i + 1; q < 3; ++q) {
-                const double avg = 0.5 * (m->j_int[k].m[i][q] + m->j_int[k].m[q][i]);
-                m->j_int[k].m[i][q] = avg;
-                m->j_int[k].m[q][i] = avg;
-            }
-        }
-        if (k >= 1) {
-            const double *bk = m->link[k - 1].b;
-            const msd_mat3 *Up = &m->U[m->parent[k]];
-            for (int i = 0; i < 3; ++i) {
-                m->b_int[k][i] = Up->m[0][i] * bk[0] + Up->m[1][i] * bk[1] + Up->m[2][i] * bk[2];
-            }
-            /* slide direction of a prismatic joint: A'_k e_z = Rz(gamma) Rx(alpha) e_z */
-            const msd_turn *ta = &m->turn_alpha[k], *tg = &m->turn_gamma[k];
-            const double e[3] = {0.0, -ta->s, ta->c};
-            v3_zero(m->slide_int[k]);
-            m->slide_cs[k][0] = cos(m->theta_offset[k]);
-            m->slide_cs[k][1] = sin(m->theta_offset[k]);
-            if (m->type[k] == MSD_JOINT_PRISMATIC) {
-                m->slide_int[k][0] = tg->c * e[0] - tg->s * e[1];
-                m->slide_int[k][1] = tg->s * e[0] + tg->c * e[1];
-                m->slide_int[k][2] = e[2];
-            }
-        }
+        internal_constants(m, k);
     }
 }

@@ -195,7 +195,7 @@ static msd_status tree_factor(const msd_model *m, msd_work *w)
 static void tree_solve(const msd_work *w, const double *b, double *x)
 {
     const int dof = w->dof;
-    double y[MSD_MAX_DOF];
+    double y[MSD_MAX_DOF] = {0.0}; /* (dof >= 6 always; the analyser cannot know) */
     for (int i = 0; i < dof; ++i) {
         y[i] = b[i];
     }

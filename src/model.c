@@ -514,6 +514,21 @@ static int positive_finite(double x)
  * N = 16, measured). The precomputed vectors and matrices (48 doubles per body) are not
  * scanned: even vectorised that measured 3 to 6 % of an evaluation, and a NaN in them comes out
  * of an evaluation as MSD_ERR_NONFINITE or MSD_ERR_SINGULAR anyway (every result is checked). */
+/* The child lists, where a kernel reads them (not a plain chain's: model_plain): ascending,
+ * in range, children of their body, so that every pass over them ends. */
+static int child_lists_ok(const msd_model *m)
+{
+    for (int k = 0; k <= m->n; ++k) {
+        const int next = k > 0 ? m->child_next[k] : 0, first = m->child_first[k];
+        if ((next != 0 && (next <= k || next > m->n || m->parent[next] != m->parent[k])) ||
+            (first != 0 && (first <= k || first > m->n || m->parent[first] != k)) ||
+            (k == 0 && (m->n == 0) != (first == 0))) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 msd_status msd_check_model(const msd_model *m)
 {
     if (m == NULL) {
@@ -564,17 +579,8 @@ msd_status msd_check_model(const msd_model *m)
     if (!masses) {
         return MSD_ERR_MODEL;
     }
-    /* the child lists, where a kernel reads them (not a plain chain's, model_plain): ascending,
-     * in range, children of their body, so that every pass over them ends */
-    if (!chain || n_prismatic > 0) {
-        for (int k = 0; k <= m->n; ++k) {
-            const int next = k > 0 ? m->child_next[k] : 0, first = m->child_first[k];
-            if ((next != 0 && (next <= k || next > m->n || m->parent[next] != m->parent[k])) ||
-                (first != 0 && (first <= k || first > m->n || m->parent[first] != k)) ||
-                (k == 0 && (m->n == 0) != (first == 0))) {
-                return MSD_ERR_MODEL;
-            }
-        }
+    if ((!chain || n_prismatic > 0) && !child_lists_ok(m)) {
+        return MSD_ERR_MODEL;
     }
     mass += m->base.mass;
     if (m->mass_composite[0] != mass || !positive_finite(mass) ||

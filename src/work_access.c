@@ -97,6 +97,9 @@ msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work,
     memcpy(local.sin_theta, work->sin_theta, angles);
     memcpy(local.cos_2theta, work->cos_2theta, angles);
     memcpy(local.sin_2theta, work->sin_2theta, angles);
+    if (model->n_prismatic > 0) { /* the joint offsets at the displacements */
+        memcpy(local.b, work->b, (size_t)(model->n + 1) * sizeof(work->b[0]));
+    }
     msd_stage_composites(model, &local);
     double out[MSD_MAX_LINKS];
     for (int k = 1; k <= model->n && k <= MSD_MAX_LINKS; ++k) {

@@ -375,6 +375,58 @@ static void axial_inertias_match_a_sum_over_the_bodies(void)
     }
 }
 
+/* Fills the stack below the caller with garbage, so that a local workspace that is read
+ * before it is written shows it. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline))
+#endif
+static double scribble_stack(unsigned char byte)
+{
+    volatile unsigned char junk[3 * sizeof(msd_work)];
+    for (size_t i = 0; i < sizeof(junk); ++i) {
+        junk[i] = byte;
+    }
+    return (double)junk[sizeof(junk) / 2];
+}
+
+/* On a tree with prismatic joints (the fuzzers' finding: the joint offsets at the
+ * displacements were not carried into the local workspace, and stack garbage came out). */
+static void axial_inertias_on_trees_with_slides_are_msd_axial_inertias(void)
+{
+    tu_rng r = {4242};
+    for (int trial = 0; trial < 40; ++trial) {
+        const int n = 1 + (int)(tu_next(&r) % MSD_MAX_LINKS);
+        msd_body base;
+        msd_link links[MSD_MAX_LINKS];
+        int parent[MSD_MAX_LINKS];
+        double theta[MSD_MAX_LINKS];
+        tu_random_model(&r, n, TU_AXES_MIXED, &base, links);
+        for (int k = 1; k <= n; ++k) {
+            parent[k - 1] = (int)(tu_next(&r) % (unsigned)k);
+            links[k - 1].type = (tu_next(&r) % 2) ? MSD_JOINT_PRISMATIC : MSD_JOINT_REVOLUTE;
+            theta[k - 1] = tu_uniform(&r, -1.0, 1.0);
+        }
+        static msd_model m;
+        static msd_work w;
+        msd_state s, d;
+        const double pos[3] = {1.0, 2.0, 3.0}, q[4] = {1.0, 0.0, 0.0, 0.0};
+        CHECK_STATUS(msd_model_build_tree(&m, &base, links, parent, n), MSD_OK);
+        CHECK_STATUS(msd_state_set(&m, pos, q, theta, NULL, 0.0, &s), MSD_OK);
+        CHECK_STATUS(msd_derivatives(&m, &s, NULL, &w, &d), MSD_OK);
+        double Ja[MSD_MAX_LINKS], direct[MSD_MAX_LINKS];
+        CHECK(scribble_stack((unsigned char)(0x5A + trial)) >= 0.0);
+        CHECK_STATUS(msd_work_axial_inertias(&m, &w, Ja), MSD_OK);
+        CHECK_STATUS(msd_axial_inertias(&m, &s, NULL, direct), MSD_OK);
+        CHECK_MSG(memcmp(direct, Ja, (size_t)n * sizeof(double)) == 0, "trial %d (n %d)", trial,
+                  n);
+        for (int k = 1; k <= n; ++k) { /* a slide's is its subtree's mass */
+            if (links[k - 1].type == MSD_JOINT_PRISMATIC) {
+                CHECK(Ja[k - 1] > 0.0);
+            }
+        }
+    }
+}
+
 /* After msd_step the workspace holds the last RK stage: its rates and J^a are what the
  * callback was given last (the same bits). */
 static void after_a_step_the_workspace_holds_the_last_stage(void)
@@ -605,6 +657,7 @@ int main(void)
     RUN(two_body_velocities_are_the_closed_form);
     RUN(rates_are_those_the_state_was_set_from);
     RUN(axial_inertias_match_a_sum_over_the_bodies);
+    RUN(axial_inertias_on_trees_with_slides_are_msd_axial_inertias);
     RUN(after_a_step_the_workspace_holds_the_last_stage);
     RUN(loads_are_the_constant_ones_plus_the_callbacks);
     RUN(loads_without_callback_or_without_loads);
