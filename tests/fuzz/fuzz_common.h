@@ -11,6 +11,7 @@
 #include <float.h>
 #include <limits.h>
 #include <math.h>
+#include <setjmp.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -19,9 +20,31 @@
 
 /* ---- invariant checks ---- */
 
+static inline void fz_known(int ok, const char *id, const char *file, int line);
+
+/* Pending work (fz_pending_begin): a check of a function that is known not to handle the
+ * input yet (issue 14: the robotics toolkit on trees and prismatic joints, generalised on
+ * another branch) fails as the known bug `fz_pending_id` (fz_known: an abort, unless
+ * MSD_FUZZ_TOLERATE_KNOWN=1) and, tolerated, leaves the rest of that check (a longjmp to
+ * fz_pending_begin's caller); nothing is weakened in a strict run. */
+static const char *fz_pending_id;
+static jmp_buf fz_pending_jmp;
+
 static inline void fz_fail(const char *file, int line, const char *what)
 {
-    fprintf(stderr, "%s:%d: fuzz invariant violated: %s\n", file, line, what);
+    static int pending_shown;
+    if (fz_pending_id == NULL || pending_shown < 8) { /* (tolerated: the first few) */
+        fprintf(stderr, "%s:%d: fuzz invariant violated: %s%s%s\n", file, line, what,
+                fz_pending_id != NULL ? "; pending: " : "",
+                fz_pending_id != NULL ? fz_pending_id : "");
+        pending_shown += fz_pending_id != NULL;
+    }
+    if (fz_pending_id != NULL) {
+        const char *id = fz_pending_id;
+        fz_pending_id = NULL;
+        fz_known(0, id, file, line);
+        longjmp(fz_pending_jmp, 1);
+    }
     abort();
 }
 
@@ -474,15 +497,199 @@ static inline void fz_read_link(fz_reader *r, const fz_style *st, const msd_link
     }
 }
 
-/* the base and the links of a model of n links (MSD_MAX_LINKS of them when n is invalid) */
-static inline void fz_read_bodies(fz_reader *r, const fz_style *st, int n, msd_body *base,
-                                  msd_link links[MSD_MAX_LINKS])
+/* ---- trees and prismatic joints (issue 14): the topology tail ----
+ *
+ * An input that ends with the byte FZ_TREE_MAGIC carries a topology tail, read from the end
+ * and cut off before anything else is read, so that the rest of the input decodes exactly as
+ * the same bytes without the tail (a chain input + a tail = the same bodies as a tree):
+ *
+ *     ... the model, state, loads and checks ... | p_1 f_1 ... p_L f_L | mode | L | 0xEB
+ *
+ * (L pairs of link bytes, 2 L + 3 bytes in all; an input shorter than that, or without the
+ * magic last byte, is a serial chain built by msd_model_build as before: every input written
+ * before trees decodes as it did; none of the seeds or findings ends with 0xEB.) With a tail
+ * the model is built by msd_model_build_tree. The mode byte:
+ *   bits 0-2  the parents (link k, k = 1..n; p = p_k, 0 past L):
+ *             0 the chain as an array (k - 1), 1 a star (0), 2 random (p % k), 3 a binary
+ *             tree (k / 2), 4 three branches from the base (k <= 3 ? 0 : k - 3), 5 a deep chain
+ *             with random branches (p >= 128 ? p % k : k - 1), 6 parent NULL (the chain),
+ *             7 random with bad parents (p >= 0xf0: -1, k, k + 1, n, n + 1, INT_MIN, INT_MAX,
+ *             -2: MSD_ERR_TOPOLOGY; n is MSD_MAX_LINKS where n is invalid);
+ *   bits 3-4  the joint types: 0 revolute, 1 prismatic, 2 prismatic where f_k & 1, 3 every
+ *             second joint (k even) prismatic;
+ *   bits 5-6  zero-mass zero-inertia (gimbal) bodies: 0 none, 1 where f_k & 2, 2 every link
+ *             that has a child (the inner frames; only leaves carry mass), 3 where f_k & 2,
+ *             keeping the inertia where f_k & 4 (a zero mass with inertia: MSD_ERR_MASS);
+ *   bit 7     bad joint types where (f_k & 0xf0) == 0xf0: 2, 3, 7 or -1 (MSD_ERR_OPTION).
+ * The light and folded link shapes of fz_read_link take the parent's axis (the previous link's
+ * in a chain, as before). */
+#define FZ_TREE_MAGIC 0xEB
+
+static inline int fz_dump_on(void);
+
+typedef struct fz_topo {
+    int present;                /* a tail: msd_model_build_tree */
+    int null_parent;            /* ... with parent NULL */
+    int bad_parent;             /* some parent out of range or not before its child */
+    int bad_type;               /* some joint type out of range */
+    uint8_t mode;
+    int pairs;
+    uint8_t p[MSD_MAX_LINKS], f[MSD_MAX_LINKS];
+    int parent[MSD_MAX_LINKS];  /* parent[k - 1] of link k (k - 1 without a tail) */
+} fz_topo;
+
+/* Cut the topology tail off the reader's input (before anything but bytes below r->pos has
+ * been read; the tail may not overlap them). */
+static inline void fz_topo_split(fz_reader *r, fz_topo *t)
+{
+    memset(t, 0, sizeof(*t));
+    if (r->size < 3 || r->data[r->size - 1] != FZ_TREE_MAGIC) {
+        return;
+    }
+    const size_t pairs = r->data[r->size - 2], len = 2 * pairs + 3;
+    if (r->size < len || r->size - len < r->pos) {
+        return;
+    }
+    const uint8_t *tail = r->data + (r->size - len);
+    t->present = 1;
+    t->mode = r->data[r->size - 3];
+    t->pairs = (int)pairs;
+    for (size_t k = 0; k < pairs && k < MSD_MAX_LINKS; ++k) {
+        t->p[k] = tail[2 * k];
+        t->f[k] = tail[2 * k + 1];
+    }
+    r->size -= len;
+}
+
+/* the parents of the links (count of them: MSD_MAX_LINKS when n is invalid) */
+static inline void fz_topo_parents(fz_topo *t, int count)
+{
+    t->bad_parent = 0;
+    for (int k = 1; k <= count; ++k) {
+        const int p = t->p[k - 1];
+        int par = k - 1;
+        if (t->present) {
+            switch (t->mode & 7) {
+            case 1: par = 0; break;
+            case 2: par = p % k; break;
+            case 3: par = k / 2; break;
+            case 4: par = k <= 3 ? 0 : k - 3; break;
+            case 5: par = p >= 128 ? p % k : k - 1; break;
+            case 7:
+                if (p >= 0xf0) {
+                    const int BAD[8] = {-1, k, k + 1, count, count + 1, INT_MIN, INT_MAX, -2};
+                    par = BAD[p & 7];
+                } else {
+                    par = p % k;
+                }
+                break;
+            default: par = k - 1; break; /* 0: the chain as an array; 6: NULL */
+            }
+        }
+        t->parent[k - 1] = par;
+        t->bad_parent |= par < 0 || par >= k;
+    }
+    t->null_parent = t->present && (t->mode & 7) == 6;
+}
+
+/* joint types and zero-mass bodies, on the links read */
+static inline void fz_topo_apply(fz_topo *t, int count, msd_link *links)
+{
+    t->bad_type = 0;
+    if (!t->present) {
+        return;
+    }
+    const int types = (t->mode >> 3) & 3, gimbal = (t->mode >> 5) & 3;
+    for (int k = 1; k <= count; ++k) {
+        const uint8_t f = t->f[k - 1];
+        msd_link *l = &links[k - 1];
+        const int pri = types == 1 || (types == 2 && (f & 1)) || (types == 3 && k % 2 == 0);
+        l->type = pri ? MSD_JOINT_PRISMATIC : MSD_JOINT_REVOLUTE;
+        if ((t->mode & 0x80) && (f & 0xf0) == 0xf0) {
+            static const int BADT[4] = {2, 3, 7, -1};
+            l->type = (msd_joint_type)BADT[(f >> 1) & 3];
+            t->bad_type = 1;
+        }
+        int has_child = 0;
+        for (int j = k + 1; j <= count; ++j) {
+            has_child |= t->parent[j - 1] == k;
+        }
+        const int zero = (gimbal == 1 && (f & 2)) || (gimbal == 2 && has_child) ||
+                         (gimbal == 3 && (f & 2));
+        if (zero) {
+            l->body.mass = 0.0;
+            if (!(gimbal == 3 && (f & 4))) {
+                memset(l->body.inertia, 0, sizeof(l->body.inertia));
+            }
+        }
+    }
+}
+
+/* the base and the links of a model of n links (MSD_MAX_LINKS of them when n is invalid), in
+ * the topology t (parents from fz_topo_parents; NULL: a chain) */
+static inline void fz_read_tree_bodies(fz_reader *r, const fz_style *st, int n, msd_body *base,
+                                       msd_link links[MSD_MAX_LINKS], fz_topo *t)
 {
     fz_read_body(r, st, base);
     const int count = n >= 0 && n <= MSD_MAX_LINKS ? n : MSD_MAX_LINKS;
-    for (int k = 0; k < count; ++k) {
-        fz_read_link(r, st, k > 0 ? &links[k - 1] : NULL, &links[k]);
+    if (t != NULL) {
+        fz_topo_parents(t, count);
     }
+    for (int k = 0; k < count; ++k) {
+        const int p = t != NULL ? t->parent[k] : k; /* parent body of link k + 1 */
+        fz_read_link(r, st, p >= 1 && p <= k ? &links[p - 1] : NULL, &links[k]);
+    }
+    if (t != NULL) {
+        fz_topo_apply(t, count, links);
+    }
+}
+
+static inline void fz_read_bodies(fz_reader *r, const fz_style *st, int n, msd_body *base,
+                                  msd_link links[MSD_MAX_LINKS])
+{
+    fz_read_tree_bodies(r, st, n, base, links, NULL);
+}
+
+/* msd_model_build (no tail) or msd_model_build_tree; the parents and links are const inputs
+ * (never written), a bad parent is MSD_ERR_TOPOLOGY (checked before anything but NULL and n),
+ * a bad joint type never builds; on success the model's parents and types are the input's. */
+static inline msd_status fz_build(msd_model *m, const msd_body *base, const msd_link *links,
+                                  const fz_topo *t, int n)
+{
+    if (t == NULL || !t->present) {
+        return FZ_STATUS(msd_model_build(m, base, links, n));
+    }
+    static int parent0[MSD_MAX_LINKS];
+    static msd_link links0[MSD_MAX_LINKS];
+    const int count = n >= 0 && n <= MSD_MAX_LINKS ? n : 0;
+    memcpy(parent0, t->parent, sizeof(parent0));
+    memcpy(links0, links, sizeof(msd_link) * (size_t)count);
+    if (fz_dump_on()) {
+        fprintf(stderr, "tree: mode %02x, %d pairs, parents%s", t->mode, t->pairs,
+                t->null_parent ? " NULL (chain):" : ":");
+        for (int k = 0; k < count; ++k) {
+            fprintf(stderr, " %d", t->parent[k]);
+        }
+        fputc('\n', stderr);
+    }
+    const msd_status s = FZ_STATUS(
+        msd_model_build_tree(m, base, links, t->null_parent ? NULL : t->parent, n));
+    FZ_SAME(parent0, t->parent, sizeof(parent0));
+    FZ_SAME(links0, links, sizeof(msd_link) * (size_t)count);
+    if (count == n && t->bad_parent && !t->null_parent) {
+        FZ_REQUIRE(s == MSD_ERR_TOPOLOGY);
+    }
+    if (t->bad_type) {
+        FZ_REQUIRE(s != MSD_OK);
+    }
+    if (s == MSD_OK) {
+        FZ_REQUIRE(m->n == n && m->parent[0] == -1);
+        for (int k = 1; k <= n; ++k) {
+            FZ_REQUIRE(m->parent[k] == (t->null_parent ? k - 1 : t->parent[k - 1]));
+            FZ_REQUIRE(m->link[k - 1].type == links[k - 1].type);
+        }
+    }
+    return s;
 }
 
 /* MSD_FUZZ_DUMP=1 in the environment: the targets print what they decoded (to triage) */
@@ -513,6 +720,7 @@ static inline void fz_dump_model(const msd_body *base, const msd_link *links, in
         fputc('\n', stderr);
         if (k > 0) {
             const msd_link *l = &links[k - 1];
+            fprintf(stderr, "  type %d\n", (int)l->type);
             fprintf(stderr, "  b %.17g %.17g %.17g q %.17g %.17g %.17g %.17g axis %.17g %.17g %.17g"
                             " k %.17g theta0 %.17g c %.17g\n",
                     l->b[0], l->b[1], l->b[2], l->q[0], l->q[1], l->q[2], l->q[3], l->axis[0],

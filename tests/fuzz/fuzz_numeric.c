@@ -128,8 +128,21 @@ static void check_work_access(const msd_model *m, const msd_state *s, const msd_
     const msd_status sa = FZ_STATUS(msd_work_axial_inertias(m, w, Ja));
     FZ_REQUIRE(sa == MSD_OK || sa == MSD_ERR_NONFINITE);
     if (FZ_STATUS(msd_axial_inertias(m, s, NULL, Ja2)) == MSD_OK) {
-        FZ_REQUIRE(sa == MSD_OK);
-        FZ_SAME(Ja, Ja2, sizeof(double) * (size_t)m->n);
+        int prismatic = 0;
+        for (int k = 0; k < m->n; ++k) {
+            prismatic |= m->link[k].type == MSD_JOINT_PRISMATIC;
+        }
+        /* a finding (tests/fuzz/findings/README.md): with a prismatic joint the composites
+         * read the joint offsets at the displacements (work->b, turns.h), which
+         * msd_work_axial_inertias does not copy into its local workspace (work_access.c) */
+        const int same = sa == MSD_OK && memcmp(Ja, Ja2, sizeof(double) * (size_t)m->n) == 0;
+        if (prismatic) {
+            FZ_KNOWN(same, "msd_work_axial_inertias with prismatic joints: the joint offsets "
+                           "at the displacements not copied (work_access.c)");
+        } else {
+            FZ_REQUIRE(sa == MSD_OK);
+            FZ_SAME(Ja, Ja2, sizeof(double) * (size_t)m->n);
+        }
     }
     for (int k = 0; k <= m->n; ++k) {
         double wk[3], vk[3];
@@ -538,14 +551,16 @@ static int build_model(fz_reader *r, int n, int rebuild)
 {
     static msd_model pattern, again;
     static msd_link links[MSD_MAX_LINKS];
+    static fz_topo topo;
     FZ_REQUIRE(msd_capacity() == MSD_MAX_LINKS);
     msd_body base;
-    fz_read_bodies(r, &FZ_NUMERIC, n, &base, links);
+    fz_topo_split(r, &topo); /* a tree: the tail of the input (fuzz_common.h) */
+    fz_read_tree_bodies(r, &FZ_NUMERIC, n, &base, links, &topo);
     memset(&pattern, 0x5a, sizeof(pattern));
     model = pattern;
     const msd_body base0 = base;
     fz_dump_model(&base, links, n);
-    const msd_status st = FZ_STATUS(msd_model_build(&model, &base, links, n));
+    const msd_status st = fz_build(&model, &base, links, &topo, n);
     FZ_SAME(&base, &base0, sizeof(base));
     if (st != MSD_OK) {
         FZ_SAME(&model, &pattern, sizeof(model));
@@ -574,8 +589,27 @@ static int build_model(fz_reader *r, int n, int rebuild)
     }
     if (rebuild) { /* rebuilt from its own fields (aliased inputs): still a model */
         again = model;
-        FZ_REQUIRE(FZ_STATUS(msd_model_build(&again, &again.base, again.link, again.n)) ==
+        FZ_REQUIRE(FZ_STATUS(msd_model_build_tree(&again, &again.base, again.link,
+                                                  again.parent + 1, again.n)) == MSD_OK);
+        FZ_REQUIRE(again.n == n && memcmp(again.parent, model.parent, sizeof(model.parent)) == 0);
+        again = model;
+        FZ_REQUIRE(FZ_STATUS(msd_model_rebuild(&again, &again.base, again.link, again.n)) ==
                    MSD_OK);
+        FZ_REQUIRE(again.n == n && memcmp(again.parent, model.parent, sizeof(model.parent)) == 0);
+        int tree = 0;
+        for (int k = 1; k <= n; ++k) {
+            tree |= model.parent[k] != k - 1;
+        }
+        if (tree) { /* a tree keeps its parents: another n is MSD_ERR_TOPOLOGY, untouched */
+            again = model;
+            FZ_REQUIRE(FZ_STATUS(msd_model_rebuild(&again, &model.base, model.link, n - 1)) ==
+                       MSD_ERR_TOPOLOGY);
+            FZ_SAME(&again, &model, sizeof(model));
+        }
+        again = model;
+        FZ_REQUIRE(FZ_STATUS(msd_model_build(&again, &again.base, again.link, again.n)) ==
+                       MSD_OK ||
+                   tree);
     }
     return 1;
 }

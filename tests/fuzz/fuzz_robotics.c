@@ -243,10 +243,26 @@ static void check_kinematics(void)
         FZ_REQUIRE(fabs(sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) - 1.0) <= 1e-12);
         double A[3][3];
         FZ_REQUIRE(FZ_STATUS(msd_joint_rotation(m, k, s->theta[k - 1], A)) == MSD_OK);
-        const msd_mat3 *P = &K->R[k - 1];
-        const double *b = m->link[k - 1].b;
+        const int p = m->parent[k];
+        FZ_REQUIRE(p >= 0 && p < k);
+        const msd_mat3 *P = &K->R[p];
+        /* the joint offset b_k, and for a prismatic joint the slide R(q_k) axis_k theta_k
+         * (A_k = R(q_k) then): O_k = O_p + R_p (b_k + A_k axis_k theta_k) */
+        double b[3];
+        const int slide = m->link[k - 1].type == MSD_JOINT_PRISMATIC;
         for (int i = 0; i < 3; ++i) {
-            /* R_k = R_{k-1} A_k: each entry a 3-term dot product, |error| <= gamma_3 sum|.|
+            b[i] = m->link[k - 1].b[i];
+            if (slide) {
+                b[i] += (A[i][0] * m->axis[k][0] + A[i][1] * m->axis[k][1] +
+                         A[i][2] * m->axis[k][2]) * s->theta[k - 1];
+            }
+        }
+        double bmag = absmax(m->link[k - 1].b, 3);
+        if (slide) {
+            bmag += fabs(s->theta[k - 1]); /* |A_k axis_k| = 1 */
+        }
+        for (int i = 0; i < 3; ++i) {
+            /* R_k = R_p A_k: each entry a 3-term dot product, |error| <= gamma_3 sum|.|
              * in either computation */
             for (int j = 0; j < 3; ++j) {
                 double x = 0.0, mag = 0.0;
@@ -256,13 +272,15 @@ static void check_kinematics(void)
                 }
                 FZ_NEAR(K->R[k].m[i][j], x, 2.0 * gam(3) * mag + 1e-300);
             }
-            /* r_k = r_{k-1} + R_{k-1} b_k */
-            double x = cx.kin.r[k - 1][i], mag = fabs(x);
+            /* r_k = r_p + R_p b_k (a slide: b_k + A_k axis_k theta_k, each term with its own
+             * rounding: gamma_8 of the magnitudes, 3 |b| + |theta| of them at most) */
+            double x = cx.kin.r[p][i], mag = fabs(x);
             for (int l = 0; l < 3; ++l) {
                 x += P->m[i][l] * b[l];
                 mag += fabs(P->m[i][l] * b[l]);
             }
-            FZ_NEAR(K->r[k][i], x, 2.0 * gam(4) * mag + 1e-300);
+            const double tol = slide ? 2.0 * gam(8) * (mag + 3.0 * bmag) : 2.0 * gam(4) * mag;
+            FZ_NEAR(K->r[k][i], x, tol + 1e-300);
             /* axis_k = R_k axis (link frame) */
             double y = 0.0, ymag = 0.0;
             for (int l = 0; l < 3; ++l) {
@@ -398,13 +416,27 @@ static msd_status check_point_jacobian(int body, const double *point, uint8_t ou
             FZ_REQUIRE(jb_buf[3 + i][3 + j] == K->R[0].m[i][j]);
         }
     }
+    /* joint j moves the point when it is on the path from the base to the body (the body or
+     * one of its ancestors): the others, and the columns past n, are zero; a revolute joint
+     * turns it (angular part: its axis, exactly), a prismatic one slides it (linear part: its
+     * axis, to the rounding of the axis' two products; angular part zero) */
+    int on_path[MSD_MAX_LINKS + 1] = {0};
+    for (int j = body; j > 0; j = m->parent[j]) {
+        on_path[j] = 1;
+    }
     for (int j = 0; j < MSD_MAX_LINKS; ++j) {
+        const int moves = j < m->n && on_path[j + 1];
         for (int i = 0; i < 6; ++i) {
-            if (j >= body) { /* joints past the body, and past n */
+            if (!moves) { /* joints off the path to the body, and past n */
                 FZ_REQUIRE(jm_buf[i][j] == 0.0);
             }
         }
-        if (j < body) {
+        if (moves && m->link[j].type == MSD_JOINT_PRISMATIC) {
+            for (int i = 0; i < 3; ++i) {
+                FZ_REQUIRE(jm_buf[3 + i][j] == 0.0);
+                FZ_NEAR(jm_buf[i][j], K->axis[j + 1][i], 4.0 * FZ_U);
+            }
+        } else if (moves) {
             for (int i = 0; i < 3; ++i) {
                 FZ_REQUIRE(jm_buf[3 + i][j] == K->axis[j + 1][i]);
             }
@@ -413,9 +445,12 @@ static msd_status check_point_jacobian(int body, const double *point, uint8_t ou
     if (!isfinite(mag)) {
         return st;
     }
-    /* the moment arms: columns of R_0 (and the axes) crossed with r_p - r_j; the differences
-     * carry u (|r_p| + |r_j|) from either computation */
+    /* the moment arms: columns of R_0 (and the axes of the revolute joints on the path)
+     * crossed with r_p - r_j; the differences carry u (|r_p| + |r_j|) from either computation */
     for (int j = 0; j <= body; ++j) {
+        if (j > 0 && (!on_path[j] || m->link[j - 1].type == MSD_JOINT_PRISMATIC)) {
+            continue;
+        }
         const double *a = j == 0 ? NULL : K->axis[j];
         const double d[3] = {rp[0] - K->r[j][0], rp[1] - K->r[j][1], rp[2] - K->r[j][2]};
         const double scale = mag + absmax(K->r[j], 3) + absmax(d, 3);
@@ -983,6 +1018,34 @@ static void check_mass_matrix_derivative(fz_reader *r)
         return;
     }
     static double Ms[5][MSD_MAX_DOF * MSD_MAX_DOF];
+    if (m->link[k - 1].type == MSD_JOINT_PRISMATIC) {
+        /* a slide moves the bodies past joint k along a fixed direction of its parent: M is a
+         * polynomial of degree 2 in theta_k (the first moments linear, the second quadratic),
+         * and three samples at -h1, 0, h2 (the applied displacements) determine dM/dtheta_k:
+         * (h1^2 M(h2) - h2^2 M(-h1) + (h2^2 - h1^2) M(0)) / (h1 h2 (h1 + h2)), exactly but for
+         * the samples' round-off (a few u of F) times sum |coefficients| / (h1 + h2), <= 4 at
+         * h = 1 m. Bound: 1e-10 F. */
+        double h[3];
+        if (!mass_at(k, -1.0, Ms[0], &h[0]) || !mass_at(k, 0.0, Ms[1], &h[1]) ||
+            !mass_at(k, 1.0, Ms[2], &h[2])) {
+            return;
+        }
+        const double h1 = -h[0], h2 = h[2];
+        double F = 0.0;
+        for (int j = 0; j < 3; ++j) {
+            F = fmax(F, absmax(Ms[j], dof * dof));
+        }
+        if (!(F >= 1e-250 && F <= 1e250) || !(h1 > 0.5 && h2 > 0.5)) {
+            return;
+        }
+        for (int e = 0; e < dof * dof; ++e) {
+            const double d = (h1 * h1 * Ms[2][e] - h2 * h2 * Ms[0][e] +
+                              (h2 * h2 - h1 * h1) * Ms[1][e]) /
+                             (h1 * h2 * (h1 + h2));
+            FZ_NEAR(dM_buf[e], d, 1e-10 * F);
+        }
+        return;
+    }
     double phi[5];
     for (int j = 0; j < 5; ++j) {
         if (!mass_at(k, 2.0 * 3.14159265358979323846 * j / 5.0, Ms[j], &phi[j])) {
@@ -1093,7 +1156,8 @@ static void check_mass_from_jacobians(void)
      * (fuzz_kinematics found M off by 4.6e-12 of it at sin 3.2e-5) */
     int near_parallel = 0;
     for (int k = 1; k <= n; ++k) {
-        const double *z = k == 1 ? (const double[3]){0.0, 0.0, 1.0} : m->axis[k - 1];
+        const int p = m->parent[k]; /* the axis of the parent joint, or the base z axis */
+        const double *z = p == 0 ? (const double[3]){0.0, 0.0, 1.0} : m->axis[p];
         double v[3];
         for (int i = 0; i < 3; ++i) {
             v[i] = m->R_fixed[k].m[i][0] * m->axis[k][0] + m->R_fixed[k].m[i][1] * m->axis[k][1] +
@@ -1690,8 +1754,10 @@ static int setup(fz_reader *r, int n, const uint8_t hdr[4], const msd_loads **ld
 {
     static msd_model pattern;
     static msd_link links[MSD_MAX_LINKS];
+    static fz_topo topo;
     msd_body base;
-    fz_read_bodies(r, &FZ_ROBOTICS, n, &base, links);
+    fz_topo_split(r, &topo); /* a tree: the tail of the input (fuzz_common.h) */
+    fz_read_tree_bodies(r, &FZ_ROBOTICS, n, &base, links, &topo);
     fz_pat_fill(&pattern, sizeof(pattern));
     memcpy(&rb_model, &pattern, sizeof(rb_model));
     if (fz_dump_on()) {
@@ -1699,7 +1765,7 @@ static int setup(fz_reader *r, int n, const uint8_t hdr[4], const msd_loads **ld
                 hdr[2], hdr[3]);
     }
     fz_dump_model(&base, links, n);
-    if (FZ_STATUS(msd_model_build(&rb_model, &base, links, n)) != MSD_OK) {
+    if (fz_build(&rb_model, &base, links, &topo, n) != MSD_OK) {
         memset(&rb_state, 0, sizeof(rb_state));
         rb_state.q_base[0] = 1.0;
         check_refused(&rb_model, &rb_state, "a model that was not built accepted");
@@ -1776,37 +1842,71 @@ enum {
     SECOND_ORDER = 256       /* msd_second_order_form, msd_second_order_eigenvalues */
 };
 
+/* The robotics toolkit on trees and prismatic joints (issue 14) is being generalised on
+ * another branch: at 719d16d the point Jacobians (kinematics.c), dM/dtheta and the Coriolis
+ * matrix (coriolis.c, the spatial model of the chain) and the inverse dynamics
+ * (inverse_dynamics.c) assume a chain of revolute joints. On a model with a branch or a
+ * prismatic joint, a failed check of those functions is this known, pending item
+ * (fz_pending_id: an abort, unless MSD_FUZZ_TOLERATE_KNOWN=1, which notes it and goes on with
+ * the next check). The kinematics (msd_kinematics_compute, msd_point_pose) and msd_linearize
+ * (the evaluation kernels) handle trees and are checked strictly. */
+static const char TOOLKIT_PENDING[] =
+    "robotics toolkit on trees / prismatic joints: chain-only at 719d16d (issue 14, pending: "
+    "kinematics.c point Jacobians, coriolis.c, inverse_dynamics.c)";
+
+static int model_is_tree(const msd_model *m)
+{
+    int tree = 0;
+    for (int k = 1; k <= m->n; ++k) {
+        tree |= m->parent[k] != k - 1 || m->link[k - 1].type != MSD_JOINT_REVOLUTE;
+    }
+    return tree;
+}
+
+/* call f as a pending check on trees (the setjmp in a frame that outlives the check) */
+#define PENDING_CHECK(call)                                                                    \
+    do {                                                                                       \
+        if (tree && setjmp(fz_pending_jmp) != 0) {                                             \
+            break;                                                                             \
+        }                                                                                      \
+        fz_pending_id = tree ? TOOLKIT_PENDING : NULL;                                         \
+        call;                                                                                  \
+        fz_pending_id = NULL;                                                                  \
+    } while (0)
+
 static void model_checks(fz_reader *r, int checks, const msd_loads *ld)
 {
+    const int tree = model_is_tree(&rb_model);
     if (checks & KINEMATICS) {
         check_kinematics();
     }
     if (checks & MASS_FROM_JACOBIANS) {
-        check_mass_from_jacobians();
+        PENDING_CHECK(check_mass_from_jacobians());
     }
     if (checks & POINT) {
         check_point_pose(r);
-        check_point_velocity_and_jacobian(r);
+        PENDING_CHECK(check_point_velocity_and_jacobian(r));
     }
     if (checks & GENERALIZED) {
-        check_generalized_jacobian(r);
+        PENDING_CHECK(check_generalized_jacobian(r));
     }
     if (checks & MASS_DERIVATIVE) {
-        check_mass_matrix_derivative(r);
+        PENDING_CHECK(check_mass_matrix_derivative(r));
     }
     if (checks & CORIOLIS) {
-        check_coriolis(r);
+        PENDING_CHECK(check_coriolis(r));
     }
     if (checks & INVERSE_DYNAMICS) {
-        check_inverse_dynamics(r, ld, &rb_cb);
-        check_inverse_dynamics_ff(r, ld, &rb_cb);
+        PENDING_CHECK(check_inverse_dynamics(r, ld, &rb_cb));
+        PENDING_CHECK(check_inverse_dynamics_ff(r, ld, &rb_cb));
     }
     if (checks & LINEARIZE) {
         check_linearize(r, ld, &rb_cb);
     }
     if (checks & SECOND_ORDER) {
-        check_second_order(r, ld, &rb_cb);
+        PENDING_CHECK(check_second_order(r, ld, &rb_cb));
     }
+    fz_pending_id = NULL;
     check_nulls(&rb_model, &rb_state);
 }
 

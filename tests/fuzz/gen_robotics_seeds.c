@@ -16,7 +16,10 @@
  *   rest_n<N>, spin_n<N>_orbit_w2, near_n<N>, moving_n<N>_loads, friction_n<N>, all_n16,
  *   aligned_n<N>, wild_n<N>   the model path;
  *   eig_m<M>_n<N>, svd_m<M>_<R>x<C>, soeig_m<M>_f<F>, eig_wild_n<N>   the matrix path;
- *   empty                     no bytes (the model path with every choice at its default).
+ *   empty                     no bytes (the model path with every choice at its default);
+ *   tree_<kind>_n<N>          the model path followed by a topology tail (fuzz_common.h:
+ *                             fz_topo_split): trees of each shape, revolute, prismatic and
+ *                             mixed joints, zero-mass gimbal frames, bad parents and types.
  * Test code only. */
 #include <stdint.h>
 #include <stdio.h>
@@ -30,8 +33,23 @@ static uint64_t next(uint64_t *s)
     return z ^ (z >> 31);
 }
 
+/* A topology tail (fuzz_common.h): L pairs of link bytes, the mode byte, L and 0xEB. */
+typedef struct tail {
+    int mode, pairs;
+    int fix, p, f; /* link fix (1-based; 0: none) gets the bytes p, f */
+} tail;
+
+static int write_seed_tail(const char *dir, const char *name, const unsigned char hdr[4],
+                           unsigned top, size_t len, uint64_t seed, const tail *t);
+
 static int write_seed(const char *dir, const char *name, const unsigned char hdr[4], unsigned top,
                       size_t len, uint64_t seed)
+{
+    return write_seed_tail(dir, name, hdr, top, len, seed, NULL);
+}
+
+static int write_seed_tail(const char *dir, const char *name, const unsigned char hdr[4],
+                           unsigned top, size_t len, uint64_t seed, const tail *t)
 {
     char path[512];
     snprintf(path, sizeof(path), "%s/%s", dir, name);
@@ -40,15 +58,27 @@ static int write_seed(const char *dir, const char *name, const unsigned char hdr
         perror(path);
         return 1;
     }
-    unsigned char buf[4096];
-    if (len > sizeof(buf)) {
-        len = sizeof(buf);
+    unsigned char buf[4096 + 64];
+    if (len > 4096) {
+        len = 4096;
     }
     for (size_t i = 0; i < len; ++i) {
         buf[i] = (unsigned char)(next(&seed) % top);
     }
     if (len >= 4) {
         memcpy(buf, hdr, 4);
+    }
+    if (t != NULL) { /* p_1 f_1 .. p_L f_L, mode, L, 0xEB */
+        for (int k = 0; k < 2 * t->pairs; ++k) {
+            buf[len++] = (unsigned char)(next(&seed) % 256);
+        }
+        if (t->fix > 0) {
+            buf[len - 2 * (size_t)t->pairs + 2 * (size_t)(t->fix - 1)] = (unsigned char)t->p;
+            buf[len - 2 * (size_t)t->pairs + 2 * (size_t)(t->fix - 1) + 1] = (unsigned char)t->f;
+        }
+        buf[len++] = (unsigned char)t->mode;
+        buf[len++] = (unsigned char)t->pairs;
+        buf[len++] = 0xEB;
     }
     const int bad = fwrite(buf, 1, len, f) != len;
     return fclose(f) != 0 || bad;
@@ -57,6 +87,41 @@ static int write_seed(const char *dir, const char *name, const unsigned char hdr
 enum { REST = 0 << 3, SPIN = 1 << 3, NEAR = 2 << 3, MOVING = 3 << 3 };
 enum { ORBIT = 1, ARTICULATED = 1 << 1, AUTO = 2 << 1, LOADS = 0x20, LIN = 0x40, SO = 0x80 };
 enum { MSD_EIG_LARGEST = 38 }; /* MSD_EIG_MAX at MSD_MAX_LINKS = 16 */
+
+/* the tree seeds of the model path: a kind per shape of fz_topo (mode bits: parents 0-2,
+ * types 3-4, gimbal frames 5-6, bad types 7), n for fuzz_robotics and for the fast targets */
+static const struct {
+    const char *kind;
+    int mode;
+    unsigned char n, n_fast, wheels, flags;
+    int fix, p, f;
+} TREES[] = {
+    {"tree_star_prismatic", 1 | 1 << 3, 5, 3, 0, MOVING | LOADS | SO, 0, 0, 0},
+    {"tree_random_mixed", 2 | 2 << 3, 7, 4, 1, MOVING | LOADS | LIN, 0, 0, 0},
+    {"tree_binary_gimbal", 3 | 2 << 3 | 1 << 5, 6, 4, 0, SPIN | SO, 0, 0, 0},
+    {"tree_branches_alternate", 4 | 3 << 3, 9, 4, 2, MOVING | ORBIT | AUTO | LIN, 0, 0, 0},
+    {"tree_chain_branches_inner_massless", 5 | 2 << 3 | 2 << 5, 6, 3, 0, MOVING | ARTICULATED, 0,
+     0, 0},
+    {"tree_chain_array_prismatic", 0 | 1 << 3, 3, 2, 1, NEAR | LOADS | SO, 0, 0, 0},
+    {"tree_chain_null", 6 | 2 << 3, 4, 3, 0, REST | LIN | SO, 0, 0, 0},
+    {"tree_bad", 7 | 2 << 3 | 3 << 5 | 0x80, 6, 4, 0, MOVING, 0, 0, 0},
+    {"tree_bad_parent", 7 | 2 << 3, 4, 3, 0, MOVING, 2, 0xf1, 0}, /* link 2's parent: itself */
+    {"tree_bad_type", 2 | 0x80, 3, 2, 0, MOVING, 1, 0, 0xf2},     /* joint 1's type is 3 */
+};
+
+static int tree_seeds(const char *dir, uint64_t *seed, int fast)
+{
+    char name[96];
+    int bad = 0;
+    for (size_t i = 0; i < sizeof(TREES) / sizeof(TREES[0]); ++i) {
+        const unsigned char n = fast ? TREES[i].n_fast : TREES[i].n;
+        const unsigned char h[4] = {0, n, TREES[i].wheels, TREES[i].flags};
+        const tail t = {TREES[i].mode, 16, TREES[i].fix, TREES[i].p, TREES[i].f};
+        snprintf(name, sizeof(name), "%s_n%02d", TREES[i].kind, n);
+        bad |= write_seed_tail(dir, name, h, 176, n > 4 ? 2048 : 1024, (*seed)++, &t);
+    }
+    return bad;
+}
 
 /* The matrix path's seeds: msd_eigenvalues in each structure mode (of size eig_n[mode]),
  * msd_singular_values (mode, rows, cols), msd_second_order_eigenvalues (mode, f), and dense
@@ -173,7 +238,8 @@ static int robotics_seeds(const char *dir)
                                    2048,
                                    0};
     bad |= matrix_seeds(dir, &seed, &ALL);
-    return bad;
+    uint64_t tseed = 5900;
+    return bad | tree_seeds(dir, &tseed, 0);
 }
 
 /* a fast model-path target's seeds (the flags' bits 6, 7 are unused there) */
@@ -204,7 +270,8 @@ static int model_seeds(const char *dir, uint64_t seed)
         bad |= write_seed(dir, SEEDS[i].name, h, SEEDS[i].top, SEEDS[i].n > 4 ? 3072 : 1024,
                           seed++);
     }
-    return bad;
+    uint64_t tseed = seed + 100;
+    return bad | tree_seeds(dir, &tseed, 1);
 }
 
 int main(int argc, char **argv)

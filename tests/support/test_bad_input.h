@@ -252,6 +252,29 @@ static inline void try_build(const char *cls, const msd_body *base, const msd_li
     G_DONE(&g, got != MSD_OK, cls, "msd_model_build");
 }
 
+/* msd_model_build_tree with its untouched checks: the model (pre-filled) on error, and the
+ * base, links and parents (const inputs) always */
+static inline void try_build_tree(const char *cls, const msd_body *base, const msd_link *links,
+                                  const int *parent, int n, msd_status want)
+{
+    msd_model m;
+    fill(&m, sizeof(m));
+    guards g = {0};
+    g_add(&g, &m, sizeof(m), "the model");
+    guards in = {0};
+    g_add(&in, base, sizeof(*base), "the base body (const input)");
+    if (links != NULL && n > 0 && n <= MSD_MAX_LINKS) {
+        g_add(&in, links, (size_t)n * sizeof(*links), "the links (const input)");
+    }
+    if (parent != NULL && n > 0 && n <= MSD_MAX_LINKS) {
+        g_add(&in, parent, (size_t)n * sizeof(*parent), "the parents (const input)");
+    }
+    const msd_status got = msd_model_build_tree(&m, base, links, parent, n);
+    EXPECT(cls, "msd_model_build_tree", got, want);
+    G_DONE(&g, got != MSD_OK, cls, "msd_model_build_tree");
+    G_DONE(&in, 1, cls, "msd_model_build_tree");
+}
+
 /* the standard bodies with one link (index k, or the base for k < 0) modified by f */
 typedef void (*body_edit)(msd_body *b, double v);
 

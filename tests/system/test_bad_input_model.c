@@ -381,6 +381,242 @@ static void unterminated_names_are_accepted_and_terminated(void)
     }
 }
 
+/* ---- trees and prismatic joints (msd_model_build_tree) ---- */
+
+#define NT 5 /* links of the test trees */
+
+/* NT random links (mixed axes) and the tree 0, 1, 1, 0, 4: two branches from link 1 and a
+ * second branch from the base */
+static void tree_bodies(msd_body *base, msd_link links[NT], int parent[NT])
+{
+    tu_rng r = {314};
+    tu_random_model(&r, NT, TU_AXES_MIXED, base, links);
+    static const int P[NT] = {0, 1, 1, 0, 4};
+    memcpy(parent, P, sizeof(P));
+    links[2].type = MSD_JOINT_PRISMATIC;
+}
+
+static void tree_with_a_parent_at_or_after_its_child_is_rejected_and_untouched(void)
+{
+    msd_body base;
+    msd_link links[NT];
+    int parent[NT];
+    tree_bodies(&base, links, parent);
+    try_build_tree("tree (valid): parents 0, 1, 1, 0, 4, a prismatic joint", &base, links, parent,
+                   NT, MSD_OK);
+    const char *cls = "tree: a parent at or after its child (a cycle): link 2's parent 2 or 3, "
+                      "link 3's 5";
+    int p[NT];
+    memcpy(p, parent, sizeof(p));
+    p[1] = 2; /* link 2 its own parent */
+    try_build_tree(cls, &base, links, p, NT, MSD_ERR_TOPOLOGY);
+    memcpy(p, parent, sizeof(p));
+    p[2] = 5; /* link 3 after link 5 */
+    try_build_tree(cls, &base, links, p, NT, MSD_ERR_TOPOLOGY);
+    memcpy(p, parent, sizeof(p));
+    p[1] = 3; /* 2 -> 3 -> 2 */
+    p[2] = 2;
+    try_build_tree(cls, &base, links, p, NT, MSD_ERR_TOPOLOGY);
+    memcpy(p, parent, sizeof(p));
+    p[0] = 1; /* link 1 its own parent: only the base comes before it */
+    try_build_tree(cls, &base, links, p, NT, MSD_ERR_TOPOLOGY);
+}
+
+static void tree_with_a_parent_out_of_range_is_rejected_and_untouched(void)
+{
+    msd_body base;
+    msd_link links[NT];
+    int parent[NT];
+    tree_bodies(&base, links, parent);
+    const char *cls = "tree: a parent out of range: -1, -7, INT_MIN, n, n + 1, INT_MAX";
+    static const int BAD[] = {-1, -7, INT_MIN, NT, NT + 1, INT_MAX};
+    for (size_t i = 0; i < sizeof(BAD) / sizeof(BAD[0]); ++i) {
+        for (int k = 0; k < NT; ++k) {
+            int p[NT];
+            memcpy(p, parent, sizeof(p));
+            p[k] = BAD[i];
+            try_build_tree(cls, &base, links, p, NT, MSD_ERR_TOPOLOGY);
+        }
+    }
+    /* the topology is checked first: a bad parent and a bad body is MSD_ERR_TOPOLOGY */
+    int p[NT];
+    memcpy(p, parent, sizeof(p));
+    p[3] = -1;
+    links[0].body.mass = -1.0;
+    try_build_tree("tree: a bad parent and a negative mass (the topology first)", &base, links,
+                   p, NT, MSD_ERR_TOPOLOGY);
+    /* a bad n comes before the parents */
+    try_build_tree("tree: n = -1 or MSD_MAX_LINKS + 1 with parents", &base, links, p, -1,
+                   MSD_ERR_LINK_COUNT);
+    static msd_link many[MSD_MAX_LINKS + 1];
+    static int pmany[MSD_MAX_LINKS + 1];
+    try_build_tree("tree: n = -1 or MSD_MAX_LINKS + 1 with parents", &base, many, pmany,
+                   MSD_MAX_LINKS + 1, MSD_ERR_LINK_COUNT);
+    /* parents past n are not looked at */
+    tree_bodies(&base, links, parent);
+    memcpy(p, parent, sizeof(p));
+    p[4] = INT_MIN;
+    try_build_tree("tree: a bad parent past n is ignored (valid)", &base, links, p, NT - 1,
+                   MSD_OK);
+    try_build_tree("tree: parents of a model of 0 links, links NULL (valid)", &base, NULL, p, 0,
+                   MSD_OK);
+}
+
+static void null_parents_are_the_chain_not_an_error(void)
+{
+    msd_body base;
+    msd_link links[NT];
+    int parent[NT];
+    tree_bodies(&base, links, parent);
+    const char *cls = "tree: parent NULL, n > 0: the chain (valid; bit for bit msd_model_build's)";
+    try_build_tree(cls, &base, links, NULL, NT, MSD_OK);
+    static msd_model a, b, c;
+    memset(&a, 0x11, sizeof(a));
+    memset(&b, 0x22, sizeof(b));
+    memset(&c, 0x33, sizeof(c));
+    const int chain[NT] = {0, 1, 2, 3, 4};
+    EXPECT(cls, "msd_model_build_tree", msd_model_build_tree(&a, &base, links, NULL, NT), MSD_OK);
+    EXPECT(cls, "msd_model_build", msd_model_build(&b, &base, links, NT), MSD_OK);
+    EXPECT(cls, "msd_model_build_tree", msd_model_build_tree(&c, &base, links, chain, NT),
+           MSD_OK);
+    CHECK(memcmp(&a, &b, sizeof(a)) == 0);
+    CHECK(memcmp(&a, &c, sizeof(a)) == 0);
+    CHECK(a.parent[0] == -1);
+    for (int k = 1; k <= NT; ++k) {
+        CHECK(a.parent[k] == k - 1);
+    }
+}
+
+static void zero_length_prismatic_axis_is_rejected_and_untouched(void)
+{
+    msd_body base;
+    msd_link links[NT];
+    int parent[NT];
+    tree_bodies(&base, links, parent);
+    const char *cls = "tree: prismatic axis zero or shorter than 1e-9, e.g. (1e-12, 0, 0)";
+    const double AX[3][3] = {{0.0, 0.0, 0.0}, {1e-12, 0.0, 0.0}, {0.0, -5e-10, 5e-10}};
+    for (int i = 0; i < 3; ++i) {
+        memcpy(links[2].axis, AX[i], sizeof(AX[i]));
+        try_build_tree(cls, &base, links, parent, NT, MSD_ERR_AXIS);
+        try_build(cls, &base, links, NT, MSD_ERR_AXIS);
+    }
+    memcpy(links[2].axis, (const double[3]){0.0, 3.0, 4.0}, sizeof(links[2].axis));
+    try_build_tree("tree: prismatic axis of length 5 (valid, normalised)", &base, links, parent,
+                   NT, MSD_OK);
+}
+
+static void joint_type_out_of_range_is_rejected_and_untouched(void)
+{
+    msd_body base;
+    msd_link links[NT];
+    int parent[NT];
+    tree_bodies(&base, links, parent);
+    const char *cls = "joint type out of range: 2, 7, -1";
+    static const int BAD[] = {2, 7, -1};
+    for (size_t i = 0; i < sizeof(BAD) / sizeof(BAD[0]); ++i) {
+        for (int k = 0; k < NT; k += 2) {
+            msd_link l[NT];
+            memcpy(l, links, sizeof(l));
+            l[k].type = (msd_joint_type)BAD[i];
+            try_build_tree(cls, &base, l, parent, NT, MSD_ERR_OPTION);
+            try_build(cls, &base, l, NT, MSD_ERR_OPTION);
+        }
+    }
+}
+
+/* a body of mass 0 and inertia exactly zero */
+static void make_massless(msd_body *b)
+{
+    b->mass = 0.0;
+    memset(b->inertia, 0, sizeof(b->inertia));
+}
+
+static void massless_leaf_or_subtree_is_rejected_and_untouched(void)
+{
+    msd_body base;
+    msd_link links[NT];
+    int parent[NT];
+    tree_bodies(&base, links, parent);
+    const char *cls = "tree: a massless leaf or subtree (mass 0, inertia 0)";
+    msd_link l[NT];
+    memcpy(l, links, sizeof(l));
+    make_massless(&l[2].body); /* leaf 3 (prismatic) */
+    try_build_tree(cls, &base, l, parent, NT, MSD_ERR_MASS);
+    memcpy(l, links, sizeof(l));
+    make_massless(&l[4].body); /* leaf 5 */
+    try_build_tree(cls, &base, l, parent, NT, MSD_ERR_MASS);
+    make_massless(&l[3].body); /* and its parent 4: the subtree of 4 */
+    try_build_tree(cls, &base, l, parent, NT, MSD_ERR_MASS);
+    memcpy(l, links, sizeof(l));
+    make_massless(&l[NT - 1].body); /* the last link of a chain */
+    try_build(cls, &base, l, NT, MSD_ERR_MASS);
+    memcpy(l, links, sizeof(l));
+    l[4].body.mass = 0.0; /* mass 0 with inertia */
+    try_build_tree("tree: a link of mass 0 with a non-zero inertia", &base, l, parent, NT,
+                   MSD_ERR_MASS);
+    memcpy(l, links, sizeof(l));
+    make_massless(&l[0].body);
+    l[0].body.com[1] = NAN;
+    try_build_tree("tree: a massless body with a NaN centre of mass", &base, l, parent, NT,
+                   MSD_ERR_NONFINITE);
+    memcpy(l, links, sizeof(l));
+    make_massless(&l[0].body); /* inner: the subtree of 1 carries mass */
+    make_massless(&l[3].body);
+    try_build_tree("tree: massless inner bodies with mass beyond them (valid)", &base, l, parent,
+                   NT, MSD_OK);
+}
+
+/* A two-axis gimbal built as two revolute joints in a row with a massless inner frame: valid
+ * with crossed axes; with the same axis at the same point its two joints move the same
+ * inertia (the mass matrix singular at zero angles). */
+static void gimbal_with_coincident_axes_is_singular_and_untouched(void)
+{
+    msd_body base;
+    msd_link links[2];
+    memset(links, 0, sizeof(links));
+    base.mass = 100.0;
+    memset(base.com, 0, sizeof(base.com));
+    diag_inertia(base.inertia, 10.0, 12.0, 14.0);
+    base.name[0] = '\0';
+    for (int k = 0; k < 2; ++k) {
+        links[k].q[0] = 1.0;
+        links[k].axis[2] = 1.0;
+    }
+    links[0].b[0] = 1.0;
+    links[1].body.mass = 5.0;
+    links[1].body.com[0] = 0.5;
+    diag_inertia(links[1].body.inertia, 0.1, 0.2, 0.25);
+    const int parent[2] = {0, 1};
+    try_build_tree("gimbal: massless inner frame, the same axis at the same point",
+                   &base, links, parent, 2, MSD_ERR_SINGULAR);
+    links[1].axis[2] = 0.0;
+    links[1].axis[0] = 1.0;
+    try_build_tree("gimbal: massless inner frame, crossed axes (valid)", &base, links, parent, 2,
+                   MSD_OK);
+}
+
+/* msd_model_rebuild keeps a tree's parents: another n is MSD_ERR_TOPOLOGY */
+static void tree_rebuilt_with_another_n_is_rejected_and_untouched(void)
+{
+    msd_body base;
+    msd_link links[NT];
+    int parent[NT];
+    tree_bodies(&base, links, parent);
+    static msd_model m, before;
+    if (msd_model_build_tree(&m, &base, links, parent, NT) != MSD_OK) {
+        CHECK(0);
+        return;
+    }
+    memcpy(&before, &m, sizeof(m));
+    const char *cls = "tree rebuilt with another n (a tree keeps its parents)";
+    EXPECT(cls, "msd_model_rebuild", msd_model_rebuild(&m, &base, links, NT - 1),
+           MSD_ERR_TOPOLOGY);
+    CHECK(memcmp(&before, &m, sizeof(m)) == 0);
+    EXPECT("tree rebuilt with its n (valid, parents kept)", "msd_model_rebuild",
+           msd_model_rebuild(&m, &base, links, NT), MSD_OK);
+    CHECK(memcmp(m.parent, before.parent, sizeof(m.parent)) == 0);
+}
+
 int main(void)
 {
     RUN(model_with_nonpositive_mass_is_rejected_and_untouched);
@@ -398,6 +634,14 @@ int main(void)
     RUN(model_with_bad_link_count_is_rejected_and_untouched);
     RUN(model_rebuilt_from_its_own_fields_is_valid_and_unchanged);
     RUN(unterminated_names_are_accepted_and_terminated);
+    RUN(tree_with_a_parent_at_or_after_its_child_is_rejected_and_untouched);
+    RUN(tree_with_a_parent_out_of_range_is_rejected_and_untouched);
+    RUN(null_parents_are_the_chain_not_an_error);
+    RUN(zero_length_prismatic_axis_is_rejected_and_untouched);
+    RUN(joint_type_out_of_range_is_rejected_and_untouched);
+    RUN(massless_leaf_or_subtree_is_rejected_and_untouched);
+    RUN(gimbal_with_coincident_axes_is_singular_and_untouched);
+    RUN(tree_rebuilt_with_another_n_is_rejected_and_untouched);
     print_table();
     return TU_RESULT();
 }
