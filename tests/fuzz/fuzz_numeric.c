@@ -128,21 +128,10 @@ static void check_work_access(const msd_model *m, const msd_state *s, const msd_
     const msd_status sa = FZ_STATUS(msd_work_axial_inertias(m, w, Ja));
     FZ_REQUIRE(sa == MSD_OK || sa == MSD_ERR_NONFINITE);
     if (FZ_STATUS(msd_axial_inertias(m, s, NULL, Ja2)) == MSD_OK) {
-        int prismatic = 0;
-        for (int k = 0; k < m->n; ++k) {
-            prismatic |= m->link[k].type == MSD_JOINT_PRISMATIC;
-        }
-        /* a finding (tests/fuzz/findings/README.md): with a prismatic joint the composites
-         * read the joint offsets at the displacements (work->b, turns.h), which
-         * msd_work_axial_inertias does not copy into its local workspace (work_access.c) */
-        const int same = sa == MSD_OK && memcmp(Ja, Ja2, sizeof(double) * (size_t)m->n) == 0;
-        if (prismatic) {
-            FZ_KNOWN(same, "msd_work_axial_inertias with prismatic joints: the joint offsets "
-                           "at the displacements not copied (work_access.c)");
-        } else {
-            FZ_REQUIRE(sa == MSD_OK);
-            FZ_SAME(Ja, Ja2, sizeof(double) * (size_t)m->n);
-        }
+        /* a finding, fixed (tests/fuzz/findings/README.md 5): with a prismatic joint the
+         * joint offsets at the displacements were not carried into the local workspace */
+        FZ_REQUIRE(sa == MSD_OK);
+        FZ_SAME(Ja, Ja2, sizeof(double) * (size_t)m->n);
     }
     for (int k = 0; k <= m->n; ++k) {
         double wk[3], vk[3];
@@ -670,8 +659,15 @@ static void set_method(uint8_t msel, int i)
 static void check_auto_method(void)
 {
     FZ_REQUIRE(FZ_STATUS(msd_model_set_rates_method(&model, MSD_RATES_AUTO)) == MSD_OK);
-    FZ_REQUIRE(model.rates_method == (model.n >= MSD_ARTICULATED_FROM_N ? MSD_RATES_ARTICULATED
-                                                                         : MSD_RATES_CHOLESKY));
+    int depth[MSD_MAX_LINKS + 1] = {0}, deepest = 0;
+    for (int k = 1; k <= model.n; ++k) {
+        depth[k] = depth[model.parent[k]] + 1;
+        deepest = depth[k] > deepest ? depth[k] : deepest;
+    }
+    const int articulated =
+        model.n >= MSD_ARTICULATED_FROM_N && deepest >= MSD_ARTICULATED_FROM_DEPTH;
+    FZ_REQUIRE(model.rates_method ==
+               (articulated ? MSD_RATES_ARTICULATED : MSD_RATES_CHOLESKY));
 }
 
 /* A fast target: n biased small, one rate method (selector bit 1), the scenario's parts in

@@ -1842,71 +1842,37 @@ enum {
     SECOND_ORDER = 256       /* msd_second_order_form, msd_second_order_eigenvalues */
 };
 
-/* The robotics toolkit on trees and prismatic joints (issue 14) is being generalised on
- * another branch: at 719d16d the point Jacobians (kinematics.c), dM/dtheta and the Coriolis
- * matrix (coriolis.c, the spatial model of the chain) and the inverse dynamics
- * (inverse_dynamics.c) assume a chain of revolute joints. On a model with a branch or a
- * prismatic joint, a failed check of those functions is this known, pending item
- * (fz_pending_id: an abort, unless MSD_FUZZ_TOLERATE_KNOWN=1, which notes it and goes on with
- * the next check). The kinematics (msd_kinematics_compute, msd_point_pose) and msd_linearize
- * (the evaluation kernels) handle trees and are checked strictly. */
-static const char TOOLKIT_PENDING[] =
-    "robotics toolkit on trees / prismatic joints: chain-only at 719d16d (issue 14, pending: "
-    "kinematics.c point Jacobians, coriolis.c, inverse_dynamics.c)";
-
-static int model_is_tree(const msd_model *m)
-{
-    int tree = 0;
-    for (int k = 1; k <= m->n; ++k) {
-        tree |= m->parent[k] != k - 1 || m->link[k - 1].type != MSD_JOINT_REVOLUTE;
-    }
-    return tree;
-}
-
-/* call f as a pending check on trees (the setjmp in a frame that outlives the check) */
-#define PENDING_CHECK(call)                                                                    \
-    do {                                                                                       \
-        if (tree && setjmp(fz_pending_jmp) != 0) {                                             \
-            break;                                                                             \
-        }                                                                                      \
-        fz_pending_id = tree ? TOOLKIT_PENDING : NULL;                                         \
-        call;                                                                                  \
-        fz_pending_id = NULL;                                                                  \
-    } while (0)
-
 static void model_checks(fz_reader *r, int checks, const msd_loads *ld)
 {
-    const int tree = model_is_tree(&rb_model);
     if (checks & KINEMATICS) {
         check_kinematics();
     }
     if (checks & MASS_FROM_JACOBIANS) {
-        PENDING_CHECK(check_mass_from_jacobians());
+        check_mass_from_jacobians();
     }
     if (checks & POINT) {
         check_point_pose(r);
-        PENDING_CHECK(check_point_velocity_and_jacobian(r));
+        check_point_velocity_and_jacobian(r);
     }
     if (checks & GENERALIZED) {
-        PENDING_CHECK(check_generalized_jacobian(r));
+        check_generalized_jacobian(r);
     }
     if (checks & MASS_DERIVATIVE) {
-        PENDING_CHECK(check_mass_matrix_derivative(r));
+        check_mass_matrix_derivative(r);
     }
     if (checks & CORIOLIS) {
-        PENDING_CHECK(check_coriolis(r));
+        check_coriolis(r);
     }
     if (checks & INVERSE_DYNAMICS) {
-        PENDING_CHECK(check_inverse_dynamics(r, ld, &rb_cb));
-        PENDING_CHECK(check_inverse_dynamics_ff(r, ld, &rb_cb));
+        check_inverse_dynamics(r, ld, &rb_cb);
+        check_inverse_dynamics_ff(r, ld, &rb_cb);
     }
     if (checks & LINEARIZE) {
         check_linearize(r, ld, &rb_cb);
     }
     if (checks & SECOND_ORDER) {
-        PENDING_CHECK(check_second_order(r, ld, &rb_cb));
+        check_second_order(r, ld, &rb_cb);
     }
-    fz_pending_id = NULL;
     check_nulls(&rb_model, &rb_state);
 }
 
