@@ -454,10 +454,10 @@ static double value_of(int mode, double nominal, double X)
 
 /* Splits a name at '.' into at most 4 parts (in buf); returns the number of parts, 0 when
  * malformed (empty part, too many parts, too long). */
-static int split_name(const char *name, char buf[64], char *part[4])
+static int split_name(const char *name, char buf[128], char *part[4])
 {
     const size_t len = strlen(name);
-    if (len == 0 || len >= 64) {
+    if (len == 0 || len >= 128) {
         return 0;
     }
     memcpy(buf, name, len + 1);
@@ -533,8 +533,8 @@ static msd_status index_error(const ctx *x, const char *name, int kind)
     char what[96];
     const int n = x->model->n;
     switch (kind) {
-    case IX_BODY: snprintf(what, sizeof(what), "body must be 0..%d or *", n); break;
-    case IX_JOINT: snprintf(what, sizeof(what), "joint must be 1..%d or *", n); break;
+    case IX_BODY: snprintf(what, sizeof(what), "body must be 0..%d, a link name or *", n); break;
+    case IX_JOINT: snprintf(what, sizeof(what), "joint must be 1..%d, a joint name or *", n); break;
     case IX_POINT:
         if (x->sc->points == 0) {
             snprintf(what, sizeof(what), "the scenario has no 'control point' line");
@@ -556,13 +556,38 @@ static msd_status index_error(const ctx *x, const char *name, int kind)
     return fail(x, MSD_ERR_LINK_COUNT, "'%s': %s", name, what);
 }
 
+/* A body (joint = 0) or joint (joint = 1) of a parameter name: '*' (1..n), an index (no sign)
+ * or a name of the model (scenario_lookup: link names for bodies, joint names for joints). */
+static msd_status parse_member(const ctx *x, const char *name, const char *tok, int joint,
+                               int *i0, int *i1)
+{
+    const int n = x->model->n;
+    if (strcmp(tok, "*") == 0) {
+        *i0 = 1;
+        *i1 = n;
+        return MSD_OK;
+    }
+    int other = 0;
+    const int r = tok[0] == '+' || tok[0] == '-'
+                      ? SCENARIO_BAD_INDEX
+                      : scenario_lookup(x->model, n, joint, tok, i0, &other);
+    if (r == SCENARIO_FOUND) {
+        *i1 = *i0;
+        return MSD_OK;
+    }
+    if (r == SCENARIO_BAD_INDEX) {
+        return index_error(x, name, joint ? IX_JOINT : IX_BODY);
+    }
+    scenario_lookup_message(r, joint, name, tok, n, *i0, other, x->msg, x->size);
+    return r == SCENARIO_NO_NAME ? MSD_ERR_MISSING : MSD_ERR_OPTION;
+}
+
 /* Resolves a parameter name (with wildcards) into an expansion. */
 static msd_status resolve(const ctx *x, const char *name, expansion *e)
 {
-    char buf[64];
+    char buf[128];
     char *part[4];
     const int np = split_name(name, buf, part);
-    const int n = x->model->n;
     memset(e, 0, sizeof(*e));
     if (np == 0) {
         return fail(x, MSD_ERR_PARSE, "malformed parameter name '%.40s'", name, NULL);
@@ -665,7 +690,11 @@ static msd_status resolve(const ctx *x, const char *name, expansion *e)
             } else {
                 e->target[0] = MC_T_POINT_THETA;
                 e->comp_style = 5;
-                if (!parse_index(part[2], 1, 1, n, &e->c0, &e->c1) || e->c0 > e->c1) {
+                const msd_status st = parse_member(x, name, part[2], 1, &e->c0, &e->c1);
+                if (st != MSD_OK) {
+                    return st;
+                }
+                if (e->c0 > e->c1) {
                     return index_error(x, name, IX_JOINT);
                 }
             }
@@ -698,15 +727,14 @@ static msd_status resolve(const ctx *x, const char *name, expansion *e)
     switch (e->index_kind) {
     case IX_NONE: at = 0; e->i0 = e->i1 = 0; break;
     case IX_BODY:
-        if (!parse_index(part[at], 0, 1, n, &e->i0, &e->i1)) {
-            return index_error(x, name, IX_BODY);
+    case IX_JOINT: {
+        const msd_status st = parse_member(x, name, part[at], e->index_kind == IX_JOINT, &e->i0,
+                                           &e->i1);
+        if (st != MSD_OK) {
+            return st;
         }
         break;
-    case IX_JOINT:
-        if (!parse_index(part[at], 1, 1, n, &e->i0, &e->i1)) {
-            return index_error(x, name, IX_JOINT);
-        }
-        break;
+    }
     case IX_POINT:
         if (!parse_index(part[at], 1, 1, x->sc->points, &e->i0, &e->i1)) {
             return index_error(x, name, IX_POINT);

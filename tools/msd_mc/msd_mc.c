@@ -7,6 +7,7 @@
  *          [--shard I/N] [--seed S] [--dt S] [--t-end S] [--integrator rk4|rk45] [--tol X]
  *          [--max-substeps N] [--out FILE.csv|FILE.jsonl] [--format csv|jsonl]
  *          [--traj DIR] [--traj-every S] [--ee X,Y,Z] [--sample-only] [--quiet]
+ *          [--mimic-error]
  *
  * One summary row per run (columns in USAGE below), to stdout (or --out -) or to --out FILE,
  * written as tool_output.h says (a regular file in full or not at all, through FILE.tmp
@@ -39,8 +40,9 @@ static const char USAGE[] =
     "              [--shard I/N] [--seed S] [--dt S] [--t-end S] [--integrator rk4|rk45]\n"
     "              [--tol X] [--max-substeps N] [--out FILE.csv|FILE.jsonl]\n"
     "              [--format csv|jsonl] [--traj DIR] [--traj-every S] [--ee X,Y,Z]\n"
-    "              [--sample-only] [--quiet]\n"
-    "Runs a Monte Carlo campaign of msd-sim simulations of MODEL.urdf: the base scenario\n"
+    "              [--sample-only] [--quiet] [--mimic-error]\n"
+    "Runs a Monte Carlo campaign of msd-sim simulations of MODEL.urdf (a tree of revolute and\n"
+    "prismatic joints; bodies and joints by index or URDF name in both files): the base scenario\n"
     "(msd-sim format) with the model and scenario values dispersed as the dispersion file says\n"
     "(format: tools/msd_mc/dispersion.h, docs/monte_carlo.md). Run k depends only on\n"
     "(seed, k): any subset of runs can be run anywhere and merged with msd-mc-merge.\n"
@@ -61,17 +63,22 @@ static const char USAGE[] =
     "  --traj DIR          also write each run's msd-sim CSV to DIR/run_NNNNNN.csv (the same\n"
     "                      way; DIR must be a writable directory, checked first);\n"
     "                      --traj-every S: a row every S seconds (default every step)\n"
-    "  --ee X,Y,Z          end-effector point in the last link's frame, m (default: the last\n"
-    "                      link's nominal centre of mass)\n"
+    "  --ee X,Y,Z          end-effector point in the frame of link n (the last link; in a tree\n"
+    "                      a leaf), m (default: its nominal centre of mass)\n"
     "  --sample-only       write only run, seed and the sampled values (no simulation)\n"
-    "  --quiet             no progress or summary lines on stderr\n"
+    "  --quiet             no progress or summary lines on stderr (the URDF loader's warnings,\n"
+    "                      one line each, are printed all the same)\n"
+    "  --mimic-error       a <mimic> on a moving joint is an error (exit 2), not a warning\n"
     "Numbers are decimal: no hexadecimal floats, no nan; inf only where the scenario and\n"
     "dispersion formats allow it.\n"
     "Summary columns: run, seed, status (ok, invalid_model, invalid_state, invalid_control,\n"
     "step_failed), error (the msd status, empty when ok), one column per dispersed parameter\n"
     "(its sampled value), the final state t_end x y z qw qx qy qz vx vy vz wx wy wz theta_k\n"
-    "thetadot_k (as msd-sim), and the metrics att_max_deg (deg), w_base_max (rad/s),\n"
-    "torque_max (N m), theta_err (rad), ee_err (m), energy_err (J), p_err (N s), h_err (N m s).\n";
+    "thetadot_k (as msd-sim: rad, rad/s; a prismatic joint m, m/s), and the metrics\n"
+    "att_max_deg (deg), w_base_max (rad/s), torque_max (N m; N for a prismatic joint's force),\n"
+    "theta_err (rad; m for a prismatic joint), ee_err (m), energy_err (J), p_err (N s),\n"
+    "h_err (N m s). Columns of dispersed parameters are named by index (theta.3, not a joint\n"
+    "name).\n";
 
 typedef struct prog {
     sim_core core;            /* the run being simulated */
@@ -95,6 +102,7 @@ typedef struct options {
     const char *model_path, *scenario_path, *disp_path, *out_path, *traj_dir;
     double dt, t_end, tol, traj_every;
     int rk45, max_sub, has_max_sub, jsonl, sample_only, quiet, has_ee, has_seed, has_runs;
+    int mimic_error;
     double ee[3];
     unsigned long long seed;
     long long run_a, run_b, shard_i, shard_n;
@@ -181,6 +189,8 @@ static int parse_options(int argc, char **argv, options *o)
             o->sample_only = 1;
         } else if (strcmp(a, "--quiet") == 0) {
             o->quiet = 1;
+        } else if (strcmp(a, "--mimic-error") == 0) {
+            o->mimic_error = 1;
         } else if (!has && a[0] == '-') {
             return bad("unknown or incomplete option", a);
         } else if (strcmp(a, "--scenario") == 0) {
@@ -475,20 +485,35 @@ static double angle_deg(const double q0[4], const double q[4])
     return 2.0 * atan2(norm3(v), fabs(s)) * 57.295779513082320876798;
 }
 
-/* The end-effector point ee (last link frame) from O_0, base frame, at joint angles theta. */
+/* The end-effector point ee (frame of link n, the last link: in a tree a leaf) from O_0, base
+ * frame, at joint positions theta: the frames of link n's ancestors composed from the base
+ * (revolute: O_k = O_p + b_k, prismatic: O_k = O_p + b_k + A_k axis_k theta_k, parent frame;
+ * msd.h). */
 static msd_status end_effector(const msd_model *m, const double *theta, const double ee[3],
                                double out[3])
 {
+    int path[MSD_MAX_LINKS], depth = 0;
+    for (int k = m->n; k > 0 && depth < MSD_MAX_LINKS; k = m->parent[k]) {
+        path[depth++] = k;
+    }
     double R[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, r[3] = {0, 0, 0};
-    for (int k = 1; k <= m->n; ++k) {
-        const double *b = m->link[k - 1].b;
-        for (int i = 0; i < 3; ++i) {
-            r[i] += R[i][0] * b[0] + R[i][1] * b[1] + R[i][2] * b[2];
-        }
+    for (int d = depth - 1; d >= 0; --d) {
+        const int k = path[d];
+        const msd_link *l = &m->link[k - 1];
         double A[3][3], T[3][3];
         const msd_status st = msd_joint_rotation(m, k, theta[k - 1], A);
         if (st != MSD_OK) {
             return st;
+        }
+        double b[3] = {l->b[0], l->b[1], l->b[2]};
+        if (l->type == MSD_JOINT_PRISMATIC) {
+            for (int i = 0; i < 3; ++i) {
+                b[i] += (A[i][0] * l->axis[0] + A[i][1] * l->axis[1] + A[i][2] * l->axis[2]) *
+                        theta[k - 1];
+            }
+        }
+        for (int i = 0; i < 3; ++i) {
+            r[i] += R[i][0] * b[0] + R[i][1] * b[1] + R[i][2] * b[2];
         }
         for (int i = 0; i < 3; ++i) {
             for (int j = 0; j < 3; ++j) {
@@ -599,7 +624,8 @@ static int simulate(const options *o, unsigned long long k, result *res)
     res->error = MSD_OK;
     mc_sample_run(&G.camp, k, G.values);
     mc_apply(&G.camp, G.values, &G.nominal, &G.sc_nominal, &G.base, G.links, &c->sc);
-    msd_status st = msd_model_build(&c->model, &G.base, G.links, n);
+    /* the nominal model's tree (a chain: parent[k] = k - 1, the same model bit for bit) */
+    msd_status st = msd_model_build_tree(&c->model, &G.base, G.links, &G.nominal.parent[1], n);
     if (st != MSD_OK) {
         res->status = "invalid_model";
         res->error = st;
@@ -735,12 +761,9 @@ static double now_s(void)
 
 static int load_inputs(const options *o)
 {
-    msd_urdf_error uerr;
-    if (msd_urdf_load_file(&G.parser, o->model_path, &G.nominal, &uerr) != MSD_OK) {
-        fprintf(stderr, "%s\n", uerr.message);
+    if (!sim_load_urdf(&G.parser, "msd-mc", o->model_path, o->mimic_error, &G.nominal)) {
         return 0;
     }
-    const int n = G.nominal.n;
     scenario_defaults(&G.sc_nominal);
     size_t len = 0;
     int line = 0;
@@ -749,7 +772,7 @@ static int load_inputs(const options *o)
         if (!sim_read_file(o->scenario_path, G.text, TEXT_MAX, &len)) {
             return 0;
         }
-        if (scenario_parse(G.text, len, n, &G.sc_nominal, &line, msg, sizeof(msg)) != MSD_OK) {
+        if (scenario_parse_model(G.text, len, &G.nominal, &G.sc_nominal, &line, msg, sizeof(msg)) != MSD_OK) {
             fprintf(stderr, "%s:%d: %s\n", o->scenario_path, line, msg);
             return 0;
         }

@@ -1,13 +1,15 @@
 /* msd-sim - try a model before writing code: simulate a URDF robot on a free-flying base.
  *
  *   msd-sim MODEL.urdf [--scenario FILE] [--dt S] [--t-end S] [--integrator rk4|rk45]
- *           [--tol X] [--max-substeps N] [--print-every S] [--out FILE.csv]
+ *           [--tol X] [--max-substeps N] [--print-every S] [--out FILE.csv] [--mimic-error]
  *
  * Output: CSV with a header line, to stdout (or --out -) or to FILE.csv, written as
  * tool_output.h says (a regular file: in full or not at all, through FILE.csv.tmp renamed at
  * the end; a device or FIFO: in place; symbolic links followed). Exit status 0 on success, 2
  * on bad input (one line on stderr naming the file and line, or the option), 1 when the
- * simulation or the output fails (one line naming what failed). */
+ * simulation or the output fails (one line naming what failed). The URDF loader's warnings
+ * (a <mimic> loaded as an independent joint) go to stderr, one line each ("msd-sim: warning:
+ * model.urdf:57: ..."). */
 #include "msd.h"
 #include "msd_control.h"
 #include "msd_urdf.h"
@@ -27,9 +29,11 @@
 static const char USAGE[] =
     "usage: msd-sim MODEL.urdf [--scenario FILE] [--dt S] [--t-end S]\n"
     "               [--integrator rk4|rk45] [--tol X] [--max-substeps N]\n"
-    "               [--print-every S] [--out FILE.csv]\n"
-    "Simulates the serial-chain robot of MODEL.urdf on a free-flying base (no gravity).\n"
-    "  --scenario FILE   initial state, joint control, forces and couples (format: msd-sim\n"
+    "               [--print-every S] [--out FILE.csv] [--mimic-error]\n"
+    "Simulates the robot of MODEL.urdf (a tree of revolute and prismatic joints) on a\n"
+    "free-flying base (no gravity).\n"
+    "  --scenario FILE   initial state, joint control, forces and couples; bodies and joints\n"
+    "                    by index or by URDF link and joint name (format: msd-sim\n"
     "                    --help-scenario)\n"
     "  --dt S            output and integration step, s (default 0.01)\n"
     "  --t-end S         end time, s (default 10); at most 10^9 steps (t-end / dt)\n"
@@ -43,13 +47,17 @@ static const char USAGE[] =
     "                    SIGINT/SIGTERM/SIGHUP: removed; by SIGKILL or a power loss: left, and\n"
     "                    replaced by the next run); a device or FIFO is written in place;\n"
     "                    a symbolic link's target is written\n"
+    "  --mimic-error     a <mimic> on a moving joint is an error (exit 2); by default the\n"
+    "                    joint loads as an independent joint with a warning on stderr\n"
     "Numbers are decimal: no hexadecimal floats, no nan; inf only where the scenario format\n"
     "allows it. Exit status: 0; 2 bad input; 1 the simulation or the output failed (one line\n"
-    "on stderr says what).\n"
+    "on stderr says what). The URDF loader's warnings: one line each on stderr.\n"
     "CSV columns: t; base-origin position x y z (inertial, m); attitude qw qx qy qz (inertial\n"
     "<- base); base velocity vx vy vz and angular velocity wx wy wz (base frame); theta_k and\n"
-    "thetadot_k; control torque u_k; kinetic energy; inertial linear momentum px py pz and\n"
-    "angular momentum about the inertial origin hx hy hz; rk45: the error norm of the step.\n";
+    "thetadot_k (joint k = 1..n in the model's order: rad and rad/s, prismatic m and m/s);\n"
+    "control torque u_k (N m, prismatic: force, N); kinetic energy; inertial linear momentum\n"
+    "px py pz and angular momentum about the inertial origin hx hy hz; rk45: the error norm\n"
+    "of the step.\n";
 
 typedef struct sim {
     sim_core core;
@@ -80,7 +88,7 @@ int main(int argc, char **argv)
 {
     const char *model_path = NULL, *scenario_path = NULL, *out_path = NULL;
     double dt = 0.01, t_end = 10.0, tol = 0.0, every = 0.0;
-    int rk45 = 0, max_sub = 16, has_max_sub = 0;
+    int rk45 = 0, max_sub = 16, has_max_sub = 0, mimic_error = 0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const int has = i + 1 < argc;
@@ -88,9 +96,10 @@ int main(int argc, char **argv)
             fputs(USAGE, stdout);
             return 0;
         } else if (strcmp(a, "--help-scenario") == 0) {
-            fputs("See the comment at the top of tools/msd_sim/scenario.h (also in README.md).\n",
-                  stdout);
+            fputs(scenario_help, stdout);
             return 0;
+        } else if (strcmp(a, "--mimic-error") == 0) {
+            mimic_error = 1;
         } else if (strcmp(a, "--scenario") == 0 && has) {
             scenario_path = argv[++i];
         } else if (strcmp(a, "--out") == 0 && has) {
@@ -156,9 +165,7 @@ int main(int argc, char **argv)
     const long per_row = sim_core_row_stride(every, dt, steps);
     sim *x = &S;
     sim_core *c = &x->core;
-    msd_urdf_error uerr;
-    if (msd_urdf_load_file(&x->parser, model_path, &c->model, &uerr) != MSD_OK) {
-        fprintf(stderr, "%s\n", uerr.message);
+    if (!sim_load_urdf(&x->parser, "msd-sim", model_path, mimic_error, &c->model)) {
         return 2;
     }
     const int n = c->model.n;
@@ -170,7 +177,7 @@ int main(int argc, char **argv)
         }
         int line = 0;
         char msg[200];
-        if (scenario_parse(x->text, len, n, &c->sc, &line, msg, sizeof(msg)) != MSD_OK) {
+        if (scenario_parse_model(x->text, len, &c->model, &c->sc, &line, msg, sizeof(msg)) != MSD_OK) {
             fprintf(stderr, "%s:%d: %s\n", scenario_path, line, msg);
             return 2;
         }

@@ -12,6 +12,47 @@
 
 #define MAX_TOKENS 64
 
+/* The comment of scenario.h from its third line, without the comment marks (tests/tools/
+ * test_msd_sim.c checks that the two agree). */
+const char scenario_help[] =
+    "  # a comment; blank lines are ignored; keywords are case-sensitive; numbers are decimal\n"
+    "  # (no hexadecimal, no nan; \"inf\" only where said)\n"
+    "  position X Y Z                    initial base-origin position, inertial, m\n"
+    "  attitude W X Y Z                  initial attitude, inertial <- base (normalised at its\n"
+    "                                    line, without overflow; all zero: an error there)\n"
+    "  velocity VX VY VZ                 initial base-origin velocity, base frame, m/s\n"
+    "  angular_velocity WX WY WZ         initial base angular velocity, base frame, rad/s\n"
+    "  theta T1 .. Tn                    initial joint positions (n values): rad for a revolute\n"
+    "                                    joint, m for a prismatic one\n"
+    "  thetadot D1 .. Dn                 initial joint rates, rad/s (prismatic: m/s)\n"
+    "  form paper|orbit                  momentum states (msd_form); default paper\n"
+    "  rates auto|cholesky|articulated   rate recovery (msd_rates_method); default auto\n"
+    "  control natural WN ZETA [JOINT]   joint controller gains (all joints, or one joint)\n"
+    "  control limits UMAX RATEMAX ACCELMAX [JOINT]   limits (inf allowed: no limit); UMAX N m,\n"
+    "                                    RATEMAX rad/s, ACCELMAX rad/s^2 (prismatic: N, m/s,\n"
+    "                                    m/s^2)\n"
+    "  control point T step|move A1 .. An             a scripted set point from time T (n joint\n"
+    "                                    positions, rad or m)\n"
+    "  force BODY T0 T1 PX PY PZ FX FY FZ  a force on a body at point P (body frame, from the\n"
+    "                                    body origin) with components F (body frame), N,\n"
+    "                                    applied for T0 <= t < T1 (T0 may be -inf, T1 inf)\n"
+    "  couple BODY T0 T1 CX CY CZ        a couple on a body (body frame), N m, T0 <= t < T1\n"
+    "\n"
+    "BODY and JOINT: an index or a name. Bodies are 0 (the base) .. n, joints (and the links they\n"
+    "move) 1 .. n, in the model's order (a tree: every link after its parent body; the URDF\n"
+    "loader's LINK ORDER, msd_urdf.h); the n values of theta, thetadot and control point are in\n"
+    "that order. A token [+-]digits is an index (out of range: an error); any other token is a\n"
+    "name, resolved against the loaded model: a BODY is a link name (msd_body.name: the URDF\n"
+    "<link name> of the base or of a moving link; a link fixed to another by a fixed joint is\n"
+    "merged into it and has no name of its own), a JOINT a joint name (msd_link.joint_name: the\n"
+    "URDF <joint name> of a moving joint). A name that no body (joint) has, or that two have, is\n"
+    "an error at its line.\n"
+    "\n"
+    "The controller is active when any \"control\" line is given; it holds the initial positions\n"
+    "until the first point. Loads are evaluated at every RK stage at the stage's time.\n"
+    "Capacities: lines up to 1023 characters; 64 force and couple lines (SCENARIO_MAX_LOADS);\n"
+    "32 control points (MSD_CONTROL_MAX_POINTS).\n";
+
 void scenario_defaults(scenario *sc)
 {
     memset(sc, 0, sizeof(*sc));
@@ -95,9 +136,86 @@ static int parse_int(const char *tok, int lo, int hi, int *out)
 
 typedef struct ctx {
     int n;
+    const msd_model *model; /* for names; NULL: indices only */
     char *msg;
     size_t size;
 } ctx;
+
+/* A token of the form [+-]digits: an index (whatever its range), never a name. */
+static int looks_like_index(const char *tok)
+{
+    const char *p = tok + (tok[0] == '+' || tok[0] == '-');
+    if (!is_digit(*p)) {
+        return 0;
+    }
+    for (; is_digit(*p); ++p) {
+    }
+    return *p == '\0';
+}
+
+int scenario_lookup(const msd_model *model, int n, int joint, const char *tok, int *out,
+                    int *other)
+{
+    const int lo = joint ? 1 : 0;
+    if (looks_like_index(tok)) {
+        return parse_int(tok, lo, n, out) ? SCENARIO_FOUND : SCENARIO_BAD_INDEX;
+    }
+    if (model == NULL || model->n != n) {
+        return SCENARIO_NO_NAME;
+    }
+    int found = 0;
+    for (int k = lo; k <= n; ++k) {
+        const char *name = joint ? model->link[k - 1].joint_name
+                           : k == 0 ? model->base.name
+                                    : model->link[k - 1].body.name;
+        if (strncmp(name, tok, MSD_NAME_MAX) == 0) {
+            if (found++ == 0) {
+                *out = k;
+            } else {
+                *other = k;
+                return SCENARIO_AMBIGUOUS;
+            }
+        }
+    }
+    return found ? SCENARIO_FOUND : SCENARIO_NO_NAME;
+}
+
+void scenario_lookup_message(int result, int joint, const char *key, const char *tok, int n,
+                             int first, int second, char *msg, size_t size)
+{
+    const char *what = joint ? "joint" : "body";
+    if (result == SCENARIO_AMBIGUOUS) {
+        snprintf(msg, size, "'%s': %s name '%.47s' is ambiguous: %s %d and %d have it (give the index)",
+                 key, what, tok, joint ? "joints" : "bodies", first, second);
+    } else if (result == SCENARIO_NO_NAME) {
+        snprintf(msg, size, "'%s': no %s named '%.47s' in the model (%s %d..%d or a %s name%s)",
+                 key, what, tok, joint ? "joints" : "bodies", joint ? 1 : 0, n,
+                 joint ? "joint" : "link",
+                 joint ? "" : "; a link on a fixed joint is merged into its parent");
+    } else {
+        snprintf(msg, size, "'%s': %s must be %d..%d or a %s name", key, what, joint ? 1 : 0, n,
+                 joint ? "joint" : "link");
+    }
+}
+
+/* A body or joint of the scenario: the status, with the message of the lookup's failure
+ * (range: range_msg, the format's own words). */
+static msd_status lookup(const ctx *c, int joint, const char *key, const char *tok,
+                         const char *range_msg, int *out)
+{
+    int other = 0;
+    const int r = scenario_lookup(c->model, c->n, joint, tok, out, &other);
+    if (r == SCENARIO_FOUND) {
+        return MSD_OK;
+    }
+    if (r == SCENARIO_BAD_INDEX) {
+        snprintf(c->msg, c->size, "%s (n = %d) or a %s name", range_msg, c->n,
+                 joint ? "joint" : "link");
+        return MSD_ERR_LINK_COUNT;
+    }
+    scenario_lookup_message(r, joint, key, tok, c->n, *out, other, c->msg, c->size);
+    return r == SCENARIO_NO_NAME ? MSD_ERR_MISSING : MSD_ERR_OPTION;
+}
 
 static msd_status fail(const ctx *c, msd_status s, const char *what)
 {
@@ -146,8 +264,12 @@ static msd_status parse_control(const ctx *c, char **tok, int nt, scenario *sc)
         if (!parse_numbers(&tok[2], vals, v)) {
             return fail(c, MSD_ERR_PARSE, "'control': malformed number");
         }
-        if (nt == 3 + vals && !parse_int(tok[2 + vals], 1, n, &joint)) {
-            return fail(c, MSD_ERR_LINK_COUNT, "'control': joint must be 1..n");
+        if (nt == 3 + vals) {
+            const msd_status st = lookup(c, 1, lim ? "control limits" : "control natural",
+                                         tok[2 + vals], "'control': joint must be 1..n", &joint);
+            if (st != MSD_OK) {
+                return st;
+            }
         }
         for (int i = 0; i < vals; ++i) {
             if (!(v[i] >= 0.0) || (!lim && !isfinite(v[i])) || (lim && !(v[i] > 0.0))) {
@@ -216,8 +338,10 @@ static msd_status parse_load(const ctx *c, char **tok, int nt, scenario *sc, int
     scenario_load *l = &sc->load[sc->loads];
     memset(l, 0, sizeof(*l));
     l->couple = couple;
-    if (!parse_int(tok[1], 0, c->n, &l->body)) {
-        return fail(c, MSD_ERR_LINK_COUNT, "body must be 0 (base) .. n");
+    const msd_status sl = lookup(c, 0, couple ? "couple" : "force", tok[1],
+                                 "body must be 0 (base) .. n", &l->body);
+    if (sl != MSD_OK) {
+        return sl;
     }
     double v[8];
     if (!parse_numbers(&tok[2], vals, v)) {
@@ -339,8 +463,8 @@ static msd_status parse_line(const ctx *c, char **tok, int nt, scenario *sc)
     return fail(c, MSD_ERR_PARSE, buf);
 }
 
-msd_status scenario_parse(const char *text, size_t len, int n, scenario *sc, int *line,
-                          char *msg, size_t size)
+static msd_status parse_text(const char *text, size_t len, int n, const msd_model *model,
+                             scenario *sc, int *line, char *msg, size_t size)
 {
     if (text == NULL || sc == NULL || line == NULL || msg == NULL || size == 0) {
         return MSD_ERR_NULL;
@@ -348,7 +472,7 @@ msd_status scenario_parse(const char *text, size_t len, int n, scenario *sc, int
     if (n < 0 || n > MSD_MAX_LINKS) {
         return MSD_ERR_LINK_COUNT;
     }
-    const ctx c = {n, msg, size};
+    const ctx c = {n, model, msg, size};
     msg[0] = '\0';
     tool_line_reader r = {text, len, MAX_TOKENS, "values", 0, 0};
     while (r.pos < r.len) { /* each call reads at least one line */
@@ -365,6 +489,21 @@ msd_status scenario_parse(const char *text, size_t len, int n, scenario *sc, int
         }
     }
     return MSD_OK;
+}
+
+msd_status scenario_parse(const char *text, size_t len, int n, scenario *sc, int *line,
+                          char *msg, size_t size)
+{
+    return parse_text(text, len, n, NULL, sc, line, msg, size);
+}
+
+msd_status scenario_parse_model(const char *text, size_t len, const msd_model *model,
+                                scenario *sc, int *line, char *msg, size_t size)
+{
+    if (model == NULL) {
+        return MSD_ERR_NULL;
+    }
+    return parse_text(text, len, model->n, model, sc, line, msg, size);
 }
 
 msd_status scenario_add_loads(const scenario *sc, const msd_model *m, double t, msd_loads *loads)

@@ -1,28 +1,44 @@
-/* scenario.h - the msd-sim scenario file: a small line-oriented text format.
+/* scenario.h - the msd-sim scenario file: a small line-oriented text format. This comment is
+ * its reference; msd-sim --help-scenario prints the same text (scenario_help, scenario.c).
  *
  *   # a comment; blank lines are ignored; keywords are case-sensitive; numbers are decimal
- *   # (scenario_number below: no hexadecimal, no nan; "inf" only where said)
+ *   # (no hexadecimal, no nan; "inf" only where said)
  *   position X Y Z                    initial base-origin position, inertial, m
  *   attitude W X Y Z                  initial attitude, inertial <- base (normalised at its
  *                                     line, without overflow; all zero: an error there)
  *   velocity VX VY VZ                 initial base-origin velocity, base frame, m/s
  *   angular_velocity WX WY WZ         initial base angular velocity, base frame, rad/s
- *   theta T1 .. Tn                    initial joint angles, rad (n values)
- *   thetadot D1 .. Dn                 initial joint rates, rad/s (n values)
+ *   theta T1 .. Tn                    initial joint positions (n values): rad for a revolute
+ *                                     joint, m for a prismatic one
+ *   thetadot D1 .. Dn                 initial joint rates, rad/s (prismatic: m/s)
  *   form paper|orbit                  momentum states (msd_form); default paper
  *   rates auto|cholesky|articulated   rate recovery (msd_rates_method); default auto
- *   control natural WN ZETA [JOINT]   joint controller gains (all joints, or joint 1..n)
- *   control limits UMAX RATEMAX ACCELMAX [JOINT]   limits (inf allowed: no limit)
- *   control point T step|move A1 .. An             a scripted set point from time T
- *   force BODY T0 T1 PX PY PZ FX FY FZ  a force on body 0..n at point P (body frame, from
- *                                     the body origin) with components F (body frame), N,
+ *   control natural WN ZETA [JOINT]   joint controller gains (all joints, or one joint)
+ *   control limits UMAX RATEMAX ACCELMAX [JOINT]   limits (inf allowed: no limit); UMAX N m,
+ *                                     RATEMAX rad/s, ACCELMAX rad/s^2 (prismatic: N, m/s,
+ *                                     m/s^2)
+ *   control point T step|move A1 .. An             a scripted set point from time T (n joint
+ *                                     positions, rad or m)
+ *   force BODY T0 T1 PX PY PZ FX FY FZ  a force on a body at point P (body frame, from the
+ *                                     body origin) with components F (body frame), N,
  *                                     applied for T0 <= t < T1 (T0 may be -inf, T1 inf)
- *   couple BODY T0 T1 CX CY CZ        a couple on body 0..n (body frame), N m, T0 <= t < T1
+ *   couple BODY T0 T1 CX CY CZ        a couple on a body (body frame), N m, T0 <= t < T1
  *
- * The controller is active when any "control" line is given; it holds the initial angles
+ * BODY and JOINT: an index or a name. Bodies are 0 (the base) .. n, joints (and the links they
+ * move) 1 .. n, in the model's order (a tree: every link after its parent body; the URDF
+ * loader's LINK ORDER, msd_urdf.h); the n values of theta, thetadot and control point are in
+ * that order. A token [+-]digits is an index (out of range: an error); any other token is a
+ * name, resolved against the loaded model: a BODY is a link name (msd_body.name: the URDF
+ * <link name> of the base or of a moving link; a link fixed to another by a fixed joint is
+ * merged into it and has no name of its own), a JOINT a joint name (msd_link.joint_name: the
+ * URDF <joint name> of a moving joint). A name that no body (joint) has, or that two have, is
+ * an error at its line.
+ *
+ * The controller is active when any "control" line is given; it holds the initial positions
  * until the first point. Loads are evaluated at every RK stage at the stage's time.
- * Capacities: lines up to 1023 characters; SCENARIO_MAX_LOADS force/couple lines;
- * MSD_CONTROL_MAX_POINTS control points. */
+ * Capacities: lines up to 1023 characters; 64 force and couple lines (SCENARIO_MAX_LOADS);
+ * 32 control points (MSD_CONTROL_MAX_POINTS).
+ */
 #ifndef MSD_SIM_SCENARIO_H
 #define MSD_SIM_SCENARIO_H
 
@@ -69,9 +85,31 @@ int scenario_number(const char *tok, int allow_inf, double *out);
 
 /* Parse text (len bytes, need not be NUL-terminated) for a model with n joints into *sc (which
  * holds the defaults on entry). On error: a status, *line the offending line (1-based) and a
- * one-line message in msg (size bytes); *sc is then unspecified. */
+ * one-line message in msg (size bytes); *sc is then unspecified. Bodies and joints by index
+ * only (a name is "no body named ..."): scenario_parse_model resolves names. */
 msd_status scenario_parse(const char *text, size_t len, int n, scenario *sc, int *line,
                           char *msg, size_t size);
+
+/* The same for a loaded model (n = model->n), BODY and JOINT also by name (format above):
+ * an unknown name is MSD_ERR_MISSING, an ambiguous one MSD_ERR_OPTION, an index out of range
+ * MSD_ERR_LINK_COUNT, each with its line and message. model NULL: MSD_ERR_NULL. */
+msd_status scenario_parse_model(const char *text, size_t len, const msd_model *model,
+                                scenario *sc, int *line, char *msg, size_t size);
+
+/* The lookup of a BODY (joint = 0: 0..n, by link name) or JOINT (joint = 1: 1..n, by joint
+ * name) token, shared with the msd-mc dispersion file. model may be NULL (indices only; its
+ * n must otherwise be n). Returns SCENARIO_FOUND with *out; SCENARIO_BAD_INDEX for an index
+ * token out of range; SCENARIO_NO_NAME; SCENARIO_AMBIGUOUS with the first two matches in
+ * *out and *other. */
+enum { SCENARIO_FOUND = 0, SCENARIO_BAD_INDEX = 1, SCENARIO_NO_NAME = 2, SCENARIO_AMBIGUOUS = 3 };
+int scenario_lookup(const msd_model *model, int n, int joint, const char *tok, int *out,
+                    int *other);
+/* The one-line message of a failed lookup ("'KEY': no joint named 'x' in the model ..."). */
+void scenario_lookup_message(int result, int joint, const char *key, const char *tok, int n,
+                             int first, int second, char *msg, size_t size);
+
+/* The format's reference (the comment above, as msd-sim --help-scenario prints it). */
+extern const char scenario_help[];
 
 /* Adds the loads active at time t to loads (body frames). */
 msd_status scenario_add_loads(const scenario *sc, const msd_model *m, double t, msd_loads *loads);

@@ -1,6 +1,8 @@
 /* sim_core.c - the simulation shared by msd-sim and msd-mc (sim_core.h). */
 #include "sim_core.h"
 
+#include "msd_urdf.h"
+
 #include <errno.h>
 #include <math.h>
 #include <string.h>
@@ -183,5 +185,31 @@ int sim_read_file(const char *path, char *buf, size_t cap, size_t *len)
         return 0;
     }
     *len = got;
+    return 1;
+}
+
+int sim_load_urdf(msd_urdf_parser *p, const char *prog, const char *path, int mimic_error,
+                  msd_model *model)
+{
+    msd_urdf_options uopt;
+    memset(&uopt, 0, sizeof(uopt));
+    uopt.mimic_error = mimic_error;
+    msd_urdf_error uerr;
+    if (msd_urdf_load_file_opt(p, path, &uopt, model, &uerr) != MSD_OK) {
+        fprintf(stderr, "%s\n", uerr.message);
+        return 0;
+    }
+    const int count = msd_urdf_warning_count(p);
+    int shown = 0;
+    for (int i = 0; i < count; ++i) {
+        const char *w = msd_urdf_warning(p, i);
+        if (w != NULL) {
+            fprintf(stderr, "%s: warning: %s\n", prog, w);
+            ++shown;
+        }
+    }
+    if (count > shown) {
+        fprintf(stderr, "%s: warning: %s: %d more warnings not shown\n", prog, path, count - shown);
+    }
     return 1;
 }

@@ -55,6 +55,15 @@ long sim_core_row_stride(double every, double dt, long steps);
 void sim_core_write_header(FILE *out, int n, int rk45);
 msd_status sim_core_write_row(sim_core *c, FILE *out, const msd_step_info *info, int rk45);
 
+/* Loads the URDF model at path into *model with the parser p (mimic_error: the
+ * msd_urdf_options field, 0 or 1). On failure prints the loader's one-line message to stderr
+ * and returns 0. On success prints each warning of the load as one line
+ * "<prog>: warning: <message>" (and, beyond the MSD_URDF_MAX_WARNINGS kept, one line with the
+ * count of the others) and returns 1. */
+struct msd_urdf_parser;
+int sim_load_urdf(struct msd_urdf_parser *p, const char *prog, const char *path, int mimic_error,
+                  msd_model *model);
+
 /* Reads a whole file (at most cap bytes) into buf, which holds cap + 1 bytes; on failure
  * prints "path: why" to stderr and returns 0. */
 int sim_read_file(const char *path, char *buf, size_t cap, size_t *len);
