@@ -1,6 +1,7 @@
 /* test_msd_sim.c - msd-sim end to end: exit codes, CSV header and row count, momentum constant
  * under internal torques only, every class of bad input with a one-line message naming the
- * file and line, and no half-written output file. Runs the built program (MSD_SIM_EXE). */
+ * file and line, and no half-written output file; trees with prismatic joints, bodies and
+ * joints by name, the URDF loader's warnings. Runs the built program (MSD_SIM_EXE). */
 #define _POSIX_C_SOURCE 200809L
 #include "test_files.h"
 
@@ -310,6 +311,222 @@ static void failures_are_one_line_on_stderr(void)
     CHECK(count_lines("sim_big.csv") == 1 && !tu_file_exists("sim_big.csv.tmp"));
 }
 
+
+/* The two-arm spacecraft (a tree: two 6-joint arms on the bus): a scenario that names its
+ * joints and bodies runs, twice to the same bytes, and to the same bytes as the scenario with
+ * the indices the names stand for (the loader's LINK ORDER: the left arm's joints 1..6, the
+ * right arm's 7..12); the momentum changes by the impulse of the external force alone. */
+static void tree_scenario_by_names_is_the_scenario_by_indices(void)
+{
+    tu_write_text("sim_tree_names.txt",
+                  "angular_velocity 0 0 0.01\n"
+                  "control natural 1.0 0.9\n"
+                  "control natural 2.0 1.0 right_elbow_pitch\n"
+                  "control limits 20 0.5 1 left_shoulder_yaw\n"
+                  "control point 0.2 move 0.1 0 0 0 0 0 0 0 0.3 0 0 0\n"
+                  "force right_wrist_roll_link 0 0.5  0 0 0  0 1 0\n"
+                  "couple bus 0 0.3  0 0 0.5\n");
+    tu_write_text("sim_tree_index.txt",
+                  "angular_velocity 0 0 0.01\n"
+                  "control natural 1.0 0.9\n"
+                  "control natural 2.0 1.0 9\n"
+                  "control limits 20 0.5 1 1\n"
+                  "control point 0.2 move 0.1 0 0 0 0 0 0 0 0.3 0 0 0\n"
+                  "force 12 0 0.5  0 0 0  0 1 0\n"
+                  "couple 0 0 0.3  0 0 0.5\n");
+    char err[512];
+    const char *runs[3][2] = {{"sim_tree_names.txt", "sim_tree_a.csv"},
+                              {"sim_tree_names.txt", "sim_tree_b.csv"},
+                              {"sim_tree_index.txt", "sim_tree_c.csv"}};
+    for (int i = 0; i < 3; ++i) {
+        char args[1024];
+        snprintf(args, sizeof(args),
+                 MODELS "/two_arm_spacecraft.urdf --scenario %s --dt 0.01 --t-end 1 --out %s",
+                 runs[i][0], runs[i][1]);
+        remove(runs[i][1]);
+        const int rc = run(args, err, sizeof(err));
+        CHECK_MSG(rc == 0, "exit %d: %s", rc, err);
+        CHECK_MSG(count_lines("sim_stderr.txt") == 0, "stderr: %s", err);
+    }
+    CHECK_MSG(tu_run_tool("cmp -s sim_tree_a.csv sim_tree_b.csv", "sim_cmp.txt", "sim_cmp_err.txt",
+                          err, sizeof(err)) == 0,
+              "two runs of one scenario differ");
+    CHECK_MSG(tu_run_tool("cmp -s sim_tree_a.csv sim_tree_c.csv", "sim_cmp.txt", "sim_cmp_err.txt",
+                          err, sizeof(err)) == 0,
+              "the scenario by names is not the scenario by indices");
+    int cols, rows;
+    static double first[128], last[128];
+    char header[4096];
+    CHECK(read_csv("sim_tree_a.csv", &cols, &rows, first, last, header, sizeof(header)));
+    CHECK_MSG(cols == 14 + 3 * 12 + 7, "%d columns", cols);
+    CHECK_MSG(rows == 101, "%d rows", rows);
+    /* the right elbow (joint 9) moved to its set point 0.3 rad, the left arm's joint 1 too */
+    CHECK_MSG(last[14 + 8] > 0.1, "theta_9 %g", last[14 + 8]);
+    CHECK_MSG(last[14 + 0] > 0.01, "theta_1 %g", last[14 + 0]);
+    /* 1 N for 0.5 s on the wrist (the couple adds no linear momentum, the joint torques are
+     * internal): |dP| = 0.5 N s to the wrist's small turn in 0.5 s */
+    const int p0 = 14 + 3 * 12 + 1;
+    const double dp[3] = {last[p0] - first[p0], last[p0 + 1] - first[p0 + 1],
+                          last[p0 + 2] - first[p0 + 2]};
+    const double dpn = sqrt(dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]);
+    CHECK_MSG(fabs(dpn - 0.5) < 0.01, "|dP| = %g N s", dpn);
+}
+
+/* The 7-joint arm with a prismatic two-finger gripper: the second finger's <mimic> is a
+ * warning, one line on stderr naming both joints (the run goes on); --mimic-error makes it
+ * bad input. A finger is position-controlled in metres, by its joint name. */
+static void prismatic_gripper_runs_and_its_mimic_is_a_warning(void)
+{
+    tu_write_text("sim_grip.txt", "control natural 10 1\n"
+                                  "control natural 12 1 finger_joint1\n"
+                                  "control point 0.1 move 0 0 0 0.2 0 0 0 0.02 0.02\n"
+                                  "force left_finger 0 0.5  0 0 0  0 0.01 0\n");
+    remove("sim_grip.csv");
+    char err[512];
+    int rc = run(MODELS "/arm7_gripper.urdf --scenario sim_grip.txt --t-end 2 --out sim_grip.csv",
+                 err, sizeof(err));
+    CHECK_MSG(rc == 0, "exit %d: %s", rc, err);
+    CHECK_MSG(strstr(err, "msd-sim: warning: ") == err && strstr(err, "arm7_gripper.urdf:") &&
+                  strstr(err, "'finger_joint2' mimics joint 'finger_joint1'") != NULL,
+              "'%s'", err);
+    CHECK(count_lines("sim_stderr.txt") == 1);
+    int cols, rows;
+    static double first[128], last[128];
+    char header[4096];
+    CHECK(read_csv("sim_grip.csv", &cols, &rows, first, last, header, sizeof(header)));
+    CHECK_MSG(cols == 14 + 3 * 9 + 7, "%d columns", cols);
+    /* both fingers (joints 8, 9) near 0.02 m, the arm's joint 4 near 0.2 rad */
+    CHECK_MSG(fabs(last[14 + 7] - 0.02) < 0.002 && fabs(last[14 + 8] - 0.02) < 0.002,
+              "fingers at %g, %g m", last[14 + 7], last[14 + 8]);
+    CHECK_MSG(fabs(last[14 + 3] - 0.2) < 0.05, "theta_4 %g", last[14 + 3]);
+    remove("sim_grip.csv");
+    rc = run(MODELS "/arm7_gripper.urdf --mimic-error --t-end 0.1 --out sim_grip.csv", err,
+             sizeof(err));
+    CHECK_MSG(rc == 2, "exit %d", rc);
+    CHECK_MSG(strstr(err, "arm7_gripper.urdf:") != NULL && strstr(err, "mimic") != NULL &&
+                  strstr(err, "finger_joint2") != NULL,
+              "'%s'", err);
+    CHECK(count_lines("sim_stderr.txt") == 1);
+    CHECK(!tu_file_exists("sim_grip.csv") && !tu_file_exists("sim_grip.csv.tmp"));
+}
+
+/* A name no body (joint) has, or that two have: exit 2, one line "file:line: ...", no output. */
+static void unknown_and_ambiguous_names_are_located_errors(void)
+{
+    /* two links and two joints that keep the same msd name */
+    tu_write_text("sim_dup.urdf",
+                  "<robot name=\"dup\">\n"
+                  "  <link name=\"base\"><inertial><mass value=\"10\"/><inertia ixx=\"1\" ixy=\"0\" "
+                  "ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n"
+                  "  <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/>"
+                  "<axis xyz=\"0 0 1\"/></joint>\n"
+                  "  <link name=\"a\" msd_name=\"arm\"><inertial><mass value=\"1\"/><inertia "
+                  "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\n"
+                  "  <joint name=\"j2\" type=\"prismatic\" msd_name=\"slide\"><parent link=\"base\"/>"
+                  "<child link=\"b\"/><axis xyz=\"1 0 0\"/></joint>\n"
+                  "  <link name=\"b\" msd_name=\"arm\"><inertial><mass value=\"1\"/><inertia "
+                  "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\n"
+                  "  <joint name=\"j3\" type=\"prismatic\" msd_name=\"slide\"><parent link=\"a\"/>"
+                  "<child link=\"c\"/><axis xyz=\"0 1 0\"/></joint>\n"
+                  "  <link name=\"c\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" "
+                  "ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\n"
+                  "</robot>\n");
+    const bad_case cases[] = {
+        {"force no_such_link 0 1 0 0 0 0 1 0\n", "", "two_arm_spacecraft",
+         "sim_bad.txt:1: 'force': no body named 'no_such_link' in the model (bodies 0..12 or a "
+         "link name"},
+        {"# a joint's name is not a body's\ncouple left_elbow_pitch 0 1 0 0 1\n", "",
+         "two_arm_spacecraft", "sim_bad.txt:2: 'couple': no body named 'left_elbow_pitch'"},
+        {"force left_mount 0 1 0 0 0 0 1 0\n", "", "two_arm_spacecraft",
+         "a link on a fixed joint is merged into its parent"},
+        {"control natural 1 1 left_elbow_pitch_link\n", "", "two_arm_spacecraft",
+         "sim_bad.txt:1: 'control natural': no joint named 'left_elbow_pitch_link' in the model "
+         "(joints 1..12 or a joint name)"},
+        {"control natural 1 1\ncontrol limits 1 1 1 Left_Elbow_Pitch\n", "", "two_arm_spacecraft",
+         "sim_bad.txt:2: 'control limits': no joint named 'Left_Elbow_Pitch'"},
+        {"force 13 0 1 0 0 0 1 0 0\n", "", "two_arm_spacecraft",
+         "sim_bad.txt:1: body must be 0 (base) .. n (n = 12) or a link name"},
+        {"control natural 1 1 -1\n", "", "two_arm_spacecraft", "'control': joint must be 1..n (n = 12)"},
+        {"force arm 0 1 0 0 0 0 1 0\n", "", "../sim_dup",
+         "sim_bad.txt:1: 'force': body name 'arm' is ambiguous: bodies 1 and 2 have it"},
+        {"control natural 1 1 slide\n", "", "../sim_dup",
+         "sim_bad.txt:1: 'control natural': joint name 'slide' is ambiguous: joints 2 and 3"},
+    };
+    for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); ++i) {
+        const bad_case *c = &cases[i];
+        char args[2048], err[512];
+        tu_write_text("sim_bad.txt", c->scenario);
+        if (strncmp(c->model, "../", 3) == 0) {
+            snprintf(args, sizeof(args), "%s.urdf --scenario sim_bad.txt --out sim_bad.csv",
+                     c->model + 3);
+        } else {
+            snprintf(args, sizeof(args), "%s/%s.urdf --scenario sim_bad.txt --out sim_bad.csv",
+                     MODELS, c->model);
+        }
+        remove("sim_bad.csv");
+        const int rc = run(args, err, sizeof(err));
+        CHECK_MSG(rc == 2, "case %zu: exit %d (%s)", i, rc, err);
+        CHECK_MSG(strstr(err, c->expect) != NULL, "case %zu: message '%s' lacks '%s'", i, err,
+                  c->expect);
+        CHECK_MSG(count_lines("sim_stderr.txt") == 1, "case %zu: not one line", i);
+        CHECK_MSG(!tu_file_exists("sim_bad.csv") && !tu_file_exists("sim_bad.csv.tmp"),
+                  "case %zu: an output file was left", i);
+    }
+    /* the names of the duplicated model's other bodies and joints resolve */
+    char err[512];
+    tu_write_text("sim_bad.txt", "force c 0 1 0 0 0 0 1 0\ncontrol natural 1 1 j1\n");
+    CHECK_MSG(run("sim_dup.urdf --scenario sim_bad.txt --t-end 0.1 --out sim_bad.csv", err,
+                  sizeof(err)) == 0, "%s", err);
+}
+
+/* --help-scenario prints the reference of tools/msd_sim/scenario.h (its comment from the third
+ * line on, without the comment marks): the two cannot drift apart. */
+static void help_scenario_is_the_header_reference(void)
+{
+    static char header[32768], expect[32768], got[32768];
+    CHECK(tu_read_all(MSD_TEST_DATA_DIR "/../tools/msd_sim/scenario.h", header, sizeof(header)) > 0);
+    const char *end = strstr(header, "*/");
+    CHECK(end != NULL);
+    if (end == NULL) {
+        return;
+    }
+    size_t len = 0;
+    int line = 0;
+    const char *p = header;
+    while (p < end) {
+        const char *nl = memchr(p, '\n', (size_t)(end - p));
+        const char *stop = nl != NULL ? nl : end;
+        if (++line >= 3) {
+            const char *q = p;
+            while (q < stop && *q == ' ') {
+                ++q;
+            }
+            if (q < stop && *q == '*') {
+                ++q;
+            }
+            if (q < stop && *q == ' ') {
+                ++q;
+            }
+            const char *r = stop;
+            while (r > q && r[-1] == ' ') {
+                --r;
+            }
+            if (!(len == 0 && r == q)) { /* leading blank lines dropped */
+                len += (size_t)snprintf(expect + len, sizeof(expect) - len, "%.*s\n", (int)(r - q), q);
+            }
+        }
+        p = stop + 1;
+    }
+    while (len >= 2 && expect[len - 1] == '\n' && expect[len - 2] == '\n') {
+        expect[--len] = '\0';
+    }
+    char err[512];
+    CHECK(run("--help-scenario", err, sizeof(err)) == 0);
+    CHECK(tu_read_all("sim_stdout.txt", got, sizeof(got)) > 0);
+    CHECK_MSG(strcmp(got, expect) == 0, "--help-scenario differs from scenario.h:\n%s\n---\n%s",
+              got, expect);
+}
+
 int main(void)
 {
     RUN(help_and_usage);
@@ -319,5 +536,9 @@ int main(void)
     RUN(failed_run_leaves_no_output);
     RUN(extreme_attitudes_and_schedules_run);
     RUN(failures_are_one_line_on_stderr);
+    RUN(tree_scenario_by_names_is_the_scenario_by_indices);
+    RUN(prismatic_gripper_runs_and_its_mimic_is_a_warning);
+    RUN(unknown_and_ambiguous_names_are_located_errors);
+    RUN(help_scenario_is_the_header_reference);
     return TU_RESULT();
 }
