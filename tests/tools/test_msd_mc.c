@@ -2,7 +2,8 @@
  * equals one serial campaign bit for bit; run k alone reproduces its row; a campaign without
  * dispersions simulates exactly what msd-sim does; unphysical samples and failing runs are
  * rows with their status; bad dispersion files exit 2 with one "file:line: message" and no
- * output; the merge tool sorts, checks and summarises. Runs the built programs (MSD_MC_EXE,
+ * output; the merge tool sorts, checks and summarises; on a tree, dispersions of bodies and
+ * joints by name are those by index, and a run is msd-sim's. Runs the built programs (MSD_MC_EXE,
  * MSD_MC_MERGE_EXE, MSD_SIM_EXE) in its own scratch directory (MSD_MC_WORK_DIR). */
 #define _POSIX_C_SOURCE 200809L
 #include "test_files.h"
@@ -636,6 +637,167 @@ static void sample_only_writes_the_design(void)
     CHECK(c1 > 0 && c2 > 0 && strcmp(a, b) == 0);
 }
 
+
+#define TREE MODELS "/two_arm_spacecraft.urdf"
+
+/* Counts the lines of mc_stderr.txt (a coverage build's complaints aside). */
+static int stderr_lines(void)
+{
+    FILE *f = fopen("mc_stderr.txt", "r");
+    int lines = 0;
+    if (f != NULL) {
+        char l[512];
+        while (fgets(l, sizeof(l), f) != NULL) {
+            lines += strncmp(l, "libgcov", 7) != 0 && strncmp(l, "profiling:", 10) != 0;
+        }
+        fclose(f);
+    }
+    return lines;
+}
+
+/* The two-arm spacecraft (a tree): parameters of named joints and bodies are the parameters of
+ * their indices (same columns, same draws); a campaign on it runs; a run whose sample is the
+ * nominal model is msd-sim's trajectory byte for byte (the sampled model is built as the
+ * nominal tree, not as a chain). */
+static void tree_dispersions_by_name_are_those_by_index(void)
+{
+    tu_write_text("mc_tree.scn", "angular_velocity 0 0 0.01\n"
+                                 "control natural 1.0 0.9\n"
+                                 "control point 0.2 move 0.1 0 0 0 0 0 0 0 0.3 0 0 0\n"
+                                 "force right_wrist_roll_link 0 0.5  0 0 0  0 1 0\n");
+    tu_write_text("mc_tree_names.txt", "seed 99\nruns 4\n"
+                                       "theta.left_elbow_pitch add uniform -0.01 0.01\n"
+                                       "mass.right_wrist_roll_link rel uniform -0.05 0.05\n"
+                                       "control.wn.right_elbow_pitch rel uniform -0.1 0.1\n"
+                                       "point.1.right_elbow_pitch add normal 0 0.01\n"
+                                       "b.right_shoulder_yaw.x add uniform -0.001 0.001\n"
+                                       "inertia.bus.scale rel uniform -0.02 0.02\n");
+    tu_write_text("mc_tree_index.txt", "seed 99\nruns 4\n"
+                                       "theta.3 add uniform -0.01 0.01\n"
+                                       "mass.12 rel uniform -0.05 0.05\n"
+                                       "control.wn.9 rel uniform -0.1 0.1\n"
+                                       "point.1.9 add normal 0 0.01\n"
+                                       "b.7.x add uniform -0.001 0.001\n"
+                                       "inertia.0.scale rel uniform -0.02 0.02\n");
+    char err[512], cmd[2048];
+    CHECK(mc(TREE " --scenario mc_tree.scn --dispersions mc_tree_names.txt --sample-only --out "
+                  "mc_tree_sn.csv",
+             err, sizeof(err)) == 0);
+    CHECK(mc(TREE " --scenario mc_tree.scn --dispersions mc_tree_index.txt --sample-only --out "
+                  "mc_tree_si.csv",
+             err, sizeof(err)) == 0);
+    CHECK_MSG(run("cmp -s mc_tree_sn.csv mc_tree_si.csv", err, sizeof(err)) == 0,
+              "the design by names is not the design by indices");
+    memset(&other, 0, sizeof(other));
+    CHECK(read_rows("mc_tree_sn.csv", &other) && other.rows == 4);
+    CHECK_MSG(strcmp(other.header, "run,seed,theta.3,mass.12,control.wn.9,point.1.9,b.7.x,"
+                                   "inertia.0.scale\n") == 0,
+              "header '%s'", other.header);
+    /* the campaign runs: every run ok, the left elbow starting where its draw put it */
+    CHECK(mc(TREE " --scenario mc_tree.scn --dispersions mc_tree_names.txt --t-end 1 --quiet "
+                  "--out mc_tree.csv",
+             err, sizeof(err)) == 0);
+    CHECK_MSG(stderr_lines() == 0, "stderr: %s", err);
+    memset(&other, 0, sizeof(other));
+    CHECK(read_rows("mc_tree.csv", &other) && other.rows == 4);
+    const int cs = column(other.header, "status"), ct = column(other.header, "theta_9");
+    CHECK(cs > 0 && ct > 0);
+    for (int i = 0; i < other.rows; ++i) {
+        char st[64], th[64];
+        field(other.row[i], cs, st, sizeof(st));
+        field(other.row[i], ct, th, sizeof(th));
+        CHECK_MSG(strcmp(st, "ok") == 0, "run %d: %s", i, st);
+        CHECK_MSG(atof(th) > 0.05, "run %d: theta_9 %s", i, th); /* toward its set point 0.3 */
+    }
+    /* a sample equal to the nominal (1 + 1e-300 rounds to 1): msd-sim's run, byte for byte */
+    tu_write_text("mc_tree_nominal.txt", "seed 1\nruns 1\n"
+                                         "mass.right_wrist_roll_link rel uniform -1e-300 1e-300\n");
+    CHECK(run("mkdir -p mc_tree_traj && rm -f mc_tree_traj/*", err, sizeof(err)) == 0);
+    CHECK(mc(TREE " --scenario mc_tree.scn --dispersions mc_tree_nominal.txt --t-end 1 "
+                  "--traj mc_tree_traj --quiet --out mc_tree_nominal.csv",
+             err, sizeof(err)) == 0);
+    snprintf(cmd, sizeof(cmd), "%s %s --scenario mc_tree.scn --t-end 1 --out mc_tree_sim.csv",
+             MSD_SIM_EXE, TREE);
+    CHECK(run(cmd, err, sizeof(err)) == 0);
+    CHECK_MSG(run("cmp -s mc_tree_traj/run_000000.csv mc_tree_sim.csv", err, sizeof(err)) == 0,
+              "the tree run's trajectory is not msd-sim's");
+}
+
+/* The gripper's <mimic>: one warning line on stderr (even with --quiet), or with --mimic-error
+ * bad input; a dispersion of a prismatic finger by its joint name runs. Bad names are located
+ * errors. */
+static void gripper_warning_and_bad_names(void)
+{
+    tu_write_text("mc_grip.scn", "control natural 10 1\n"
+                                 "control point 0.1 move 0 0 0 0.2 0 0 0 0.02 0.02\n");
+    tu_write_text("mc_grip.txt", "seed 5\nruns 3\n"
+                                 "theta.finger_joint1 add uniform 0 0.01\n"
+                                 "mass.left_finger rel uniform -0.1 0.1\n"
+                                 "control.wn.finger_joint2 rel uniform -0.1 0.1\n");
+    char err[512];
+    CHECK(mc(MODELS "/arm7_gripper.urdf --scenario mc_grip.scn --dispersions mc_grip.txt "
+                    "--t-end 1 --quiet --out mc_grip.csv",
+             err, sizeof(err)) == 0);
+    CHECK_MSG(strstr(err, "msd-mc: warning: ") == err &&
+                  strstr(err, "'finger_joint2' mimics joint 'finger_joint1'") != NULL,
+              "'%s'", err);
+    CHECK(stderr_lines() == 1);
+    memset(&other, 0, sizeof(other));
+    CHECK(read_rows("mc_grip.csv", &other) && other.rows == 3);
+    CHECK(strncmp(other.header, "run,seed,status,error,theta.8,mass.8,control.wn.9,", 50) == 0);
+    const int ct = column(other.header, "theta_8"), cs = column(other.header, "status");
+    for (int i = 0; i < other.rows; ++i) {
+        char st[64], th[64];
+        field(other.row[i], cs, st, sizeof(st));
+        field(other.row[i], ct, th, sizeof(th));
+        CHECK_MSG(strcmp(st, "ok") == 0 && fabs(atof(th) - 0.02) < 0.003, "run %d: %s %s m", i,
+                  st, th);
+    }
+    remove("mc_grip.csv");
+    CHECK(mc(MODELS "/arm7_gripper.urdf --mimic-error --scenario mc_grip.scn --dispersions "
+                    "mc_grip.txt --out mc_grip.csv",
+             err, sizeof(err)) == 2);
+    CHECK_MSG(strstr(err, "arm7_gripper.urdf:") != NULL && strstr(err, "mimic") != NULL, "'%s'", err);
+    CHECK(stderr_lines() == 1 && !tu_file_exists("mc_grip.csv"));
+    const struct {
+        const char *text, *expect;
+    } cases[] = {
+        {"seed 1\ntheta.no_such_joint add uniform 0 1\n",
+         "2: 'theta.no_such_joint': no joint named 'no_such_joint' in the model (joints 1..12"},
+        {"seed 1\n\nmass.left_mount rel uniform 0 1\n",
+         "3: 'mass.left_mount': no body named 'left_mount'"},
+        {"seed 1\ncom.left_elbow_pitch.x add uniform 0 1\n",
+         "2: 'com.left_elbow_pitch.x': no body named 'left_elbow_pitch'"},
+        {"seed 1\npoint.1.bus add uniform 0 1\n", "2: 'point.1.bus': no joint named 'bus'"},
+        {"seed 1\ncontrol.zeta.right_wrist_roll_link rel uniform 0 1\n",
+         "2: 'control.zeta.right_wrist_roll_link': no joint named"},
+        {"seed 1\ntheta.left_elbow_pitch add uniform 0 1\ntheta.3 add uniform 0 1\n",
+         "3: 'theta.3' is already dispersed at line 2"},
+        {"seed 1\nmass.13 rel uniform 0 1\n", "2: 'mass.13': body must be 0..12, a link name or *"},
+    };
+    for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); ++i) {
+        tu_write_text("mc_bad.txt", cases[i].text);
+        remove("mc_bad_out.csv");
+        char want[256];
+        const int rc = mc(TREE " --scenario mc_tree.scn --dispersions mc_bad.txt --out mc_bad_out.csv",
+                          err, sizeof(err));
+        snprintf(want, sizeof(want), "mc_bad.txt:%s", cases[i].expect);
+        CHECK_MSG(rc == 2, "case %zu: exit %d (%s)", i, rc, err);
+        CHECK_MSG(strncmp(err, want, strlen(want)) == 0, "case %zu: message '%s' is not '%s...'",
+                  i, err, want);
+        CHECK_MSG(stderr_lines() == 1, "case %zu: not one line", i);
+        CHECK_MSG(!tu_file_exists("mc_bad_out.csv") && !tu_file_exists("mc_bad_out.csv.tmp"),
+                  "case %zu: an output file was left", i);
+    }
+    /* a bad name in the base scenario: its file and line */
+    tu_write_text("mc_bad.scn", "angular_velocity 0 0 0.01\nforce no_such_link 0 1 0 0 0 0 1 0\n");
+    tu_write_text("mc_bad.txt", "seed 1\nruns 1\n");
+    CHECK(mc(TREE " --scenario mc_bad.scn --dispersions mc_bad.txt --out mc_bad_out.csv", err,
+             sizeof(err)) == 2);
+    CHECK_MSG(strstr(err, "mc_bad.scn:2: 'force': no body named 'no_such_link'") == err, "'%s'", err);
+    CHECK(!tu_file_exists("mc_bad_out.csv"));
+}
+
 int main(void)
 {
     /* its files go to its own directory, wherever it is started from */
@@ -653,6 +815,8 @@ int main(void)
     RUN(sample_only_writes_the_design);
     RUN(wide_finite_dispersions_run);
     RUN(output_failure_is_one_line_and_keeps_the_old_file);
+    RUN(tree_dispersions_by_name_are_those_by_index);
+    RUN(gripper_warning_and_bad_names);
     return TU_RESULT();
 }
 #endif
