@@ -798,6 +798,36 @@ static void gripper_warning_and_bad_names(void)
     CHECK(!tu_file_exists("mc_bad_out.csv"));
 }
 
+
+/* The end-effector error walks link n's ancestors only, prismatic slides included: with the
+ * joints held (a 1e-12 N m torque limit) and a set point on the other arm only, ee_err is 0;
+ * a set point of 0.02 m on the gripper's last finger (link n, prismatic) gives ee_err 0.02 m. */
+static void end_effector_error_follows_the_tree(void)
+{
+    tu_write_text("mc_ee.txt", "seed 1\nruns 1\nmass.0 rel uniform -1e-300 1e-300\n");
+    tu_write_text("mc_ee.scn", "control natural 1 1\ncontrol limits 1e-12 inf inf\n"
+                               "control point 0.1 step 0.3 0.2 0.1 0.4 0.5 0.6 0 0 0 0 0 0\n");
+    char err[512], v[64];
+    CHECK(mc(TREE " --scenario mc_ee.scn --dispersions mc_ee.txt --t-end 0.5 --quiet --out "
+                  "mc_ee.csv",
+             err, sizeof(err)) == 0);
+    memset(&other, 0, sizeof(other));
+    CHECK(read_rows("mc_ee.csv", &other) && other.rows == 1);
+    field(other.row[0], column(other.header, "theta_err"), v, sizeof(v));
+    CHECK_MSG(fabs(atof(v) - 0.6) < 1e-9, "theta_err %s", v);
+    field(other.row[0], column(other.header, "ee_err"), v, sizeof(v));
+    CHECK_MSG(fabs(atof(v)) < 1e-12, "ee_err %s (the left arm moved the right hand?)", v);
+    tu_write_text("mc_ee.scn", "control natural 1 1\ncontrol limits 1e-12 inf inf\n"
+                               "control point 0.1 step 0 0 0 0 0 0 0 0 0.02\n");
+    CHECK(mc(MODELS "/arm7_gripper.urdf --scenario mc_ee.scn --dispersions mc_ee.txt --t-end 0.5 "
+                    "--quiet --out mc_ee.csv",
+             err, sizeof(err)) == 0);
+    memset(&other, 0, sizeof(other));
+    CHECK(read_rows("mc_ee.csv", &other) && other.rows == 1);
+    field(other.row[0], column(other.header, "ee_err"), v, sizeof(v));
+    CHECK_MSG(fabs(atof(v) - 0.02) < 1e-9, "ee_err %s (the finger's slide: 0.02 m)", v);
+}
+
 int main(void)
 {
     /* its files go to its own directory, wherever it is started from */
@@ -817,6 +847,7 @@ int main(void)
     RUN(output_failure_is_one_line_and_keeps_the_old_file);
     RUN(tree_dispersions_by_name_are_those_by_index);
     RUN(gripper_warning_and_bad_names);
+    RUN(end_effector_error_follows_the_tree);
     return TU_RESULT();
 }
 #endif
