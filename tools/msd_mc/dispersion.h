@@ -30,7 +30,14 @@
  * PARAMETERS. B is a body (0 = base, 1..n links), J a joint/link 1..n, C a component x, y or z,
  * I the I-th "control point" line (1-based), L the L-th "force"/"couple" line (1-based). An
  * index '*' stands for all of them (for B: the links 1..n, not the base), and each gets its
- * own independent draw. Model (from the URDF):
+ * own independent draw. B and J may also be names, as in the scenario (scenario.h): B a link
+ * name (msd_body.name), J a joint name (msd_link.joint_name), resolved against the model; an
+ * unknown or ambiguous name is an error at its line; digits are always an index, and a name
+ * holding a '.' cannot be given (use its index). A name stands for its index: the parameter's
+ * canonical name, its column and its draws are those of the index ("theta.left_elbow" of
+ * joint 3 is "theta.3"). Units: a revolute joint's angle, rate, torque, spring and damper in
+ * rad, rad/s, N m, N m/rad, N m s/rad; a prismatic joint's in m, m/s, N, N/m, N s/m. Model
+ * (from the URDF):
  *   mass.B                        body mass, kg
  *   com.B.C                       centre of mass, body frame, m
  *   inertia.B.scale               factor on the whole inertia tensor (nominal 1)
@@ -38,18 +45,18 @@
  *   inertia.B.rx .ry .rz          rotation vector (rad, body axes) turning the inertia's
  *                                 principal axes: I' = R I R^T (nominal 0)
  *   b.J.C                         joint J's location in its parent's frame, m
- *   damping.J  spring_k.J  spring_theta0.J   joint damper and spring
+ *   damping.J  spring_k.J  spring_theta0.J   joint damper and spring (the units above)
  * Initial state and scenario (from the base scenario):
  *   position.C  velocity.C  angular_velocity.C    initial base position, velocity, rate
  *   attitude.C                    rotation vector r (rad, base axes) applied to the initial
  *                                 attitude: q = q0 * q(r), q(r) the turn by |r| about r
  *                                 (nominal 0)
- *   theta.J  thetadot.J           initial joint angles and rates
+ *   theta.J  thetadot.J           initial joint positions and rates (rad, rad/s; m, m/s)
  *   control.wn.J  control.zeta.J  joint-controller natural frequency and damping ratio
  *   control.u_max.J  control.rate_max.J  control.accel_max.J   controller limits (a nominal
  *                                 of inf, "no limit", can only be 'set')
  *   point.I.t                     time of control point I, s
- *   point.I.J                     set point of joint J in control point I, rad
+ *   point.I.J                     set point of joint J in control point I, rad (m)
  *   load.L.t0 .t1                 time window of load L
  *   load.L.x .y .z                its force (N) or couple (N m) components
  *   load.L.px .py .pz             a force's point of application
@@ -176,7 +183,8 @@ void mc_sample_run(const mc_campaign *c, uint64_t run, double *values);
 
 /* The sampled model inputs and scenario of a run: copies of the nominal model's bodies
  * (base, links[0..n-1]) and of the base scenario with the values applied. The model must then
- * be built with msd_model_build (which rejects unphysical samples). */
+ * be built with msd_model_build_tree and the nominal's parents (which rejects unphysical
+ * samples). */
 void mc_apply(const mc_campaign *c, const double *values, const msd_model *nominal,
               const scenario *sc_nominal, msd_body *base, msd_link *links, scenario *sc);
 
