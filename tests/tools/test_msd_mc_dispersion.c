@@ -7,6 +7,8 @@
 #include "test_util.h"
 
 #include "dispersion.h"
+
+#include <stddef.h>
 #include "msd_urdf.h"
 #include "scenario.h"
 
@@ -494,6 +496,65 @@ static void attitude_is_normalised_at_its_line(void)
     CHECK_MSG(line == 4 && strstr(msg, "zero") != NULL, "line %d: %s", line, msg);
 }
 
+
+/* Names of bodies and joints: scenario_parse_model resolves them against the model (the same
+ * scenario as by index), scenario_parse (n only) knows none; a name with digits only is an
+ * index. (four_body.urdf: names "base", "link1".., joints "joint1"..; checked first.) */
+static void names_resolve_against_the_model(void)
+{
+    static scenario by_name, by_index;
+    int line = 0;
+    char msg[200];
+    char text[512];
+    CHECK(model.n == 3);
+    snprintf(text, sizeof(text), "force %s 0 1 0 0 0 0 1 0\ncouple %s 0 1 0 0 1\n"
+             "control natural 1 1 %s\n",
+             model.link[2].body.name, model.base.name, model.link[1].joint_name);
+    CHECK(model.link[2].body.name[0] != '\0' && model.link[1].joint_name[0] != '\0');
+    scenario_defaults(&by_name);
+    CHECK_STATUS(scenario_parse_model(text, strlen(text), &model, &by_name, &line, msg,
+                                      sizeof(msg)), MSD_OK);
+    const char *t = "force 3 0 1 0 0 0 0 1 0\ncouple 0 0 1 0 0 1\ncontrol natural 1 1 2\n";
+    scenario_defaults(&by_index);
+    CHECK_STATUS(scenario_parse(t, strlen(t), 3, &by_index, &line, msg, sizeof(msg)), MSD_OK);
+    size_t at = 0;
+    while (at < sizeof(by_name) && ((const unsigned char *)&by_name)[at] ==
+                                       ((const unsigned char *)&by_index)[at]) {
+        ++at;
+    }
+    CHECK_MSG(at == sizeof(by_name), "the scenarios by name and by index differ at byte %zu", at);
+    /* without the model, a name is unknown; with it, a wrong one is */
+    scenario_defaults(&by_name);
+    CHECK_STATUS(scenario_parse(text, strlen(text), 3, &by_name, &line, msg, sizeof(msg)),
+                 MSD_ERR_MISSING);
+    CHECK_MSG(line == 1 && strstr(msg, "'force': no body named") == msg, "%d: %s", line, msg);
+    t = "\ncontrol limits 1 1 1 nope\n";
+    scenario_defaults(&by_name);
+    CHECK_STATUS(scenario_parse_model(t, strlen(t), &model, &by_name, &line, msg, sizeof(msg)),
+                 MSD_ERR_MISSING);
+    CHECK_MSG(line == 2 && strstr(msg, "'control limits': no joint named 'nope'") == msg, "%s", msg);
+    CHECK_STATUS(scenario_parse_model(t, strlen(t), NULL, &by_name, &line, msg, sizeof(msg)),
+                 MSD_ERR_NULL);
+    /* two bodies of one name: ambiguous, at its line */
+    static msd_model dup;
+    msd_link links[3];
+    for (int k = 0; k < 3; ++k) {
+        links[k] = model.link[k];
+    }
+    snprintf(links[2].body.name, sizeof(links[2].body.name), "%s", links[0].body.name);
+    CHECK_STATUS(msd_model_build(&dup, &model.base, links, 3), MSD_OK);
+    snprintf(text, sizeof(text), "force %s 0 1 0 0 0 0 1 0\n", links[0].body.name);
+    CHECK_STATUS(scenario_parse_model(text, strlen(text), &dup, &by_name, &line, msg, sizeof(msg)),
+                 MSD_ERR_OPTION);
+    CHECK_MSG(strstr(msg, "is ambiguous: bodies 1 and 3 have it") != NULL, "%s", msg);
+    /* dispersion parameters by name are those of the index */
+    snprintf(text, sizeof(text), "seed 3\ntheta.%s add uniform 0 1\nmass.%s rel uniform 0 1\n",
+             model.link[1].joint_name, model.link[2].body.name);
+    CHECK_STATUS(parse(text, &camp, msg), MSD_OK);
+    CHECK(camp.count == 2 && strcmp(camp.param[0].name, "theta.2") == 0 &&
+          strcmp(camp.param[1].name, "mass.3") == 0);
+}
+
 int main(void)
 {
     RUN(generator_matches_published_values);
@@ -506,5 +567,6 @@ int main(void)
     RUN(every_draw_is_within_the_range);
     RUN(numbers_are_decimal);
     RUN(attitude_is_normalised_at_its_line);
+    RUN(names_resolve_against_the_model);
     return TU_RESULT();
 }
