@@ -185,8 +185,9 @@ void scenario_lookup_message(int result, int joint, const char *key, const char 
 {
     const char *what = joint ? "joint" : "body";
     if (result == SCENARIO_AMBIGUOUS) {
-        snprintf(msg, size, "'%s': %s name '%.47s' is ambiguous: %s %d and %d have it (give the index)",
-                 key, what, tok, joint ? "joints" : "bodies", first, second);
+        snprintf(msg, size,
+                 "'%s': %s name '%.47s' is ambiguous: %s %d and %d have it (give the index)", key,
+                 what, tok, joint ? "joints" : "bodies", first, second);
     } else if (result == SCENARIO_NO_NAME) {
         snprintf(msg, size, "'%s': no %s named '%.47s' in the model (%s %d..%d or a %s name%s)",
                  key, what, tok, joint ? "joints" : "bodies", joint ? 1 : 0, n,
