@@ -141,7 +141,8 @@ struct msd_work {
     double C[MSD_MAX_LINKS + 1][3];                /* composite first moment about O_k */
     msd_mat3 J[MSD_MAX_LINKS + 1];                 /* composite second moment about O_k */
     double M[MSD_MAX_DOF][MSD_MAX_DOF];            /* generalised mass matrix (full, symmetric) */
-    double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* M = L D L^T: L unit lower triangular */
+    double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* M = L D L^T: L unit lower triangular
+                                                      (trees: L^T D L, the joint rows packed) */
     double E[MSD_MAX_DOF][MSD_MAX_DOF];            /* E = L D (lower triangle) */
     double D_inv[MSD_MAX_DOF];                     /* 1 / D_jj */
     int singular_dof;                              /* the pivot that failed (MSD_ERR_SINGULAR) */

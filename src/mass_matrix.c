@@ -136,27 +136,38 @@ static int dof_parent(const msd_model *m, int i)
 /* Trees: M = L^T D L with L unit lower triangular, leaves first (Featherstone's LTDL): a
  * joint's row has entries only at its ancestors' dofs and the base's, and eliminating it
  * changes only entries among those, so there is no fill-in and the cost follows the depth
- * (sum over joints of depth^2) instead of N^3. The joint ancestors of dof k, nearest first,
- * are listed once per factorisation (w->tree_anc; the base's dofs 5..0 follow every list and
- * are ancestors of everything); those of an ancestor i are the rest of k's list after i. L (below
- * the diagonal) and D^-1 are kept in w->L and w->D_inv; the pivot test is the chain path's,
- * against the diagonal of M. */
+ * (sum over joints of depth^2) instead of N^3. The row of joint dof k is kept packed: its
+ * joint ancestors nearest first (listed in w->tree_anc[k]), then the base's dofs 5..0, the
+ * ancestors of everything; the packed row of an ancestor i (at position q) is the rest of k's
+ * after q, so every update runs over contiguous entries. The base's 6 x 6 block, dense, is
+ * factored last in w->L[0..5] (unpacked). D^-1 in w->D_inv; the pivot test is the chain
+ * path's, against the diagonal of M. */
 static msd_status tree_factor(const msd_model *m, msd_work *w)
 {
     const int dof = w->dof;
     double(*L)[MSD_MAX_DOF] = w->L;
-    for (int i = 0; i < dof; ++i) {
+    double D[MSD_MAX_DOF];
+    for (int k = 6; k < dof; ++k) {
         int count = 0;
-        for (int j = dof_parent(m, i); j >= 6; j = dof_parent(m, j)) {
-            w->tree_anc[i][count++] = j; /* the joint ancestors; then always the base's 5..0 */
+        for (int j = dof_parent(m, k); j >= 6; j = dof_parent(m, j)) {
+            w->tree_anc[k][count++] = j;
         }
-        w->tree_anc_count[i] = count;
+        w->tree_anc_count[k] = count;
+        for (int r = 0; r < count; ++r) {
+            L[k][r] = w->M[k][w->tree_anc[k][r]];
+        }
+        for (int t = 0; t < 6; ++t) {
+            L[k][count + t] = w->M[k][5 - t];
+        }
+        D[k] = w->M[k][k];
+    }
+    for (int i = 0; i < 6; ++i) {
         for (int j = 0; j <= i; ++j) {
             L[i][j] = w->M[i][j];
         }
     }
-    for (int k = dof - 1; k >= 0; --k) {
-        const double d = L[k][k];
+    for (int k = dof - 1; k >= 6; --k) {
+        const double d = D[k];
         if (!(d > PIVOT_REL_TOL * w->M[k][k])) {
             w->singular_dof = k;
             return MSD_ERR_SINGULAR; /* also catches NaN */
@@ -165,27 +176,42 @@ static msd_status tree_factor(const msd_model *m, msd_work *w)
         w->D_inv[k] = inv;
         double *Lk = L[k];
         const int *anc = w->tree_anc[k];
-        const int count = k >= 6 ? w->tree_anc_count[k] : 0;
+        const int count = w->tree_anc_count[k];
         for (int q = 0; q < count; ++q) { /* the joint ancestors i, nearest first */
-            const int i = anc[q];
-            double *Li = L[i];
-            const double a = Lk[i] * inv;
-            for (int r = q; r < count; ++r) { /* i and its joint ancestors */
-                const int j = anc[r];
-                Li[j] -= a * Lk[j];
+            double *Li = L[anc[q]];
+            const double a = Lk[q] * inv;
+            D[anc[q]] -= a * Lk[q];
+            for (int r = q + 1; r < count + 6; ++r) { /* i's ancestors, the base's last */
+                Li[r - q - 1] -= a * Lk[r];
             }
-            for (int j = 5; j >= 0; --j) { /* and the base */
-                Li[j] -= a * Lk[j];
-            }
-            Lk[i] = a;
+            Lk[q] = a;
         }
-        for (int i = (k >= 6 ? 5 : k - 1); i >= 0; --i) { /* the base's dofs, a dense block */
-            double *Li = L[i];
-            const double a = Lk[i] * inv;
+        double base[6]; /* the row's base entries by dof (a fixed-size block: unrolled) */
+        for (int i = 0; i < 6; ++i) {
+            base[i] = Lk[count + 5 - i];
+        }
+        for (int i = 5; i >= 0; --i) { /* the base's dof i and its ancestors j <= i */
+            const double a = base[i] * inv;
             for (int j = i; j >= 0; --j) {
-                Li[j] -= a * Lk[j];
+                L[i][j] -= a * base[j];
             }
-            Lk[i] = a;
+            Lk[count + 5 - i] = a;
+        }
+    }
+    for (int k = 5; k >= 0; --k) { /* the base block, dense */
+        const double d = L[k][k];
+        if (!(d > PIVOT_REL_TOL * w->M[k][k])) {
+            w->singular_dof = k;
+            return MSD_ERR_SINGULAR; /* also catches NaN */
+        }
+        const double inv = 1.0 / d;
+        w->D_inv[k] = inv;
+        for (int i = k - 1; i >= 0; --i) {
+            const double a = L[k][i] * inv;
+            for (int j = i; j >= 0; --j) {
+                L[i][j] -= a * L[k][j];
+            }
+            L[k][i] = a;
         }
     }
     return MSD_OK;
@@ -199,29 +225,40 @@ static void tree_solve(const msd_work *w, const double *b, double *x)
     for (int i = 0; i < dof; ++i) {
         y[i] = b[i];
     }
-    for (int k = dof - 1; k >= 0; --k) {
+    for (int k = dof - 1; k >= 6; --k) {
         const double *Lk = w->L[k];
-        const int count = k >= 6 ? w->tree_anc_count[k] : 0;
+        const int count = w->tree_anc_count[k];
         for (int q = 0; q < count; ++q) {
-            const int i = w->tree_anc[k][q];
-            y[i] -= Lk[i] * y[k];
+            y[w->tree_anc[k][q]] -= Lk[q] * y[k];
         }
-        for (int i = (k >= 6 ? 5 : k - 1); i >= 0; --i) {
-            y[i] -= Lk[i] * y[k];
+        const double *base = Lk + count; /* the base's dofs 5..0 */
+        const double yk = y[k];
+        for (int t = 0; t < 6; ++t) {
+            y[5 - t] -= base[t] * yk;
+        }
+    }
+    for (int k = 5; k >= 1; --k) {
+        for (int i = k - 1; i >= 0; --i) {
+            y[i] -= w->L[k][i] * y[k];
         }
     }
     for (int k = 0; k < dof; ++k) {
         y[k] *= w->D_inv[k];
     }
-    for (int k = 0; k < dof; ++k) {
-        const double *Lk = w->L[k];
-        const int count = k >= 6 ? w->tree_anc_count[k] : 0;
-        for (int q = 0; q < count; ++q) {
-            const int i = w->tree_anc[k][q];
-            y[k] -= Lk[i] * y[i];
+    for (int k = 1; k < 6; ++k) {
+        for (int i = k - 1; i >= 0; --i) {
+            y[k] -= w->L[k][i] * y[i];
         }
-        for (int i = (k >= 6 ? 5 : k - 1); i >= 0; --i) {
-            y[k] -= Lk[i] * y[i];
+    }
+    for (int k = 6; k < dof; ++k) {
+        const double *Lk = w->L[k];
+        const int count = w->tree_anc_count[k];
+        for (int q = 0; q < count; ++q) {
+            y[k] -= Lk[q] * y[w->tree_anc[k][q]];
+        }
+        const double *base = Lk + count;
+        for (int t = 0; t < 6; ++t) {
+            y[k] -= base[t] * y[5 - t];
         }
     }
     for (int i = 0; i < dof; ++i) {
