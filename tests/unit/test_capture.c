@@ -1,7 +1,7 @@
 /* test_capture.c - mass changes between steps: an inelastic capture of a free tumbling target by
  * the end effector conserves the combined inertial momentum; a release returns the part's
  * momentum; a commanded change keeps the rates, an impulse-free change keeps the momenta; in both
- * forms. */
+ * forms; capture and release on any body of a tree with prismatic joints. */
 #include "test_util.h"
 
 static void total(const msd_model *m, const msd_state *s, double p[3], double h[3])
@@ -121,6 +121,122 @@ static void capture_conserves_combined_momentum(void)
         CHECK_MSG(err2 < 1e-11, "release momentum error %.3g", err2);
         CHECK_CLOSE(msd_model_mass(&m), mass0, 1e-13, 1.0);
     }
+}
+
+/* The free target's inertial momenta on a tree: the pose of body k over its ancestors, written
+ * here on msd_joint_rotation (O_k = O_p + C_p (b_k + R(q_k) a_k theta_k) for a slide). */
+static void target_momentum_tree(const msd_model *m, const msd_state *s, int body,
+                                 const msd_body *t, const double v[3], const double w[3],
+                                 double p[3], double h[3])
+{
+    msd_state paper = *s;
+    CHECK_STATUS(msd_state_convert(m, &paper, MSD_FORM_PAPER), MSD_OK);
+    double R[MSD_MAX_LINKS + 1][3][3], o[MSD_MAX_LINKS + 1][3];
+    tu_quat_matrix(paper.q_base, R[0]);
+    memcpy(o[0], paper.r_inertial, sizeof(o[0]));
+    for (int k = 1; k <= body; ++k) {
+        const int par = m->parent[k];
+        double A[3][3], b[3], Rq[3][3];
+        CHECK_STATUS(msd_joint_rotation(m, k, paper.theta[k - 1], A), MSD_OK);
+        memcpy(b, m->link[k - 1].b, sizeof(b));
+        if (m->link[k - 1].type == MSD_JOINT_PRISMATIC) {
+            tu_quat_matrix(m->link[k - 1].q, Rq);
+            for (int r = 0; r < 3; ++r) {
+                b[r] += (Rq[r][0] * m->link[k - 1].axis[0] + Rq[r][1] * m->link[k - 1].axis[1] +
+                         Rq[r][2] * m->link[k - 1].axis[2]) *
+                        paper.theta[k - 1];
+            }
+        }
+        for (int r = 0; r < 3; ++r) {
+            o[k][r] = o[par][r] + R[par][r][0] * b[0] + R[par][r][1] * b[1] + R[par][r][2] * b[2];
+            for (int c = 0; c < 3; ++c) {
+                R[k][r][c] = R[par][r][0] * A[0][c] + R[par][r][1] * A[1][c] +
+                             R[par][r][2] * A[2][c];
+            }
+        }
+    }
+    double(*Rk)[3] = R[body];
+    double rc[3], Iw[3], wk[3];
+    for (int i = 0; i < 3; ++i) {
+        rc[i] = o[body][i] + Rk[i][0] * t->com[0] + Rk[i][1] * t->com[1] + Rk[i][2] * t->com[2];
+        p[i] = t->mass * v[i];
+        wk[i] = Rk[0][i] * w[0] + Rk[1][i] * w[1] + Rk[2][i] * w[2];
+    }
+    for (int i = 0; i < 3; ++i) {
+        Iw[i] = t->inertia[i][0] * wk[0] + t->inertia[i][1] * wk[1] + t->inertia[i][2] * wk[2];
+    }
+    for (int i = 0; i < 3; ++i) {
+        h[i] = Rk[i][0] * Iw[0] + Rk[i][1] * Iw[1] + Rk[i][2] * Iw[2];
+    }
+    h[0] += rc[1] * p[2] - rc[2] * p[1];
+    h[1] += rc[2] * p[0] - rc[0] * p[2];
+    h[2] += rc[0] * p[1] - rc[1] * p[0];
+}
+
+/* Capture and release on every body of random trees with prismatic joints: the combined
+ * momentum is conserved, both forms, both rate methods. */
+static void capture_and_release_on_any_body_of_a_tree(void)
+{
+    tu_rng r = {909};
+    double worst = 0.0;
+    for (int trial = 0; trial < 24; ++trial) {
+        const int n = 2 + (int)(tu_next(&r) % (MSD_MAX_LINKS - 1));
+        msd_body base;
+        msd_link links[MSD_MAX_LINKS];
+        int parent[MSD_MAX_LINKS];
+        double th[MSD_MAX_LINKS];
+        tu_random_model(&r, n, TU_AXES_MIXED, &base, links);
+        for (int k = 1; k <= n; ++k) {
+            parent[k - 1] = (int)(tu_next(&r) % (unsigned)k);
+            links[k - 1].type = (tu_next(&r) % 3) == 0 ? MSD_JOINT_PRISMATIC : MSD_JOINT_REVOLUTE;
+            th[k - 1] = tu_uniform(&r, -0.8, 0.8);
+        }
+        static msd_model m;
+        CHECK_STATUS(msd_model_build_tree(&m, &base, links, parent, n), MSD_OK);
+        CHECK_STATUS(msd_model_set_form(&m, (msd_form)(trial % 2)), MSD_OK);
+        CHECK_STATUS(msd_model_set_rates_method(&m, trial % 4 < 2 ? MSD_RATES_CHOLESKY
+                                                                  : MSD_RATES_ARTICULATED),
+                     MSD_OK);
+        const double pos[3] = {7.0e6, -50, 20}, q[4] = {0.9, 0.1, -0.3, 0.3};
+        msd_rates v;
+        tu_random_rates(&r, n, 0.05, &v);
+        msd_state s;
+        CHECK_STATUS(msd_state_set(&m, pos, q, th, &v, 0.0, &s), MSD_OK);
+        const int body = (int)(tu_next(&r) % (unsigned)(n + 1));
+        msd_body t;
+        memset(&t, 0, sizeof(t));
+        t.mass = 40.0;
+        t.com[1] = 0.3;
+        tu_random_inertia(&r, 40.0, t.inertia);
+        const double vt[3] = {0.05, -0.02, 0.01}, wt[3] = {0.0, 0.07, 0.01};
+        double p0[3], h0[3], pt[3], ht[3], p1[3], h1[3];
+        total(&m, &s, p0, h0);
+        target_momentum_tree(&m, &s, body, &t, vt, wt, pt, ht);
+        const msd_body before = body == 0 ? m.base : m.link[body - 1].body;
+        CHECK_STATUS(msd_capture(&m, &s, body, &t, vt, wt), MSD_OK);
+        for (int k = 1; k <= n; ++k) {
+            CHECK(m.parent[k] == parent[k - 1]);
+        }
+        total(&m, &s, p1, h1);
+        double err = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            err = fmax(err, fabs(p1[i] - (p0[i] + pt[i])) / fmax(1.0, fabs(p0[i] + pt[i])));
+            err = fmax(err, fabs(h1[i] - (h0[i] + ht[i])) / fmax(1.0, fabs(h0[i] + ht[i])));
+        }
+        /* the release of the same target gives it back */
+        double vr[3], wr[3], pr[3], hr[3], p2[3], h2[3];
+        msd_body tt = t;
+        CHECK_STATUS(msd_release(&m, &s, body, &before, &tt, vr, wr), MSD_OK);
+        total(&m, &s, p2, h2);
+        target_momentum_tree(&m, &s, body, &t, vr, wr, pr, hr);
+        for (int i = 0; i < 3; ++i) {
+            err = fmax(err, fabs(p2[i] + pr[i] - p1[i]) / fmax(1.0, fabs(p1[i])));
+            err = fmax(err, fabs(h2[i] + hr[i] - h1[i]) / fmax(1.0, fabs(h1[i])));
+        }
+        CHECK_MSG(err < 1e-11, "trial %d body %d: momentum error %.3g", trial, body, err);
+        worst = fmax(worst, err);
+    }
+    printf("  capture and release on trees: worst combined momentum error %.2e relative\n", worst);
 }
 
 static void commanded_change_keeps_rates_and_free_change_keeps_momenta(void)
@@ -284,6 +400,7 @@ static void release_and_capture_reject_bodies_that_are_not_and_do_not_split(void
 
 int main(void)
 {
+    RUN(capture_and_release_on_any_body_of_a_tree);
     RUN(capture_conserves_combined_momentum);
     RUN(commanded_change_keeps_rates_and_free_change_keeps_momenta);
     RUN(release_and_capture_reject_bodies_that_are_not_and_do_not_split);
