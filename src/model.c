@@ -542,16 +542,18 @@ msd_status msd_check_model(const msd_model *m)
         (m->form != MSD_FORM_PAPER && m->form != MSD_FORM_ORBIT)) {
         return MSD_ERR_MODEL;
     }
-    /* per joint: the parent before it, the type and kinds in range, the inertia scale
-     * positive and finite; the topology flags as they follow from these; and, inward, the
-     * subtree masses of a chain (M_k = M_{k+1} + m_k, as msd_model_build sums them, bit for
-     * bit), each positive (a tree's are summed below) */
-    int chain = 1, n_prismatic = 0, masses = 1;
+    /* per joint: the parent before it, the type and kinds in range, the subtree mass and the
+     * inertia scale positive and finite, and, inward, a chain's subtree masses as
+     * msd_model_build sums them, bit for bit (M_k = M_{k+1} + m_k; a tree's are summed below);
+     * then the topology flags as they follow from the parents and types */
+    int chain = 1, n_prismatic = 0;
     double mass = 0.0;
     for (int k = m->n; k >= 1; --k) {
         const int p = m->parent[k];
         const unsigned type = (unsigned)m->type[k];
+        mass += m->link[k - 1].body.mass;
         if ((unsigned)p >= (unsigned)k || type > (unsigned)MSD_JOINT_PRISMATIC ||
+            (m->chain && m->mass_composite[k] != mass) || !positive_finite(m->mass_composite[k]) ||
             !positive_finite(m->inertia_scale[k]) ||
             (unsigned)m->axis_kind[k] > (unsigned)MSD_AXIS_Z || (unsigned)m->U_identity[k] > 1u ||
             (unsigned)m->turn_gamma[k].kind > (unsigned)MSD_TURN_GENERAL ||
@@ -560,24 +562,20 @@ msd_status msd_check_model(const msd_model *m)
         }
         chain &= p == k - 1;
         n_prismatic += (int)type; /* MSD_JOINT_PRISMATIC is 1 */
-        mass += m->link[k - 1].body.mass;
-        masses &= m->mass_composite[k] == mass && positive_finite(mass);
     }
     if (chain != m->chain || n_prismatic != m->n_prismatic || m->parent[0] != -1) {
         return MSD_ERR_MODEL;
     }
     if (!chain) { /* M_k = m_k + the M_c of its children */
         double acc[MSD_MAX_LINKS + 1] = {0.0};
-        masses = 1;
         for (int k = m->n; k >= 1; --k) {
             acc[k] += m->link[k - 1].body.mass;
             acc[m->parent[k]] += acc[k];
-            masses &= m->mass_composite[k] == acc[k] && positive_finite(acc[k]);
+            if (m->mass_composite[k] != acc[k]) {
+                return MSD_ERR_MODEL;
+            }
         }
         mass = acc[0];
-    }
-    if (!masses) {
-        return MSD_ERR_MODEL;
     }
     if ((!chain || n_prismatic > 0) && !child_lists_ok(m)) {
         return MSD_ERR_MODEL;
