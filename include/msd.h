@@ -557,9 +557,10 @@ msd_status msd_momentum_inertial(const msd_model *model, const msd_state *state,
  * (m/s) (paper Eq. 43). Either output may be NULL. */
 msd_status msd_center_of_mass(const msd_model *model, const msd_state *state, msd_work *work,
                               double r_cm_base[3], double v_cm_base[3]);
-/* Composite axial inertias J^a_k = a_k^T J_k a_k (bodies k..N about joint k's axis, kg m^2),
- * n entries, at the state's joint angles: the diagonal of the joint block of M, what the joint
- * controller scales by (paper Eqs. 44-45). O(N). */
+/* Composite axial inertias J^a_k = a_k^T J_k a_k (the subtree of k about joint k's axis,
+ * kg m^2; for a prismatic joint the subtree's mass M_k, kg), n entries, at the state's joint
+ * angles: the diagonal of the joint block of M, what the joint controller scales by (paper
+ * Eqs. 44-45). O(N). */
 msd_status msd_axial_inertias(const msd_model *model, const msd_state *state, msd_work *work,
                               double *Ja);
 
@@ -594,7 +595,7 @@ msd_status msd_work_rates(const msd_model *model, const msd_work *work, msd_rate
 /* The n composite axial inertias J^a_k at the evaluated state's joint angles (kg m^2, index
  * k-1): the same bits as msd_axial_inertias at those angles and as the callback's Ja. Formed
  * here from the evaluation's joint rotations, on both rate paths (O(N); a workspace copy on
- * the stack: sizeof(msd_work), about 24 KB at MSD_MAX_LINKS 16). */
+ * the stack: sizeof(msd_work), about 26 KB at MSD_MAX_LINKS 16). */
 msd_status msd_work_axial_inertias(const msd_model *model, const msd_work *work, double *Ja);
 
 /* Velocities of body k (0 = base, 1..n): w_link, its inertial angular velocity, and v_link, the
