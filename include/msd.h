@@ -34,7 +34,7 @@
  *    these components in the moving frames: dp/dt = M Vdot + (dM/dt) V, and the base force
  *    F_0 and moment G_0 (about O_0) and the joint torques enter dp/dt with unit coefficients.
  *    With reaction wheels, H_0 also holds the wheels' axial momenta sum h_i a_i, which are
- *    not part of M V (M is the (6 + N) matrix of the chain; the wheels add their own states).
+ *    not part of M V (M is the (6 + N) matrix of the bodies; the wheels add their own states).
  *
  * THE LIBRARY: C11, libc and libm only; no heap, no global mutable state, no recursion.
  * All storage is in the structs below, sized by MSD_MAX_LINKS at compile time; users may put
@@ -128,7 +128,7 @@ typedef enum msd_status {
     MSD_ERR_CALLBACK,        /* the user load callback returned a non-zero status */
     MSD_ERR_IO,              /* a file could not be opened, read or written */
     MSD_ERR_PARSE,           /* malformed input text (XML, scenario): see the error's line */
-    MSD_ERR_UNSUPPORTED,     /* a valid construct msd does not support (e.g. prismatic joint) */
+    MSD_ERR_UNSUPPORTED,     /* a valid construct msd does not support (e.g. a floating joint) */
     MSD_ERR_TOPOLOGY,        /* not a tree rooted at the base: a parent index out of range or
                                 not before its child (msd_model_build_tree); URDF: a cycle, a
                                 dangling or missing parent, two roots */
@@ -188,7 +188,8 @@ typedef enum msd_joint_type {
  * angles (MSD_ERR_SINGULAR: a joint that moves nothing with inertia). */
 typedef struct msd_link {
     msd_body body;         /* mass properties, link frame (origin at the joint) */
-    double b[3];           /* joint location O_k from the parent origin O_{k-1}, parent frame, m */
+    double b[3];           /* joint location O_k from the parent's origin O_p, parent frame, m
+                              (prismatic: at zero displacement) */
     double q[4];           /* fixed rotation parent <- link at theta = 0, scalar first */
     double axis[3];        /* joint axis in the link frame (normalised by msd_model_build) */
     double spring_k;       /* joint spring stiffness, N m/rad (prismatic N/m; 0 = none);
@@ -326,7 +327,8 @@ typedef struct msd_loads {
     double u_wheel[MSD_MAX_WHEELS];      /* wheel motor torques about the wheel axes, N m (the
                                             base feels the reaction) */
     double u[MSD_MAX_LINKS];             /* joint motor torque on link k about axis_k, applied
-                                            by body k-1 (which feels the reaction), N m (index k-1) */
+                                            by its parent (which feels the reaction), N m
+                                            (prismatic: a force along axis_k, N) (index k-1) */
     msd_load_fn callback;                /* optional, may be NULL */
     void *user;                          /* passed to callback */
 } msd_loads;
@@ -456,7 +458,7 @@ msd_status msd_release(msd_model *model, msd_state *state, int body, const msd_b
 double msd_model_mass(const msd_model *model);
 
 /* Choose how rates are recovered from momenta (see msd_rates_method); both give the same
- * rates to round-off (tested to 1e-12). AUTO picks by N. */
+ * rates to round-off (tested to 1e-12). AUTO picks by N and depth (MSD_ARTICULATED_FROM_N). */
 msd_status msd_model_set_rates_method(msd_model *model, msd_rates_method method);
 
 /* A_k = R(q_k) Rot(axis_k, theta) in the user's frames (link k -> parent), k = 1..n. */

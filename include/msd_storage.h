@@ -63,11 +63,13 @@ typedef struct msd_articulated {
  * 0 <= n <= MSD_MAX_LINKS and 0 <= n_wheels <= MSD_MAX_WHEELS; rates_method is CHOLESKY or
  * ARTICULATED and form PAPER or ORBIT; for every joint, axis_kind, U_identity and the kinds of
  * turn_gamma and turn_alpha are in range; parent[k] is in 0..k-1, type[k] in range and chain
- * and n_prismatic agree with them; the child lists (child_first, child_next) are ascending,
- * in range and name children of their body (so that every pass over them ends); mass_composite[k] is exactly the sum, inward, of the
- * body masses of the subtree of k (as built: a body mass changed without a rebuild is caught)
- * and positive and finite; inertia_scale[k] is positive and finite; every wheel's inertia is positive and finite
- * and its friction finite and >= 0. Nothing else is checked at each call: the precomputed
+ * and n_prismatic agree with them; unless the model is a chain of revolute joints (whose
+ * kernels never read them), the child lists (child_first, child_next) are ascending, in range,
+ * name children of their body and every link once (so that every pass over them ends and
+ * none leaves a subtree out); mass_composite[k] is exactly the sum, inward, of the body masses
+ * of the subtree of k (as built: a body mass changed without a rebuild is caught) and
+ * positive and finite; inertia_scale[k] is positive and finite; every wheel's inertia is
+ * positive and finite and its friction finite and >= 0. Nothing else is checked at each call: the precomputed
  * vectors and matrices (R_fixed, axis, U, turns' cosines, theta_offset, b_int, c_int, j_int),
  * the bodies' com and inertia, the joints' b, q, axis, springs and dampers, the wheel axes. A
  * NaN or Inf there makes an evaluation return MSD_ERR_NONFINITE or MSD_ERR_SINGULAR (every
@@ -103,8 +105,9 @@ struct msd_model {
     double c_int[MSD_MAX_LINKS + 1][3];         /* first moment m_k r_k, internal frame, kg m */
     msd_mat3 j_int[MSD_MAX_LINKS + 1];          /* second moment about O_k, I - m r^ r^,
                                                    internal frame, kg m^2 */
-    double inertia_scale[MSD_MAX_LINKS + 1];    /* bound on the axial inertia of bodies k..N
-                                                   about joint k (singularity threshold), kg m^2 */
+    double inertia_scale[MSD_MAX_LINKS + 1];    /* bound on the axial inertia of the subtree of k
+                                                   about joint k (singularity threshold; slides
+                                                   at zero displacement), kg m^2 */
     /* topology and joint types */
     int chain;                                  /* 1: parent[k] = k - 1 for every link */
     int n_prismatic;                            /* number of prismatic joints */
@@ -143,7 +146,7 @@ struct msd_work {
     double M[MSD_MAX_DOF][MSD_MAX_DOF];            /* generalised mass matrix (full, symmetric) */
     double L[MSD_MAX_DOF][MSD_MAX_DOF];            /* M = L D L^T: L unit lower triangular
                                                       (trees: L^T D L, the joint rows packed) */
-    double E[MSD_MAX_DOF][MSD_MAX_DOF];            /* E = L D (lower triangle) */
+    double E[MSD_MAX_DOF][MSD_MAX_DOF];            /* E = L D (lower triangle; chains only) */
     double D_inv[MSD_MAX_DOF];                     /* 1 / D_jj */
     int singular_dof;                              /* the pivot that failed (MSD_ERR_SINGULAR) */
     int tree_anc[MSD_MAX_DOF][MSD_MAX_LINKS];      /* trees: the joint dofs before joint dof i

@@ -148,23 +148,19 @@ static msd_status spatial_setup(const msd_model *model, const double *theta, spa
     sm->n = n;
     sm->dof = 6 + n;
     motion_vectors(model, &K, sm);
-    /* body inertias about O_0 summed inward over the subtree: Ic_k = B_k + sum of Ic_c over
-     * the children c of k (done before k) */
+    /* body inertias about O_0 summed inward over the subtree: Ic_k = B_k + the Ic_c of its
+     * children c (k = N..1 adds the complete Ic_k into its parent's: only parent[], which every
+     * call checks, is read; a chain's sums are B_{k-1} + Ic_k as before) */
     for (int k = n; k >= 0; --k) {
         double B[6][6];
         body_inertia_about_origin(model, &K, k, B);
-        const int first = model->child_first[k];
+        memcpy(sm->Ic[k].m, B, sizeof(B));
+    }
+    for (int k = n; k >= 1; --k) {
+        const int p = model->parent[k];
         for (int i = 0; i < 6; ++i) {
             for (int j = 0; j < 6; ++j) {
-                sm->Ic[k].m[i][j] = B[i][j] + (first != 0 ? sm->Ic[first].m[i][j] : 0.0);
-            }
-        }
-        for (int ch = first != 0 ? model->child_next[first] : 0, hops = 0;
-             ch != 0 && hops < MSD_MAX_LINKS; ch = model->child_next[ch], ++hops) {
-            for (int i = 0; i < 6; ++i) {
-                for (int j = 0; j < 6; ++j) {
-                    sm->Ic[k].m[i][j] += sm->Ic[ch].m[i][j];
-                }
+                sm->Ic[p].m[i][j] = sm->Ic[p].m[i][j] + sm->Ic[k].m[i][j];
             }
         }
     }

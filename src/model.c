@@ -514,15 +514,23 @@ static int positive_finite(double x)
  * N = 16, measured). The precomputed vectors and matrices (48 doubles per body) are not
  * scanned: even vectorised that measured 3 to 6 % of an evaluation, and a NaN in them comes out
  * of an evaluation as MSD_ERR_NONFINITE or MSD_ERR_SINGULAR anyway (every result is checked). */
-/* The child lists, where a kernel reads them (not a plain chain's: model_plain): ascending,
- * in range, children of their body, so that every pass over them ends. */
+/* The child lists, where a kernel reads them (not a plain chain's: model_plain, whose kernels
+ * never read them): ascending, in range, children of their body, so that every pass over them
+ * ends, and complete (every link named once), so that no pass leaves a subtree out. */
 static int child_lists_ok(const msd_model *m)
 {
+    int seen[MSD_MAX_LINKS + 1] = {0}; /* every link named once: no child left out */
     for (int k = 0; k <= m->n; ++k) {
         const int next = k > 0 ? m->child_next[k] : 0, first = m->child_first[k];
         if ((next != 0 && (next <= k || next > m->n || m->parent[next] != m->parent[k])) ||
-            (first != 0 && (first <= k || first > m->n || m->parent[first] != k)) ||
-            (k == 0 && (m->n == 0) != (first == 0))) {
+            (first != 0 && (first <= k || first > m->n || m->parent[first] != k))) {
+            return 0;
+        }
+        seen[next] += next != 0;
+        seen[first] += first != 0;
+    }
+    for (int k = 1; k <= m->n; ++k) {
+        if (seen[k] != 1) {
             return 0;
         }
     }

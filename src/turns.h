@@ -137,7 +137,7 @@ MSD_KERNEL void rz_sym(const msd_turn *t, const msd_mat3 *J, msd_mat3 *S)
     }
 }
 
-/* y = A'_k x: link k' -> parent (k-1)' */
+/* y = A'_k x: link k' -> parent p' */
 MSD_KERNEL void joint_apply(const msd_model *m, const msd_work *w, int k, const double x[3],
                                double y[3])
 {
@@ -152,7 +152,7 @@ MSD_KERNEL void joint_apply(const msd_model *m, const msd_work *w, int k, const 
     }
 }
 
-/* y = A'_k^T x: parent (k-1)' -> link k' */
+/* y = A'_k^T x: parent p' -> link k' */
 MSD_KERNEL void joint_apply_t(const msd_model *m, const msd_work *w, int k, const double x[3],
                                  double y[3])
 {

@@ -5,6 +5,7 @@
  * the link; a tree is rebuilt with its
  * parents (and refused with another n); the checks of every call catch a parent or a child
  * list changed in storage. Public API only (the storage fields named in msd.h). */
+#include "msd_kinematics.h"
 #include "test_util.h"
 
 static void fill(void *p, size_t size)
@@ -255,6 +256,54 @@ static void every_call_catches_a_changed_topology(void)
     bad = m;
     bad.child_first[0] = n + 1;
     CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL);
+    /* a child left out of its parent's list (the review's case: a subtree silently dropped) */
+    for (int k = 0; k <= n; ++k) {
+        if (m.child_first[k] != 0) {
+            bad = m;
+            bad.child_first[k] = bad.child_next[bad.child_first[k]];
+            CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d), MSD_ERR_MODEL);
+        }
+    }
+}
+
+/* A plain chain's kernels never read the child lists, so garbage there changes nothing (and
+ * the toolkit does not index by them: the review found coriolis.c did). */
+static void a_chain_never_reads_its_child_lists(void)
+{
+    tu_rng r = {82};
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    const int n = MSD_MAX_LINKS < 5 ? MSD_MAX_LINKS : 5;
+    tu_random_model(&r, n, TU_AXES_MIXED, &base, links);
+    static msd_model m, bad;
+    static msd_work w;
+    CHECK_STATUS(msd_model_build(&m, &base, links, n), MSD_OK);
+    const double r0[3] = {0, 0, 0}, q0[4] = {1, 0, 0, 0};
+    double th[MSD_MAX_LINKS];
+    for (int k = 0; k < n; ++k) {
+        th[k] = tu_uniform(&r, -1.0, 1.0);
+    }
+    msd_rates v;
+    tu_random_rates(&r, n, 0.3, &v);
+    msd_state s, d1, d2;
+    CHECK_STATUS(msd_state_set(&m, r0, q0, th, &v, 0.0, &s), MSD_OK);
+    bad = m;
+    for (int k = 0; k <= n; ++k) {
+        bad.child_first[k] = 1000000 + k;
+        bad.child_next[k] = -1000000;
+    }
+    CHECK_STATUS(msd_derivatives(&m, &s, NULL, &w, &d1), MSD_OK);
+    CHECK_STATUS(msd_derivatives(&bad, &s, NULL, &w, &d2), MSD_OK);
+    CHECK(memcmp(&d1, &d2, sizeof(d1)) == 0);
+    static double dm1[MSD_MAX_DOF * MSD_MAX_DOF], dm2[MSD_MAX_DOF * MSD_MAX_DOF];
+    CHECK_STATUS(msd_mass_matrix_derivative(&m, &s, 1, dm1), MSD_OK);
+    CHECK_STATUS(msd_mass_matrix_derivative(&bad, &s, 1, dm2), MSD_OK);
+    CHECK(memcmp(dm1, dm2, sizeof(double) * (size_t)((6 + n) * (6 + n))) == 0);
+    static double md1[MSD_MAX_DOF * MSD_MAX_DOF], md2[MSD_MAX_DOF * MSD_MAX_DOF];
+    CHECK_STATUS(msd_coriolis_matrix(&m, &s, dm1, md1), MSD_OK);
+    CHECK_STATUS(msd_coriolis_matrix(&bad, &s, dm2, md2), MSD_OK);
+    CHECK(memcmp(dm1, dm2, sizeof(double) * (size_t)((6 + n) * (6 + n))) == 0);
+    CHECK(memcmp(md1, md2, sizeof(double) * (size_t)((6 + n) * (6 + n))) == 0);
 }
 
 /* MSD_RATES_AUTO by N and depth: a star or a shallow tree keeps the Cholesky path at any N,
@@ -295,5 +344,6 @@ int main(void)
     RUN(a_tree_is_rebuilt_with_its_parents);
     RUN(every_call_catches_a_changed_topology);
     RUN(auto_method_picks_by_links_and_depth);
+    RUN(a_chain_never_reads_its_child_lists);
     return TU_RESULT();
 }
