@@ -574,10 +574,9 @@ static void gimbal_with_coincident_axes_is_singular_and_untouched(void)
     msd_body base;
     msd_link links[2];
     memset(links, 0, sizeof(links));
+    memset(&base, 0, sizeof(base)); /* every byte: the guards compare the inputs whole */
     base.mass = 100.0;
-    memset(base.com, 0, sizeof(base.com));
     diag_inertia(base.inertia, 10.0, 12.0, 14.0);
-    base.name[0] = '\0';
     for (int k = 0; k < 2; ++k) {
         links[k].q[0] = 1.0;
         links[k].axis[2] = 1.0;
