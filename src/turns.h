@@ -8,9 +8,11 @@
 
 #include "vec.h"
 
-/* A function that must be inlined: each kernel instance (see "the topology as a kernel sees
- * it" below) and the joint rotations it is made of. */
-#if defined(__GNUC__) || defined(__clang__)
+/* A function that must be inlined when optimising: each kernel instance (see "the topology
+ * as a kernel sees it" below) and the joint rotations it is made of. Unoptimised builds
+ * (-O0: the coverage build, which then counts each function's branches once, not per call
+ * site) leave it to the compiler; the results are the same bits (-ffp-contract=off). */
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__OPTIMIZE__)
 #define MSD_KERNEL static inline __attribute__((always_inline))
 #else
 #define MSD_KERNEL static inline
