@@ -19,8 +19,8 @@ msd_status msd_factor_mass_matrix(const msd_model *m, const double *theta, msd_w
 
 /* ---- position ---- */
 
-/* rotations: cos and sin of the internal joint angles (and of twice them), k = 1..n
- * (src/rotation.c) */
+/* rotations: cos and sin of the internal joint angles (and of twice them), k = 1..n, and the
+ * joint offsets at the displacements of prismatic joints (src/rotation.c) */
 void msd_stage_rotations(const msd_model *m, const double *theta, msd_work *w);
 /* mass properties: composite C_k and J_k about O_k, inward (Eqs. 37-38; src/mass_properties.c) */
 void msd_stage_composites(const msd_model *m, msd_work *w);
@@ -28,9 +28,10 @@ void msd_stage_composites(const msd_model *m, msd_work *w);
 void msd_stage_first_moments(const msd_model *m, msd_work *w);
 /* mass matrix M from the composites (base block, joint columns Eqs. 39, 46-47; src/mass_matrix.c) */
 void msd_stage_mass_matrix(const msd_model *m, msd_work *w);
-/* Cholesky factorisation M = L D L^T; MSD_ERR_SINGULAR if M is not numerically positive definite */
+/* Cholesky factorisation M = L D L^T (a tree: L^T D L leaves first, the joint rows packed);
+ * MSD_ERR_SINGULAR if M is not numerically positive definite (w->singular_dof the pivot) */
 msd_status msd_stage_cholesky(const msd_model *m, msd_work *w);
-/* solve L D L^T x = b (dof entries) */
+/* solve M x = b with the factor of msd_stage_cholesky (dof entries) */
 void msd_stage_solve(const msd_model *m, const msd_work *w, const double *b, double *x);
 /* the O(N) path's inward pass (rotations done): articulated inertias, M factorised without
  * forming it, and in the same pass the momenta p carried inward; MSD_ERR_SINGULAR for a joint
