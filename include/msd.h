@@ -218,6 +218,10 @@ typedef enum msd_rates_method {
 #define MSD_ARTICULATED_FROM_N 11
 #define MSD_ARTICULATED_FROM_DEPTH 8
 
+/* The snapping tolerance of the internal frames (READING A MODEL, "THE MODEL AS GIVEN"):
+ * 4 ulp of 1 (4 DBL_EPSILON). */
+#define MSD_SNAP_TOL 8.8817841970012523e-16
+
 /* The two choices of momentum states (msd_model_set_form; docs/orbit_form.md).
  *  PAPER: the paper's states: P0, H0 about O_0 in the base frame, Ha_k, O_0's position.
  *  ORBIT: momentum-exact and orbit-separated: the system centre of mass and the total momenta
@@ -249,7 +253,19 @@ typedef struct msd_state {
     double theta[MSD_MAX_LINKS];     /* joint angles, rad (index k-1) */
     double hw[MSD_MAX_WHEELS];       /* wheel axial angular momenta J_i (a_i . w_0 + Omega_i),
                                         N m s (both forms; they are included in H0) */
+    double t_lo;                     /* the clock's remainder, s: the time is t + t_lo exactly
+                                        (|t_lo| <= ulp(t) / 2; see THE CLOCK) */
 } msd_state;
+
+/* THE CLOCK. msd_step advances the time by compensated summation: t and t_lo together hold
+ * the sum of the initial time and every dt taken, to about u^2 relative (u = 2^-53), and t is
+ * that sum rounded to a double, so that after any number of steps t is within an ulp of the
+ * exact sum of the dt's (1.6e6 steps of 0.000625 s: repeated addition is 1.9e-8 s off). The
+ * time of an evaluation inside a step (what a load callback or the joint controller sees) is
+ * t + (t_lo + c dt) rounded once. msd_state_set sets t_lo = 0, and every function that
+ * returns a changed state keeps t_lo; a program that writes t itself should write t_lo = 0
+ * (the time is then t exactly). t_lo must be finite (MSD_ERR_NONFINITE); a state derivative
+ * has t = 1 and t_lo = 0. */
 
 /* Generalised velocity V. */
 typedef struct msd_rates {
@@ -277,7 +293,21 @@ typedef struct msd_rates {
  *   double wheel_axis[MSD_MAX_WHEELS][3]   unit spin axis of wheel i, base frame
  *   double wheel_inertia[MSD_MAX_WHEELS]   its axial inertia, kg m^2
  *   double wheel_friction[MSD_MAX_WHEELS]  its viscous friction, N m s
+ *   double frame_snap                  how far the simulated joint rotations are from the given
+ *                                      ones: the largest change, at most MSD_SNAP_TOL, that
+ *                                      snapping made to a cosine or sine of the internal
+ *                                      frames (0 when nothing was snapped; see below)
  * The total mass is msd_model_mass(model). Every other field is storage.
+ *
+ * THE MODEL AS GIVEN. msd_model_build rewrites each joint's fixed rotation R(q_k) in an
+ * internal normal form (msd_storage.h) that reproduces R(q_k) Rot(axis_k, theta) to a few ulp
+ * for every theta and every geometry, nearly parallel or antiparallel consecutive axes
+ * included. One change is made on purpose: a turn of the normal form whose cosine or sine is
+ * within MSD_SNAP_TOL (4 ulp of 1) of 0 or +-1 is made exactly 0 or +-1, so that rotations of
+ * 0, +-90 and 180 deg written in doubles (pi/2 has cos 6.1e-17) take the exact-turn paths; the
+ * largest such change is model->frame_snap. A rotation further from an exact turn (a CAD
+ * export's 1.5707963, 2.7e-8 away) is simulated as given. Joint axes are never snapped: an
+ * axis is a coordinate axis only when its other two components are exactly 0.
  *
  * What every function checks of a model at each call (MSD_ERR_MODEL otherwise; O(N), about
  * 1 % of an evaluation): that msd_model_build made it; n, n_wheels, rates_method and form in

@@ -70,7 +70,7 @@ typedef struct msd_articulated {
  * of the subtree of k (as built: a body mass changed without a rebuild is caught) and
  * positive and finite; inertia_scale[k] is positive and finite; every wheel's inertia is
  * positive and finite and its friction finite and >= 0. Nothing else is checked at each call: the precomputed
- * vectors and matrices (R_fixed, axis, U, turns' cosines, theta_offset, b_int, c_int, j_int),
+ * vectors and matrices (R_fixed, axis, U, turns' cosines, offset_cs, b_int, c_int, j_int),
  * the bodies' com and inertia, the joints' b, q, axis, springs and dampers, the wheel axes. A
  * NaN or Inf there makes an evaluation return MSD_ERR_NONFINITE or MSD_ERR_SINGULAR (every
  * result is checked finite); a finite wrong value is not detected.
@@ -101,6 +101,12 @@ struct msd_model {
     msd_turn turn_gamma[MSD_MAX_LINKS + 1];     /* Rz(gamma_k) (identity for k >= 2) */
     msd_turn turn_alpha[MSD_MAX_LINKS + 1];     /* Rx(alpha_k) */
     double theta_offset[MSD_MAX_LINKS + 1];     /* internal angle = theta_k + theta_offset_k, rad */
+    double offset_cs[MSD_MAX_LINKS + 1][2];     /* cos, sin of theta_offset_k (snapped like the
+                                                   turns): the kernels turn by the angle sums
+                                                   of theta_k's and these, never rounding the
+                                                   sum (exact (1, 0) without an offset) */
+    double frame_snap;                          /* largest change snapping made to a turn's
+                                                   cosine or sine, <= MSD_SNAP_TOL (msd.h) */
     double b_int[MSD_MAX_LINKS + 1][3];         /* b_k in internal frame (k-1)', m */
     double c_int[MSD_MAX_LINKS + 1][3];         /* first moment m_k r_k, internal frame, kg m */
     msd_mat3 j_int[MSD_MAX_LINKS + 1];          /* second moment about O_k, I - m r^ r^,
@@ -116,8 +122,6 @@ struct msd_model {
     msd_joint_type type[MSD_MAX_LINKS + 1];     /* joint type of link k (index 0 unused) */
     double slide_int[MSD_MAX_LINKS + 1][3];     /* prismatic: A'_k e_z, the axis in the parent's
                                                    internal frame (b_k' = b_int + theta slide_int) */
-    double slide_cs[MSD_MAX_LINKS + 1][2];      /* prismatic: cos, sin of theta_offset (its
-                                                   constant z turn) */
     msd_rates_method rates_method;              /* as chosen (never AUTO) */
     msd_form form;                              /* given to new states (msd_state_set) */
     /* reaction wheels on the base (msd_model_add_wheel): balanced rotors about fixed base

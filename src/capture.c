@@ -231,8 +231,10 @@ msd_status msd_change_body(msd_model *model, msd_state *state, int body, const m
         pm.form = MSD_FORM_PAPER;
         st = msd_rates_get(model, state, &w, &r);
         if (st == MSD_OK) {
+            const double t_lo = paper.t_lo;
             st = msd_state_set(&pm, paper.r_inertial, paper.q_base, paper.theta, &r, paper.t,
                                &paper);
+            paper.t_lo = t_lo;
         }
         if (st != MSD_OK) {
             return st;

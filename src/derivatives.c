@@ -38,6 +38,7 @@ MSD_KERNEL void derivatives(const msd_model *m, const msd_state *s, const msd_lo
         d->theta[k] = w->rates.thetadot[k];
     }
     d->t = 1.0;
+    d->t_lo = 0.0;
     d->form = s->form;
 }
 

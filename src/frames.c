@@ -11,10 +11,11 @@
 
 #include <string.h>
 
-/* Entries closer than this to 0 or +-1 are snapped (angles of 0, +-90, 180 deg become exact
- * permutations); the model moves by at most this much relative. */
-#define SNAP_TOL 1e-13
-
+/* Snapping: a turn's cosine or sine within MSD_SNAP_TOL (a few ulp) of 0 or +-1 is made exact,
+ * so that angles of 0, +-90 and 180 deg that are such turns to the last digits of a double
+ * (pi/2 in double has cos 6.1e-17) take the exact-turn paths; the largest change made is kept
+ * in model->frame_snap (msd.h, READING A MODEL). A CAD angle such as 1.5707963 (cos 2.7e-8) is
+ * a general turn, simulated as given. */
 static void m3_identity(msd_mat3 *R)
 {
     memset(R, 0, sizeof(*R));
@@ -35,25 +36,27 @@ static void axis_matrix(int i, double c, double s, msd_mat3 *R)
 
 static double snap(double x)
 {
-    if (fabs(x) < SNAP_TOL) {
+    if (fabs(x) <= MSD_SNAP_TOL) {
         return 0.0;
     }
-    if (fabs(x - 1.0) < SNAP_TOL) {
+    if (fabs(x - 1.0) <= MSD_SNAP_TOL) {
         return 1.0;
     }
-    if (fabs(x + 1.0) < SNAP_TOL) {
+    if (fabs(x + 1.0) <= MSD_SNAP_TOL) {
         return -1.0;
     }
     return x;
 }
 
-/* A turn by angle g (exact permutation for multiples of 90 deg, within SNAP_TOL). */
-static msd_turn make_turn(double g)
+/* A turn by angle g (an exact permutation where g is a multiple of 90 deg within
+ * MSD_SNAP_TOL); *moved is raised to the change snapping made. */
+static msd_turn make_turn(double g, double *moved)
 {
     msd_turn t;
     memset(&t, 0, sizeof(t));
-    t.c = snap(cos(g));
-    t.s = snap(sin(g));
+    const double c = cos(g), s = sin(g);
+    t.c = snap(c);
+    t.s = snap(s);
     if (t.c == 0.0) {
         t.s = t.s > 0.0 ? 1.0 : -1.0;
         t.kind = t.s > 0.0 ? MSD_TURN_90 : MSD_TURN_M90;
@@ -63,6 +66,7 @@ static msd_turn make_turn(double g)
     } else {
         t.kind = MSD_TURN_GENERAL;
     }
+    *moved = fmax(*moved, fmax(fabs(t.c - c), fabs(t.s - s)));
     t.c2 = t.c * t.c - t.s * t.s;
     t.s2 = 2.0 * t.c * t.s;
     return t;
@@ -112,18 +116,26 @@ static void frame_with_z(const double a[3], msd_mat3 *U)
 }
 
 /* D = Rz(g1) Rx(alpha) Rz(g2), alpha in [0, pi]: D e_z = (s_a sin g1, -s_a cos g1, c_a),
- * e_z^T D = (s_a sin g2, s_a cos g2, c_a). */
+ * e_z^T D = (s_a sin g2, s_a cos g2, c_a), and the in-plane block gives the sum and the
+ * difference: D00 + D11 = (1 + c_a) cos(g1 + g2), D10 - D01 = (1 + c_a) sin(g1 + g2),
+ * D00 - D11 = (1 - c_a) cos(g1 - g2), D10 + D01 = (1 - c_a) sin(g1 - g2).
+ * Near parallel axes (s_a small) g1 and g2 are each determined only to u / s_a, their sum
+ * (c_a > 0) or difference (c_a < 0) to u: g1 is taken from the small entries and g2 from the
+ * well-determined sum or difference, so an error e in g1 tilts the rebuilt axis by s_a e = u and
+ * the rebuilt D is within a few ulp of D at every alpha (docs/equations.md, "Internal frames"). */
 static void decompose_zxz(const msd_mat3 *D, double *g1, double *alpha, double *g2)
 {
     const double ca = fmax(-1.0, fmin(1.0, D->m[2][2]));
     const double sa = hypot(D->m[0][2], D->m[1][2]);
     *alpha = atan2(sa, ca);
-    if (sa > 1e-12) {
-        *g1 = atan2(D->m[0][2], -D->m[1][2]);
-        *g2 = atan2(D->m[2][0], D->m[2][1]);
-    } else { /* axes parallel: D = Rz(g1) Rx(0 or pi), put all of the z turn in g1 */
-        *g1 = atan2(D->m[1][0], D->m[0][0]);
-        *g2 = 0.0;
+    if (ca >= 0.0) {
+        const double sum = atan2(D->m[1][0] - D->m[0][1], D->m[0][0] + D->m[1][1]);
+        *g1 = sa > 0.0 ? atan2(D->m[0][2], -D->m[1][2]) : sum;
+        *g2 = sum - *g1;
+    } else {
+        const double diff = atan2(D->m[1][0] + D->m[0][1], D->m[0][0] - D->m[1][1]);
+        *g1 = sa > 0.0 ? atan2(D->m[0][2], -D->m[1][2]) : diff;
+        *g2 = *g1 - diff;
     }
 }
 
@@ -173,8 +185,6 @@ static void internal_constants(msd_model *m, int k)
         const msd_turn *ta = &m->turn_alpha[k], *tg = &m->turn_gamma[k];
         const double e[3] = {0.0, -ta->s, ta->c};
         v3_zero(m->slide_int[k]);
-        m->slide_cs[k][0] = cos(m->theta_offset[k]);
-        m->slide_cs[k][1] = sin(m->theta_offset[k]);
         if (m->type[k] == MSD_JOINT_PRISMATIC) {
             m->slide_int[k][0] = tg->c * e[0] - tg->s * e[1];
             m->slide_int[k][1] = tg->s * e[0] + tg->c * e[1];
@@ -187,10 +197,15 @@ void msd_build_frames(msd_model *m)
 {
     const int n = m->n;
     int absorbed[MSD_MAX_LINKS + 1] = {0}; /* 1: link k's z turn has absorbed a child's */
+    double moved = 0.0;
     m3_identity(&m->U[0]);
-    m->turn_gamma[0] = make_turn(0.0);
-    m->turn_alpha[0] = make_turn(0.0);
-    m->theta_offset[0] = 0.0;
+    m->turn_gamma[0] = make_turn(0.0, &moved);
+    m->turn_alpha[0] = make_turn(0.0, &moved);
+    for (int k = 0; k <= n; ++k) {
+        m->theta_offset[k] = 0.0;
+        m->offset_cs[k][0] = 1.0;
+        m->offset_cs[k][1] = 0.0;
+    }
     for (int k = 1; k <= n; ++k) {
         msd_mat3 U0, D, t;
         frame_with_z(m->axis[k], &U0);
@@ -200,24 +215,28 @@ void msd_build_frames(msd_model *m)
         double g1, alpha, g2;
         decompose_zxz(&D, &g1, &alpha, &g2);
         msd_mat3 Rz2;
-        const msd_turn tz2 = make_turn(-g2);
+        const msd_turn tz2 = make_turn(-g2, &moved);
         turn_matrix(2, &tz2, &Rz2);
         m3_mul(&m->U[k], &U0, &Rz2); /* U_k = U0 Rz(-g2) */
-        m->turn_alpha[k] = make_turn(alpha);
-        m->theta_offset[k] = 0.0;
+        m->turn_alpha[k] = make_turn(alpha, &moved);
         if (p == 0 || absorbed[p]) {
-            m->turn_gamma[k] = make_turn(g1); /* the base frame is the user's: keep it */
+            m->turn_gamma[k] = make_turn(g1, &moved); /* the base frame is the user's: keep it */
         } else {
-            /* absorb Rz(g1) into joint p: frame p' turns by g1 about its z axis */
-            const msd_turn tz1 = make_turn(g1);
+            /* absorb Rz(g1) into joint p: frame p' turns by g1 about its z axis, and joint p's
+             * rotation by the same turn (its cosine and sine, combined with theta_p's by the
+             * angle sums: the sum theta_p + g1 is never rounded) */
+            const msd_turn tz1 = make_turn(g1, &moved);
             msd_mat3 Rz1;
             turn_matrix(2, &tz1, &Rz1);
             m3_mul(&m->U[p], &m->U[p], &Rz1);
-            m->theta_offset[p] += g1;
-            m->turn_gamma[k] = make_turn(0.0);
+            m->theta_offset[p] = g1;
+            m->offset_cs[p][0] = tz1.c;
+            m->offset_cs[p][1] = tz1.s;
+            m->turn_gamma[k] = make_turn(0.0, &moved);
             absorbed[p] = 1;
         }
     }
+    m->frame_snap = moved;
     /* constants in the internal frames */
     for (int k = 0; k <= n; ++k) {
         internal_constants(m, k);

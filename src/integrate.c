@@ -52,11 +52,26 @@ static int state_combine(const msd_model *m, msd_state *out, const msd_state *y,
                     acc = acc + c[j] * field_cptr(&k[j], f)[i];
                 }
             }
-            of[i] = yf[i] + h * acc;
+            /* the time: the step's start time t + t_lo, rounded once with the stage's part */
+            of[i] = f == 0 ? yf[i] + (y->t_lo + h * acc) : yf[i] + h * acc;
             finite &= isfinite(of[i]) != 0;
         }
     }
+    out->t_lo = 0.0; /* a stage state's t is its time */
     return finite;
+}
+
+/* The time after a step, t + t_lo + dt, as a rounded sum and its remainder (Knuth's TwoSum of
+ * t and dt, the old remainder added to the new, then renormalised; Higham, "Accuracy and
+ * Stability of Numerical Algorithms", 4.3). */
+static void clock_advance(const msd_state *s, double dt, msd_state *out)
+{
+    const double sum = s->t + dt;
+    const double bt = sum - s->t;
+    const double err = (s->t - (sum - bt)) + (dt - bt);
+    const double lo = err + s->t_lo;
+    out->t = sum + lo;
+    out->t_lo = lo - (out->t - sum);
 }
 
 /* One evaluation at a stage state: MSD_ERR_NONFINITE without evaluating when the stage state
@@ -291,7 +306,7 @@ msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *l
     if (!isfinite(dt) || !(dt > 0.0)) {
         return MSD_ERR_DT;
     }
-    if (!isfinite(state->t + dt)) {
+    if (!isfinite(state->t + dt) || !isfinite(state->t + dt + state->t_lo)) {
         return MSD_ERR_NONFINITE; /* the end time overflows: no evaluation spent on it */
     }
     const msd_step_options o = opts != NULL ? *opts : msd_step_options_default();
@@ -311,7 +326,7 @@ msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *l
     }
     if (st == MSD_OK) {
         q4_normalise(out.q_base, out.q_base);
-        out.t = state->t + dt; /* exactly, whatever the sub-steps summed to */
+        clock_advance(state, dt, &out); /* exactly, whatever the sub-steps summed to */
         st = msd_check_state(model, &out);
     }
     if (info != NULL) {

@@ -161,7 +161,7 @@ static int derived_finite(const msd_model *m)
     for (int k = 0; k <= m->n; ++k) {
         if (!isfinite(m->mass_composite[k]) || !isfinite(m->inertia_scale[k]) ||
             !msd_all_finite(m->c_int[k], 3) || !msd_all_finite(&m->j_int[k].m[0][0], 9) ||
-            !msd_all_finite(m->b_int[k], 3) || !isfinite(m->theta_offset[k])) {
+            !msd_all_finite(m->b_int[k], 3) || !msd_all_finite(m->offset_cs[k], 2)) {
             return 0;
         }
     }
@@ -611,7 +611,7 @@ msd_status msd_check_state(const msd_model *m, const msd_state *s)
     if (s->form != MSD_FORM_PAPER && s->form != MSD_FORM_ORBIT) {
         return MSD_ERR_OPTION;
     }
-    if (!isfinite(s->t) || !msd_all_finite(s->P0, 3) || !msd_all_finite(s->H0, 3) ||
+    if (!isfinite(s->t) || !isfinite(s->t_lo) || !msd_all_finite(s->P0, 3) || !msd_all_finite(s->H0, 3) ||
         !msd_all_finite(s->r_inertial, 3) || !msd_all_finite(s->q_base, 4) ||
         !msd_all_finite(s->Ha, m->n) || !msd_all_finite(s->theta, m->n) ||
         !msd_all_finite(s->hw, m->n_wheels)) {

@@ -49,19 +49,27 @@ void msd_quat_to_matrix_homogeneous(const double q[4], msd_mat3 *R, double *inv)
     *R = r;
 }
 
-/* The only trigonometry of an evaluation: one sincos per joint, of the internal angle
- * theta_k + theta_offset_k, and the double angle for the rotated inertias. */
+/* The only trigonometry of an evaluation: one sincos per joint, of theta_k, turned by the
+ * offset's cosine and sine (angle sums: the internal angle theta_k + theta_offset_k is never
+ * rounded, so the dynamics turn the joint by the same angle as the kinematics at any |theta|),
+ * and the double angle for the rotated inertias. */
 MSD_KERNEL void rotations(const msd_model *m, const double *theta, msd_work *w, const int plain)
 {
     for (int k = 1; k <= m->n; ++k) {
         double c, s;
+        const double oc = m->offset_cs[k][0], os = m->offset_cs[k][1];
         if (joint_slides(m, plain, k)) { /* a constant rotation: the offset's turn alone */
-            c = m->slide_cs[k][0];
-            s = m->slide_cs[k][1];
+            c = oc;
+            s = os;
         } else {
-            const double t = theta[k - 1] + m->theta_offset[k];
-            c = cos(t);
-            s = sin(t);
+            const double ct = cos(theta[k - 1]), st = sin(theta[k - 1]);
+            if (os == 0.0 && oc == 1.0) {
+                c = ct;
+                s = st;
+            } else {
+                c = ct * oc - st * os;
+                s = st * oc + ct * os;
+            }
         }
         w->cos_theta[k] = c;
         w->sin_theta[k] = s;

@@ -138,6 +138,7 @@ msd_status msd_state_convert(const msd_model *model, msd_state *state, msd_form 
     if (st != MSD_OK) {
         return st;
     }
+    out.t_lo = state->t_lo;
     /* the wheel momenta are the same in both forms: keep them (the round trip through the
      * wheel rates loses them when J_i |a_i . w_0| >> |h_i|) and move H0 by what changed */
     double dh[3] = {0.0, 0.0, 0.0};

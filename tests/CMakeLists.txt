@@ -98,6 +98,8 @@ msd_test_suite(system_orbit_form system/test_orbit_form.c)
 msd_test_suite(system_resolved_rate system/test_resolved_rate.c)
 msd_test_suite(system_second_order_oracle system/test_second_order_oracle.c)
 msd_test_suite(system_threads system/test_threads.c)
+msd_test_suite(system_clock system/test_clock.c)
+add_test(NAME system_clock_1e7_steps COMMAND system_clock 10000000)
 msd_test_suite(system_tree_oracle system/test_tree_oracle.c)
 
 # ---- tools/: the installed programs (msd-sim, msd-mc, msd-mc-merge) and their output ----

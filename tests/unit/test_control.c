@@ -604,18 +604,21 @@ static void script_reaches_set_points_in_order_at_their_times(void)
     CHECK(t_end > 120.0 && t_end < 140.0);
     msd_loads loads = control_loads(&ctrl);
     const double dt = 0.05;
+    /* reached[seg]: the first time from which the error stays within 1e-3 rad to the end of
+     * the segment (a joint that only passes through the band on an overshoot has not reached
+     * it); held[seg]: the error at the end of the segment */
     double reached[3] = {-1.0, -1.0, -1.0}, held[3] = {0.0, 0.0, 0.0};
     int order_ok = 1;
     for (int i = 0; i < (int)(180.0 / dt + 0.5); ++i) {
         CHECK_STATUS(msd_step(&m, &s, &loads, dt, NULL, &w, NULL), MSD_OK);
         const int seg = s.t < 60.0 - 1e-9 ? 0 : (s.t < 120.0 - 1e-9 ? 1 : 2);
         const double err = max_abs_error(&s, pts[seg].theta, ARM_N);
-        if (err <= 1e-3 && reached[seg] < 0.0) {
+        if (err > 1e-3) {
+            reached[seg] = -1.0;
+        } else if (reached[seg] < 0.0) {
             reached[seg] = s.t;
         }
-        if (reached[seg] >= 0.0) {
-            held[seg] = fmax(held[seg], err);
-        }
+        held[seg] = err;
         /* the reference lies between the previous and the current set point: it never runs
          * ahead to a later point */
         double p[MSD_MAX_LINKS];
@@ -635,8 +638,8 @@ static void script_reaches_set_points_in_order_at_their_times(void)
             }
         }
     }
-    printf("  set points reached (1e-3 rad) at %.2f s, %.2f s, %.2f s (points at 0, 60, 120 "
-           "s; moves end by %.2f s); max error while holding %.3g, %.3g, %.3g rad\n",
+    printf("  set points reached (1e-3 rad, to stay) at %.2f s, %.2f s, %.2f s (points at 0, 60, "
+           "120 s; moves end by %.2f s); errors at the ends of the segments %.3g, %.3g, %.3g rad\n",
            reached[0], reached[1], reached[2], t_end, held[0], held[1], held[2]);
     CHECK(order_ok);
     for (int i = 0; i < 3; ++i) {
