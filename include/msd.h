@@ -601,6 +601,22 @@ msd_status msd_axial_inertias(const msd_model *model, const msd_state *state, ms
 msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_work *work,
                            double *m);
 
+/* How well posed the model is at the state's joint angles: estimates of the 1-norm condition
+ * number of M, kappa_1 = ||M||_1 ||M^-1||_1, from one factorisation of M (the cost of about
+ * one evaluation plus at most 12 triangular solves, O(dof^2) each; the estimate never exceeds
+ * the true value and is in practice within a factor of 3 of it: Hager's method with Higham's
+ * refinement).
+ *   cond_scaled  of D^-1/2 M D^-1/2 (D = diag(M)): independent of the units and of how the
+ *                bodies are numbered, and what limits the accuracy of the rates: expect
+ *                relative errors of about cond_scaled * 1e-16 in the rates and
+ *                accelerations. Well-posed arms: 10 to 1e4. Above 1e10 results keep few digits.
+ *   cond         of M itself, in SI units (its rows mix kg, kg m and kg m^2: it changes with
+ *                the length unit).
+ * Either output may be NULL, not both (MSD_ERR_NULL). MSD_ERR_SINGULAR when M is not
+ * positive definite (the factorisation's test, as msd_state_set). */
+msd_status msd_mass_matrix_condition(const msd_model *model, const msd_state *state,
+                                     msd_work *work, double *cond_scaled, double *cond);
+
 /* ---- the last evaluation: what a workspace holds, in user frames ---- */
 
 /* A workspace holds an evaluation of a model from the moment msd_derivatives or msd_step

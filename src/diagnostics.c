@@ -177,3 +177,125 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
     }
     return MSD_OK;
 }
+
+/* B x for B = S M^{-1} S (S = diag(scale)), with the factor in w. */
+static void apply_inverse(const msd_model *m, const msd_work *w, const double *scale,
+                          const double *x, double *y)
+{
+    double t[MSD_MAX_DOF];
+    for (int i = 0; i < w->dof; ++i) {
+        t[i] = scale[i] * x[i];
+    }
+    msd_stage_solve(m, w, t, t);
+    for (int i = 0; i < w->dof; ++i) {
+        y[i] = scale[i] * t[i];
+    }
+}
+
+static double norm1(const double *x, int n)
+{
+    double s = 0.0;
+    for (int i = 0; i < n; ++i) {
+        s += fabs(x[i]);
+    }
+    return s;
+}
+
+/* An estimate of ||B||_1 for the symmetric B = S M^{-1} S: Hager's method as refined by
+ * Higham (Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., Algorithm 15.4:
+ * at most 5 products with B, then the alternating vector's lower bound). Never above the
+ * true norm; in practice within a factor of 3 of it. */
+static double inverse_norm1(const msd_model *m, const msd_work *w, const double *scale)
+{
+    const int n = w->dof;
+    double x[MSD_MAX_DOF], y[MSD_MAX_DOF], z[MSD_MAX_DOF];
+    for (int i = 0; i < n; ++i) {
+        x[i] = 1.0 / n;
+    }
+    double est = 0.0;
+    int last_j = -1;
+    for (int iter = 0; iter < 5; ++iter) {
+        apply_inverse(m, w, scale, x, y);
+        const double e = norm1(y, n);
+        if (iter > 0 && e <= est) {
+            break;
+        }
+        est = e;
+        for (int i = 0; i < n; ++i) {
+            z[i] = y[i] >= 0.0 ? 1.0 : -1.0;
+        }
+        apply_inverse(m, w, scale, z, z); /* B^T = B */
+        int j = 0;
+        double ztx = 0.0;
+        for (int i = 0; i < n; ++i) {
+            ztx += z[i] * x[i];
+            if (fabs(z[i]) > fabs(z[j])) {
+                j = i;
+            }
+        }
+        if (iter > 0 && (fabs(z[j]) <= ztx || j == last_j)) {
+            break;
+        }
+        for (int i = 0; i < n; ++i) {
+            x[i] = i == j ? 1.0 : 0.0;
+        }
+        last_j = j;
+    }
+    for (int i = 0; i < n; ++i) { /* x_i = (-1)^i (1 + i / (n - 1)) */
+        x[i] = (i % 2 == 0 ? 1.0 : -1.0) * (1.0 + (double)i / (double)(n - 1));
+    }
+    apply_inverse(m, w, scale, x, y);
+    return fmax(est, 2.0 * norm1(y, n) / (3.0 * n));
+}
+
+/* kappa_1 = ||A||_1 ||A^{-1}||_1 for A = M (scale 1) and for the diagonally scaled
+ * D^{-1/2} M D^{-1/2}, from one factorisation of M. */
+msd_status msd_mass_matrix_condition(const msd_model *model, const msd_state *state,
+                                     msd_work *work, double *cond_scaled, double *cond)
+{
+    msd_status st = check_args(model, state, work, cond_scaled, sizeof(double));
+    if (st == MSD_OK && msd_overlaps_work(work, cond, sizeof(double))) {
+        st = MSD_ERR_ALIAS;
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    if (cond_scaled == NULL && cond == NULL) {
+        return MSD_ERR_NULL;
+    }
+    msd_work local;
+    msd_work *w = work != NULL ? work : &local;
+    st = msd_factor_mass_matrix(model, state->theta, w);
+    if (st != MSD_OK) {
+        return st;
+    }
+    const int n = w->dof;
+    double one[MSD_MAX_DOF], inv_sqrt_diag[MSD_MAX_DOF];
+    for (int i = 0; i < n; ++i) {
+        one[i] = 1.0;
+        inv_sqrt_diag[i] = 1.0 / sqrt(w->M[i][i]); /* M[i][i] > 0: it factored */
+    }
+    double norm = 0.0, norm_scaled = 0.0;
+    for (int j = 0; j < n; ++j) {
+        double c = 0.0, cs = 0.0;
+        for (int i = 0; i < n; ++i) {
+            c += fabs(w->M[i][j]);
+            cs += fabs(w->M[i][j]) * inv_sqrt_diag[i] * inv_sqrt_diag[j];
+        }
+        norm = fmax(norm, c);
+        norm_scaled = fmax(norm_scaled, cs);
+    }
+    const double k = cond != NULL ? norm * inverse_norm1(model, w, one) : 0.0;
+    const double ks = cond_scaled != NULL ? norm_scaled * inverse_norm1(model, w, inv_sqrt_diag)
+                                          : 0.0;
+    if (!isfinite(k) || !isfinite(ks)) {
+        return MSD_ERR_NONFINITE;
+    }
+    if (cond != NULL) {
+        *cond = k;
+    }
+    if (cond_scaled != NULL) {
+        *cond_scaled = ks;
+    }
+    return MSD_OK;
+}
