@@ -99,6 +99,21 @@ msd_test_suite(system_resolved_rate system/test_resolved_rate.c)
 msd_test_suite(system_second_order_oracle system/test_second_order_oracle.c)
 msd_test_suite(system_threads system/test_threads.c)
 msd_test_suite(system_tree_oracle system/test_tree_oracle.c)
+# The extended-precision reference (tests/oracle_xp/: long double, the model as given; no code
+# shared with src/) on adversarial geometries (issue 15). The executable's default case count
+# is small (valgrind runs it without arguments); ctest gives it the full count per category.
+if(TARGET msd_oracle)
+  add_library(msd_oracle_xp STATIC oracle_xp/xp_ref.c)
+  target_include_directories(msd_oracle_xp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/oracle_xp)
+  target_compile_options(msd_oracle_xp PRIVATE ${MSD_TEST_FLAGS})
+  target_link_libraries(msd_oracle_xp PUBLIC msd_static m)
+  add_executable(system_xp_oracle system/test_xp_oracle.c)
+  target_include_directories(system_xp_oracle PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+                                                      ${PROJECT_SOURCE_DIR}/models)
+  target_compile_options(system_xp_oracle PRIVATE ${MSD_TEST_FLAGS})
+  target_link_libraries(system_xp_oracle PRIVATE msd_oracle_xp msd_oracle msd_static m)
+  add_test(NAME system_xp_oracle COMMAND system_xp_oracle 40)
+endif()
 
 # ---- tools/: the installed programs (msd-sim, msd-mc, msd-mc-merge) and their output ----
 msd_test_suite(tools_msd_mc_dispersion tools/test_msd_mc_dispersion.c)
