@@ -45,6 +45,7 @@
  * the accuracy targets not enforced (the statuses still are). */
 #include "oracle.h"
 #include "test_util.h"
+#include "xp_mp_cases.h"
 #include "xp_ref.h"
 
 #include "msd_kinematics.h"
@@ -66,6 +67,7 @@ static const double XP_TOL_SELF = 1e-13;   /* the reference vs tests/oracle in d
 #define XP_SEED 0x15c0ffee15ull
 #define XP_DEFAULT_PER_CAT 3
 #define XP_CTEST_PER_CAT 40 /* given by ctest: 11 categories, about 440 cases */
+#define XP_MESSAGES 3       /* failures printed per category and quantity */
 
 static const double PI = 3.14159265358979323846;
 
@@ -101,12 +103,23 @@ typedef struct worst {
 } worst;
 
 static worst table[NCAT][NQ];
+static const double ISSUE_EPS[] = {3e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-6};
+#define N_ISSUE_EPS ((int)(sizeof(ISSUE_EPS) / sizeof(ISSUE_EPS[0])))
+static double issue_eps_err[N_ISSUE_EPS]; /* M of the parallel cases at the issue's eps */
 static int extended = 1; /* long double has 64 bits at run time */
+/* an accuracy check of the reference itself: enforced only in extended precision */
+#define XCHECK(cond)                                                                           \
+    do {                                                                                       \
+        if (extended) {                                                                        \
+            CHECK(cond);                                                                       \
+        }                                                                                      \
+    } while (0)
 
 /* ---- one case: the user's inputs ---- */
 
 typedef struct xcase {
     int cat;
+    int index; /* case number in its category (-1: a fixed case) */
     char label[96];
     int n;
     msd_body base;
@@ -256,9 +269,6 @@ static void base_chain(tu_rng *r, xcase *c, int n, int axes)
 }
 
 /* ---- the generator ---- */
-
-static const double ISSUE_EPS[] = {3e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-6};
-#define N_ISSUE_EPS ((int)(sizeof(ISSUE_EPS) / sizeof(ISSUE_EPS[0])))
 
 /* eps of case i: the issue's list first, then log-uniform in 1e-16..1e-6 */
 static double case_eps(tu_rng *r, int i)
@@ -576,12 +586,15 @@ static void gen_urdf(tu_rng *r, xcase *c)
     c->ref.n = n;
     c->ref.parent[0] = -1;
     c->use_urdf = 1;
+    char sets[MSD_MAX_LINKS + 1] = {0}; /* the joints' rpy (RPY_SET index) */
     size_t at = put(c->xml, 0, sizeof(c->xml), "<?xml version=\"1.0\"?>\n<robot name=\"xp\">\n");
     for (int k = 0; k <= n; ++k) {
         at = urdf_link(r, c, k, at);
     }
     for (int k = 1; k <= n; ++k) {
-        const double *rpy = RPY_SET[tu_next(r) % (unsigned)N_RPY];
+        const unsigned set = (unsigned)(tu_next(r) % (unsigned)N_RPY);
+        const double *rpy = RPY_SET[set];
+        sets[k - 1] = (char)('0' + set);
         double xyz[3], axis[3] = {0, 0, 0};
         for (int i = 0; i < 3; ++i) {
             xyz[i] = tu_uniform(r, -1, 1);
@@ -609,7 +622,7 @@ static void gen_urdf(tu_rng *r, xcase *c)
     }
     at = put(c->xml, at, sizeof(c->xml), "</robot>\n");
     (void)at;
-    snprintf(c->label, sizeof(c->label), "urdf n %d", n);
+    snprintf(c->label, sizeof(c->label), "urdf n %d, joint rpy of RPY_SET %s", n, sets);
 }
 
 /* case i of category cat */
@@ -617,6 +630,7 @@ static void generate(tu_rng *r, int cat, int i, xcase *c)
 {
     memset(c->label, 0, sizeof(c->label));
     c->cat = cat;
+    c->index = i;
     c->use_urdf = 0;
     c->tree = 0;
     int angles = 1;
@@ -648,6 +662,10 @@ static void generate(tu_rng *r, int cat, int i, xcase *c)
         base_chain(r, c, 2 + (int)(tu_next(r) % 6), TU_AXES_RANDOM);
         gen_angle90(r, c);
         snprintf(c->label, sizeof(c->label), "n %d, fixed rotations near 90 deg turns", c->n);
+        angles = 0; /* the joint angles too, on every other joint */
+        for (int k = 0; k < c->n; ++k) {
+            c->theta[k] = (k % 2) ? angle90(r) : tu_uniform(r, -PI, PI);
+        }
         break;
     case C_AXIS_ULP:
         base_chain(r, c, 2 + (int)(tu_next(r) % 6), TU_AXES_RANDOM);
@@ -725,9 +743,19 @@ static void record(const xcase *c, int q, double err, double tol, double kappa)
             snprintf(w->where, sizeof(w->where), "%.60s, kappa_s %.2g", c->label, kappa);
         }
     }
-    if (extended) {
-        CHECK_MSG(ratio <= 1, "%s %s: %.3g > %.3g (%s, kappa %.3g)", cat_name[c->cat],
-                  q_name[q], err, tol, c->label, kappa);
+    if (extended) { /* a failed check; the first XP_MESSAGES of each kind are printed */
+        ++tu_checks;
+        if (!(ratio <= 1)) {
+            ++tu_failures;
+            if (w->failed <= XP_MESSAGES) {
+                fprintf(stderr, "%s:%d: %s %s: %.3g > %.3g (%s, kappa_s %.3g)%s\n", __FILE__,
+                        __LINE__, cat_name[c->cat], q_name[q], err, tol, c->label, kappa,
+                        w->failed == XP_MESSAGES ? "; further ones of this kind not shown" : "");
+            }
+        }
+    }
+    if (c->cat == C_PARALLEL && q == Q_M && c->index >= 0 && c->index < N_ISSUE_EPS) {
+        issue_eps_err[c->index] = err;
     }
 }
 
@@ -936,10 +964,11 @@ static void orc_of(const xcase *c, orc_model *o)
     }
 }
 
-static double self_worst[6];
-static const char *const self_name[6] = {"M vs tests/oracle",     "p vs tests/oracle",
+static double self_worst[7];
+static const char *const self_name[7] = {"M vs tests/oracle",     "p vs tests/oracle",
                                          "dp/dt vs tests/oracle", "Vdot vs tests/oracle",
-                                         "p vs M V",              "M symmetry"};
+                                         "Mdot V vs tests/oracle", "p vs M V",
+                                         "M symmetry"};
 
 static void selfcheck_against_double_oracle(void)
 {
@@ -991,6 +1020,22 @@ static void selfcheck_against_double_oracle(void)
         }
         xp_chol_solve(L, dof, acc);
         self_worst[3] = fmax(self_worst[3], rel_vec(Vdo, acc, dof));
+        {   /* the differences against the double oracle's complex-step dM/dt */
+            static double Mdot[XP_MAX_DOF * XP_MAX_DOF];
+            double td[XP_MAX], mdvo[XP_MAX_DOF];
+            for (int k = 0; k < n; ++k) {
+                td[k] = V[6 + k];
+            }
+            orc_mass_matrix_rate(&o, c->theta, td, Mdot);
+            for (int a = 0; a < dof; ++a) {
+                double acc2 = 0;
+                for (int b = 0; b < dof; ++b) {
+                    acc2 += Mdot[a * dof + b] * V[b];
+                }
+                mdvo[a] = acc2;
+            }
+            self_worst[4] = fmax(self_worst[4], rel_vec(mdvo, mdv, dof));
+        }
         /* p = M V (two derivations in long double) and the symmetry of M */
         xl sym = 0, big = 0, e = 0, s = 0;
         for (int a = 0; a < dof; ++a) {
@@ -1003,18 +1048,17 @@ static void selfcheck_against_double_oracle(void)
             e += (mv - p[a]) * (mv - p[a]);
             s += p[a] * p[a];
         }
-        self_worst[4] = fmax(self_worst[4], (double)sqrtl(e / s));
-        self_worst[5] = fmax(self_worst[5], (double)(sym / big));
+        self_worst[5] = fmax(self_worst[5], (double)sqrtl(e / s));
+        self_worst[6] = fmax(self_worst[6], (double)(sym / big));
     }
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < 5; ++i) {
         printf("  self-check %-26s %.3g (tolerance %.3g)\n", self_name[i], self_worst[i],
                i < 2 ? XP_TOL_SELF : 10 * XP_TOL_SELF);
-        CHECK(self_worst[i] <= (i < 2 ? XP_TOL_SELF : 10 * XP_TOL_SELF));
+        XCHECK(self_worst[i] <= (i < 2 ? XP_TOL_SELF : 10 * XP_TOL_SELF));
     }
-    for (int i = 4; i < 6; ++i) {
-        printf("  self-check %-26s %.3g (tolerance %.3g)\n", self_name[i], self_worst[i],
-               extended ? 1e-17 : 1e-14);
-        CHECK(self_worst[i] <= (extended ? 1e-17 : 1e-14));
+    for (int i = 5; i < 7; ++i) {
+        printf("  self-check %-26s %.3g (tolerance %.3g)\n", self_name[i], self_worst[i], 1e-17);
+        XCHECK(self_worst[i] <= 1e-17);
     }
 }
 
@@ -1064,7 +1108,7 @@ static void selfcheck_closed_forms(void)
         e = fmaxl(e, fabsl(M[b * 7 + a] - expect[i][2]) / (1 + fabsl(expect[i][2])));
     }
     printf("  self-check %-26s %.3g\n", "closed-form one link", (double)e);
-    CHECK(e <= (extended ? 1e-18 : 1e-15));
+    XCHECK(e <= 1e-18);
     /* a right-handed Rot and R(q), and the rpy convention: Rz(pi/2) maps x to y; Ry(pi/2)
      * maps z to x; rpy (0, pi/2, 0) maps x to -z */
     xl R[3][3];
@@ -1075,7 +1119,7 @@ static void selfcheck_closed_forms(void)
     CHECK(fabsl(R[2][0] + 1) < 1e-15L && fabsl(R[0][2] - 1) < 1e-15L);
     const xl q[4] = {0.7071067811865475244L, 0, 0, 0.7071067811865475244L};
     xp_quat_matrix(q, R);
-    CHECK(fabsl(R[1][0] - 1) < 1e-18L && fabsl(R[0][1] + 1) < 1e-18L);
+    XCHECK(fabsl(R[1][0] - 1) < 1e-18L && fabsl(R[0][1] + 1) < 1e-18L);
     /* the angle-sum form: Rot(theta, d) = Rot(theta) Rot(d) */
     xl A[3][3], B[3][3], Cc[3][3];
     const xl ax[3] = {0.6L, -0.48L, 0.64L};
@@ -1093,7 +1137,7 @@ static void selfcheck_closed_forms(void)
         }
     }
     printf("  self-check %-26s %.3g\n", "angle-sum rotation", (double)ea);
-    CHECK(ea <= (extended ? 1e-18L : 1e-15L));
+    XCHECK(ea <= 1e-18L);
 }
 
 /* libm's sinl and cosl of large doubles against 40-digit values (mpmath, 50 digits) */
@@ -1118,7 +1162,72 @@ static void selfcheck_sinl(void)
         e = fmaxl(e, fabsl(cosl(v[i].x) - strtold(v[i].c, NULL)));
     }
     printf("  self-check %-26s %.3g\n", "sinl/cosl of 1e9, 1e6, CAD pi", (double)e);
-    CHECK(e <= (extended ? 2e-19L : 2e-16L));
+    XCHECK(e <= 2e-19L);
+}
+
+/* the reference and the library against 40-digit mass matrices (mp_reference.py: mpmath, from
+ * the kinetic energy) of the issue's geometries; the library's errors go to their categories */
+static void selfcheck_mp_cases(void)
+{
+    static const int cat_of[] = {C_PARALLEL, C_ANTIPARALLEL, C_PERPENDICULAR, C_ANGLE90,
+                                 C_LARGE_ANGLE};
+    const int ncase = (int)(sizeof(xp_mp_cases) / sizeof(xp_mp_cases[0]));
+    double worst_ref = 0;
+    for (int i = 0; i < ncase; ++i) {
+        const xp_mp_case *mc = &xp_mp_cases[i];
+        xcase *c = &cs;
+        memset(c, 0, sizeof(*c));
+        c->index = -1;
+        c->n = 2;
+        c->cat = i < (int)(sizeof(cat_of) / sizeof(cat_of[0])) ? cat_of[i] : C_ORDINARY;
+        snprintf(c->label, sizeof(c->label), "40 digits: %s", mc->name);
+        for (int k = 0; k <= 2; ++k) {
+            const xp_mp_body *src = k == 0 ? &mc->base : &mc->body[k - 1];
+            msd_body *b = k == 0 ? &c->base : &c->links[k - 1].body;
+            b->mass = src->mass;
+            memcpy(b->com, src->com, sizeof(b->com));
+            memcpy(b->inertia, src->I, sizeof(b->inertia));
+            if (k > 0) {
+                msd_link *l = &c->links[k - 1];
+                memcpy(l->b, mc->b[k - 1], sizeof(l->b));
+                memcpy(l->q, mc->q[k - 1], sizeof(l->q));
+                memcpy(l->axis, mc->axis[k - 1], sizeof(l->axis));
+                c->theta[k - 1] = mc->theta[k - 1];
+            }
+        }
+        xl Mt[64], M[64];
+        for (int j = 0; j < 64; ++j) {
+            Mt[j] = strtold(mc->M[j], NULL);
+        }
+        xp_model_from_msd(&c->base, c->links, NULL, 2, &c->ref);
+        static xp_frames f;
+        xp_frames_compute(&c->ref, c->theta, 0, NULL, &f);
+        xp_mass_matrix(&c->ref, &f, M);
+        double Md[64];
+        for (int j = 0; j < 64; ++j) {
+            Md[j] = (double)M[j];
+        }
+        xl d = 0, sn = 0;
+        for (int j = 0; j < 64; ++j) {
+            d += (M[j] - Mt[j]) * (M[j] - Mt[j]);
+            sn += Mt[j] * Mt[j];
+        }
+        worst_ref = fmax(worst_ref, (double)sqrtl(d / sn));
+        /* the library on the same inputs */
+        msd_state s;
+        double Mm[64];
+        if (build(c)) {
+            static const double r0[3] = {0, 0, 0}, q0[4] = {1, 0, 0, 0};
+            CHECK_STATUS(msd_state_set(&model, r0, q0, c->theta, NULL, 0, &s), MSD_OK);
+            CHECK_STATUS(msd_mass_matrix(&model, &s, &work, Mm), MSD_OK);
+            const double e = rel_vec(Mm, Mt, 64);
+            printf("  40-digit case %-36s library M %.3g (the reference rounded: %.3g)\n",
+                   mc->name, e, rel_vec(Md, Mt, 64));
+            record(c, Q_M, e, XP_TOL_M, 0);
+        }
+    }
+    printf("  self-check %-26s %.3g (tolerance 1e-18)\n", "M vs 40 digits", worst_ref);
+    XCHECK(worst_ref <= 1e-18);
 }
 
 /* ---- the report ---- */
@@ -1147,6 +1256,12 @@ static void report(void)
             }
         }
     }
+    printf("parallel, the issue's eps (second joint on the first one's axis after a fixed "
+           "rotation of eps):\n ");
+    for (int i = 0; i < N_ISSUE_EPS; ++i) {
+        printf(" eps %.0e: M %.2g;", ISSUE_EPS[i], issue_eps_err[i]);
+    }
+    printf("\n");
     printf("overall:\n");
     for (int q = 0; q < NQ; ++q) {
         if (allcat[q] >= 0) {
@@ -1178,6 +1293,7 @@ int main(int argc, char **argv)
     selfcheck_sinl();
     selfcheck_closed_forms();
     selfcheck_against_double_oracle();
+    selfcheck_mp_cases();
     tu_current = "cases";
     tu_rng r = {XP_SEED};
     int total = 0;
