@@ -31,6 +31,9 @@
  *   pdot     msd_derivatives' dp/dt against the balance laws at the exact rates   XP_TOL_ACC
  *   acc      the accelerations msd's dp/dt implies, M^-1 (dp/dt - Mdot V), against the
  *            reference's (the difference is M^-1 (dp/dt_msd - dp/dt_ref))       XP_TOL_ACC
+ *   invdyn   msd_inverse_dynamics at the reference's accelerations (those the loads give): the
+ *            extra generalised force it returns (zero but for errors), relative to |M Vdot|
+ *                                                                    XP_TOL_ACC
  *   joint    msd_joint_rotation vs R(q) Rot(axis, theta), max abs entry       XP_TOL_KIN
  *   attitude msd_kinematics_compute's body attitudes, max abs entry, XP_TOL_KIN per rotation
  *            composed (depth + 1)
@@ -90,9 +93,9 @@ static const char *const cat_name[NCAT] = {"ordinary", "parallel",    "antiparal
                                            "inertia",  "urdf",        "scale",
                                            "tree",     "large_angle"};
 
-enum { Q_M, Q_P, Q_RATES, Q_PDOT, Q_ACC, Q_JOINT, Q_ATT, Q_POS, NQ };
-static const char *const q_name[NQ] = {"M", "p", "rates", "pdot", "acc", "joint", "attitude",
-                                       "position"};
+enum { Q_M, Q_P, Q_RATES, Q_PDOT, Q_ACC, Q_INV, Q_JOINT, Q_ATT, Q_POS, NQ };
+static const char *const q_name[NQ] = {"M", "p", "rates", "pdot", "acc", "invdyn", "joint",
+                                       "attitude", "position"};
 
 typedef struct worst {
     double err;      /* worst error */
@@ -604,12 +607,16 @@ static void gen_urdf(tu_rng *r, xcase *c)
         } else {
             random_unit(r, axis);
         }
+        const int prismatic = (tu_next(r) % 4) == 0;
         at = put(c->xml, at, sizeof(c->xml),
-                 "<joint name=\"j%d\" type=\"continuous\"><parent link=\"l%d\"/><child "
+                 "<joint name=\"j%d\" type=\"%s\"><parent link=\"l%d\"/><child "
                  "link=\"l%d\"/><origin xyz=\"%.17g %.17g %.17g\" rpy=\"%.17g %.17g %.17g\"/>"
                  "<axis xyz=\"%.17g %.17g %.17g\"/></joint>\n",
-                 k, k - 1, k, xyz[0], xyz[1], xyz[2], rpy[0], rpy[1], rpy[2], axis[0], axis[1],
-                 axis[2]);
+                 k, prismatic ? "prismatic" : "continuous", k - 1, k, xyz[0], xyz[1], xyz[2],
+                 rpy[0], rpy[1], rpy[2], axis[0], axis[1], axis[2]);
+        if (prismatic) {
+            c->links[k - 1].type = MSD_JOINT_PRISMATIC; /* random_motion's displacements */
+        }
         xp_model *ref = &c->ref;
         xp_rpy_matrix(rpy[0], rpy[1], rpy[2], ref->Rq[k]);
         const xl na = sqrtl((xl)axis[0] * axis[0] + (xl)axis[1] * axis[1] + (xl)axis[2] * axis[2]);
@@ -618,6 +625,7 @@ static void gen_urdf(tu_rng *r, xcase *c)
             ref->axis[k][i] = axis[i] / na;
         }
         ref->parent[k] = k - 1;
+        ref->type[k] = prismatic;
         c->parent[k - 1] = k - 1;
     }
     at = put(c->xml, at, sizeof(c->xml), "</robot>\n");
@@ -888,6 +896,32 @@ static void evaluate(xcase *c)
             sn += acc[i] * acc[i];
         }
         record(c, Q_ACC, (double)sqrtl(e / sn), fmax(tol_acc, keps), kap);
+    }
+
+    /* msd_inverse_dynamics at the reference's accelerations (those of the loads): the extra
+     * generalised force it returns is zero but for its error, relative to |M Vdot| */
+    {
+        msd_rates a;
+        memset(&a, 0, sizeof(a));
+        for (int i = 0; i < 3; ++i) {
+            a.v_base[i] = (double)acc[i];
+            a.w_base[i] = (double)acc[3 + i];
+        }
+        for (int k = 0; k < n; ++k) {
+            a.thetadot[k] = (double)acc[6 + k];
+        }
+        double qe[XP_MAX_DOF];
+        CHECK_STATUS(msd_inverse_dynamics(&model, &s2, &a, &c->loads, qe), MSD_OK);
+        xl e = 0, sn = 0;
+        for (int i = 0; i < dof; ++i) {
+            xl mi = 0;
+            for (int j = 0; j < dof; ++j) {
+                mi += M[i * dof + j] * acc[j];
+            }
+            e += (xl)qe[i] * qe[i];
+            sn += mi * mi;
+        }
+        record(c, Q_INV, (double)sqrtl(e / sn), fmax(tol_acc, keps), kap);
     }
 
     /* kinematics: the joint rotations, body attitudes and origins */
