@@ -69,7 +69,7 @@ static const double XP_TOL_SELF = 1e-13;   /* the reference vs tests/oracle in d
 
 #define XP_SEED 0x15c0ffee15ull
 #define XP_DEFAULT_PER_CAT 3
-#define XP_CTEST_PER_CAT 40 /* given by ctest: 11 categories, about 440 cases */
+#define XP_CTEST_PER_CAT 40 /* what tests/CMakeLists.txt gives: 11 categories, 440 cases */
 #define XP_MESSAGES 3       /* failures printed per category and quantity */
 
 static const double PI = 3.14159265358979323846;
