@@ -601,19 +601,21 @@ msd_status msd_axial_inertias(const msd_model *model, const msd_state *state, ms
 msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_work *work,
                            double *m);
 
-/* How well posed the model is at the state's joint angles: estimates of the 1-norm condition
- * number of M, kappa_1 = ||M||_1 ||M^-1||_1, from one factorisation of M (the cost of about
- * one evaluation plus at most 12 triangular solves, O(dof^2) each; the estimate never exceeds
- * the true value and is in practice within a factor of 3 of it: Hager's method with Higham's
- * refinement).
- *   cond_scaled  of D^-1/2 M D^-1/2 (D = diag(M)): independent of the units and of how the
- *                bodies are numbered, and what limits the accuracy of the rates: expect
- *                relative errors of about cond_scaled * 1e-16 in the rates and
- *                accelerations. Well-posed arms: 10 to 1e4. Above 1e10 results keep few digits.
+/* How well posed the model is at the state's joint angles: the 1-norm condition number of M,
+ * kappa_1 = ||M||_1 ||M^-1||_1, from one factorisation of M and one triangular solve per
+ * column of M^-1 (O(dof^3) in all: about the cost of one evaluation); computed in doubles,
+ * so it is accurate to about kappa_1 * 1e-16 relative (the exact value is meaningless beyond
+ * 1e16 anyway).
+ *   cond_scaled  of D^-1/2 M D^-1/2 (D = diag(M)): independent of the units, and what limits
+ *                the accuracy of the rates: expect relative errors of about
+ *                cond_scaled * 1e-16 in the rates and accelerations. A light body at the tip
+ *                does not raise it; two joints that move the bodies alike (one axis through
+ *                one point with a light body between them) do, as 1 / that body's mass.
+ *                Ordinary arms: 10 to 1e4. Above 1e10 the rates keep few digits.
  *   cond         of M itself, in SI units (its rows mix kg, kg m and kg m^2: it changes with
  *                the length unit).
  * Either output may be NULL, not both (MSD_ERR_NULL). MSD_ERR_SINGULAR when M is not
- * positive definite (the factorisation's test, as msd_state_set). */
+ * numerically positive definite (the factorisation's test, as msd_state_set's). */
 msd_status msd_mass_matrix_condition(const msd_model *model, const msd_state *state,
                                      msd_work *work, double *cond_scaled, double *cond);
 

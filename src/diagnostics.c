@@ -178,74 +178,25 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
     return MSD_OK;
 }
 
-/* B x for B = S M^{-1} S (S = diag(scale)), with the factor in w. */
-static void apply_inverse(const msd_model *m, const msd_work *w, const double *scale,
-                          const double *x, double *y)
-{
-    double t[MSD_MAX_DOF];
-    for (int i = 0; i < w->dof; ++i) {
-        t[i] = scale[i] * x[i];
-    }
-    msd_stage_solve(m, w, t, t);
-    for (int i = 0; i < w->dof; ++i) {
-        y[i] = scale[i] * t[i];
-    }
-}
-
-static double norm1(const double *x, int n)
-{
-    double s = 0.0;
-    for (int i = 0; i < n; ++i) {
-        s += fabs(x[i]);
-    }
-    return s;
-}
-
-/* An estimate of ||B||_1 for the symmetric B = S M^{-1} S: Hager's method as refined by
- * Higham (Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., Algorithm 15.4:
- * at most 5 products with B, then the alternating vector's lower bound). Never above the
- * true norm; in practice within a factor of 3 of it. */
+/* ||T M^{-1} T||_1 (T = diag(scale)), the inverse of T^{-1} M T^{-1}, exactly: one solve per
+ * column with the factor in w (dof solves of O(dof^2) each: about one evaluation's cost). */
 static double inverse_norm1(const msd_model *m, const msd_work *w, const double *scale)
 {
     const int n = w->dof;
-    double x[MSD_MAX_DOF], y[MSD_MAX_DOF], z[MSD_MAX_DOF];
-    for (int i = 0; i < n; ++i) {
-        x[i] = 1.0 / n;
-    }
-    double est = 0.0;
-    int last_j = -1;
-    for (int iter = 0; iter < 5; ++iter) {
-        apply_inverse(m, w, scale, x, y);
-        const double e = norm1(y, n);
-        if (iter > 0 && e <= est) {
-            break;
-        }
-        est = e;
+    double norm = 0.0;
+    for (int j = 0; j < n; ++j) {
+        double x[MSD_MAX_DOF];
         for (int i = 0; i < n; ++i) {
-            z[i] = y[i] >= 0.0 ? 1.0 : -1.0;
+            x[i] = i == j ? scale[j] : 0.0;
         }
-        apply_inverse(m, w, scale, z, z); /* B^T = B */
-        int j = 0;
-        double ztx = 0.0;
+        msd_stage_solve(m, w, x, x);
+        double c = 0.0;
         for (int i = 0; i < n; ++i) {
-            ztx += z[i] * x[i];
-            if (fabs(z[i]) > fabs(z[j])) {
-                j = i;
-            }
+            c += fabs(scale[i] * x[i]);
         }
-        if (iter > 0 && (fabs(z[j]) <= ztx || j == last_j)) {
-            break;
-        }
-        for (int i = 0; i < n; ++i) {
-            x[i] = i == j ? 1.0 : 0.0;
-        }
-        last_j = j;
+        norm = fmax(norm, c);
     }
-    for (int i = 0; i < n; ++i) { /* x_i = (-1)^i (1 + i / (n - 1)) */
-        x[i] = (i % 2 == 0 ? 1.0 : -1.0) * (1.0 + (double)i / (double)(n - 1));
-    }
-    apply_inverse(m, w, scale, x, y);
-    return fmax(est, 2.0 * norm1(y, n) / (3.0 * n));
+    return norm;
 }
 
 /* kappa_1 = ||A||_1 ||A^{-1}||_1 for A = M (scale 1) and for the diagonally scaled
@@ -270,10 +221,11 @@ msd_status msd_mass_matrix_condition(const msd_model *model, const msd_state *st
         return st;
     }
     const int n = w->dof;
-    double one[MSD_MAX_DOF], inv_sqrt_diag[MSD_MAX_DOF];
+    double one[MSD_MAX_DOF], sqrt_diag[MSD_MAX_DOF], inv_sqrt_diag[MSD_MAX_DOF];
     for (int i = 0; i < n; ++i) {
         one[i] = 1.0;
-        inv_sqrt_diag[i] = 1.0 / sqrt(w->M[i][i]); /* M[i][i] > 0: it factored */
+        sqrt_diag[i] = sqrt(w->M[i][i]); /* M[i][i] > 0: it factored */
+        inv_sqrt_diag[i] = 1.0 / sqrt_diag[i];
     }
     double norm = 0.0, norm_scaled = 0.0;
     for (int j = 0; j < n; ++j) {
@@ -285,8 +237,9 @@ msd_status msd_mass_matrix_condition(const msd_model *model, const msd_state *st
         norm = fmax(norm, c);
         norm_scaled = fmax(norm_scaled, cs);
     }
+    /* the scaled inverse is D^{1/2} M^{-1} D^{1/2} */
     const double k = cond != NULL ? norm * inverse_norm1(model, w, one) : 0.0;
-    const double ks = cond_scaled != NULL ? norm_scaled * inverse_norm1(model, w, inv_sqrt_diag)
+    const double ks = cond_scaled != NULL ? norm_scaled * inverse_norm1(model, w, sqrt_diag)
                                           : 0.0;
     if (!isfinite(k) || !isfinite(ks)) {
         return MSD_ERR_NONFINITE;

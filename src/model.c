@@ -379,8 +379,12 @@ static msd_status build(msd_model *model, const msd_body *base, const msd_link *
                 l->axis[i] /= an;
             }
         }
+        /* the axis the kernels use is unit to an ulp whatever the given one's last bits (a
+         * few ulp short of unit would make Rot(axis, theta) a few ulp off a rotation); a
+         * rebuild gives the same, since l->axis is kept */
+        const double an = norm3(l->axis);
         for (int i = 0; i < 3; ++i) {
-            model->axis[k][i] = l->axis[i];
+            model->axis[k][i] = an == 1.0 ? l->axis[i] : l->axis[i] / an;
         }
         msd_quat_to_matrix(l->q, &model->R_fixed[k]);
         model->axis_kind[k] = (msd_axis_kind)classify_axis(l->axis, &model->axis_sign[k]);

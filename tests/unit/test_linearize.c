@@ -108,56 +108,61 @@ static void linearisation_matches_structure_and_differences(void)
         for (int i = 0; i < nx; ++i) {
             delta[i] = tu_uniform(&r, -1.0, 1.0);
         }
-        const double eps = 1e-8;
-        msd_state sp = s, sm = s;
-        int k = 0;
-        for (int i = 0; i < 3; ++i, ++k) {
-            sp.P0[i] += eps * delta[k];
-            sm.P0[i] -= eps * delta[k];
-        }
-        for (int i = 0; i < 3; ++i, ++k) {
-            sp.H0[i] += eps * delta[k];
-            sm.H0[i] -= eps * delta[k];
-        }
-        for (int i = 0; i < n; ++i, ++k) {
-            sp.Ha[i] += eps * delta[k];
-            sm.Ha[i] -= eps * delta[k];
-        }
-        for (int i = 0; i < 3; ++i, ++k) {
-            sp.r_inertial[i] += eps * delta[k];
-            sm.r_inertial[i] -= eps * delta[k];
-        }
-        for (int i = 0; i < 4; ++i, ++k) {
-            sp.q_base[i] += eps * delta[k];
-            sm.q_base[i] -= eps * delta[k];
-        }
-        for (int i = 0; i < n; ++i, ++k) {
-            sp.theta[i] += eps * delta[k];
-            sm.theta[i] -= eps * delta[k];
-        }
-        msd_state dp, dm;
-        msd_work w;
-        CHECK_STATUS(msd_derivatives(&m, &sp, &ld, &w, &dp), MSD_OK);
-        CHECK_STATUS(msd_derivatives(&m, &sm, &ld, &w, &dm), MSD_OK);
+        /* the fourth-order central difference (f(x - 2e) - 8 f(x - e) + 8 f(x + e) -
+         * f(x + 2e)) / (12 e) at e = 1e-7 (|q_base| stays within 1e-6 of 1): truncation ~e^4,
+         * rounding ~u / e, both far below the 1e-6 checked (a second-order one at 1e-8 has
+         * ~u / 1e-8 of |f| of noise itself) */
+        const double eps = 1e-7;
+        static const double STEP[4] = {-2.0, -1.0, 1.0, 2.0}, WEIGHT[4] = {1.0, -8.0, 8.0, -1.0};
         double diff[MSD_LIN_MAX_X];
-        k = 0;
-        for (int i = 0; i < 3; ++i) {
-            diff[k++] = (dp.P0[i] - dm.P0[i]) / (2 * eps);
+        for (int i = 0; i < nx; ++i) {
+            diff[i] = 0.0;
         }
-        for (int i = 0; i < 3; ++i) {
-            diff[k++] = (dp.H0[i] - dm.H0[i]) / (2 * eps);
-        }
-        for (int i = 0; i < n; ++i) {
-            diff[k++] = (dp.Ha[i] - dm.Ha[i]) / (2 * eps);
-        }
-        for (int i = 0; i < 3; ++i) {
-            diff[k++] = (dp.r_inertial[i] - dm.r_inertial[i]) / (2 * eps);
-        }
-        for (int i = 0; i < 4; ++i) {
-            diff[k++] = (dp.q_base[i] - dm.q_base[i]) / (2 * eps);
-        }
-        for (int i = 0; i < n; ++i) {
-            diff[k++] = (dp.theta[i] - dm.theta[i]) / (2 * eps);
+        for (int q = 0; q < 4; ++q) {
+            msd_state sp = s;
+            const double h = STEP[q] * eps;
+            int k = 0;
+            for (int i = 0; i < 3; ++i) {
+                sp.P0[i] += h * delta[k++];
+            }
+            for (int i = 0; i < 3; ++i) {
+                sp.H0[i] += h * delta[k++];
+            }
+            for (int i = 0; i < n; ++i) {
+                sp.Ha[i] += h * delta[k++];
+            }
+            for (int i = 0; i < 3; ++i) {
+                sp.r_inertial[i] += h * delta[k++];
+            }
+            for (int i = 0; i < 4; ++i) {
+                sp.q_base[i] += h * delta[k++];
+            }
+            for (int i = 0; i < n; ++i) {
+                sp.theta[i] += h * delta[k++];
+            }
+            msd_state dp;
+            msd_work w;
+            CHECK_STATUS(msd_derivatives(&m, &sp, &ld, &w, &dp), MSD_OK);
+            const double c = WEIGHT[q] / (12.0 * eps);
+            k = 0;
+            for (int i = 0; i < 3; ++i) {
+                diff[k++] += c * dp.P0[i];
+            }
+            for (int i = 0; i < 3; ++i) {
+                diff[k++] += c * dp.H0[i];
+            }
+            for (int i = 0; i < n; ++i) {
+                diff[k++] += c * dp.Ha[i];
+            }
+            for (int i = 0; i < 3; ++i) {
+                diff[k++] += c * dp.r_inertial[i];
+            }
+            for (int i = 0; i < 4; ++i) {
+                diff[k++] += c * dp.q_base[i];
+            }
+            for (int i = 0; i < n; ++i) {
+                diff[k++] += c * dp.theta[i];
+            }
         }
         double worst = 0.0, scale = 1e-300;
         for (int i = 0; i < nx; ++i) {

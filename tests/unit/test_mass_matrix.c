@@ -161,10 +161,168 @@ static void mass_matrix_is_symmetric_positive_definite_and_gives_the_energy(void
     }
 }
 
+/* kappa_1 of the dof x dof matrix A (row-major), by Gauss-Jordan inversion with partial
+ * pivoting in long double: the exact value the estimates are checked against. */
+static double exact_cond1(const double *A, int dof, int scaled)
+{
+    static long double a[MSD_MAX_DOF][2 * MSD_MAX_DOF];
+    double d[MSD_MAX_DOF];
+    for (int i = 0; i < dof; ++i) {
+        d[i] = scaled ? 1.0 / sqrt(A[i * dof + i]) : 1.0;
+    }
+    long double norm = 0.0L;
+    for (int j = 0; j < dof; ++j) {
+        long double c = 0.0L;
+        for (int i = 0; i < dof; ++i) {
+            a[i][j] = (long double)A[i * dof + j] * d[i] * d[j];
+            a[i][dof + j] = i == j ? 1.0L : 0.0L;
+            c += fabsl(a[i][j]);
+        }
+        norm = c > norm ? c : norm;
+    }
+    for (int c = 0; c < dof; ++c) {
+        int p = c;
+        for (int i = c + 1; i < dof; ++i) {
+            if (fabsl(a[i][c]) > fabsl(a[p][c])) {
+                p = i;
+            }
+        }
+        for (int j = 0; j < 2 * dof; ++j) {
+            const long double t = a[c][j];
+            a[c][j] = a[p][j];
+            a[p][j] = t;
+        }
+        const long double piv = a[c][c];
+        for (int j = 0; j < 2 * dof; ++j) {
+            a[c][j] /= piv;
+        }
+        for (int i = 0; i < dof; ++i) {
+            if (i != c) {
+                const long double f = a[i][c];
+                for (int j = 0; j < 2 * dof; ++j) {
+                    a[i][j] -= f * a[c][j];
+                }
+            }
+        }
+    }
+    long double inorm = 0.0L;
+    for (int j = 0; j < dof; ++j) {
+        long double c = 0.0L;
+        for (int i = 0; i < dof; ++i) {
+            c += fabsl(a[i][dof + j]);
+        }
+        inorm = c > inorm ? c : inorm;
+    }
+    return (double)(norm * inorm);
+}
+
+/* msd_mass_matrix_condition against kappa_1 of M and of its unit-diagonal scaling computed
+ * independently (Gauss-Jordan in long double): to 1e-12 relative on random chains of every
+ * size and axis kind (kappa up to ~1e4), to kappa * 1e-14 on two joints on one axis with an
+ * ever lighter body between them (the condition grows as 1 / its mass), and the bad input. */
+static void condition_numbers_match_an_independent_computation(void)
+{
+    static msd_model m;
+    double worst_ratio = 0.0;
+    int cases = 0;
+    for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
+        for (int axes = 0; axes < 4; ++axes) {
+            msd_body base;
+            msd_link links[MSD_MAX_LINKS];
+            msd_state s;
+            msd_rates v;
+            random_chain(0xC0DEu + 131u * (uint64_t)n + (uint64_t)axes, n, axes, &base, links, &m,
+                         &s, &v);
+            const int dof = 6 + n;
+            static double M[MSD_MAX_DOF * MSD_MAX_DOF];
+            CHECK_STATUS(msd_mass_matrix(&m, &s, NULL, M), MSD_OK);
+            const double ke = exact_cond1(M, dof, 0), kse = exact_cond1(M, dof, 1);
+            double k = 0.0, ks = 0.0, k_only = 0.0;
+            CHECK_STATUS(msd_mass_matrix_condition(&m, &s, &work, &ks, &k), MSD_OK);
+            CHECK_STATUS(msd_mass_matrix_condition(&m, &s, NULL, NULL, &k_only), MSD_OK);
+            CHECK(k_only == k);
+            CHECK_MSG(fabs(k - ke) <= 1e-12 * ke, "n %d: cond %.17g exact %.17g", n, k, ke);
+            CHECK_MSG(fabs(ks - kse) <= 1e-12 * kse, "n %d: scaled cond %.17g exact %.17g", n, ks,
+                      kse);
+            worst_ratio = fmax(worst_ratio, fmax(fabs(k - ke) / ke, fabs(ks - kse) / kse));
+            ++cases;
+        }
+    }
+    /* two joints on one axis through one point, the body between them ever lighter: the two
+     * joint rates become indistinguishable, and the scaled condition grows as 1 / its mass
+     * (a light tip alone does not: the scaling absorbs it) */
+    double last = 0.0;
+    for (int e = 0; e <= 12; e += 3) {
+        msd_body base;
+        msd_link links[3];
+        msd_state s;
+        msd_rates v;
+        random_chain(77u, 3, 0, &base, links, &m, &s, &v);
+        links[1].b[0] = links[1].b[1] = links[1].b[2] = 0.0;
+        links[1].q[0] = 1.0;
+        links[1].q[1] = links[1].q[2] = links[1].q[3] = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            links[1].axis[i] = links[0].axis[i];
+        }
+        links[0].body.mass *= pow(10.0, -e);
+        for (int i = 0; i < 3; ++i) {
+            links[0].body.com[i] = 0.0;
+            for (int j = 0; j < 3; ++j) {
+                links[0].body.inertia[i][j] *= pow(10.0, -e);
+            }
+        }
+        CHECK_STATUS(msd_model_build(&m, &base, links, 3), MSD_OK);
+        double ks = -1.0;
+        if (e == 12) { /* 1e-12: beyond the factorisation's pivot test, as for msd_state_set */
+            CHECK_STATUS(msd_mass_matrix_condition(&m, &s, &work, &ks, NULL), MSD_ERR_SINGULAR);
+            CHECK(ks == -1.0);
+            msd_state t;
+            CHECK_STATUS(msd_state_set(&m, s.r_inertial, s.q_base, s.theta, NULL, 0.0, &t),
+                         MSD_ERR_SINGULAR);
+            break;
+        }
+        CHECK_STATUS(msd_mass_matrix_condition(&m, &s, &work, &ks, NULL), MSD_OK);
+        static double M[9 * 9];
+        CHECK_STATUS(msd_mass_matrix(&m, &s, NULL, M), MSD_OK);
+        const double kse = exact_cond1(M, 9, 1);
+        CHECK_MSG(fabs(ks - kse) <= 1e-14 * kse * kse, "1e-%d: %.17g exact %.17g", e, ks, kse);
+        if (e > 0) {
+            CHECK_MSG(ks > 300.0 * last, "1e-%d: %.6g after %.6g", e, ks, last);
+        }
+        last = ks;
+    }
+    printf("  %d random models: largest relative difference from the independent value %.3g; "
+           "two joints on one axis with 1e-9 of a body between them: scaled condition %.3g\n",
+           cases, worst_ratio, last);
+    /* bad input */
+    msd_body base;
+    msd_link links[2];
+    msd_state s;
+    msd_rates v;
+    random_chain(5u, 2, 0, &base, links, &m, &s, &v);
+    double k = 1.0;
+    CHECK_STATUS(msd_mass_matrix_condition(&m, &s, &work, NULL, NULL), MSD_ERR_NULL);
+    CHECK_STATUS(msd_mass_matrix_condition(NULL, &s, &work, &k, NULL), MSD_ERR_NULL);
+    CHECK_STATUS(msd_mass_matrix_condition(&m, NULL, &work, &k, NULL), MSD_ERR_NULL);
+    CHECK_STATUS(msd_mass_matrix_condition(&m, &s, &work, (double *)(void *)&work, NULL),
+                 MSD_ERR_ALIAS);
+    CHECK_STATUS(msd_mass_matrix_condition(&m, &s, &work, NULL, (double *)(void *)&work),
+                 MSD_ERR_ALIAS);
+    msd_state bad = s;
+    bad.theta[0] = NAN;
+    CHECK_STATUS(msd_mass_matrix_condition(&m, &bad, &work, &k, NULL), MSD_ERR_NONFINITE);
+    CHECK(k == 1.0);
+    msd_model z;
+    memset(&z, 0, sizeof(z));
+    CHECK_STATUS(msd_mass_matrix_condition(&z, &s, &work, &k, NULL), MSD_ERR_MODEL);
+    CHECK(k == 1.0);
+}
+
 int main(void)
 {
     RUN(mass_matrix_of_a_base_and_one_link_in_closed_form);
     RUN(mass_matrix_is_the_sum_of_the_bodies_kinetic_energies);
     RUN(mass_matrix_is_symmetric_positive_definite_and_gives_the_energy);
+    RUN(condition_numbers_match_an_independent_computation);
     return TU_RESULT();
 }
