@@ -51,11 +51,12 @@ mkdir -p "$bdir/artifacts"
 
 # the seeds of each target: tests/fuzz/corpus_<name without fuzz_>; the targets that meet the
 # open findings (tests/fuzz/findings/README.md) tolerate them: those that compare
-# msd_mass_matrix with the kinematics and those of msd_eigenvalues (set 0 once they are fixed)
+# msd_mass_matrix with the kinematics (set 0 once they are fixed; fuzz_matrix, msd_eigenvalues,
+# is strict again: its two findings are fixed)
 seeds_of() { echo "tests/fuzz/corpus_${1#fuzz_}"; }
 tolerated() {
   case "$1" in
-    fuzz_robotics|fuzz_kinematics|fuzz_mass_derivative|fuzz_inverse_dynamics|fuzz_matrix) echo 1 ;;
+    fuzz_robotics|fuzz_kinematics|fuzz_mass_derivative|fuzz_inverse_dynamics) echo 1 ;;
     *) echo 0 ;;
   esac
 }

@@ -41,9 +41,13 @@ static void balance(eig_mat A, int n)
             }
             if ((c + r) / f < 0.95 * s) {
                 changed = 1;
+                /* not the diagonal entry: a diagonal similarity leaves it unchanged, and
+                 * a_ii / f * f would lose it where the quotient underflows (f up to 2^540) */
                 for (int j = 0; j < n; ++j) {
-                    A[i][j] /= f;
-                    A[j][i] *= f;
+                    if (j != i) {
+                        A[i][j] /= f;
+                        A[j][i] *= f;
+                    }
                 }
             }
         }
@@ -184,12 +188,25 @@ static void francis_step(eig_mat H, int lo, int hi, double s, double t)
 }
 
 /* Eigenvalues of the 2 x 2 [a b; c d]: d + p +- sqrt(p^2 + b c), p = (a - d) / 2. Real roots
- * without cancellation (as LAPACK's dlanv2): z = p + sign(p) r, then d + z and d - b c / z. */
+ * without cancellation (as LAPACK's dlanv2): z = p + sign(p) r, then d + z and d - b c / z.
+ * The discriminant is formed divided by s^2 = 4^k, 1 <= m / s^2 < 4 for m = max(|p|, |b|, |c|)
+ * (dlanv2 divides it by m): (p / s^2) p + (max(|b|, |c|) / s^2) (+-min(|b|, |c|)). Both scalings
+ * are exact, so where nothing underflows the bits are those of p p + b c; where p and b c are
+ * tiny beside m (a block of a graded matrix: b = 2^-858, c = -2^-244, a = 2^-1062, d = 0), b c no
+ * longer underflows to 0 alone while |p| is tiny too, which made the real branch's d - (b / z) c
+ * = d - b c / p of the order of c (here 2^-39 against the block's trace 2^-1062). */
 static void eig2(double a, double b, double c, double d, double *re, double *im)
 {
-    const double p = 0.5 * (a - d), disc = p * p + b * c;
+    const double p = 0.5 * (a - d);
+    const double bmax = fmax(fabs(b), fabs(c));
+    const double bmis = (signbit(b) != signbit(c) ? -1.0 : 1.0) * fmin(fabs(b), fabs(c));
+    int k = 0;
+    (void)frexp(fmax(fabs(p), bmax), &k); /* m in [2^(k-1), 2^k) */
+    const int h = (k - 1) >= 0 ? (k - 1) / 2 : -((2 - k) / 2); /* floor((k - 1) / 2) */
+    const double s2 = ldexp(1.0, 2 * h), s = ldexp(1.0, h);
+    const double disc = (p / s2) * p + (bmax / s2) * bmis; /* (p^2 + b c) / s^2 */
     if (disc >= 0.0) {
-        const double r = sqrt(disc);
+        const double r = s * sqrt(disc);
         const double z = p + (p >= 0.0 ? r : -r);
         if (z == 0.0) {
             re[0] = re[1] = d;
@@ -199,7 +216,7 @@ static void eig2(double a, double b, double c, double d, double *re, double *im)
         }
         im[0] = im[1] = 0.0;
     } else {
-        const double r = sqrt(-disc);
+        const double r = s * sqrt(-disc);
         re[0] = re[1] = d + p;
         im[0] = r;
         im[1] = -r;

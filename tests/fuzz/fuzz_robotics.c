@@ -729,21 +729,9 @@ static void check_trace(const double *A, int n, int ld, const double *re, double
         fprintf(stderr, "trace: n %d err/(n^2 u max) %.3g\n", n,
                 err / ((double)n * (double)n * FZ_U * scaled_max));
     }
-    /* a finding (findings/README.md): with entries that are subnormal once scaled (below
-     * 2^-1021 of the largest), the result is not backward stable (the trace off by 720 n^2 u) */
-    int subnormal = 0;
-    for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-            const double a = A[(size_t)i * (size_t)ld + (size_t)j];
-            subnormal |= a != 0.0 && fabs(ldexp(a, -e)) < DBL_MIN;
-        }
-    }
-    if (subnormal) {
-        FZ_KNOWN(!(err > bound), "msd_eigenvalues: not backward stable with entries subnormal "
-                                 "once scaled (below 2^-1021 of the largest)");
-    } else {
-        FZ_NEAR(sum, tr, bound);
-    }
+    /* with entries subnormal once scaled (below 2^-1021 of the largest) too: a finding, fixed
+     * (regress_eig_subnormal_trace: eig2's discriminant underflowed in a graded 2 x 2 block) */
+    FZ_NEAR(sum, tr, bound);
 }
 
 static double eig_A[MSD_EIG_MAX * (MSD_EIG_MAX + 4)];
@@ -787,18 +775,16 @@ static void check_eigenvalues(fz_reader *r, int n, int ld)
     if (upper) {
         /* triangular: balancing keeps it so, the Hessenberg and QR steps find nothing to do
          * and the eigenvalues are the diagonal entries, exactly (when none is subnormal after
-         * the library's scaling to a largest entry near 1). A finding (findings/README.md):
-         * balance() divides a diagonal entry by its scale factor and multiplies it back, which
-         * loses it where the quotient underflows; that takes a diagonal entry far below the
-         * largest entry (beyond about 1e-205 of it; known here below 1e-150). */
+         * the library's scaling to a largest entry near 1), however far below the largest
+         * entry (a finding, fixed: balance() divided a diagonal entry by its scale factor and
+         * multiplied it back, which lost it where the quotient underflowed;
+         * regress_eig_balance_diagonal). */
         int e = 0;
         (void)frexp(amax, &e);
         int used[MSD_EIG_MAX] = {0}, all = 1;
-        double dmin = INFINITY;
         for (int i = 0; i < n; ++i) {
             const double d = eig_A[(size_t)i * (size_t)ld + (size_t)i];
             normal_diag &= d == 0.0 || fabs(ldexp(d, -e)) >= DBL_MIN;
-            dmin = d != 0.0 ? fmin(dmin, fabs(d)) : dmin;
         }
         for (int i = 0; i < n && normal_diag; ++i) {
             all &= im[i] == 0.0;
@@ -810,12 +796,7 @@ static void check_eigenvalues(fz_reader *r, int n, int ld)
             }
             all &= found;
         }
-        if (dmin < 1e-150 * amax) {
-            FZ_KNOWN(all, "msd_eigenvalues: balance() loses a diagonal entry far below the "
-                          "largest entry (underflow of a_ii / f)");
-        } else {
-            FZ_REQUIRE(all);
-        }
+        FZ_REQUIRE(all);
     }
     if (ld > n && (fz_u8(r) & 1)) {
         /* the padding of each row is never read: NaN there changes nothing */
