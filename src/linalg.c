@@ -42,7 +42,7 @@ static void balance(eig_mat A, int n)
             if ((c + r) / f < 0.95 * s) {
                 changed = 1;
                 /* not the diagonal entry: a diagonal similarity leaves it unchanged, and
-                 * a_ii / f * f would lose it where the quotient underflows (f up to 2^540) */
+                 * a_ii / f * f would lose it where the quotient underflows (f reaches 2^540) */
                 for (int j = 0; j < n; ++j) {
                     if (j != i) {
                         A[i][j] /= f;
@@ -191,15 +191,15 @@ static void francis_step(eig_mat H, int lo, int hi, double s, double t)
  * without cancellation (as LAPACK's dlanv2): z = p + sign(p) r, then d + z and d - b c / z.
  * The discriminant is formed divided by s^2 = 4^k, 1 <= m / s^2 < 4 for m = max(|p|, |b|, |c|)
  * (dlanv2 divides it by m): (p / s^2) p + (max(|b|, |c|) / s^2) (+-min(|b|, |c|)). Both scalings
- * are exact, so where nothing underflows the bits are those of p p + b c; where p and b c are
- * tiny beside m (a block of a graded matrix: b = 2^-858, c = -2^-244, a = 2^-1062, d = 0), b c no
- * longer underflows to 0 alone while |p| is tiny too, which made the real branch's d - (b / z) c
- * = d - b c / p of the order of c (here 2^-39 against the block's trace 2^-1062). */
+ * are exact, so where nothing underflows the bits are those of p p + b c. Unscaled, p^2 and b c
+ * of a graded block (a = 2^-1062, b = 2^-858, c = -2^-244, d = 0) both underflowed to 0, and the
+ * real branch's d - (b / z) c with z = p came out of the order of c (2^-39 against the block's
+ * trace 2^-1062); scaled, b c / s^2 = -2^-858 keeps the sign and the size that matter. */
 static void eig2(double a, double b, double c, double d, double *re, double *im)
 {
     const double p = 0.5 * (a - d);
     const double bmax = fmax(fabs(b), fabs(c));
-    const double bmis = (signbit(b) != signbit(c) ? -1.0 : 1.0) * fmin(fabs(b), fabs(c));
+    const double bmis = ((b < 0.0) != (c < 0.0) ? -1.0 : 1.0) * fmin(fabs(b), fabs(c));
     int k = 0;
     (void)frexp(fmax(fabs(p), bmax), &k); /* m in [2^(k-1), 2^k) */
     const int h = (k - 1) >= 0 ? (k - 1) / 2 : -((2 - k) / 2); /* floor((k - 1) / 2) */

@@ -132,10 +132,10 @@ static void defective_and_triangular_matrices(void)
 
 /* A triangular matrix's eigenvalues are its diagonal entries, exactly, however far below the
  * largest entry they are: balancing is a diagonal similarity, which leaves the diagonal as it is
- * (fuzz finding 3: balance() divided a_ii by its scale factor, up to 2^550 here, and multiplied
- * it back, so beside 1e300 the 0.25 underflowed and came back 0). The second matrix is the
- * fuzzer's input (tests/fuzz/corpus_matrix/regress_eig_balance_diagonal), its entries as the
- * target's dump prints them (%.17g, so the same doubles). */
+ * (fuzz finding 3: balance() divided a_ii by its scale factor, a large power of two, and
+ * multiplied it back, so beside 1e300 the 0.25 underflowed and came back 0). The second matrix
+ * is the fuzzer's input (tests/fuzz/corpus_matrix/regress_eig_balance_diagonal), its entries as
+ * the target's dump prints them (%.17g, so the same doubles). */
 static void triangular_diagonal_far_below_the_largest_entry_is_exact(void)
 {
     double re[5], im[5];
