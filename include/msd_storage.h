@@ -70,7 +70,7 @@ typedef struct msd_articulated {
  * of the subtree of k (as built: a body mass changed without a rebuild is caught) and
  * positive and finite; inertia_scale[k] is positive and finite; every wheel's inertia is
  * positive and finite and its friction finite and >= 0. Nothing else is checked at each call: the precomputed
- * vectors and matrices (R_fixed, axis, U, turns' cosines, offset_cs, b_int, c_int, j_int),
+ * vectors and matrices (R_fixed, axis, U, turns' cosines, b_int, c_int, j_int),
  * the bodies' com and inertia, the joints' b, q, axis, springs and dampers, the wheel axes. A
  * NaN or Inf there makes an evaluation return MSD_ERR_NONFINITE or MSD_ERR_SINGULAR (every
  * result is checked finite); a finite wrong value is not detected.
@@ -101,10 +101,10 @@ struct msd_model {
     msd_turn turn_gamma[MSD_MAX_LINKS + 1];     /* Rz(gamma_k) (identity for k >= 2) */
     msd_turn turn_alpha[MSD_MAX_LINKS + 1];     /* Rx(alpha_k) */
     double theta_offset[MSD_MAX_LINKS + 1];     /* internal angle = theta_k + theta_offset_k, rad */
-    double offset_cs[MSD_MAX_LINKS + 1][2];     /* cos, sin of theta_offset_k (snapped like the
-                                                   turns): the kernels turn by the angle sums
-                                                   of theta_k's and these, never rounding the
-                                                   sum (exact (1, 0) without an offset) */
+    msd_turn turn_offset[MSD_MAX_LINKS + 1];    /* Rz(theta_offset_k), snapped like the other
+                                                   turns: the kernels turn theta_k's cosine and
+                                                   sine by it (angle sums; a multiple of 90 deg
+                                                   swaps and negates), never rounding the sum */
     double frame_snap;                          /* largest change snapping made to a turn's
                                                    cosine or sine, <= MSD_SNAP_TOL (msd.h) */
     double b_int[MSD_MAX_LINKS + 1][3];         /* b_k in internal frame (k-1)', m */

@@ -203,8 +203,7 @@ void msd_build_frames(msd_model *m)
     m->turn_alpha[0] = make_turn(0.0, &moved);
     for (int k = 0; k <= n; ++k) {
         m->theta_offset[k] = 0.0;
-        m->offset_cs[k][0] = 1.0;
-        m->offset_cs[k][1] = 0.0;
+        m->turn_offset[k] = make_turn(0.0, &moved);
     }
     for (int k = 1; k <= n; ++k) {
         msd_mat3 U0, D, t;
@@ -230,8 +229,7 @@ void msd_build_frames(msd_model *m)
             turn_matrix(2, &tz1, &Rz1);
             m3_mul(&m->U[p], &m->U[p], &Rz1);
             m->theta_offset[p] = g1;
-            m->offset_cs[p][0] = tz1.c;
-            m->offset_cs[p][1] = tz1.s;
+            m->turn_offset[p] = tz1;
             m->turn_gamma[k] = make_turn(0.0, &moved);
             absorbed[p] = 1;
         }

@@ -161,7 +161,8 @@ static int derived_finite(const msd_model *m)
     for (int k = 0; k <= m->n; ++k) {
         if (!isfinite(m->mass_composite[k]) || !isfinite(m->inertia_scale[k]) ||
             !msd_all_finite(m->c_int[k], 3) || !msd_all_finite(&m->j_int[k].m[0][0], 9) ||
-            !msd_all_finite(m->b_int[k], 3) || !msd_all_finite(m->offset_cs[k], 2)) {
+            !msd_all_finite(m->b_int[k], 3) || !isfinite(m->turn_offset[k].c) ||
+            !isfinite(m->turn_offset[k].s)) {
             return 0;
         }
     }

@@ -57,18 +57,33 @@ MSD_KERNEL void rotations(const msd_model *m, const double *theta, msd_work *w, 
 {
     for (int k = 1; k <= m->n; ++k) {
         double c, s;
-        const double oc = m->offset_cs[k][0], os = m->offset_cs[k][1];
+        const msd_turn *o = &m->turn_offset[k];
         if (joint_slides(m, plain, k)) { /* a constant rotation: the offset's turn alone */
-            c = oc;
-            s = os;
+            c = o->c;
+            s = o->s;
         } else {
             const double ct = cos(theta[k - 1]), st = sin(theta[k - 1]);
-            if (os == 0.0 && oc == 1.0) {
+            switch (o->kind) {
+            case MSD_TURN_0:
                 c = ct;
                 s = st;
-            } else {
-                c = ct * oc - st * os;
-                s = st * oc + ct * os;
+                break;
+            case MSD_TURN_90:
+                c = -st;
+                s = ct;
+                break;
+            case MSD_TURN_M90:
+                c = st;
+                s = -ct;
+                break;
+            case MSD_TURN_180:
+                c = -ct;
+                s = -st;
+                break;
+            default: /* cos(t + g), sin(t + g) */
+                c = ct * o->c - st * o->s;
+                s = st * o->c + ct * o->s;
+                break;
             }
         }
         w->cos_theta[k] = c;

@@ -407,7 +407,7 @@ static void e_c_int_nan(msd_model *m) { m->c_int[1][2] = NAN; }
 
 static void e_b_int_inf(msd_model *m) { m->b_int[2][0] = INFINITY; }
 
-static void e_offset_cs_nan(msd_model *m) { m->offset_cs[1][1] = NAN; }
+static void e_offset_nan(msd_model *m) { m->turn_offset[1].s = NAN; }
 
 static void e_turn_c_nan(msd_model *m)
 {
@@ -423,9 +423,9 @@ static void nan_in_an_unchecked_constant_fails_the_evaluation(void)
     std_model(&good);
     msd_state s;
     std_state(&good, &s);
-    const model_edit edits[] = {e_j_int_nan, e_c_int_nan, e_b_int_inf, e_offset_cs_nan,
+    const model_edit edits[] = {e_j_int_nan, e_c_int_nan, e_b_int_inf, e_offset_nan,
                                 e_turn_c_nan, e_spring_nan};
-    const char *cls = "NaN/Inf in j_int, c_int, b_int, offset_cs, a turn cosine or a spring "
+    const char *cls = "NaN/Inf in j_int, c_int, b_int, an offset turn, a turn cosine or a spring "
                       "(not checked per call)";
     for (size_t i = 0; i < sizeof(edits) / sizeof(edits[0]); ++i) {
         for (int method = MSD_RATES_CHOLESKY; method <= MSD_RATES_ARTICULATED; ++method) {
