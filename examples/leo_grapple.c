@@ -5,7 +5,11 @@
  * target's angular momentum.
  * CSV on stdout: t, base attitude error (deg), wheel speeds (rpm), joint angles, the target's
  * rate relative to the base (deg/s), angular momentum about the centre of mass (inertial), and
- * the orbit radius. Plot: examples/plots/leo_grapple.gp. */
+ * the orbit radius. Plot: examples/plots/leo_grapple.gp.
+ * The same run from a scenario file: examples/leo_grapple.scn (msd-sim). Compiled with
+ * -DLEO_GRAPPLE_EXACT (the test build leo_grapple_exact) it prints instead msd-sim's columns
+ * t, x .. wz, theta_k, thetadot_k, wheel_rate_i with 17 digits (what msd-sim --exact
+ * writes), so that tests/tools/test_msd_sim.c can compare the two trajectories bit for bit. */
 #include "example_util.h"
 #include "msd_control.h"
 #include "msd_gravity.h"
@@ -69,11 +73,22 @@ int main(void)
     loads.callback = mission_loads;
     loads.user = &x;
 
+#ifdef LEO_GRAPPLE_EXACT
+    printf("t,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz");
+    for (int k = 1; k <= N; ++k) {
+        printf(",theta_%d", k);
+    }
+    for (int k = 1; k <= N; ++k) {
+        printf(",thetadot_%d", k);
+    }
+    printf(",wheel_rate_1,wheel_rate_2,wheel_rate_3\n");
+#else
     printf("t,attitude_deg,wheel1_rpm,wheel2_rpm,wheel3_rpm");
     for (int k = 1; k <= N; ++k) {
         printf(",theta_%d", k);
     }
     printf(",target_rel_rate_deg_s,Lx,Ly,Lz,radius_km\n");
+#endif
     const double dt = 0.005, t_capture = 10.0, t_end = 300.0;
     const long steps = (long)(t_end / dt + 0.5), capture_step = (long)(t_capture / dt + 0.5);
     for (long i = 0; i <= steps; ++i) {
@@ -97,6 +112,34 @@ int main(void)
             vt[0] -= 0.02;
             example_check(msd_capture(&model, &state, N, &target, vt, wt), "capture", state.t);
         }
+#ifdef LEO_GRAPPLE_EXACT
+        if (i % 200 == 0) {
+            msd_rates r;
+            double r0[3];
+            example_check(msd_rates_get(&model, &state, &work, &r), "rates", state.t);
+            example_check(msd_base_position(&model, &state, &work, r0), "position", state.t);
+            printf("%.17g,%.17g,%.17g,%.17g", state.t, r0[0], r0[1], r0[2]);
+            for (int a = 0; a < 4; ++a) {
+                printf(",%.17g", state.q_base[a]);
+            }
+            for (int a = 0; a < 3; ++a) {
+                printf(",%.17g", r.v_base[a]);
+            }
+            for (int a = 0; a < 3; ++a) {
+                printf(",%.17g", r.w_base[a]);
+            }
+            for (int k = 0; k < N; ++k) {
+                printf(",%.17g", state.theta[k]);
+            }
+            for (int k = 0; k < N; ++k) {
+                printf(",%.17g", r.thetadot[k]);
+            }
+            for (int k = 0; k < 3; ++k) {
+                printf(",%.17g", r.wheel_rate[k]);
+            }
+            printf("\n");
+        }
+#else
         if (i % 200 == 0) {
             msd_rates r;
             example_check(msd_rates_get(&model, &state, &work, &r), "rates", state.t);
@@ -120,6 +163,7 @@ int main(void)
                         state.r_inertial[1] * state.r_inertial[1] +
                         state.r_inertial[2] * state.r_inertial[2]) / 1e3);
         }
+#endif
         if (i < steps) {
             example_check(msd_step(&model, &state, &loads, dt, NULL, &work, NULL), "step", state.t);
         }

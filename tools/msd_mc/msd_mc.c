@@ -72,7 +72,8 @@ static const char USAGE[] =
     "Numbers are decimal: no hexadecimal floats, no nan; inf only where the scenario and\n"
     "dispersion formats allow it.\n"
     "Summary columns: run, seed, status (ok, invalid_model, invalid_state, invalid_control,\n"
-    "step_failed), error (the msd status, empty when ok), one column per dispersed parameter\n"
+    "step_failed, event_failed: a capture, release or mass change refused), error (the msd\n"
+    "status, empty when ok), one column per dispersed parameter\n"
     "(its sampled value), the final state t_end x y z qw qx qy qz vx vy vz wx wy wz theta_k\n"
     "thetadot_k (as msd-sim: rad, rad/s; a prismatic joint m, m/s), and the metrics\n"
     "att_max_deg (deg), w_base_max (rad/s), torque_max (N m; N for a prismatic joint's force),\n"
@@ -641,6 +642,13 @@ static int simulate(const options *o, unsigned long long k, result *res)
     const double ee[3] = {o->has_ee ? o->ee[0] : n > 0 ? G.nominal.link[n - 1].body.com[0] : 0.0,
                           o->has_ee ? o->ee[1] : n > 0 ? G.nominal.link[n - 1].body.com[1] : 0.0,
                           o->has_ee ? o->ee[2] : n > 0 ? G.nominal.link[n - 1].body.com[2] : 0.0};
+    int ev_line = 0;
+    st = sim_core_events(c, o->dt, &ev_line);
+    if (st != MSD_OK) {
+        res->status = "event_failed";
+        res->error = st;
+        return 1;
+    }
     tracker tr;
     memset(&tr, 0, sizeof(tr));
     memcpy(tr.q0, c->state.q_base, sizeof(tr.q0));
@@ -662,7 +670,7 @@ static int simulate(const options *o, unsigned long long k, result *res)
             return 0;
         }
         traj = traj_out.f;
-        sim_core_write_header(traj, n, o->rk45);
+        sim_core_write_header(c, traj, o->rk45);
         st = sim_core_write_row(c, traj, NULL, o->rk45);
     }
     const msd_step_options opt = sim_core_options(o->rk45, o->tol, o->max_sub);
@@ -675,6 +683,14 @@ static int simulate(const options *o, unsigned long long k, result *res)
         const double h = sim_core_step_length(i, steps, c->state.t, o->t_end, o->dt);
         msd_step_info info;
         st = msd_step(&c->model, &c->state, &c->loads, h, &opt, &c->work, &info);
+        if (st == MSD_OK) {
+            st = sim_core_events(c, o->dt, &ev_line);
+            if (st != MSD_OK) {
+                res->status = "event_failed";
+                res->error = st;
+                break;
+            }
+        }
         if (st == MSD_OK && traj != NULL && (i % per_row == 0 || i == steps)) {
             st = sim_core_write_row(c, traj, &info, o->rk45);
             traj_ok = tool_output_ok(&traj_out);
@@ -687,7 +703,7 @@ static int simulate(const options *o, unsigned long long k, result *res)
         tool_output_discard(&traj_out);
         return 0;
     }
-    if (st != MSD_OK) {
+    if (st != MSD_OK && res->error == MSD_OK) {
         res->status = "step_failed";
         res->error = st;
     }
@@ -838,9 +854,10 @@ int main(int argc, char **argv)
     const long long total = span > 0 ? (span + o.shard_n - 1) / o.shard_n : 0;
     const double start = now_s();
     double last = start;
-    long long by_status[5] = {0, 0, 0, 0, 0};
-    static const char *const status_names[5] = {"ok", "invalid_model", "invalid_state",
-                                                "invalid_control", "step_failed"};
+    long long by_status[6] = {0, 0, 0, 0, 0, 0};
+    static const char *const status_names[6] = {"ok", "invalid_model", "invalid_state",
+                                                "invalid_control", "step_failed",
+                                                "event_failed"};
     for (long long k = o.run_a + o.shard_i; k < o.run_b && !failed_io; k += o.shard_n) {
         const unsigned long long ku = (unsigned long long)k;
         if (o.sample_only) {
@@ -857,7 +874,7 @@ int main(int argc, char **argv)
         }
         ++done;
         if (!o.sample_only) {
-            for (int s = 0; s < 5; ++s) {
+            for (int s = 0; s < 6; ++s) {
                 if (strcmp(res.status, status_names[s]) == 0) {
                     ++by_status[s];
                 }
@@ -880,7 +897,7 @@ int main(int argc, char **argv)
     if (!o.quiet) {
         fprintf(stderr, "msd-mc: %lld runs in %.2f s", done, now_s() - start);
         if (!o.sample_only) {
-            for (int s = 0; s < 5; ++s) {
+            for (int s = 0; s < 6; ++s) {
                 if (by_status[s] > 0 || s == 0) {
                     fprintf(stderr, "%s %lld %s", s == 0 ? ":" : ",", by_status[s], status_names[s]);
                 }

@@ -1,7 +1,9 @@
-/* msd-sim - try a model before writing code: simulate a URDF robot on a free-flying base.
+/* msd-sim - try a model before writing code: simulate a URDF robot on a free-flying base, in
+ * free space or in orbit (gravity, reaction wheels, captures, releases, fuel use: the scenario).
  *
  *   msd-sim MODEL.urdf [--scenario FILE] [--dt S] [--t-end S] [--integrator rk4|rk45]
- *           [--tol X] [--max-substeps N] [--print-every S] [--out FILE.csv] [--mimic-error]
+ *           [--tol X] [--max-substeps N] [--print-every S] [--out FILE.csv] [--exact]
+ *           [--mimic-error]
  *
  * Output: CSV with a header line, to stdout (or --out -) or to FILE.csv, written as
  * tool_output.h says (a regular file: in full or not at all, through FILE.csv.tmp renamed at
@@ -29,12 +31,13 @@
 static const char USAGE[] =
     "usage: msd-sim MODEL.urdf [--scenario FILE] [--dt S] [--t-end S]\n"
     "               [--integrator rk4|rk45] [--tol X] [--max-substeps N]\n"
-    "               [--print-every S] [--out FILE.csv] [--mimic-error]\n"
+    "               [--print-every S] [--out FILE.csv] [--exact] [--mimic-error]\n"
     "Simulates the robot of MODEL.urdf (a tree of revolute and prismatic joints) on a\n"
-    "free-flying base (no gravity).\n"
-    "  --scenario FILE   initial state, joint control, forces and couples; bodies and joints\n"
-    "                    by index or by URDF link and joint name (format: msd-sim\n"
-    "                    --help-scenario)\n"
+    "free-flying base: in free space (no gravity, the default) or in orbit.\n"
+    "  --scenario FILE   initial state or orbit, gravity, reaction wheels, joint control,\n"
+    "                    forces and couples, timed captures, releases and mass changes;\n"
+    "                    bodies and joints by index or by URDF link and joint name (format:\n"
+    "                    msd-sim --help-scenario)\n"
     "  --dt S            output and integration step, s (default 0.01)\n"
     "  --t-end S         end time, s (default 10); at most 10^9 steps (t-end / dt)\n"
     "  --integrator I    rk4 (default) or rk45 (Dormand-Prince; adaptive inside each step\n"
@@ -47,6 +50,8 @@ static const char USAGE[] =
     "                    SIGINT/SIGTERM/SIGHUP: removed; by SIGKILL or a power loss: left, and\n"
     "                    replaced by the next run); a device or FIFO is written in place;\n"
     "                    a symbolic link's target is written\n"
+    "  --exact           every CSV value with 17 significant digits (reads back to the same\n"
+    "                    double; default: 15, the time and torques 9)\n"
     "  --mimic-error     a <mimic> on a moving joint is an error (exit 2); by default the\n"
     "                    joint loads as an independent joint with a warning on stderr\n"
     "Numbers are decimal: no hexadecimal floats, no nan; inf only where the scenario format\n"
@@ -56,7 +61,10 @@ static const char USAGE[] =
     "<- base); base velocity vx vy vz and angular velocity wx wy wz (base frame); theta_k and\n"
     "thetadot_k (joint k = 1..n in the model's order: rad and rad/s, prismatic m and m/s);\n"
     "control torque u_k (N m, prismatic: force, N); kinetic energy; inertial linear momentum\n"
-    "px py pz and angular momentum about the inertial origin hx hy hz; rk45: the error norm\n"
+    "px py pz and angular momentum about the inertial origin hx hy hz; only when the scenario\n"
+    "uses them: with gravity or an orbit, radius (|O_0|, m) and lvlh_qw .. lvlh_qz (attitude\n"
+    "LVLH <- base); with wheels, wheel_rate_i (rad/s, relative to the base) and wheel_u_i\n"
+    "(motor torque, N m); with events, events (how many have started); rk45: the error norm\n"
     "of the step.\n";
 
 typedef struct sim {
@@ -88,7 +96,7 @@ int main(int argc, char **argv)
 {
     const char *model_path = NULL, *scenario_path = NULL, *out_path = NULL;
     double dt = 0.01, t_end = 10.0, tol = 0.0, every = 0.0;
-    int rk45 = 0, max_sub = 16, has_max_sub = 0, mimic_error = 0;
+    int rk45 = 0, max_sub = 16, has_max_sub = 0, mimic_error = 0, exact = 0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const int has = i + 1 < argc;
@@ -96,10 +104,14 @@ int main(int argc, char **argv)
             fputs(USAGE, stdout);
             return 0;
         } else if (strcmp(a, "--help-scenario") == 0) {
-            fputs(scenario_help, stdout);
+            for (int k = 0; scenario_help[k] != NULL; ++k) {
+                fputs(scenario_help[k], stdout);
+            }
             return 0;
         } else if (strcmp(a, "--mimic-error") == 0) {
             mimic_error = 1;
+        } else if (strcmp(a, "--exact") == 0) {
+            exact = 1;
         } else if (strcmp(a, "--scenario") == 0 && has) {
             scenario_path = argv[++i];
         } else if (strcmp(a, "--out") == 0 && has) {
@@ -168,7 +180,6 @@ int main(int argc, char **argv)
     if (!sim_load_urdf(&x->parser, "msd-sim", model_path, mimic_error, &c->model)) {
         return 2;
     }
-    const int n = c->model.n;
     scenario_defaults(&c->sc);
     if (scenario_path != NULL) {
         size_t len = 0;
@@ -190,13 +201,21 @@ int main(int argc, char **argv)
         return 2;
     }
     const msd_step_options opt = sim_core_options(rk45, tol, max_sub);
+    c->exact = exact;
+    int ev_line = 0;
+    st = sim_core_events(c, dt, &ev_line);
+    if (st != MSD_OK) {
+        fprintf(stderr, "%s:%d: the event at t = %g s failed: %s\n", scenario_path, ev_line,
+                c->state.t, msd_status_str(st));
+        return 1;
+    }
 
     tool_output to;
     if (!tool_output_open(&to, "msd-sim", out_path)) {
         return 2;
     }
     FILE *out = to.f;
-    sim_core_write_header(out, n, rk45);
+    sim_core_write_header(c, out, rk45);
     int failed = 0;
     st = sim_core_write_row(c, out, NULL, rk45);
     if (st != MSD_OK) {
@@ -212,6 +231,13 @@ int main(int argc, char **argv)
         if (st != MSD_OK) {
             fprintf(stderr, "msd-sim: step at t = %g s failed: %s\n", c->state.t,
                     msd_status_str(st));
+            failed = 1;
+            break;
+        }
+        st = sim_core_events(c, dt, &ev_line);
+        if (st != MSD_OK) {
+            fprintf(stderr, "%s:%d: the event at t = %g s failed: %s\n", scenario_path, ev_line,
+                    c->state.t, msd_status_str(st));
             failed = 1;
             break;
         }

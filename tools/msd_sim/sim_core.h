@@ -1,12 +1,14 @@
 /* sim_core.h - what msd-sim and msd-mc share: the simulation set up from a scenario (form,
- * rate method, initial state, joint controller), the load callback (the scenario's forces and
- * couples, then the controller), the step schedule, and the msd-sim CSV trajectory format.
+ * rate method, reaction wheels, gravity, initial state or orbit, joint controller), the load
+ * callback (gravity, the scenario's forces and couples, wheel torques, then the controller),
+ * the timed events, the step schedule, and the msd-sim CSV trajectory format.
  * No heap: a sim_core is large (~0.2 MB); put it in static storage. */
 #ifndef MSD_SIM_CORE_H
 #define MSD_SIM_CORE_H
 
 #include "msd.h"
 #include "msd_control.h"
+#include "msd_gravity.h"
 #include "scenario.h"
 
 #include <stddef.h>
@@ -20,12 +22,34 @@ typedef struct sim_core {
     msd_control ctrl;
     int control;       /* 1 when the scenario has a joint controller */
     msd_loads loads;   /* zero constant loads, callback sim_core_loads (sim_core_setup) */
+    msd_gravity gravity;           /* used when sc.gravity != 0 */
+    double q_hold[4];              /* wheel_hold: the initial attitude */
+    int exact;                     /* CSV values with %.17g (round-trip) instead of %.15g/%.9g */
+    int event_order[SCENARIO_MAX_EVENTS]; /* sc.event indices by time (stable) */
+    int events_done;               /* events started (capture, release: applied) */
+    double event_removed[SCENARIO_MAX_EVENTS]; /* mass_change: mass removed so far, kg */
 } sim_core;
 
-/* From c->sc on c->model: the model's form and rate method, the initial state at t = 0, the
- * controller (gains and limits for all joints, then per joint, then the script) and the loads.
- * On failure returns the status and sets *stage to "initial state" or "controller". */
+/* From c->sc on c->model (as loaded or built: without wheels): the model's form and rate
+ * method, its reaction wheels, the gravity field, the initial state at t = 0 (from the orbit
+ * and the local-vertical attitude when given), the controller (gains and limits for all
+ * joints, then per joint, then the script) and the loads. On failure returns the status and
+ * sets *stage to "wheels", "initial state" or "controller". */
 msd_status sim_core_setup(sim_core *c, const char **stage);
+
+/* Applies the events due at the current step boundary (state.t >= T - 1e-6 dt) in time order,
+ * and the mass changes under way (to the mass of the current time). On failure returns the
+ * library's status and sets *line to the event's line in the scenario. */
+msd_status sim_core_events(sim_core *c, double dt, int *line);
+
+/* The initial inertial position and velocity of an orbit (scenario "orbit": semi-major axis a,
+ * m; eccentricity e; inclination, node, argument of periapsis, true anomaly in deg) about mu. */
+void sim_core_orbit_state(double mu, double a, double e, double inc, double node, double arg,
+                          double nu, double r[3], double v[3]);
+
+/* The local-vertical frame of position r and velocity v (inertial): q_il = inertial <- LVLH
+ * (z to the centre, y along -(r x v), x = y x z). 0 when r or r x v is zero. */
+int sim_core_lvlh(const double r[3], const double v[3], double q_il[4]);
 
 /* The msd_load_fn (user = the sim_core): the scenario's loads active at the stage time, then
  * the joint controller. */
@@ -51,8 +75,12 @@ double sim_core_step_length(long i, long steps, double t, double t_end, double d
 long sim_core_row_stride(double every, double dt, long steps);
 
 /* The msd-sim CSV: header line, and one row of the current state (rk45: with the error norm
- * of info, 0 when info is NULL). */
-void sim_core_write_header(FILE *out, int n, int rk45);
+ * of info, 0 when info is NULL). Columns added only when the scenario uses them, after hz
+ * (before rk45_err): with gravity or an orbit, radius (|O_0|, m) and lvlh_qw .. lvlh_qz (the
+ * attitude LVLH <- base); with wheels, wheel_rate_i (rad/s, relative to the base) and
+ * wheel_u_i (motor torque at the row's state, N m); with events, events (how many have
+ * started by the row's time). */
+void sim_core_write_header(const sim_core *c, FILE *out, int rk45);
 msd_status sim_core_write_row(sim_core *c, FILE *out, const msd_step_info *info, int rk45);
 
 /* Loads the URDF model at path into *model with the parser p (mimic_error: the
