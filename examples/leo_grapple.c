@@ -115,10 +115,10 @@ int main(void)
 #ifdef LEO_GRAPPLE_EXACT
         if (i % 200 == 0) {
             msd_rates r;
-            double r0[3];
+            double o0[3];
             example_check(msd_rates_get(&model, &state, &work, &r), "rates", state.t);
-            example_check(msd_base_position(&model, &state, &work, r0), "position", state.t);
-            printf("%.17g,%.17g,%.17g,%.17g", state.t, r0[0], r0[1], r0[2]);
+            example_check(msd_base_position(&model, &state, &work, o0), "position", state.t);
+            printf("%.17g,%.17g,%.17g,%.17g", state.t, o0[0], o0[1], o0[2]);
             for (int a = 0; a < 4; ++a) {
                 printf(",%.17g", state.q_base[a]);
             }

@@ -108,6 +108,16 @@ if(MSD_BUILD_TOOLS)
   # these drive the programs of tools/ (msd-sim, msd-mc)
   msd_test_suite(tools_msd_sim tools/test_msd_sim.c)
   msd_test_suite(tools_msd_mc tools/test_msd_mc.c)
+  # msd-sim in orbit (issue 18): gravity, orbit, LVLH attitude, wheels, events, and
+  # examples/leo_grapple.scn against the C example built to print msd-sim's columns with 17
+  # digits (leo_grapple_exact: examples/leo_grapple.c with LEO_GRAPPLE_EXACT)
+  msd_test_suite(tools_msd_sim_orbit tools/test_msd_sim_orbit.c)
+  add_executable(leo_grapple_exact ${PROJECT_SOURCE_DIR}/examples/leo_grapple.c)
+  target_compile_definitions(leo_grapple_exact PRIVATE LEO_GRAPPLE_EXACT
+                             MSD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  target_include_directories(leo_grapple_exact PRIVATE ${PROJECT_SOURCE_DIR}/models)
+  target_compile_options(leo_grapple_exact PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+  target_link_libraries(leo_grapple_exact PRIVATE msd_urdf m)
 endif()
 
 # The nutation-damper example runs to its end (its physics: unit_second_order).
@@ -142,6 +152,12 @@ if(TARGET msd-sim AND TARGET tools_msd_sim)
   target_compile_definitions(tools_msd_sim PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>")
   add_dependencies(tools_msd_sim msd-sim)
   set_tests_properties(tools_msd_sim PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+if(TARGET msd-sim AND TARGET tools_msd_sim_orbit)
+  target_compile_definitions(tools_msd_sim_orbit PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>"
+                             LEO_EXACT_EXE="$<TARGET_FILE:leo_grapple_exact>")
+  add_dependencies(tools_msd_sim_orbit msd-sim leo_grapple_exact)
+  set_tests_properties(tools_msd_sim_orbit PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
 # Output files: every kind of target (tools_output_files), and device nodes made with mknod
