@@ -418,8 +418,49 @@ static double nominal_of(const mc_param *p, const msd_model *m, const scenario *
     case MC_T_LOAD_T0: return sc->load[i - 1].t0;
     case MC_T_LOAD_T1: return sc->load[i - 1].t1;
     case MC_T_LOAD_P: return sc->load[i - 1].point[c];
+    case MC_T_ORBIT: {
+        const double el[6] = {sc->orbit_a,    sc->orbit_e,   sc->orbit_i,
+                              sc->orbit_node, sc->orbit_arg, sc->orbit_nu};
+        return el[c];
+    }
+    case MC_T_WHEEL:
+        return c == 0 ? sc->wheel_inertia[i - 1]
+               : c == 1 ? sc->wheel_friction[i - 1]
+                        : sc->wheel_speed[i - 1];
+    case MC_T_EVENT: {
+        const scenario_event *e = &sc->event[i - 1];
+        switch (c) {
+        case 0: return e->t;
+        case 1: return e->props.mass;
+        case 2: return e->rate;
+        case 3: return e->duration;
+        case 4: case 5: case 6: return e->v[c - 4];
+        case 7: case 8: case 9: return e->w[c - 7];
+        default: return sqrt(e->w[0] * e->w[0] + e->w[1] * e->w[1] + e->w[2] * e->w[2]);
+        }
+    }
     default: return sc->load[i - 1].vec[c]; /* MC_T_LOAD_V */
     }
+}
+
+static const char *const ORBIT_FIELD[6] = {"a", "e", "i", "node", "arg", "nu"};
+static const char *const WHEEL_FIELD[3] = {"inertia", "friction", "speed"};
+static const char *const EVENT_FIELD[11] = {"t",  "mass", "rate", "duration", "vx", "vy",
+                                            "vz", "wx",   "wy",   "wz",       "w"};
+
+/* Whether an event of kind has field f (EVENT_FIELD index). */
+static int event_has(int kind, int f)
+{
+    if (f == 0) {
+        return 1;
+    }
+    if (f == 1) {
+        return kind != SCENARIO_MASS_CHANGE;
+    }
+    if (f == 2 || f == 3) {
+        return kind == SCENARIO_MASS_CHANGE;
+    }
+    return kind == SCENARIO_CAPTURE;
 }
 
 /* ---- parsing ---- */
@@ -517,7 +558,7 @@ static int parse_xyz(const char *tok, int *c0, int *c1)
 
 /* The family of a parameter name's first part(s): target, what its index counts and how
  * components are named. */
-typedef enum { IX_NONE, IX_BODY, IX_JOINT, IX_POINT, IX_LOAD } index_kind;
+typedef enum { IX_NONE, IX_BODY, IX_JOINT, IX_POINT, IX_LOAD, IX_WHEEL, IX_EVENT } index_kind;
 
 typedef struct expansion {
     int target[3];   /* by component group (inertia, load) or [0] */
@@ -525,7 +566,8 @@ typedef struct expansion {
     int i0, i1, c0, c1;
     char prefix[24]; /* "mass", "control.wn", ... */
     int comp_style;  /* 0 none, 1 xyz, 2 inertia p, 3 inertia r, 4 scale, 5 joint (point),
-                        6 't' (point), 7 t0/t1, 8 load p, 9 load xyz */
+                        6 't' (point), 7 t0/t1, 8 load p, 9 load xyz, 10 orbit element,
+                        11 wheel field, 12 event field */
 } expansion;
 
 static msd_status index_error(const ctx *x, const char *name, int kind)
@@ -541,6 +583,22 @@ static msd_status index_error(const ctx *x, const char *name, int kind)
         } else {
             snprintf(what, sizeof(what), "control point must be 1..%d (the scenario's) or *",
                      x->sc->points);
+        }
+        break;
+    case IX_WHEEL:
+        if (x->sc->wheels == 0) {
+            snprintf(what, sizeof(what), "the scenario has no 'wheel' line");
+        } else {
+            snprintf(what, sizeof(what), "wheel must be 1..%d (the scenario's) or *",
+                     x->sc->wheels);
+        }
+        break;
+    case IX_EVENT:
+        if (x->sc->events == 0) {
+            snprintf(what, sizeof(what), "the scenario has no capture, release or mass_change line");
+        } else {
+            snprintf(what, sizeof(what), "event must be 1..%d (the scenario's) or *",
+                     x->sc->events);
         }
         break;
     default:
@@ -719,6 +777,50 @@ static msd_status resolve(const ctx *x, const char *name, expansion *e)
                 return fail(x, MSD_ERR_PARSE, "'%s': expected load.LOAD.t0|t1|x|y|z|px|py|pz", name,
                             NULL);
             }
+        } else if (strcmp(f, "orbit") == 0) {
+            if (np != 2) {
+                return fail(x, MSD_ERR_PARSE, "'%s': expected orbit.a|e|i|node|arg|nu", name, NULL);
+            }
+            if (!x->sc->orbit) {
+                return fail(x, MSD_ERR_MISSING, "'%s': the scenario has no 'orbit' line", name,
+                            NULL);
+            }
+            e->c0 = -1;
+            for (int k = 0; k < 6; ++k) {
+                if (strcmp(part[1], ORBIT_FIELD[k]) == 0) {
+                    e->c0 = e->c1 = k;
+                }
+            }
+            if (e->c0 < 0) {
+                return fail(x, MSD_ERR_PARSE, "'%s': expected orbit.a|e|i|node|arg|nu", name, NULL);
+            }
+            e->target[0] = MC_T_ORBIT;
+            e->index_kind = IX_NONE;
+            e->comp_style = 10;
+            snprintf(e->prefix, sizeof(e->prefix), "orbit");
+        } else if (strcmp(f, "wheel") == 0 || strcmp(f, "event") == 0) {
+            const int wheel = f[0] == 'w';
+            const char *const *fields = wheel ? WHEEL_FIELD : EVENT_FIELD;
+            const int nf = wheel ? 3 : 11;
+            const char *usage = wheel ? "'%s': expected wheel.WHEEL.inertia|friction|speed"
+                                      : "'%s': expected event.EVENT.t|mass|rate|duration|vx|vy|vz|"
+                                        "wx|wy|wz|w";
+            if (np != 3) {
+                return fail(x, MSD_ERR_PARSE, usage, name, NULL);
+            }
+            e->c0 = -1;
+            for (int k = 0; k < nf; ++k) {
+                if (strcmp(part[2], fields[k]) == 0) {
+                    e->c0 = e->c1 = k;
+                }
+            }
+            if (e->c0 < 0) {
+                return fail(x, MSD_ERR_PARSE, usage, name, NULL);
+            }
+            e->target[0] = wheel ? MC_T_WHEEL : MC_T_EVENT;
+            e->index_kind = wheel ? IX_WHEEL : IX_EVENT;
+            e->comp_style = wheel ? 11 : 12;
+            snprintf(e->prefix, sizeof(e->prefix), "%s", f);
         } else {
             return fail(x, MSD_ERR_PARSE, "unknown parameter '%.40s'", name, NULL);
         }
@@ -738,6 +840,23 @@ static msd_status resolve(const ctx *x, const char *name, expansion *e)
     case IX_POINT:
         if (!parse_index(part[at], 1, 1, x->sc->points, &e->i0, &e->i1)) {
             return index_error(x, name, IX_POINT);
+        }
+        break;
+    case IX_WHEEL:
+        if (!parse_index(part[at], 1, 1, x->sc->wheels, &e->i0, &e->i1)) {
+            return index_error(x, name, IX_WHEEL);
+        }
+        break;
+    case IX_EVENT:
+        if (!parse_index(part[at], 1, 1, x->sc->events, &e->i0, &e->i1)) {
+            return index_error(x, name, IX_EVENT);
+        }
+        if (e->i0 == e->i1 && !event_has(x->sc->event[e->i0 - 1].kind, e->c0)) {
+            static const char *const kinds[4] = {"", "capture", "release", "mass_change"};
+            char what[64];
+            snprintf(what, sizeof(what), "event %d is a %s", e->i0,
+                     kinds[x->sc->event[e->i0 - 1].kind]);
+            return fail(x, MSD_ERR_OPTION, "'%s': %s: it has no such value", name, what);
         }
         break;
     default:
@@ -777,6 +896,9 @@ static void expanded_name(const expansion *e, int i, int c, char *out, size_t si
     case 6: snprintf(out, size, "%s.%d.t", e->prefix, i); break;
     case 7: snprintf(out, size, "%s.%d.t%d", e->prefix, i, e->target[0] == MC_T_LOAD_T1); break;
     case 8: snprintf(out, size, "%s.%d.p%c", e->prefix, i, xyz); break;
+    case 10: snprintf(out, size, "orbit.%s", ORBIT_FIELD[c]); break;
+    case 11: snprintf(out, size, "wheel.%d.%s", i, WHEEL_FIELD[c]); break;
+    case 12: snprintf(out, size, "event.%d.%s", i, EVENT_FIELD[c]); break;
     default: snprintf(out, size, "%s.%d.%c", e->prefix, i, xyz); break;
     }
 }
@@ -844,6 +966,7 @@ static msd_status parse_dispersion(const ctx *x, char **tok, int nt)
     if (st != MSD_OK) {
         return st;
     }
+    const int count_before = c->count;
     for (int i = e.i0; i <= e.i1; ++i) {
         for (int k = e.c0; k <= e.c1; ++k) {
             mc_param p;
@@ -856,11 +979,19 @@ static msd_status parse_dispersion(const ctx *x, char **tok, int nt)
             p.dist = d;
             p.id = mc_fnv1a(p.name);
             p.line = x->line;
+            if (p.target == MC_T_EVENT && !event_has(x->sc->event[i - 1].kind, k)) {
+                continue; /* '*': only the events that have the field */
+            }
             if (p.target == MC_T_LOAD_P && x->sc->load[i - 1].couple) {
                 return fail(x, MSD_ERR_OPTION, "'%s': that load is a couple: it has no point",
                             p.name, NULL);
             }
             p.nominal = nominal_of(&p, x->model, x->sc);
+            if (p.target == MC_T_EVENT && k == 10 && !(p.nominal > 0.0)) {
+                return fail(x, MSD_ERR_OPTION,
+                            "'%s': the capture's W is zero: it has no direction to keep (disperse "
+                            "wx, wy, wz)", p.name, NULL);
+            }
             if (mode != MC_SET && !isfinite(p.nominal)) {
                 return fail(x, MSD_ERR_OPTION,
                             "'%s': the nominal value is infinite; only 'set' applies", p.name, NULL);
@@ -887,6 +1018,10 @@ static msd_status parse_dispersion(const ctx *x, char **tok, int nt)
             }
             c->param[c->count++] = p;
         }
+    }
+    if (c->count == count_before) {
+        return fail(x, MSD_ERR_MISSING, "'%s' matches no parameter of this model and scenario",
+                    tok[0], NULL);
     }
     return MSD_OK;
 }
@@ -990,6 +1125,8 @@ void mc_apply(const mc_campaign *c, const double *values, const msd_model *nomin
         sf[b] = 1.0;
     }
     double att[3] = {0.0, 0.0, 0.0};
+    double w_rate[SCENARIO_MAX_EVENTS];
+    int has_w_rate[SCENARIO_MAX_EVENTS] = {0};
     for (int i = 0; i < c->count; ++i) {
         const mc_param *p = &c->param[i];
         const int b = p->index;
@@ -1046,7 +1183,45 @@ void mc_apply(const mc_campaign *c, const double *values, const msd_model *nomin
         case MC_T_LOAD_T0: sc->load[b - 1].t0 = v; break;
         case MC_T_LOAD_T1: sc->load[b - 1].t1 = v; break;
         case MC_T_LOAD_P: sc->load[b - 1].point[k] = v; break;
+        case MC_T_ORBIT: {
+            double *el[6] = {&sc->orbit_a,    &sc->orbit_e,   &sc->orbit_i,
+                             &sc->orbit_node, &sc->orbit_arg, &sc->orbit_nu};
+            *el[k] = v;
+            break;
+        }
+        case MC_T_WHEEL:
+            if (k == 0) {
+                sc->wheel_inertia[b - 1] = v;
+            } else if (k == 1) {
+                sc->wheel_friction[b - 1] = v;
+            } else {
+                sc->wheel_speed[b - 1] = v;
+            }
+            break;
+        case MC_T_EVENT: {
+            scenario_event *e = &sc->event[b - 1];
+            switch (k) {
+            case 0: e->t = v; break;
+            case 1: e->props.mass = v; break;
+            case 2: e->rate = v; break;
+            case 3: e->duration = v; break;
+            case 4: case 5: case 6: e->v[k - 4] = v; break;
+            case 7: case 8: case 9: e->w[k - 7] = v; break;
+            default: w_rate[b - 1] = v; has_w_rate[b - 1] = 1; break;
+            }
+            break;
+        }
         default: sc->load[b - 1].vec[k] = v; break; /* MC_T_LOAD_V */
+        }
+    }
+    /* tumble rates: W scaled to the sampled |W| (after its components) */
+    for (int e = 0; e < sc->events; ++e) {
+        if (has_w_rate[e]) {
+            double *w = sc->event[e].w;
+            const double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+            for (int k = 0; k < 3; ++k) {
+                w[k] = wn > 0.0 ? w[k] * (w_rate[e] / wn) : 0.0;
+            }
         }
     }
     for (int b = 0; b <= n; ++b) {

@@ -28,7 +28,8 @@
  * through the mode), before any run.
  *
  * PARAMETERS. B is a body (0 = base, 1..n links), J a joint/link 1..n, C a component x, y or z,
- * I the I-th "control point" line (1-based), L the L-th "force"/"couple" line (1-based). An
+ * I the I-th "control point" line (1-based), L the L-th "force"/"couple" line (1-based), W
+ * the W-th "wheel" line, E the E-th event (capture, release, mass_change) line. An
  * index '*' stands for all of them (for B: the links 1..n, not the base), and each gets its
  * own independent draw. B and J may also be names, as in the scenario (scenario.h): B a link
  * name (msd_body.name), J a joint name (msd_link.joint_name), resolved against the model; an
@@ -60,6 +61,22 @@
  *   load.L.t0 .t1                 time window of load L
  *   load.L.x .y .z                its force (N) or couple (N m) components
  *   load.L.px .py .pz             a force's point of application
+ *   orbit.a .e .i .node .arg .nu  the elements of the scenario's "orbit" line (a: its A, the
+ *                                 semi-major axis or the altitude as that line gives it, m;
+ *                                 angles deg); a sampled eccentricity outside [0, 1) or a
+ *                                 periapsis at or below the centre makes the run invalid_state
+ *   wheel.W.inertia .friction .speed   wheel W's axial inertia (kg m^2), friction (N m s) and
+ *                                 initial speed (rad/s); W the W-th "wheel" line
+ *   event.E.t                     time of event E (the E-th capture, release or mass_change
+ *                                 line), s; events are applied in the order of their sampled
+ *                                 times
+ *   event.E.mass                  a capture's target mass or a release's part mass, kg (its
+ *                                 inertia and centre of mass as given)
+ *   event.E.vx .vy .vz .wx .wy .wz   a capture's relative velocity V and angular velocity W
+ *   event.E.w                     a capture's tumble rate |W| (rad/s), W's direction kept
+ *                                 (applied after the components; the nominal |W| must be > 0)
+ *   event.E.rate .duration        a mass_change's rate (kg/s) and duration (s)
+ *                                 With E = '*', the events of the kinds that have the field.
  * A parameter is dispersed at most once. The nominal of a per-joint controller value is the
  * value the scenario gives that joint ("control natural" for it, else for all joints, else 0;
  * limits: inf when not given).
@@ -123,7 +140,8 @@ typedef enum mc_target {
     MC_T_B, MC_T_DAMPING, MC_T_SPRING_K, MC_T_SPRING_THETA0,
     MC_T_POSITION, MC_T_VELOCITY, MC_T_ANGVEL, MC_T_ATTITUDE, MC_T_THETA, MC_T_THETADOT,
     MC_T_WN, MC_T_ZETA, MC_T_UMAX, MC_T_RATEMAX, MC_T_ACCELMAX,
-    MC_T_POINT_T, MC_T_POINT_THETA, MC_T_LOAD_T0, MC_T_LOAD_T1, MC_T_LOAD_P, MC_T_LOAD_V
+    MC_T_POINT_T, MC_T_POINT_THETA, MC_T_LOAD_T0, MC_T_LOAD_T1, MC_T_LOAD_P, MC_T_LOAD_V,
+    MC_T_ORBIT, MC_T_WHEEL, MC_T_EVENT
 } mc_target;
 
 typedef struct mc_param {

@@ -230,6 +230,10 @@ msd_status sim_core_setup(sim_core *x, const char **stage)
     memcpy(q0, sc->attitude, sizeof(q0));
     if (sc->orbit) {
         const double a = sc->orbit == 2 ? sc->radius + sc->orbit_a : sc->orbit_a;
+        if (!(sc->orbit_e >= 0.0 && sc->orbit_e < 1.0) || !(a * (1.0 - sc->orbit_e) > 0.0) ||
+            !isfinite(a)) {
+            return MSD_ERR_OPTION; /* (a sampled orbit: msd-mc) */
+        }
         double ro[3], vo[3], R[3][3], vb[3];
         sim_core_orbit_state(sc->mu, a, sc->orbit_e, sc->orbit_i, sc->orbit_node, sc->orbit_arg,
                              sc->orbit_nu, ro, vo);
