@@ -153,10 +153,11 @@ if(TARGET msd-sim AND TARGET tools_msd_sim)
   add_dependencies(tools_msd_sim msd-sim)
   set_tests_properties(tools_msd_sim PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
-if(TARGET msd-sim AND TARGET tools_msd_sim_orbit)
+if(TARGET msd-sim AND TARGET msd-mc AND TARGET tools_msd_sim_orbit)
   target_compile_definitions(tools_msd_sim_orbit PRIVATE MSD_SIM_EXE="$<TARGET_FILE:msd-sim>"
+                             MSD_MC_EXE="$<TARGET_FILE:msd-mc>"
                              LEO_EXACT_EXE="$<TARGET_FILE:leo_grapple_exact>")
-  add_dependencies(tools_msd_sim_orbit msd-sim leo_grapple_exact)
+  add_dependencies(tools_msd_sim_orbit msd-sim msd-mc leo_grapple_exact)
   set_tests_properties(tools_msd_sim_orbit PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 

@@ -555,6 +555,107 @@ static void names_resolve_against_the_model(void)
           strcmp(camp.param[1].name, "mass.3") == 0);
 }
 
+/* The orbit, wheel and event parameters (issue 18): names, nominal values from the scenario,
+ * the sampled scenario; the tumble rate |W| scales W and keeps its direction; the wildcard
+ * over events takes only the events that have the field; a field the event lacks, a missing
+ * orbit or wheel, a zero W are errors at the line. */
+static void orbit_wheel_and_event_parameters(void)
+{
+    static scenario so;
+    scenario_defaults(&so);
+    const char *text = "form orbit\ngravity point\norbit altitude 500e3 0.001 51.6 40 0 30\n"
+                       "wheel 1 0 0 0.1 1e-4\nwheel 0 1 0 0.2 1e-4 5\n"
+                       "capture 10 3 150 0 0 0.4 20 25 15 0 0 0 0 0 0.1 -0.02 0 0 0.03 0 0.04\n"
+                       "mass_change 20 5 0 2\n";
+    int line = 0;
+    char msg[200];
+    CHECK_STATUS(scenario_parse_model(text, strlen(text), &model, &so, &line, msg, sizeof(msg)),
+                 MSD_OK);
+    const char *disp = "seed 5\n"
+                       "orbit.a add normal 0 1000\norbit.i add uniform -0.1 0.1\n"
+                       "wheel.*.inertia rel uniform -0.1 0.1\nwheel.2.speed add normal 0 1\n"
+                       "event.*.t add uniform -1 1\nevent.1.mass rel uniform -0.2 0.2\n"
+                       "event.1.w rel uniform -0.5 0.5\nevent.*.rate rel uniform -0.1 0.1\n"
+                       "event.1.vx add normal 0 0.001\n";
+    CHECK_STATUS(mc_parse(disp, strlen(disp), &model, &so, &camp, &line, msg, sizeof(msg)), MSD_OK);
+    CHECK_MSG(camp.count == 2 + 2 + 1 + 2 + 1 + 1 + 1 + 1, "%d parameters", camp.count);
+    int i = find(&camp, "orbit.a");
+    CHECK(i >= 0 && camp.param[i].nominal == 500e3);
+    i = find(&camp, "orbit.i");
+    CHECK(i >= 0 && camp.param[i].nominal == 51.6);
+    i = find(&camp, "wheel.2.inertia");
+    CHECK(i >= 0 && camp.param[i].nominal == 0.2);
+    i = find(&camp, "wheel.2.speed");
+    CHECK(i >= 0 && camp.param[i].nominal == 5.0);
+    CHECK(find(&camp, "event.1.t") >= 0 && find(&camp, "event.2.t") >= 0);
+    i = find(&camp, "event.1.w");
+    CHECK(i >= 0 && camp.param[i].nominal == 0.05); /* |(0.03, 0, 0.04)| */
+    CHECK(find(&camp, "event.2.rate") >= 0 && find(&camp, "event.1.rate") < 0);
+    static msd_body base;
+    static msd_link links[MSD_MAX_LINKS];
+    static scenario s2;
+    double v[MC_MAX_PARAMS];
+    mc_sample_run(&camp, 7, v);
+    mc_apply(&camp, v, &model, &so, &base, links, &s2);
+    CHECK(s2.orbit_a == v[find(&camp, "orbit.a")] && s2.orbit_i == v[find(&camp, "orbit.i")]);
+    CHECK(s2.orbit_e == 0.001 && s2.orbit_node == 40.0);
+    CHECK(s2.wheel_inertia[0] == v[find(&camp, "wheel.1.inertia")]);
+    CHECK(s2.wheel_speed[1] == v[find(&camp, "wheel.2.speed")]);
+    CHECK(s2.event[0].t == v[find(&camp, "event.1.t")] && s2.event[1].t == v[find(&camp, "event.2.t")]);
+    CHECK(s2.event[0].props.mass == v[find(&camp, "event.1.mass")]);
+    CHECK(s2.event[0].props.inertia[1][1] == 25.0);
+    CHECK(s2.event[0].v[0] == v[find(&camp, "event.1.vx")]);
+    CHECK(s2.event[1].rate == v[find(&camp, "event.2.rate")]);
+    const double rate = v[find(&camp, "event.1.w")];
+    const double *w = s2.event[0].w;
+    CHECK_CLOSE(sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), rate, 1e-15, 1.0);
+    CHECK_CLOSE(w[0] / w[2], 0.75, 1e-15, 1.0);
+    CHECK(w[1] == 0.0 && rate != 0.05);
+    /* errors at their line */
+    const struct {
+        const char *text, *expect;
+    } bad[] = {
+        {"seed 1\nevent.2.w add normal 0 1\n", "'event.2.w': event 2 is a mass_change: it has no such value"},
+        {"seed 1\nevent.1.duration add normal 0 1\n", "'event.1.duration': event 1 is a capture"},
+        {"seed 1\nevent.3.t add normal 0 1\n", "'event.3.t': event must be 1..2 (the scenario's) or *"},
+        {"seed 1\nwheel.3.inertia add normal 0 1\n", "'wheel.3.inertia': wheel must be 1..2"},
+        {"seed 1\nwheel.1.axis add normal 0 1\n", "'wheel.1.axis': expected wheel.WHEEL.inertia|friction|speed"},
+        {"seed 1\norbit.raan add normal 0 1\n", "'orbit.raan': expected orbit.a|e|i|node|arg|nu"},
+        {"seed 1\nevent.*.duration add normal 0 1\nevent.*.wx add normal 0 1\n"
+         "event.*.w add normal 0 1\n", NULL},
+    };
+    for (size_t k = 0; k < sizeof(bad) / sizeof(bad[0]); ++k) {
+        const msd_status st = mc_parse(bad[k].text, strlen(bad[k].text), &model, &so, &camp, &line,
+                                       msg, sizeof(msg));
+        if (bad[k].expect == NULL) {
+            CHECK_MSG(st == MSD_OK, "case %zu: %s", k, msg);
+            CHECK(camp.count == 3);
+            continue;
+        }
+        CHECK_MSG(st != MSD_OK && line == 2 && strstr(msg, bad[k].expect) != NULL,
+                  "case %zu: line %d '%s'", k, line, msg);
+    }
+    /* the base scenario of load() has no orbit, wheel or event */
+    const struct {
+        const char *text, *expect;
+    } none[] = {
+        {"seed 1\norbit.e add normal 0 0.01\n", "'orbit.e': the scenario has no 'orbit' line"},
+        {"seed 1\nwheel.*.speed add normal 0 1\n", "the scenario has no 'wheel' line"},
+        {"seed 1\nevent.1.t add normal 0 1\n", "the scenario has no capture, release or mass_change line"},
+    };
+    for (size_t k = 0; k < sizeof(none) / sizeof(none[0]); ++k) {
+        CHECK(parse(none[k].text, &camp, msg) != MSD_OK && strstr(msg, none[k].expect) != NULL);
+    }
+    /* a capture without tumble: |W| has no direction */
+    scenario_defaults(&so);
+    const char *still = "capture 1 3 1 0 0 0 1 1 1 0 0 0 0 0 0 0 0 0 0 0 0\n";
+    CHECK_STATUS(scenario_parse_model(still, strlen(still), &model, &so, &line, msg, sizeof(msg)),
+                 MSD_OK);
+    const char *wdisp = "seed 1\nevent.1.w add normal 0 1\n";
+    CHECK(mc_parse(wdisp, strlen(wdisp), &model, &so, &camp, &line, msg, sizeof(msg)) ==
+              MSD_ERR_OPTION && strstr(msg, "W is zero") != NULL);
+}
+
 int main(void)
 {
     RUN(generator_matches_published_values);
@@ -568,5 +669,6 @@ int main(void)
     RUN(numbers_are_decimal);
     RUN(attitude_is_normalised_at_its_line);
     RUN(names_resolve_against_the_model);
+    RUN(orbit_wheel_and_event_parameters);
     return TU_RESULT();
 }

@@ -17,6 +17,9 @@
 #ifndef MSD_SIM_EXE
 #error "MSD_SIM_EXE must name the msd-sim executable"
 #endif
+#ifndef MSD_MC_EXE
+#error "MSD_MC_EXE must name the msd-mc executable"
+#endif
 #ifndef LEO_EXACT_EXE
 #error "LEO_EXACT_EXE must name the leo_grapple_exact executable"
 #endif
@@ -479,6 +482,57 @@ static void bad_input_in_each_new_key(void)
     }
 }
 
+/* msd-mc on the new keys: the LEO capture with its dispersed tumble rate and capture time
+ * (examples/campaign_leo/leo.disp), 15 s: every run ok, the sampled values within their
+ * ranges, each run's trajectory with the event's row; and the nominal campaign (no
+ * dispersion) ends in msd-sim's final state, to the bit. */
+static void msd_mc_disperses_the_capture(void)
+{
+    char cmd[4096], err[512];
+    static csv t, s;
+    CHECK(system("rm -rf leo_traj && mkdir leo_traj") == 0);
+    snprintf(cmd, sizeof(cmd),
+             "%s " MODELS "/free_floating_7dof.urdf --scenario " EXAMPLES "/leo_grapple.scn "
+             "--dispersions " EXAMPLES "/campaign_leo/leo.disp --dt 0.005 --t-end 15 --runs 0:4 "
+             "--traj leo_traj --traj-every 1 --quiet --out leo_mc.csv",
+             MSD_MC_EXE);
+    CHECK_MSG(tu_run_tool(cmd, "orbit_stdout.txt", "orbit_stderr.txt", err, sizeof(err)) == 0,
+              "%s", err);
+    CHECK(csv_load("leo_mc.csv", &t) && t.rows == 4);
+    for (int r = 0; r < t.rows; ++r) {
+        CHECK_MSG(strcmp(t.cell[r][col(&t, "status")], "ok") == 0, "run %d: %s", r,
+                  t.cell[r][col(&t, "error")]);
+        const double w = val(&t, r, "event.1.w"), tc = val(&t, r, "event.1.t");
+        const double w0 = 0.069813170079773182; /* 4 deg/s */
+        CHECK_MSG(w >= 0.5 * w0 && w <= 1.5 * w0 && tc >= 5.0 && tc <= 15.0, "run %d: %g %g", r, w, tc);
+        char path[64];
+        snprintf(path, sizeof(path), "leo_traj/run_%06d.csv", r);
+        CHECK(csv_load(path, &s) && s.rows == 16);
+        /* the capture's row: the first whole second after the sampled time */
+        const int first = (int)ceil(tc - 1e-9);
+        CHECK_MSG(val(&s, first - 1, "events") == 0.0 && val(&s, first, "events") == 1.0,
+                  "run %d: capture at %g s", r, tc);
+    }
+    tu_write_text("nominal.disp", "seed 0\nruns 1\n");
+    snprintf(cmd, sizeof(cmd),
+             "%s " MODELS "/free_floating_7dof.urdf --scenario " EXAMPLES "/leo_grapple.scn "
+             "--dispersions nominal.disp --dt 0.005 --t-end 15 --quiet --out leo_nominal.csv",
+             MSD_MC_EXE);
+    CHECK_MSG(tu_run_tool(cmd, "orbit_stdout.txt", "orbit_stderr.txt", err, sizeof(err)) == 0,
+              "%s", err);
+    CHECK_MSG(run(MODELS "/free_floating_7dof.urdf --scenario " EXAMPLES "/leo_grapple.scn --dt 0.005 "
+                         "--t-end 15 --print-every 15 --exact --out leo_nominal_sim.csv",
+                  err, sizeof(err)) == 0, "%s", err);
+    CHECK(csv_load("leo_nominal.csv", &t) && t.rows == 1);
+    CHECK(csv_load("leo_nominal_sim.csv", &s) && s.rows == 2);
+    const char *cols[] = {"x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz",
+                          "theta_1", "theta_7", "thetadot_4"};
+    for (size_t k = 0; k < sizeof(cols) / sizeof(cols[0]); ++k) {
+        CHECK_MSG(val(&t, 0, cols[k]) == val(&s, 1, cols[k]), "%s: msd-mc %.17g, msd-sim %.17g",
+                  cols[k], val(&t, 0, cols[k]), val(&s, 1, cols[k]));
+    }
+}
+
 int main(void)
 {
     if (tu_enter_work_dir("msd_sim_orbit_work", 1) != 0) {
@@ -491,5 +545,6 @@ int main(void)
     RUN(fuel_use_conserves_momentum_as_msd_change_body_says);
     RUN(capture_adds_the_targets_momentum);
     RUN(bad_input_in_each_new_key);
+    RUN(msd_mc_disperses_the_capture);
     return TU_RESULT();
 }

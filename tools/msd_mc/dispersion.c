@@ -843,12 +843,12 @@ static msd_status resolve(const ctx *x, const char *name, expansion *e)
         }
         break;
     case IX_WHEEL:
-        if (!parse_index(part[at], 1, 1, x->sc->wheels, &e->i0, &e->i1)) {
+        if (x->sc->wheels == 0 || !parse_index(part[at], 1, 1, x->sc->wheels, &e->i0, &e->i1)) {
             return index_error(x, name, IX_WHEEL);
         }
         break;
     case IX_EVENT:
-        if (!parse_index(part[at], 1, 1, x->sc->events, &e->i0, &e->i1)) {
+        if (x->sc->events == 0 || !parse_index(part[at], 1, 1, x->sc->events, &e->i0, &e->i1)) {
             return index_error(x, name, IX_EVENT);
         }
         if (e->i0 == e->i1 && !event_has(x->sc->event[e->i0 - 1].kind, e->c0)) {
