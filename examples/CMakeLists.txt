@@ -81,5 +81,12 @@ if(GNUPLOT)
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/campaign_grapple/run.sh ${PROJECT_BINARY_DIR}
               ${CMAKE_CURRENT_BINARY_DIR}/campaign_grapple
       DEPENDS msd-mc msd-mc-merge VERBATIM)
+    # The LEO capture campaign (examples/campaign_leo/run.sh: 500 runs of leo_grapple.scn with
+    # the target's tumble rate and the capture time dispersed, about 1 CPU minute): writes
+    # build/examples/campaign_leo/ with campaign.csv, summary.txt and campaign_leo.png.
+    add_custom_target(campaign_leo
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/campaign_leo/run.sh ${PROJECT_BINARY_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/campaign_leo
+      DEPENDS msd-mc msd-mc-merge VERBATIM)
   endif()
 endif()
