@@ -2,7 +2,8 @@
  * with n joints (n from the first byte). Invariants: the status is in range; on error the
  * message is NUL-terminated, one line, and names a line within the text (0 for the whole file);
  * on success every value is finite where the format requires it, the attitude has unit norm,
- * the control points' times increase, and the loads' windows are non-empty. */
+ * the control points' times increase, and the loads' windows are non-empty; the gravity field,
+ * orbit, wheels, wheel torques and events are within the ranges the format states. */
 #include "fuzz_common.h"
 #include "scenario.h"
 
@@ -51,6 +52,39 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (int i = 0; i < sc.loads; ++i) {
         FZ_REQUIRE(sc.load[i].t1 > sc.load[i].t0);
         FZ_REQUIRE(sc.load[i].body >= 0 && sc.load[i].body <= n);
+    }
+    FZ_REQUIRE(sc.gravity >= 0 && sc.gravity <= 2 && sc.mu > 0.0 && isfinite(sc.mu) &&
+               sc.radius > 0.0 && isfinite(sc.radius) && isfinite(sc.j2));
+    if (sc.orbit) {
+        const double a = sc.orbit == 2 ? sc.radius + sc.orbit_a : sc.orbit_a;
+        FZ_REQUIRE(sc.orbit_e >= 0.0 && sc.orbit_e < 1.0 && a * (1.0 - sc.orbit_e) > 0.0);
+        FZ_REQUIRE(isfinite(sc.orbit_i) && isfinite(sc.orbit_node) && isfinite(sc.orbit_arg) &&
+                   isfinite(sc.orbit_nu));
+    }
+    FZ_REQUIRE(!sc.attitude_lvlh || sc.orbit);
+    FZ_REQUIRE(sc.wheels >= 0 && sc.wheels <= MSD_MAX_WHEELS);
+    FZ_REQUIRE(!sc.wheel_hold || sc.wheels > 0);
+    for (int i = 0; i < sc.wheels; ++i) {
+        FZ_REQUIRE(sc.wheel_inertia[i] > 0.0 && isfinite(sc.wheel_inertia[i]) &&
+                   sc.wheel_friction[i] >= 0.0 && isfinite(sc.wheel_friction[i]) &&
+                   isfinite(sc.wheel_speed[i]));
+    }
+    FZ_REQUIRE(sc.wheel_torques >= 0 && sc.wheel_torques <= SCENARIO_MAX_WHEEL_TORQUES);
+    for (int i = 0; i < sc.wheel_torques; ++i) {
+        const scenario_wheel_torque *wt = &sc.wheel_torque[i];
+        FZ_REQUIRE(wt->wheel >= 0 && wt->wheel < sc.wheels && wt->t1 > wt->t0 && isfinite(wt->u));
+    }
+    FZ_REQUIRE(sc.events >= 0 && sc.events <= SCENARIO_MAX_EVENTS);
+    for (int i = 0; i < sc.events; ++i) {
+        const scenario_event *e = &sc.event[i];
+        FZ_REQUIRE(e->kind >= SCENARIO_CAPTURE && e->kind <= SCENARIO_MASS_CHANGE);
+        FZ_REQUIRE(e->t >= 0.0 && isfinite(e->t) && e->body >= 0 && e->body <= n);
+        if (e->kind == SCENARIO_MASS_CHANGE) {
+            FZ_REQUIRE(e->rate > 0.0 && isfinite(e->rate) && e->duration > 0.0 &&
+                       isfinite(e->duration));
+        } else {
+            FZ_REQUIRE(e->props.mass > 0.0 && isfinite(e->props.mass));
+        }
     }
     return 0;
 }
