@@ -1,14 +1,16 @@
 /* test_msd_sim_orbit.c - msd-sim in orbit (issue 18): examples/leo_grapple.scn run by msd-sim
  * is the C example's trajectory bit for bit (leo_grapple_exact: the example printing msd-sim's
  * columns with 17 digits); a circular orbit without other loads closes after one period within
- * the sum of the RK45 tolerances of its steps; the local-vertical attitude and its rate; a
+ * the sum of the RK45 tolerances of its steps; J2 regresses the node at the theory's secular
+ * rate; the local-vertical attitude and its rate; a
  * scripted wheel torque moves momentum between the wheel and the base and none out of the
  * system; a fuel-use event conserves the momenta (keep_momenta) or removes the fuel's own
  * (keep_rates), as msd_change_body says; capture and release keep the system's momentum;
- * bad input in each new key is one located line, exit 2, no output. Runs the built programs
- * (MSD_SIM_EXE, LEO_EXACT_EXE) in a directory of its own (msd_sim_orbit_work). Oracles: the
- * two-body problem (period 2 pi sqrt(a^3 / mu), LVLH rate |r x v| / r^2) and momentum
- * bookkeeping, never the tool's own numbers. */
+ * bad input in each new key is one located line, exit 2, no output; msd-mc disperses the
+ * capture. Runs the built programs (MSD_SIM_EXE, MSD_MC_EXE, LEO_EXACT_EXE) in a directory of
+ * its own (msd_sim_orbit_work). Oracles: the two-body problem (period 2 pi sqrt(a^3 / mu),
+ * LVLH rate |r x v| / r^2), the J2 node regression, and momentum bookkeeping, never the
+ * tool's own numbers. */
 #define _POSIX_C_SOURCE 200809L
 #include "test_files.h"
 
@@ -260,6 +262,59 @@ static void circular_orbit_closes_after_one_period(void)
     }
 }
 
+/* The orbit normal's node, atan2(h_x, -h_y), h = r x v inertial. */
+static double node_of(const csv *t, int row, double *inc)
+{
+    const double r[3] = {val(t, row, "x"), val(t, row, "y"), val(t, row, "z")};
+    double v[3];
+    v_inertial(t, row, v);
+    const double h[3] = {r[1] * v[2] - r[2] * v[1], r[2] * v[0] - r[0] * v[2],
+                         r[0] * v[1] - r[1] * v[0]};
+    *inc = acos(h[2] / norm3(h));
+    return atan2(h[0], -h[1]);
+}
+
+/* gravity j2: over three periods of a 7000 km orbit inclined 51.6 deg the node regresses at
+ * the secular rate of the J2 theory, -3/2 n J2 (R/a)^2 cos i (first order in J2: measured
+ * -0.9063 deg against -0.9044, 0.2 %; the short-period terms and the osculating start make
+ * the rest), the inclination stays (its short-period terms: 5e-5 deg); with gravity point the
+ * node does not move (round-off). */
+static void j2_regresses_the_node(void)
+{
+    write_body_urdf();
+    const double a = 7000e3, inc = 51.6 * 3.14159265358979323846 / 180.0;
+    const double R = 6378137.0, J2 = 1.08262668e-3, n = sqrt(MU / (a * a * a));
+    const double t_end = 3.0 * 2.0 * 3.14159265358979323846 / n;
+    for (int j2 = 0; j2 < 2; ++j2) {
+        tu_write_text("j2.scn", j2 ? "form orbit\ngravity j2\norbit sma 7000e3 0 51.6 40 0 0\n"
+                                   : "form orbit\ngravity point\norbit sma 7000e3 0 51.6 40 0 0\n");
+        char args[1024], err[512];
+        snprintf(args, sizeof(args),
+                 "body.urdf --scenario j2.scn --integrator rk45 --tol 1e-11 --max-substeps 1000 "
+                 "--dt 60 --t-end %.17g --exact --out j2.csv",
+                 t_end);
+        CHECK_MSG(run(args, err, sizeof(err)) == 0, "%s", err);
+        static csv t;
+        CHECK(csv_load("j2.csv", &t) && t.rows > 2);
+        if (t.rows <= 2) {
+            return;
+        }
+        double i0, i1;
+        const double n0 = node_of(&t, 0, &i0), n1 = node_of(&t, t.rows - 1, &i1);
+        CHECK_CLOSE(n0, 40.0 * 3.14159265358979323846 / 180.0, 1e-14, 1.0);
+        CHECK_CLOSE(i0, inc, 1e-14, 1.0);
+        const double secular = -1.5 * n * J2 * (R / a) * (R / a) * cos(inc) * t_end;
+        if (j2) {
+            CHECK_MSG(fabs((n1 - n0) / secular - 1.0) < 0.01, "node moved %g rad, theory %g rad",
+                      n1 - n0, secular);
+            CHECK_MSG(fabs(i1 - i0) < 1e-5, "inclination moved %g rad", i1 - i0);
+        } else {
+            CHECK_MSG(fabs(n1 - n0) < 1e-12 && fabs(i1 - i0) < 1e-12, "node %g, inclination %g",
+                      n1 - n0, i1 - i0);
+        }
+    }
+}
+
 /* attitude_lvlh 1 0 0 0 on an elliptic orbit: at t = 0 the CSV's LVLH attitude is the
  * identity and the base turns with the LVLH frame, |r x v| / r^2 = sqrt(mu p) / r^2 about
  * LVLH -y; a turned LVLH attitude (90 deg about LVLH z) reads back as given. */
@@ -350,12 +405,11 @@ static void fuel_use_conserves_momentum_as_msd_change_body_says(void)
     }
 }
 
-/* Capture then release of the same part on the 7-joint arm in free space (ORBIT form): the
- * system's momentum is the sum of the two before the capture (the target's m v and its spin
- * and orbital moment about the origin) and, after the release, the system's alone (the part
- * leaves with its momentum: the rest keeps the difference, which the CSV cannot see; checked
- * here through the mass: the energy of the arm after the release is below its energy with the
- * target). */
+/* Capture on the 7-joint arm at rest in free space (ORBIT form): the system's momentum after
+ * the capture is the target's, 10 kg x 0.05 m/s along inertial x, and stays. Then the capture
+ * and at once the release of the same part: the remaining body (body minus part, computed by
+ * msd-sim) is the link as it was, which msd_release accepts (the sums to 1e-9), and the arm is
+ * at rest again. */
 static void capture_adds_the_targets_momentum(void)
 {
     tu_write_text("capture.scn", "form orbit\n"
@@ -540,6 +594,7 @@ int main(void)
     }
     RUN(leo_grapple_scenario_is_the_c_example_bit_for_bit);
     RUN(circular_orbit_closes_after_one_period);
+    RUN(j2_regresses_the_node);
     RUN(local_vertical_attitude_and_rate);
     RUN(scripted_wheel_torque_exchanges_momentum);
     RUN(fuel_use_conserves_momentum_as_msd_change_body_says);
