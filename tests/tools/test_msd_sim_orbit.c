@@ -371,6 +371,19 @@ static void scripted_wheel_torque_exchanges_momentum(void)
     CHECK(val(&t, 1, "wheel_u_1") == 0.3 && val(&t, last, "wheel_u_1") == 0.0);
     CHECK(fabs(val(&t, last, "hz")) < 1e-15);
     CHECK(col(&t, "radius") < 0 && col(&t, "events") < 0); /* columns only when used */
+    /* an initial speed of 10 rad/s and friction 0.01 N m s: the system's momentum is the
+     * wheel's 0.2 x 10 N m s and stays; the relative speed decays as
+     * exp(-c (1/J_w + 1/I_zz) t) (the friction torque acts on both) */
+    tu_write_text("wheel.scn", "form orbit\nwheel 0 0 1 0.2 0.01 10\n");
+    CHECK_MSG(run("body.urdf --scenario wheel.scn --dt 0.01 --t-end 2 --exact --print-every 1 "
+                  "--out wheel.csv", err, sizeof(err)) == 0, "%s", err);
+    CHECK(csv_load("wheel.csv", &t) && t.rows == 3);
+    CHECK(val(&t, 0, "wheel_rate_1") == 10.0 && val(&t, 0, "hz") == 2.0);
+    CHECK_CLOSE(val(&t, 2, "hz"), 2.0, 1e-14, 1.0);
+    CHECK_CLOSE(val(&t, 2, "wheel_rate_1"), 10.0 * exp(-0.01 * (1.0 / 0.2 + 1.0 / 500.0) * 2.0),
+                1e-10, 1.0);
+    CHECK_CLOSE(0.2 * (val(&t, 2, "wz") + val(&t, 2, "wheel_rate_1")) + 500.0 * val(&t, 2, "wz"),
+                2.0, 1e-13, 1.0);
 }
 
 /* Fuel use, 5 kg/s for 2 s from the 1000 kg body moving at (1, 0.5, -0.2) m/s and turning:
