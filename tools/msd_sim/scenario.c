@@ -68,19 +68,22 @@ const char *const scenario_help[] = {
     "                                    base rad/s (default 0)\n"
     "  wheel_torque WHEEL T0 T1 U        a motor torque U (N m) on a wheel for T0 <= t < T1\n"
     "                                    (the base feels -U about the axis)\n"
-    "  wheel_hold KP KD                  the wheels hold the initial inertial attitude: base\n"
-    "                                    torque tau = -KP e - KD w (e = 2 sign(qw) vec(q0* q),\n"
-    "                                    w the base rate, base frame), each wheel's motor torque\n"
-    "                                    -a_i . tau added (N m/rad, N m s)\n",
+    "  wheel_hold KP KD                  the wheels hold the initial inertial attitude q0 (also\n"
+    "                                    after attitude_lvlh: it does not follow the local\n"
+    "                                    vertical): base torque tau = -KP e - KD w (e = 2\n"
+    "                                    sign(qw) vec(q0* q), w the base rate, base frame), each\n"
+    "                                    wheel's motor torque -a_i . tau added (N m/rad, N m s)\n",
     "Timed events (applied between steps, at the first step boundary t >= T - 1e-6 dt, in the\n"
     "order of their times, lines in order for equal times):\n"
     "  capture T BODY M CX CY CZ JXX JYY JZZ JXY JXZ JYZ PX PY PZ VX VY VZ WX WY WZ\n"
     "                                    a free rigid body is attached to BODY (msd_capture): mass\n"
     "                                    M kg, centre of mass C (BODY's frame, from its origin, m),\n"
     "                                    inertia J about its centre of mass in BODY's axes\n"
-    "                                    (kg m^2); its centre of mass moves with the velocity of\n"
-    "                                    BODY's point P (body frame) plus V, its angular velocity\n"
-    "                                    is BODY's plus W (V, W inertial components, m/s, rad/s)\n"
+    "                                    (kg m^2; JXY JXZ JYZ the matrix's off-diagonal entries,\n"
+    "                                    as URDF's ixy ixz iyz); its centre of mass moves with the\n"
+    "                                    velocity of BODY's point P (body frame) plus V, its\n"
+    "                                    angular velocity is BODY's plus W (V, W inertial\n"
+    "                                    components, m/s, rad/s)\n"
     "  release T BODY M CX CY CZ JXX JYY JZZ JXY JXZ JYZ  the part of BODY with these mass\n"
     "                                    properties (as capture's) separates with its own velocity\n"
     "                                    and leaves the simulation (msd_release); BODY keeps the\n"
@@ -111,7 +114,8 @@ const char *const scenario_help[] = {
     "controller. Capacities: lines up to 1023 characters; 64 force and couple lines\n"
     "(SCENARIO_MAX_LOADS); 32 control points (MSD_CONTROL_MAX_POINTS); 64 wheel_torque lines;\n"
     "16 events (SCENARIO_MAX_EVENTS).\n",
-    NULL};
+    NULL
+};
 
 void scenario_defaults(scenario *sc)
 {

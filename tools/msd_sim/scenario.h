@@ -52,19 +52,22 @@
  *                                     base rad/s (default 0)
  *   wheel_torque WHEEL T0 T1 U        a motor torque U (N m) on a wheel for T0 <= t < T1
  *                                     (the base feels -U about the axis)
- *   wheel_hold KP KD                  the wheels hold the initial inertial attitude: base
- *                                     torque tau = -KP e - KD w (e = 2 sign(qw) vec(q0* q),
- *                                     w the base rate, base frame), each wheel's motor torque
- *                                     -a_i . tau added (N m/rad, N m s)
+ *   wheel_hold KP KD                  the wheels hold the initial inertial attitude q0 (also
+ *                                     after attitude_lvlh: it does not follow the local
+ *                                     vertical): base torque tau = -KP e - KD w (e = 2
+ *                                     sign(qw) vec(q0* q), w the base rate, base frame), each
+ *                                     wheel's motor torque -a_i . tau added (N m/rad, N m s)
  * Timed events (applied between steps, at the first step boundary t >= T - 1e-6 dt, in the
  * order of their times, lines in order for equal times):
  *   capture T BODY M CX CY CZ JXX JYY JZZ JXY JXZ JYZ PX PY PZ VX VY VZ WX WY WZ
  *                                     a free rigid body is attached to BODY (msd_capture): mass
  *                                     M kg, centre of mass C (BODY's frame, from its origin, m),
  *                                     inertia J about its centre of mass in BODY's axes
- *                                     (kg m^2); its centre of mass moves with the velocity of
- *                                     BODY's point P (body frame) plus V, its angular velocity
- *                                     is BODY's plus W (V, W inertial components, m/s, rad/s)
+ *                                     (kg m^2; JXY JXZ JYZ the matrix's off-diagonal entries,
+ *                                     as URDF's ixy ixz iyz); its centre of mass moves with the
+ *                                     velocity of BODY's point P (body frame) plus V, its
+ *                                     angular velocity is BODY's plus W (V, W inertial
+ *                                     components, m/s, rad/s)
  *   release T BODY M CX CY CZ JXX JYY JZZ JXY JXZ JYZ  the part of BODY with these mass
  *                                     properties (as capture's) separates with its own velocity
  *                                     and leaves the simulation (msd_release); BODY keeps the
