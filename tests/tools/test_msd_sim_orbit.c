@@ -580,6 +580,28 @@ static void msd_mc_disperses_the_capture(void)
         CHECK_MSG(val(&s, first - 1, "events") == 0.0 && val(&s, first, "events") == 1.0,
                   "run %d: capture at %g s", r, tc);
     }
+    /* bad input in a new dispersion: one located line, exit 2, no output */
+    const char *bad_disp[][2] = {
+        {"seed 1\nevent.1.duration add normal 0 1\n",
+         "leo_bad.disp:2: 'event.1.duration': event 1 is a capture: it has no such value"},
+        {"seed 1\nwheel.4.inertia rel uniform -0.1 0.1\n",
+         "leo_bad.disp:2: 'wheel.4.inertia': wheel must be 1..3 (the scenario's) or *"},
+        {"seed 1\n\norbit.q add normal 0 1\n", "leo_bad.disp:3: 'orbit.q': expected orbit.a|e|i|node|arg|nu"},
+    };
+    for (size_t k = 0; k < sizeof(bad_disp) / sizeof(bad_disp[0]); ++k) {
+        tu_write_text("leo_bad.disp", bad_disp[k][0]);
+        remove("leo_bad.csv");
+        snprintf(cmd, sizeof(cmd),
+                 "%s " MODELS "/free_floating_7dof.urdf --scenario " EXAMPLES "/leo_grapple.scn "
+                 "--dispersions leo_bad.disp --runs 0:2 --quiet --out leo_bad.csv",
+                 MSD_MC_EXE);
+        CHECK_MSG(tu_run_tool(cmd, "orbit_stdout.txt", "orbit_stderr.txt", err, sizeof(err)) == 2,
+                  "case %zu: %s", k, err);
+        CHECK_MSG(strstr(err, bad_disp[k][1]) == err, "case %zu: '%s'", k, err);
+        char all[2048];
+        CHECK(tu_read_all("orbit_stderr.txt", all, sizeof(all)) > 0 && strchr(all, '\n')[1] == '\0');
+        CHECK(!tu_file_exists("leo_bad.csv") && !tu_file_exists("leo_bad.csv.tmp"));
+    }
     tu_write_text("nominal.disp", "seed 0\nruns 1\n");
     snprintf(cmd, sizeof(cmd),
              "%s " MODELS "/free_floating_7dof.urdf --scenario " EXAMPLES "/leo_grapple.scn "
