@@ -146,12 +146,10 @@ static void write_body_urdf(void)
 /* ---- the proofs ---- */
 
 /* examples/leo_grapple.c and examples/leo_grapple.scn + free_floating_7dof.urdf: every row
- * (one a second, 301) but the last of every shared column is the same text with 17 digits,
- * i.e. the same doubles. The last differs: the example's 60000 steps of 0.005 s end at
- * 299.99999999979968 s (the rounding of the running sum of the times), while msd-sim ends each
- * run on t_end exactly: its last step is t_end - t, 2.0e-10 s longer than dt for t_end 300 s
- * (and even for --t-end 299.99999999979968 not 0.005 s in its last bits). The last rows agree
- * to what that step's extra motion moves. */
+ * (one a second, 301) of every shared column is the same text with 17 digits, i.e. the same
+ * doubles, the last one included: the example's 60000 steps of 0.005 s end at 300 s (the
+ * clock is compensated, msd.h THE CLOCK) and msd-sim's last step is dt itself, t_end being a
+ * whole number of steps (sim_core_step_length). */
 static void leo_grapple_scenario_is_the_c_example_bit_for_bit(void)
 {
     static csv ex, sim;
@@ -180,7 +178,7 @@ static void leo_grapple_scenario_is_the_c_example_bit_for_bit(void)
         if (sc < 0) {
             continue;
         }
-        for (int r = 0; r < 300; ++r) {
+        for (int r = 0; r < 301; ++r) {
             ++compared;
             if (strcmp(ex.cell[r][c], sim.cell[r][sc]) != 0) {
                 if (++differing < 4) {
@@ -189,16 +187,9 @@ static void leo_grapple_scenario_is_the_c_example_bit_for_bit(void)
                 }
             }
         }
-        /* the last row: 2e-10 s more of the motion (7.6 km/s: 1.5e-6 m; the arm's rates
-         * are 1e-8 rad/s) */
-        const double a = strtod(ex.cell[300][c], NULL), b = strtod(sim.cell[300][sc], NULL);
-        const double tol = ex.head[c][0] == 'x' || ex.head[c][0] == 'y' || ex.head[c][0] == 'z'
-                               ? 1e-5
-                               : strcmp(ex.head[c], "t") == 0 ? 3e-10 : 1e-9 * fmax(1.0, fabs(a));
-        CHECK_MSG(fabs(a - b) <= tol, "last row %s: example %.17g, msd-sim %.17g", ex.head[c], a, b);
     }
-    CHECK_MSG(compared == 300 * 31 && differing == 0, "%d of %d cells differ before the last row",
-              differing, compared);
+    CHECK_MSG(compared == 301 * 31 && differing == 0, "%d of %d cells differ", differing,
+              compared);
     CHECK(val(&sim, 300, "t") == 300.0);
     /* the capture happened once, at t = 10 s, and the events column says so */
     CHECK(val(&sim, 9, "events") == 0.0 && val(&sim, 10, "events") == 1.0 &&

@@ -680,7 +680,7 @@ static int simulate(const options *o, unsigned long long k, result *res)
         st = observe(c, &tr);
     }
     for (long i = 1; i <= steps && st == MSD_OK && traj_ok; ++i) {
-        const double h = sim_core_step_length(i, steps, c->state.t, o->t_end, o->dt);
+        const double h = sim_core_step_length(i, steps, &c->state, o->t_end, o->dt);
         msd_step_info info;
         st = msd_step(&c->model, &c->state, &c->loads, h, &opt, &c->work, &info);
         if (st == MSD_OK) {

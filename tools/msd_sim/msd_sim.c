@@ -225,7 +225,7 @@ int main(int argc, char **argv)
     const time_t start = time(NULL);
     time_t last_report = start;
     for (long i = 1; i <= steps && !failed; ++i) {
-        const double h = sim_core_step_length(i, steps, c->state.t, t_end, dt);
+        const double h = sim_core_step_length(i, steps, &c->state, t_end, dt);
         msd_step_info info;
         st = msd_step(&c->model, &c->state, &c->loads, h, &opt, &c->work, &info);
         if (st != MSD_OK) {

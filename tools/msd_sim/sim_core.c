@@ -444,10 +444,14 @@ long sim_core_row_stride(double every, double dt, long steps)
     return r < 1.0 ? 1 : (long)r;
 }
 
-double sim_core_step_length(long i, long steps, double t, double t_end, double dt)
+double sim_core_step_length(long i, long steps, const msd_state *s, double t_end, double dt)
 {
-    const double h = i == steps ? t_end - t : dt;
-    return h > 0.0 ? h : dt;
+    if (i != steps) {
+        return dt;
+    }
+    const double h = (t_end - s->t) - s->t_lo;
+    const double slack = 4.0 * (nextafter(fabs(t_end), INFINITY) - fabs(t_end));
+    return h > 0.0 && fabs(h - dt) > slack ? h : dt;
 }
 
 void sim_core_write_header(const sim_core *x, FILE *out, int rk45)

@@ -64,11 +64,14 @@ msd_step_options sim_core_options(int rk45, double tol, int max_substeps);
 #define SIM_MAX_STEPS 1000000000L
 
 /* The step schedule: the number of steps to reach t_end with steps of dt (the last one ends
- * exactly on t_end): ceil(t_end / dt - 1e-9), at least 1; 0 when t_end / dt is not finite or
- * the count exceeds SIM_MAX_STEPS (checked before any conversion to an integer). And the
- * length of step i (1..steps) from the current time t. */
+ * on t_end): ceil(t_end / dt - 1e-9), at least 1; 0 when t_end / dt is not finite or the count
+ * exceeds SIM_MAX_STEPS (checked before any conversion to an integer). And the length of step
+ * i (1..steps) from the current time t + t_lo (msd.h, THE CLOCK): dt, and for the last step
+ * the rest t_end - (t + t_lo), unless that rest is dt to within 4 ulp of t_end (t_end a whole
+ * number of steps: then dt itself, so the run takes the same steps as a C loop of msd_step
+ * with dt and ends within an ulp of t_end). */
 long sim_core_steps(double t_end, double dt);
-double sim_core_step_length(long i, long steps, double t, double t_end, double dt);
+double sim_core_step_length(long i, long steps, const msd_state *s, double t_end, double dt);
 
 /* Steps between two output rows for a row every `every` seconds (every <= 0: every step):
  * round(every / dt), at least 1 and at most steps (then only the rows at t = 0 and t_end). */
