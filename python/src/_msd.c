@@ -1108,7 +1108,7 @@ static PyObject *Sim_get_info(SimObject *self, void *c)
 /* The state's integrated fields in msd_linearize's order. */
 static int state_vector_len(const msd_model *m)
 {
-    return 17 + 2 * m->n + m->n_wheels;
+    return 13 + 2 * m->n + m->n_wheels;
 }
 static void state_to_vec(const msd_model *m, const msd_state *s, double *x)
 {
@@ -2120,7 +2120,7 @@ static PyMethodDef Sim_methods[] = {
     M_NOARGS(get_state, "The state's fields as a dict of arrays (t, form, P0, H0, Ha, r_inertial,\n"
                         "q_base, theta, hw): see the properties of the same names."),
     M_NOARGS(state_vector, "The integrated fields in msd_linearize's order x = [P0; H0; Ha;\n"
-                           "r_inertial; q_base; theta; hw] (17 + 2 n + wheels)."),
+                           "r_inertial; q_base; theta; hw] (13 + 2 n + wheels)."),
     {"set_state_vector", (PyCFunction)Sim_set_state_vector, METH_O,
      "set_state_vector(x): the inverse of state_vector (the form and t are kept)."},
     M_NOARGS(copy, "An independent copy: same model object, state, loads, controller, gravity, "

@@ -12,6 +12,7 @@
 
 #include "../../models/nutation_damper_model.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -68,7 +69,9 @@ static int urdf_case(const char *path)
     }
     const int n = m.n;
     check(msd_model_set_form(&m, MSD_FORM_ORBIT), "form");
-    const double r0[3] = {7.0e6, 1.0e3, -2.0e3}, q0[4] = {0.9, 0.1, 0.2, 0.3};
+    const double r0[3] = {7.0e6, 1.0e3, -2.0e3};
+    const double qn = sqrt(0.9 * 0.9 + 0.1 * 0.1 + 0.2 * 0.2 + 0.3 * 0.3);
+    const double q0[4] = {0.9 / qn, 0.1 / qn, 0.2 / qn, 0.3 / qn};
     double theta[MSD_MAX_LINKS], target[MSD_MAX_LINKS];
     msd_rates v;
     memset(&v, 0, sizeof(v));
