@@ -5,7 +5,8 @@
  * every joint (natural 0.8 rad/s, zeta 0.9; limits 50 N m, 0.2 rad/s, 0.1 rad/s^2), RK4,
  * dt 0.01 s. Prints, per repeat, "run_rates S", "run_states S" (a STEPS-step loop recording what
  * Sim.run(rates=True / False) records) and "step_ns NS" (the mean of msd_step over the
- * STEPS steps of a bare loop). */
+ * STEPS steps of a bare loop). Times are the process's CPU time (CLOCK_PROCESS_CPUTIME_ID): the
+ * machine is shared, and CPU time does not count the time the process waits for a core. */
 #define _POSIX_C_SOURCE 199309L
 #include "msd_control.h"
 #include "msd_gravity.h"
@@ -27,7 +28,7 @@ static msd_gravity grav;
 static double now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
