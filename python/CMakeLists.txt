@@ -37,6 +37,10 @@ foreach(t msd_py_bits msd_py_bench_c)
   set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${MSD_PY_OUT})
 endforeach()
 add_dependencies(msd_python msd_py_bits msd_py_bench_c)
+# the tests read msd-mc's files (test_api.py, read_campaign): build it with the package
+if(TARGET msd-mc)
+  add_dependencies(msd_python msd-mc)
+endif()
 
 if(MSD_BUILD_TESTS)
   add_test(NAME python_pytest
