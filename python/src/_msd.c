@@ -391,8 +391,10 @@ static int Model_fill(ModelObject *self, PyObject *args, PyObject *kw)
         return -1;
     }
     const int n = (int)nb - 1;
-    static msd_body bodies[MSD_MAX_LINKS + 1]; /* guarded by the GIL */
-    static msd_link links[MSD_MAX_LINKS];
+    /* on the stack (8 KB): a conversion may run Python code (__array__) that builds
+     * another model meanwhile */
+    msd_body bodies[MSD_MAX_LINKS + 1];
+    msd_link links[MSD_MAX_LINKS];
     int parent[MSD_MAX_LINKS];
     double tmp[MSD_MAX_LINKS + 1][9];
     memset(bodies, 0, sizeof(bodies));
@@ -1570,8 +1572,8 @@ static PyObject *Sim_control_script(SimObject *self, PyObject *args, PyObject *k
     }
     const int n = SIM_MODEL(self)->n;
     double times[MSD_CONTROL_MAX_POINTS];
-    static msd_control_point pts[MSD_CONTROL_MAX_POINTS]; /* guarded by the GIL */
-    static double th[MSD_CONTROL_MAX_POINTS * MSD_MAX_LINKS];
+    msd_control_point pts[MSD_CONTROL_MAX_POINTS];
+    double th[MSD_CONTROL_MAX_POINTS * MSD_MAX_LINKS];
     int mv[MSD_CONTROL_MAX_POINTS];
     memset(pts, 0, sizeof(pts));
     if (get_vec(o_times, "times", count, times, 0) < 0 ||
@@ -1792,7 +1794,7 @@ static PyObject *Sim_base_position(SimObject *self, PyObject *Py_UNUSED(ignored)
 
 static PyObject *Sim_kinematics(SimObject *self, PyObject *Py_UNUSED(ignored))
 {
-    static msd_kinematics k; /* guarded by the GIL */
+    msd_kinematics k;
     CHECK(msd_kinematics_compute(SIM_MODEL(self), &self->state, &k), "kinematics");
     const int n = SIM_MODEL(self)->n;
     return make_dict("R", arr3(n + 1, 3, 3, &k.R[0].m[0][0]), "r", arr2(n + 1, 3, &k.r[0][0], 3),
