@@ -726,6 +726,29 @@ static PyObject *Model_to_urdf(ModelObject *self, PyObject *args, PyObject *kw)
     return s;
 }
 
+static PyObject *Model_write_urdf(ModelObject *self, PyObject *args, PyObject *kw)
+{
+    static char *kwlist[] = {"path", "robot_name", NULL};
+    PyObject *path_bytes = NULL;
+    const char *name = NULL;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O&|z", kwlist, PyUnicode_FSConverter, &path_bytes,
+                                     &name)) {
+        return NULL;
+    }
+    const char *path = PyBytes_AS_STRING(path_bytes);
+    if ((Py_ssize_t)strlen(path) != PyBytes_GET_SIZE(path_bytes)) {
+        Py_DECREF(path_bytes);
+        PyErr_SetString(PyExc_ValueError, "write_urdf: path holds a NUL byte");
+        return NULL;
+    }
+    msd_status st = msd_urdf_write_file(&self->m, name, path);
+    Py_DECREF(path_bytes);
+    if (st != MSD_OK) {
+        return raise_st(st, "write_urdf");
+    }
+    Py_RETURN_NONE;
+}
+
 static PyObject *Model_get_n(ModelObject *self, void *c)
 {
     (void)c;
@@ -826,6 +849,9 @@ static PyMethodDef Model_methods[] = {
      "joint_rotation(k, theta) -> (3, 3): A_k = R(q_k) Rot(axis_k, theta), link k -> parent."},
     {"to_urdf", (PyCFunction)(void (*)(void))Model_to_urdf, METH_VARARGS | METH_KEYWORDS,
      "to_urdf(robot_name=None) -> str: the model as URDF (loads back bit for bit)."},
+    {"write_urdf", (PyCFunction)(void (*)(void))Model_write_urdf, METH_VARARGS | METH_KEYWORDS,
+     "write_urdf(path, robot_name=None): msd_urdf_write_file (the old file or the whole new\n"
+     "one, never a part: written to path.tmp and renamed; MSD_ERR_IO on failure)."},
     {NULL, NULL, 0, NULL}};
 
 static PyGetSetDef Model_getset[] = {

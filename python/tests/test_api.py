@@ -79,13 +79,19 @@ def test_model_errors_name_the_body():
         msd.Model(**args, names=["a", "b"])
 
 
-def test_urdf_round_trip_and_arrays():
+def test_urdf_round_trip_and_arrays(tmp_path):
     m = msd.load_urdf(os.path.join(MODELS, "two_arm_spacecraft.urdf"))
     m2 = msd.Model.from_urdf(text=m.to_urdf("copy"))
     a, a2 = m.arrays(), m2.arrays()
     for k in ("mass", "com", "inertia", "b", "q", "axis", "joint_type", "parent"):
         assert bits_equal(a[k], a2[k]), k
     assert a["names"][0] and a["joint_names"] == a2["joint_names"]
+    out = tmp_path / "copy.urdf"
+    m.write_urdf(str(out), robot_name="copy")
+    assert out.read_text() == m.to_urdf("copy")
+    with pytest.raises(msd.Error) as e:
+        m.write_urdf(str(tmp_path / "no_dir" / "x.urdf"))
+    assert e.value.status == "MSD_ERR_IO"
     m3 = msd.Model(**a)
     assert m3.n == m.n == 12 and np.array_equal(m3.arrays()["parent"], a["parent"])
     theta = np.linspace(-1, 1, m.n)
