@@ -3,6 +3,8 @@ NaN/Inf, wrong Python types and out-of-range integers for every array and index 
 Every call must return or raise TypeError, ValueError, OverflowError or msd.Error: never
 crash the interpreter (a crash fails the whole pytest run), never raise anything else; and a
 sim poisoned by NaN must give msd.Error from the library, not garbage."""
+import os
+
 import numpy as np
 import pytest
 
@@ -10,7 +12,7 @@ import msd
 
 ALLOWED = (TypeError, ValueError, OverflowError, msd.Error)
 SEED = 20261224
-CASES = 4000
+CASES = int(os.environ.get("MSD_FUZZ_CASES", "4000"))
 
 
 def tree_model():
@@ -177,7 +179,7 @@ def test_fuzz_argument_conversion():
         evaluate(sim)
     print(outcome)
     # the fuzz reached every outcome: successes and each kind of refusal
-    assert all(v > 50 for k, v in outcome.items() if k != "OverflowError"), outcome
+    assert all(v > CASES // 80 for k, v in outcome.items() if k != "OverflowError"), outcome
 
 
 def test_non_contiguous_and_cast_inputs_are_the_same_values():
