@@ -52,5 +52,6 @@ endif()
 # cmake --install: the package into <prefix>/${MSD_PYTHON_INSTALL_DIR}
 set(MSD_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
   "Where cmake --install puts the msd package, relative to the prefix")
-install(TARGETS msd_python LIBRARY DESTINATION ${MSD_PYTHON_INSTALL_DIR}/msd)
-install(FILES ${MSD_PY_SOURCES} DESTINATION ${MSD_PYTHON_INSTALL_DIR}/msd)
+# (component "python": cmake --install build --component python installs the package alone)
+install(TARGETS msd_python LIBRARY DESTINATION ${MSD_PYTHON_INSTALL_DIR}/msd COMPONENT python)
+install(FILES ${MSD_PY_SOURCES} DESTINATION ${MSD_PYTHON_INSTALL_DIR}/msd COMPONENT python)

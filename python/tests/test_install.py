@@ -1,5 +1,6 @@
-"""cmake --install puts the package under <prefix>/lib/python3/dist-packages/msd, and it imports
-and runs from there (into a scratch prefix in the test's temporary directory)."""
+"""cmake --install --component python puts the package under
+<prefix>/lib/python3/dist-packages/msd, and it imports and runs from there (into a scratch
+prefix in the test's temporary directory)."""
 import os
 import subprocess
 import sys
@@ -7,8 +8,8 @@ import sys
 
 def test_cmake_install_package(tmp_path, build_dir):
     prefix = tmp_path / "prefix"
-    subprocess.run(["cmake", "--install", build_dir, "--prefix", str(prefix)], check=True,
-                   capture_output=True)
+    subprocess.run(["cmake", "--install", build_dir, "--prefix", str(prefix), "--component",
+                    "python"], check=True, capture_output=True)
     site = prefix / "lib" / "python3" / "dist-packages"
     assert (site / "msd" / "__init__.py").is_file()
     env = dict(os.environ, PYTHONPATH=str(site), PYTHONDONTWRITEBYTECODE="1")
