@@ -883,6 +883,7 @@ static PyTypeObject ModelType = {
 
 typedef struct {
     PyObject_HEAD ModelObject *model;
+    int running; /* run() is stepping without the GIL */
     int control_on, gravity_on;
     msd_state state;
     msd_loads loads; /* the constant loads; callback set by sync_callback */
@@ -1284,8 +1285,20 @@ static PyObject *step_error(SimObject *self, msd_status st, const char *fn)
     return raise_st(st, fn);
 }
 
+static int busy(SimObject *self)
+{
+    if (self->running) {
+        PyErr_SetString(PyExc_RuntimeError, "this Sim is running (run) in another thread");
+        return 1;
+    }
+    return 0;
+}
+
 static PyObject *Sim_step(SimObject *self, PyObject *arg)
 {
+    if (busy(self)) {
+        return NULL;
+    }
     const double dt = PyFloat_AsDouble(arg);
     if (dt == -1.0 && PyErr_Occurred()) {
         return NULL;
@@ -1403,6 +1416,9 @@ static PyObject *Sim_run(SimObject *self, PyObject *args, PyObject *kw)
         PyErr_SetString(PyExc_ValueError, "run: steps >= 0 and every >= 1");
         return NULL;
     }
+    if (busy(self)) {
+        return NULL;
+    }
     const msd_model *m = SIM_MODEL(self);
     const npy_intp rows = (npy_intp)(steps / every + 1), n = m->n, nw = m->n_wheels;
     traj_arrays a;
@@ -1432,19 +1448,31 @@ static PyObject *Sim_run(SimObject *self, PyObject *args, PyObject *kw)
     const char *fn = "run";
     msd_status st = record_row(self, &a, 0);
     npy_intp row = 1;
-    for (Py_ssize_t i = 1; st == MSD_OK && i <= steps; ++i) {
-        st = msd_step(m, &self->state, &self->loads, dt, &self->opts, &self->work, &self->info);
-        if (st != MSD_OK) {
-            break;
-        }
-        if (i % every == 0) {
-            st = record_row(self, &a, row);
+    /* the steps run without the GIL, in chunks of 8192 between which signals are checked
+     * (Ctrl-C): record_row writes only into the arrays made above, which no other thread
+     * can see yet, and calls no Python API */
+    Py_ssize_t i = 1;
+    while (st == MSD_OK && i <= steps) {
+        const Py_ssize_t end = steps - i < 8191 ? steps : i + 8191;
+        self->running = 1;
+        Py_BEGIN_ALLOW_THREADS
+        for (; i <= end; ++i) {
+            st = msd_step(m, &self->state, &self->loads, dt, &self->opts, &self->work,
+                          &self->info);
             if (st != MSD_OK) {
                 break;
             }
-            ++row;
+            if (i % every == 0) {
+                st = record_row(self, &a, row);
+                if (st != MSD_OK) {
+                    break;
+                }
+                ++row;
+            }
         }
-        if ((i & 8191) == 0 && PyErr_CheckSignals() < 0) {
+        Py_END_ALLOW_THREADS
+        self->running = 0;
+        if (st == MSD_OK && PyErr_CheckSignals() < 0) {
             traj_free(&a);
             return NULL;
         }
@@ -2172,7 +2200,10 @@ static PyMethodDef Sim_methods[] = {
          "with rates=True also v_base, w_base (base frame), thetadot, wheel_rate (msd_rates_get)\n"
          "and u: the joint motor torque at the recorded state (the constant loads' u plus the\n"
          "controller's msd_control_torques; N m, prismatic N). A failing step raises msd.Error\n"
-         "with .trajectory (the rows recorded so far); the state is the last good one."),
+         "with .trajectory (the rows recorded so far); the state is the last good one.\n"
+         "The steps run without the GIL: distinct Sims may run in threads at once (do not use\n"
+         "this Sim, or change its Model, from another thread meanwhile). Ctrl-C stops it\n"
+         "(KeyboardInterrupt) within 8192 steps, the state then where it was."),
     M_NOARGS(control_reset, "msd_control_init: every joint enabled, gains 0, no limits, holding\n"
                             "the current joint angles from the current time."),
     M_KW(control_gains, "control_gains(k_theta, k_w, joint=0): K_theta (1/s^2), K_w (1/s) of joint\n"

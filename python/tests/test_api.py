@@ -284,3 +284,69 @@ def test_read_campaign(tmp_path, repo, build_dir):
     bad.write_text("a,b\n1,2\n3\n")
     with pytest.raises(ValueError, match="bad.csv:3"):
         msd.read_csv(str(bad))
+
+
+def test_read_campaign_pandas(tmp_path, build_dir):
+    """With pandas installed (python3-pandas), the default gives DataFrames of the same values."""
+    pd = pytest.importorskip("pandas")
+    mc = os.path.join(build_dir, "tools", "msd-mc")
+    if not os.path.exists(mc):
+        pytest.skip("msd-mc not built (MSD_BUILD_TOOLS=OFF)")
+    disp = tmp_path / "d.disp"
+    disp.write_text("seed 3\nruns 2\nmass.* rel uniform -0.05 0.05\n")
+    (tmp_path / "traj").mkdir()
+    out = tmp_path / "rows.csv"
+    subprocess.run([mc, ARM7, "--dispersions", str(disp), "--dt", "0.05", "--t-end", "0.5",
+                    "--out", str(out), "--traj", str(tmp_path / "traj"), "--quiet"], check=True)
+    rows, trajs = msd.read_campaign(str(out), traj=str(tmp_path / "traj"))
+    plain, _ = msd.read_campaign(str(out), pandas=False)
+    assert isinstance(rows, pd.DataFrame) and isinstance(trajs[1], pd.DataFrame)
+    assert list(rows.columns) == list(plain)
+    assert bits_equal(rows["att_max_deg"].to_numpy(), plain["att_max_deg"])
+    assert list(rows["status"]) == ["ok", "ok"] and len(trajs[1]) == 11
+
+
+def test_run_in_threads_is_bit_for_bit():
+    """run releases the GIL: two sims stepped in two threads at once give the bits of the
+    same runs made one after the other (the library is re-entrant)."""
+    import threading
+    m = msd.load_urdf(ARM7)
+
+    def make(k):
+        s = msd.Sim(m, w_base=[0.01 * k, 0, 0.02], thetadot=np.full(7, 0.01 * k))
+        s.control_natural(0.8, 0.9)
+        s.control_set_points(np.full(7, 0.1 * k), move=True)
+        return s
+
+    serial = [make(k).run(0.01, 20000, every=1000) for k in (1, 2)]
+    sims = [make(k) for k in (1, 2)]
+    out = [None, None]
+    threads = [threading.Thread(target=lambda i=i: out.__setitem__(i, sims[i].run(0.01, 20000, every=1000)))
+               for i in (0, 1)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(serial, out):
+        for key in a:
+            assert bits_equal(a[key], b[key]), key
+
+
+def test_a_running_sim_refuses_step_and_run():
+    import threading
+    import time
+    sim = msd.Sim(msd.load_urdf(ARM7), w_base=[0, 0, 0.01])
+    t = threading.Thread(target=lambda: sim.run(0.01, 200000, every=100000, rates=False))
+    t.start()
+    refused = 0
+    while t.is_alive() and refused < 2:
+        for f in (lambda: sim.step(0.01), lambda: sim.run(0.01, 1)):
+            try:
+                f()
+            except RuntimeError as e:
+                assert "running" in str(e)
+                refused += 1
+        time.sleep(0.01)
+    t.join()
+    assert refused == 2
+    sim.step(0.01)                  # usable again once the run is over
