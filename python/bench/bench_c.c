@@ -120,23 +120,26 @@ int main(int argc, char **argv)
     const long steps = strtol(argv[2], NULL, 10), repeats = strtol(argv[3], NULL, 10);
     const size_t width = (size_t)(1 + 3 + 4 + 3 + 3 + 2 * model.n + model.n_wheels) +
                          (size_t)(3 + 3 + 2 * model.n + model.n_wheels);
-    double *buf = malloc((size_t)(steps + 1) * width * sizeof(double));
-    if (buf == NULL) {
-        return 1;
-    }
     const double dt = 0.01;
     double sink = 0.0;
     for (long r = 0; r < repeats; ++r) {
         for (int rates = 1; rates >= 0; --rates) {
             setup();
+            /* the output is allocated by each run, as Sim.run allocates its arrays (a fresh
+             * mapping: its pages are faulted in as the run writes them) */
             const double t0 = now();
+            double *buf = malloc((size_t)(steps + 1) * width * sizeof(double));
+            if (buf == NULL) {
+                return 1;
+            }
             record(buf, 0, width, rates);
             for (long i = 1; i <= steps; ++i) {
                 check(msd_step(&model, &state, &loads, dt, NULL, &work, NULL), "step");
                 record(buf, (size_t)i, width, rates);
             }
-            const double t1 = now();
             sink += buf[(size_t)steps * width];
+            free(buf);
+            const double t1 = now();
             printf("%s %.6f\n", rates ? "run_rates" : "run_states", t1 - t0);
         }
         setup();
@@ -149,6 +152,5 @@ int main(int argc, char **argv)
         printf("step_ns %.2f\n", 1e9 * (t1 - t0) / (double)steps);
     }
     fprintf(stderr, "(checksum %g)\n", sink);
-    free(buf);
     return 0;
 }

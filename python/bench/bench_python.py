@@ -7,9 +7,11 @@ The set-up of python/bench/bench_c.c, the same in both: models/free_floating_7do
 ORBIT form at 7000 km, J2 gravity, the joint controller moving every joint, RK4, dt 0.01 s.
 Measured, each as the median of the repeats:
   - a STEPS-step Sim.run (rates=True: states, rates and joint torques recorded at every step;
-    rates=False: states only) against a C loop that records the same (targets: within 1.2x);
+    rates=False: states only) against a C loop that records the same into a buffer it
+    allocates, as Sim.run allocates its arrays (targets: within 1.2x);
   - Sim.step in a Python loop against msd_step in a C loop, per step; the difference is the
     binding's per-step overhead (target: under 1 us at N = 7).
+  - the floor of that overhead: the same Python loop calling a builtin of one argument;
   - the same overhead in one process: Sim.step in a Python loop against Sim.run(rates=False,
     every=CHUNK), which is the loop of msd_step in C, alternating in chunks of CHUNK steps
     (the median of the per-chunk differences).
@@ -73,6 +75,15 @@ def main():
         for _ in rng:
             step(0.01)
         py["step_ns"].append(1e9 * (time.process_time() - t0) / a.steps)
+    # the floor of a Python-level call: the same loop calling a builtin of one argument
+    # (METH_O, as Sim.step), whose own work is negligible
+    floor = []
+    f = abs
+    for _ in range(a.repeats):
+        t0 = time.perf_counter()
+        for _ in rng:
+            f(0.01)
+        floor.append(1e9 * (time.perf_counter() - t0) / a.steps)
     # in-process: Python loop of Sim.step against the C loop of Sim.run, in alternating chunks
     chunk, diffs, c_in, py_in = 2000, [], [], []
     sim = setup(msd, model)
@@ -101,6 +112,8 @@ def main():
           f"(Sim.run) {1e6 * statistics.median(c_in):.3f} us, Python loop (Sim.step) "
           f"{1e6 * statistics.median(py_in):.3f} us per step, overhead (median of the "
           f"differences) {1e6 * statistics.median(diffs):.3f} us")
+    print(f"  a Python loop calling a one-argument builtin (abs): "
+          f"{statistics.median(floor):.1f} ns per call (the floor of the per-step overhead)")
     print("  all repeats: " + ", ".join(f"{k} C {c[k]} Py {[round(x, 4) for x in py[k]]}"
                                         for k in c))
 
