@@ -1074,7 +1074,13 @@ static int Sim_set_t(SimObject *self, PyObject *v, void *c)
         return -1;
     }
     self->state.t = t;
+    self->state.t_lo = 0.0; /* msd.h, THE CLOCK: the time is then t exactly */
     return 0;
+}
+static PyObject *Sim_get_t_lo(SimObject *self, void *c)
+{
+    (void)c;
+    return PyFloat_FromDouble(self->state.t_lo);
 }
 static PyObject *Sim_get_form(SimObject *self, void *c)
 {
@@ -1181,7 +1187,7 @@ static PyObject *Sim_set_state_vector(SimObject *self, PyObject *arg)
 
 static PyObject *state_dict(const msd_model *m, const msd_state *s)
 {
-    return make_dict("t", PyFloat_FromDouble(s->t), "form",
+    return make_dict("t", PyFloat_FromDouble(s->t), "t_lo", PyFloat_FromDouble(s->t_lo), "form",
                      PyUnicode_FromString(form_name(s->form)), "P0", arr1(3, s->P0), "H0",
                      arr1(3, s->H0), "Ha", arr1(m->n, s->Ha), "r_inertial", arr1(3, s->r_inertial),
                      "q_base", arr1(4, s->q_base), "theta", arr1(m->n, s->theta), "hw",
@@ -2173,7 +2179,7 @@ static PyMethodDef Sim_methods[] = {
          "angular velocity, base frame, rad/s), thetadot (n; rad/s or m/s), wheel_rate (wheel\n"
          "spin relative to the base, rad/s); default rest; t (s; default: the current time).\n"
          "The momenta are computed in the model's form."),
-    M_NOARGS(get_state, "The state's fields as a dict of arrays (t, form, P0, H0, Ha, r_inertial,\n"
+    M_NOARGS(get_state, "The state's fields as a dict of arrays (t, t_lo, form, P0, H0, Ha, r_inertial,\n"
                         "q_base, theta, hw): see the properties of the same names."),
     M_NOARGS(state_vector, "The integrated fields in msd_linearize's order x = [P0; H0; Ha;\n"
                            "r_inertial; q_base; theta; hw] (13 + 2 n + wheels)."),
@@ -2282,7 +2288,10 @@ static PyMethodDef Sim_methods[] = {
 
 static PyGetSetDef Sim_getset[] = {
     {"model", (getter)Sim_get_model, NULL, "the Model", NULL},
-    {"t", (getter)Sim_get_t, (setter)Sim_set_t, "state time, s", NULL},
+    {"t", (getter)Sim_get_t, (setter)Sim_set_t,
+     "state time, s (setting it sets t_lo to 0)", NULL},
+    {"t_lo", (getter)Sim_get_t_lo, NULL,
+     "the clock's remainder, s: the time is t + t_lo exactly (msd.h, THE CLOCK)", NULL},
     {"form", (getter)Sim_get_form, (setter)Sim_set_form,
      "the state's form, 'paper' or 'orbit'; setting it converts (msd_state_convert)", NULL},
     SF("P0", F_P0, "total linear momentum, N s: base frame (PAPER), inertial (ORBIT)"),
