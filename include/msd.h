@@ -500,8 +500,9 @@ msd_status msd_joint_rotation(const msd_model *model, int k, double theta, doubl
 msd_status msd_model_set_form(msd_model *model, msd_form form);
 
 /* Set a state from positions and rates: position of O_0 (inertial), attitude (inertial <-
- * base, normalised), joint angles (n entries, may be NULL for all zero), rates (may be NULL
- * for rest), time. Computes the momentum states of the model's form. The inputs may be fields
+ * base; its norm must be 1 within 1e-6, MSD_ERR_QUATERNION otherwise, and it is normalised
+ * here), joint angles (n entries, may be NULL for all zero), rates (may be NULL for rest),
+ * time t (t_lo is set to 0: THE CLOCK). Computes the momentum states of the model's form. The inputs may be fields
  * of *state itself (new rates at the same positions: msd_state_set(&m, s.r_inertial,
  * s.q_base, s.theta, &v, s.t, &s)). */
 msd_status msd_state_set(const msd_model *model, const double r_inertial[3],
