@@ -28,8 +28,12 @@
  * joints and with the free base (off-diagonal terms of the mass matrix), the gyroscopic terms
  * of Eq. 44 (second order in the rates) and external disturbances. It relies on low joint
  * rates. With a free base the effective inertia of a joint is below J^a, so the closed loop is
- * stiffer than designed and, for zeta > 0.7, over-damped: the slowest error pole tends to
- * K_theta/K_w = wn/(2 zeta), and an error e0 settles to tol in about (2 zeta/wn) ln(e0/tol).
+ * stiffer than designed and, for zeta > 0.7, over-damped: for a joint weakly coupled to the
+ * others the slowest error pole tends to K_theta/K_w = wn/(2 zeta), and an error e0 settles to
+ * tol in about (2 zeta/wn) ln(e0/tol). Strong coupling can leave much slower modes: the
+ * 7-joint models/free_floating_7dof.urdf at rest, wn = 0.8 rad/s, zeta = 0.9, has closed-loop
+ * poles at -0.046, -0.051, -0.086 and -0.12 1/s against K_theta/K_w = 0.44 1/s (msd_linearize
+ * with the controller as the load callback, its A's eigenvalues): check a design that way.
  * Measured on a 6-link random arm on a 1000 kg base (tests/unit/test_control.c), wn = 0.5 rad/s,
  * zeta = 0.9: every joint stepping at once overshoots 8 % (one joint alone: 0.003 %); a move
  * disturbs the other joints, and moves are tracked, to about 5 accel_max / wn^2; a tumbling
