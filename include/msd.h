@@ -120,7 +120,8 @@ typedef enum msd_status {
     MSD_ERR_QUATERNION,      /* a quaternion is far from unit norm (|1 - |q|| > 1e-6) */
     MSD_ERR_NONFINITE,       /* NaN or Inf in an input, or produced by the evaluation */
     MSD_ERR_SINGULAR,        /* the generalised mass matrix is not numerically positive definite */
-    MSD_ERR_DT,              /* a time step that is not finite and positive */
+    MSD_ERR_DT,              /* a time step that is not finite and positive, or a state's
+                                clock remainder t_lo above half an ulp of t (THE CLOCK) */
     MSD_ERR_OPTION,          /* an option out of range (integrator method, tolerance, cap;
                                 rate method; state form) */
     MSD_ERR_MODEL,           /* the model fails the checks made at every call (msd_model):
@@ -263,9 +264,11 @@ typedef struct msd_state {
  * exact sum of the dt's (1.6e6 steps of 0.000625 s: repeated addition is 1.9e-8 s off). The
  * time of an evaluation inside a step (what a load callback or the joint controller sees) is
  * t + (t_lo + c dt) rounded once. msd_state_set sets t_lo = 0, and every function that
- * returns a changed state keeps t_lo; a program that writes t itself should write t_lo = 0
- * (the time is then t exactly). t_lo must be finite (MSD_ERR_NONFINITE); a state derivative
- * has t = 1 and t_lo = 0. */
+ * returns a changed state keeps t_lo; a program that writes t itself must write t_lo = 0
+ * (the time is then t exactly). Every function taking a state checks t_lo: NaN or Inf is
+ * MSD_ERR_NONFINITE, |t_lo| > ulp(t) / 2 is MSD_ERR_DT (a stale remainder, or an
+ * uninitialised one in a program that fills the fields one by one). A state derivative has
+ * t = 1 and t_lo = 0. */
 
 /* Generalised velocity V. */
 typedef struct msd_rates {
@@ -293,20 +296,20 @@ typedef struct msd_rates {
  *   double wheel_axis[MSD_MAX_WHEELS][3]   unit spin axis of wheel i, base frame
  *   double wheel_inertia[MSD_MAX_WHEELS]   its axial inertia, kg m^2
  *   double wheel_friction[MSD_MAX_WHEELS]  its viscous friction, N m s
- *   double frame_snap                  how far the simulated joint rotations are from the given
- *                                      ones: the largest change, at most MSD_SNAP_TOL, that
- *                                      snapping made to a cosine or sine of the internal
- *                                      frames (0 when nothing was snapped; see below)
+ *   double frame_snap                  the largest change, at most MSD_SNAP_TOL, that snapping
+ *                                      made to one cosine or sine of the internal frames (0
+ *                                      when nothing was snapped; a joint's rotation, three
+ *                                      such turns, moves by at most 3 frame_snap; see below)
  * The total mass is msd_model_mass(model). Every other field is storage.
  *
  * THE MODEL AS GIVEN. msd_model_build rewrites each joint's fixed rotation R(q_k) in an
  * internal normal form (msd_storage.h) that reproduces R(q_k) Rot(axis_k, theta) to a few ulp
  * for every theta and every geometry, nearly parallel or antiparallel consecutive axes
  * included. One change is made on purpose: a turn of the normal form whose cosine or sine is
- * within MSD_SNAP_TOL (4 ulp of 1) of 0 or +-1 is made exactly 0 or +-1, so that rotations of
- * 0, +-90 and 180 deg written in doubles (pi/2 has cos 6.1e-17) take the exact-turn paths; the
- * largest such change is model->frame_snap. A rotation further from an exact turn (a CAD
- * export's 1.5707963, 2.7e-8 away) is simulated as given. Joint axes are never snapped: an
+ * within MSD_SNAP_TOL (4 ulp of 1) of 0 is made exact (that one 0, the other +-1), so that
+ * rotations of 0, +-90 and 180 deg written in doubles (pi/2 has cos 6.1e-17) take the
+ * exact-turn paths; the largest such change is model->frame_snap. A rotation further from an
+ * exact turn (a CAD export's 1.5707963, whose cosine is 2.7e-8) is simulated as given. Joint axes are never snapped: an
  * axis is a coordinate axis only when its other two components are exactly 0.
  *
  * What every function checks of a model at each call (MSD_ERR_MODEL otherwise; O(N), about
@@ -604,7 +607,8 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
 
 /* How well posed the model is at the state's joint angles: the 1-norm condition number of M,
  * kappa_1 = ||M||_1 ||M^-1||_1, from one factorisation of M and one triangular solve per
- * column of M^-1 (O(dof^3) in all: about the cost of one evaluation); computed in doubles,
+ * column of M^-1, which give both outputs (O(dof^3) in all: bench/ msd_bench measures it in
+ * evaluations' worth, "Condition numbers" in bench/RESULTS.md); computed in doubles,
  * so it is accurate to about kappa_1 * 1e-16 relative (the exact value is meaningless beyond
  * 1e16 anyway).
  *   cond_scaled  of D^-1/2 M D^-1/2 (D = diag(M)): independent of the units, and what limits
@@ -612,7 +616,7 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
  *                cond_scaled * 1e-16 in the rates and accelerations. A light body at the tip
  *                does not raise it; two joints that move the bodies alike (one axis through
  *                one point with a light body between them) do, as 1 / that body's mass.
- *                Ordinary arms: 10 to 1e4. Above 1e10 the rates keep few digits.
+ *                Random arms of 1..16 links: 10 to 1e5. Above 1e10 the rates keep few digits.
  *   cond         of M itself, in SI units (its rows mix kg, kg m and kg m^2: it changes with
  *                the length unit).
  * Either output may be NULL, not both (MSD_ERR_NULL). MSD_ERR_SINGULAR when M is not

@@ -178,29 +178,33 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
     return MSD_OK;
 }
 
-/* ||T M^{-1} T||_1 (T = diag(scale)), the inverse of T^{-1} M T^{-1}, exactly: one solve per
- * column with the factor in w (dof solves of O(dof^2) each: about one evaluation's cost). */
-static double inverse_norm1(const msd_model *m, const msd_work *w, const double *scale)
+/* ||M^{-1}||_1 and ||D^{1/2} M^{-1} D^{1/2}||_1 (D = diag M; sqrt_diag its square roots), the
+ * inverses of M and of D^{-1/2} M D^{-1/2}, exactly: column j of M^{-1} solved with the
+ * factor in w (dof solves of O(dof^2) each) gives column j of both. */
+static void inverse_norms(const msd_model *m, const msd_work *w, const double *sqrt_diag,
+                          double *norm, double *norm_scaled)
 {
     const int n = w->dof;
-    double norm = 0.0;
+    *norm = 0.0;
+    *norm_scaled = 0.0;
     for (int j = 0; j < n; ++j) {
         double x[MSD_MAX_DOF];
         for (int i = 0; i < n; ++i) {
-            x[i] = i == j ? scale[j] : 0.0;
+            x[i] = i == j ? 1.0 : 0.0;
         }
         msd_stage_solve(m, w, x, x);
-        double c = 0.0;
+        double c = 0.0, cs = 0.0;
         for (int i = 0; i < n; ++i) {
-            c += fabs(scale[i] * x[i]);
+            c += fabs(x[i]);
+            cs += fabs(sqrt_diag[i] * x[i]);
         }
-        norm = fmax(norm, c);
+        *norm = fmax(*norm, c);
+        *norm_scaled = fmax(*norm_scaled, sqrt_diag[j] * cs);
     }
-    return norm;
 }
 
-/* kappa_1 = ||A||_1 ||A^{-1}||_1 for A = M (scale 1) and for the diagonally scaled
- * D^{-1/2} M D^{-1/2}, from one factorisation of M. */
+/* kappa_1 = ||A||_1 ||A^{-1}||_1 for A = M and for the diagonally scaled D^{-1/2} M D^{-1/2},
+ * from one factorisation of M. */
 msd_status msd_mass_matrix_condition(const msd_model *model, const msd_state *state,
                                      msd_work *work, double *cond_scaled, double *cond)
 {
@@ -221,26 +225,23 @@ msd_status msd_mass_matrix_condition(const msd_model *model, const msd_state *st
         return st;
     }
     const int n = w->dof;
-    double one[MSD_MAX_DOF], sqrt_diag[MSD_MAX_DOF], inv_sqrt_diag[MSD_MAX_DOF];
+    double sqrt_diag[MSD_MAX_DOF];
     for (int i = 0; i < n; ++i) {
-        one[i] = 1.0;
         sqrt_diag[i] = sqrt(w->M[i][i]); /* M[i][i] > 0: it factored */
-        inv_sqrt_diag[i] = 1.0 / sqrt_diag[i];
     }
     double norm = 0.0, norm_scaled = 0.0;
     for (int j = 0; j < n; ++j) {
         double c = 0.0, cs = 0.0;
         for (int i = 0; i < n; ++i) {
             c += fabs(w->M[i][j]);
-            cs += fabs(w->M[i][j]) * inv_sqrt_diag[i] * inv_sqrt_diag[j];
+            cs += fabs(w->M[i][j]) / sqrt_diag[i];
         }
         norm = fmax(norm, c);
-        norm_scaled = fmax(norm_scaled, cs);
+        norm_scaled = fmax(norm_scaled, cs / sqrt_diag[j]);
     }
-    /* the scaled inverse is D^{1/2} M^{-1} D^{1/2} */
-    const double k = cond != NULL ? norm * inverse_norm1(model, w, one) : 0.0;
-    const double ks = cond_scaled != NULL ? norm_scaled * inverse_norm1(model, w, sqrt_diag)
-                                          : 0.0;
+    double inv, inv_scaled;
+    inverse_norms(model, w, sqrt_diag, &inv, &inv_scaled);
+    const double k = norm * inv, ks = norm_scaled * inv_scaled;
     if (!isfinite(k) || !isfinite(ks)) {
         return MSD_ERR_NONFINITE;
     }

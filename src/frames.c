@@ -11,7 +11,7 @@
 
 #include <string.h>
 
-/* Snapping: a turn's cosine or sine within MSD_SNAP_TOL (a few ulp) of 0 or +-1 is made exact,
+/* Snapping: a turn whose cosine or sine is within MSD_SNAP_TOL (a few ulp) of 0 is made exact,
  * so that angles of 0, +-90 and 180 deg that are such turns to the last digits of a double
  * (pi/2 in double has cos 6.1e-17) take the exact-turn paths; the largest change made is kept
  * in model->frame_snap (msd.h, READING A MODEL). A CAD angle such as 1.5707963 (cos 2.7e-8) is
@@ -34,29 +34,41 @@ static void axis_matrix(int i, double c, double s, msd_mat3 *R)
     R->m[i1][i2] = -s;
 }
 
-static double snap(double x)
+/* A plane turn as its cosine and sine (no angle: a turn given exactly stays exact). */
+typedef struct turn_cs {
+    double c, s;
+} turn_cs;
+
+/* The turn of the direction (x, y), normalised; (1, 0) for the zero vector. */
+static turn_cs turn_of(double y, double x)
 {
-    if (fabs(x) <= MSD_SNAP_TOL) {
-        return 0.0;
-    }
-    if (fabs(x - 1.0) <= MSD_SNAP_TOL) {
-        return 1.0;
-    }
-    if (fabs(x + 1.0) <= MSD_SNAP_TOL) {
-        return -1.0;
-    }
-    return x;
+    const double r = hypot(x, y);
+    const turn_cs t = {r > 0.0 ? x / r : 1.0, r > 0.0 ? y / r : 0.0};
+    return t;
 }
 
-/* A turn by angle g (an exact permutation where g is a multiple of 90 deg within
- * MSD_SNAP_TOL); *moved is raised to the change snapping made. */
-static msd_turn make_turn(double g, double *moved)
+/* The turn a - b (angle difference by the angle sums). */
+static turn_cs turn_minus(turn_cs a, turn_cs b)
+{
+    const turn_cs t = {a.c * b.c + a.s * b.s, a.s * b.c - a.c * b.s};
+    return t;
+}
+
+static turn_cs turn_inverse(turn_cs a)
+{
+    const turn_cs t = {a.c, -a.s};
+    return t;
+}
+
+/* A turn (an exact permutation where its cosine or sine is within MSD_SNAP_TOL of 0: the
+ * other is then +-1 exactly; otherwise as given, a rotation to an ulp); *moved is raised to
+ * the change snapping made. */
+static msd_turn make_turn(turn_cs g, double *moved)
 {
     msd_turn t;
     memset(&t, 0, sizeof(t));
-    const double c = cos(g), s = sin(g);
-    t.c = snap(c);
-    t.s = snap(s);
+    t.c = fabs(g.c) <= MSD_SNAP_TOL ? 0.0 : g.c;
+    t.s = fabs(g.s) <= MSD_SNAP_TOL ? 0.0 : g.s;
     if (t.c == 0.0) {
         t.s = t.s > 0.0 ? 1.0 : -1.0;
         t.kind = t.s > 0.0 ? MSD_TURN_90 : MSD_TURN_M90;
@@ -66,7 +78,7 @@ static msd_turn make_turn(double g, double *moved)
     } else {
         t.kind = MSD_TURN_GENERAL;
     }
-    *moved = fmax(*moved, fmax(fabs(t.c - c), fabs(t.s - s)));
+    *moved = fmax(*moved, fmax(fabs(t.c - g.c), fabs(t.s - g.s)));
     t.c2 = t.c * t.c - t.s * t.s;
     t.s2 = 2.0 * t.c * t.s;
     return t;
@@ -121,21 +133,21 @@ static void frame_with_z(const double a[3], msd_mat3 *U)
  * D00 - D11 = (1 - c_a) cos(g1 - g2), D10 + D01 = (1 - c_a) sin(g1 - g2).
  * Near parallel axes (s_a small) g1 and g2 are each determined only to u / s_a, their sum
  * (c_a > 0) or difference (c_a < 0) to u: g1 is taken from the small entries and g2 from the
- * well-determined sum or difference, so an error e in g1 tilts the rebuilt axis by s_a e = u and
+ * well-determined sum or difference (as cosines and sines throughout, no angles), so an error e in g1 tilts the rebuilt axis by s_a e = u and
  * the rebuilt D is within a few ulp of D at every alpha (docs/equations.md, "Internal frames"). */
-static void decompose_zxz(const msd_mat3 *D, double *g1, double *alpha, double *g2)
+static void decompose_zxz(const msd_mat3 *D, turn_cs *g1, turn_cs *alpha, turn_cs *g2)
 {
-    const double ca = fmax(-1.0, fmin(1.0, D->m[2][2]));
+    const double ca = D->m[2][2];
     const double sa = hypot(D->m[0][2], D->m[1][2]);
-    *alpha = atan2(sa, ca);
+    *alpha = turn_of(sa, ca);
     if (ca >= 0.0) {
-        const double sum = atan2(D->m[1][0] - D->m[0][1], D->m[0][0] + D->m[1][1]);
-        *g1 = sa > 0.0 ? atan2(D->m[0][2], -D->m[1][2]) : sum;
-        *g2 = sum - *g1;
+        const turn_cs sum = turn_of(D->m[1][0] - D->m[0][1], D->m[0][0] + D->m[1][1]);
+        *g1 = sa > 0.0 ? turn_of(D->m[0][2], -D->m[1][2]) : sum;
+        *g2 = turn_minus(sum, *g1);
     } else {
-        const double diff = atan2(D->m[1][0] + D->m[0][1], D->m[0][0] - D->m[1][1]);
-        *g1 = sa > 0.0 ? atan2(D->m[0][2], -D->m[1][2]) : diff;
-        *g2 = *g1 - diff;
+        const turn_cs diff = turn_of(D->m[1][0] + D->m[0][1], D->m[0][0] - D->m[1][1]);
+        *g1 = sa > 0.0 ? turn_of(D->m[0][2], -D->m[1][2]) : diff;
+        *g2 = turn_minus(*g1, diff);
     }
 }
 
@@ -198,12 +210,13 @@ void msd_build_frames(msd_model *m)
     const int n = m->n;
     int absorbed[MSD_MAX_LINKS + 1] = {0}; /* 1: link k's z turn has absorbed a child's */
     double moved = 0.0;
+    const turn_cs none = {1.0, 0.0};
     m3_identity(&m->U[0]);
-    m->turn_gamma[0] = make_turn(0.0, &moved);
-    m->turn_alpha[0] = make_turn(0.0, &moved);
+    m->turn_gamma[0] = make_turn(none, &moved);
+    m->turn_alpha[0] = make_turn(none, &moved);
     for (int k = 0; k <= n; ++k) {
         m->theta_offset[k] = 0.0;
-        m->turn_offset[k] = make_turn(0.0, &moved);
+        m->turn_offset[k] = make_turn(none, &moved);
     }
     for (int k = 1; k <= n; ++k) {
         msd_mat3 U0, D, t;
@@ -211,10 +224,10 @@ void msd_build_frames(msd_model *m)
         const int p = m->parent[k];
         m3t_mul(&t, &m->U[p], &m->R_fixed[k]);
         m3_mul(&D, &t, &U0); /* D = U_p^T R_k U0 */
-        double g1, alpha, g2;
+        turn_cs g1, alpha, g2;
         decompose_zxz(&D, &g1, &alpha, &g2);
         msd_mat3 Rz2;
-        const msd_turn tz2 = make_turn(-g2, &moved);
+        const msd_turn tz2 = make_turn(turn_inverse(g2), &moved);
         turn_matrix(2, &tz2, &Rz2);
         m3_mul(&m->U[k], &U0, &Rz2); /* U_k = U0 Rz(-g2) */
         m->turn_alpha[k] = make_turn(alpha, &moved);
@@ -228,9 +241,9 @@ void msd_build_frames(msd_model *m)
             msd_mat3 Rz1;
             turn_matrix(2, &tz1, &Rz1);
             m3_mul(&m->U[p], &m->U[p], &Rz1);
-            m->theta_offset[p] = g1;
+            m->theta_offset[p] = atan2(tz1.s, tz1.c);
             m->turn_offset[p] = tz1;
-            m->turn_gamma[k] = make_turn(0.0, &moved);
+            m->turn_gamma[k] = make_turn(none, &moved);
             absorbed[p] = 1;
         }
     }

@@ -306,7 +306,9 @@ msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *l
     if (!isfinite(dt) || !(dt > 0.0)) {
         return MSD_ERR_DT;
     }
-    if (!isfinite(state->t + dt) || !isfinite(state->t + dt + state->t_lo)) {
+    msd_state end_time; /* the end time exactly as clock_advance will form it */
+    clock_advance(state, dt, &end_time);
+    if (!isfinite(end_time.t) || !isfinite(end_time.t_lo)) {
         return MSD_ERR_NONFINITE; /* the end time overflows: no evaluation spent on it */
     }
     const msd_step_options o = opts != NULL ? *opts : msd_step_options_default();

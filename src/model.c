@@ -626,5 +626,11 @@ msd_status msd_check_state(const msd_model *m, const msd_state *s)
     if (fabs(qn - 1.0) > QUAT_NORM_TOL) {
         return MSD_ERR_QUATERNION;
     }
+    /* the clock's remainder is below half an ulp of t (msd.h, THE CLOCK): a stale or
+     * uninitialised t_lo would shift the time silently */
+    const double at = fabs(s->t);
+    if (fabs(s->t_lo) > 0.5 * (nextafter(at, INFINITY) - at)) {
+        return MSD_ERR_DT;
+    }
     return MSD_OK;
 }

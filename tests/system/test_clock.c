@@ -215,6 +215,50 @@ static void remainder_is_kept_and_checked(void)
     }
 }
 
+/* A remainder above half an ulp of t (stale, or uninitialised in a program that fills the
+ * fields one by one) is MSD_ERR_DT from every function taking a state, the state untouched;
+ * exactly half an ulp is a valid remainder. An end time that overflows only once the
+ * remainder is added is refused before any evaluation (*info untouched). */
+static void remainder_out_of_range_is_refused(void)
+{
+    static msd_model m;
+    static msd_work w;
+    msd_state s;
+    base_only(&m, &s);
+    const double ts[4] = {100.0, 0.0, -3.5, 1e-300};
+    for (int i = 0; i < 4; ++i) {
+        const double t = ts[i], half = 0.5 * (nextafter(fabs(t), INFINITY) - fabs(t));
+        msd_state b = s;
+        b.t = t;
+        b.t_lo = t == 0.0 ? 1e-300 : nextafter(half, INFINITY);
+        const msd_state before = b;
+        msd_state d;
+        msd_rates r;
+        CHECK_STATUS(msd_step(&m, &b, NULL, 0.1, NULL, &w, NULL), MSD_ERR_DT);
+        CHECK_STATUS(msd_derivatives(&m, &b, NULL, &w, &d), MSD_ERR_DT);
+        CHECK_STATUS(msd_rates_get(&m, &b, &w, &r), MSD_ERR_DT);
+        CHECK_STATUS(msd_state_convert(&m, &b, MSD_FORM_ORBIT), MSD_ERR_DT);
+        CHECK(memcmp(&b, &before, sizeof(b)) == 0);
+        if (t != 0.0) {
+            b.t_lo = -half; /* exactly half an ulp: valid */
+            CHECK_STATUS(msd_step(&m, &b, NULL, 0.1, NULL, &w, NULL), MSD_OK);
+        }
+    }
+    /* the reviewer's case: t = DBL_MAX - 1 ulp, dt = 2^971 + 2^970 - 2^919, t_lo = 2^920 */
+    msd_state b = s;
+    b.t = nextafter(INFINITY, 0.0);
+    b.t = nextafter(b.t, 0.0);
+    b.t_lo = ldexp(1.0, 920);
+    const double dt = ldexp(1.0, 971) + ldexp(1.0, 970) - ldexp(1.0, 919);
+    const msd_state before = b;
+    msd_step_info info;
+    memset(&info, 0x5a, sizeof(info));
+    const msd_step_info info_before = info;
+    CHECK_STATUS(msd_step(&m, &b, NULL, dt, NULL, &w, &info), MSD_ERR_NONFINITE);
+    CHECK(memcmp(&b, &before, sizeof(b)) == 0);
+    CHECK(memcmp(&info, &info_before, sizeof(info)) == 0);
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1) {
@@ -227,5 +271,6 @@ int main(int argc, char **argv)
     RUN(rk4_clock_is_exact_over_many_steps);
     RUN(rk45_clock_is_exact);
     RUN(remainder_is_kept_and_checked);
+    RUN(remainder_out_of_range_is_refused);
     return TU_RESULT();
 }

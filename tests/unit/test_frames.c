@@ -102,9 +102,65 @@ static void link_vector_turns_internal_vectors_into_link_frames(void)
     }
 }
 
+/* A two-link arm whose second joint (axis x, or a general axis in the x-z plane) sits behind
+ * a turn of angle g about the base z axis: the rotation the internal form must snap or keep. */
+static double snap_of_turn(double g, int as_quaternion, int general_axis)
+{
+    tu_rng r = {99};
+    msd_body base;
+    msd_link links[2];
+    tu_random_model(&r, 2, TU_AXES_RANDOM, &base, links);
+    links[0].axis[0] = 0.0;
+    links[0].axis[1] = 0.0;
+    links[0].axis[2] = 1.0;
+    links[0].q[0] = 1.0;
+    links[0].q[1] = links[0].q[2] = links[0].q[3] = 0.0;
+    links[1].axis[0] = general_axis ? 0.6 : 1.0;
+    links[1].axis[1] = 0.0;
+    links[1].axis[2] = general_axis ? 0.8 : 0.0;
+    links[1].q[0] = as_quaternion ? cos(0.5 * g) : 1.0;
+    links[1].q[1] = 0.0;
+    links[1].q[2] = 0.0;
+    links[1].q[3] = as_quaternion ? sin(0.5 * g) : 0.0;
+    msd_model m;
+    CHECK_STATUS(msd_model_build(&m, &base, links, 2), MSD_OK);
+    return m.frame_snap;
+}
+
+/* model.frame_snap (msd.h, THE MODEL AS GIVEN): 0 for exact turns given exactly and for turns
+ * whose cosine and sine are both further than MSD_SNAP_TOL from 0 (CAD's 1.5707963, cos
+ * 2.7e-8: its sine, 1 - 3.6e-16, is not touched, so the turn stays a rotation); in
+ * (0, MSD_SNAP_TOL] for pi/2 in doubles (cos 6.1e-17); a random model has 0. (With axes x and
+ * z a CAD angle leaves the form's other turns exact multiples of 90 deg whose computed
+ * cosines carry ~1e-16 of rounding: snapped, at most MSD_SNAP_TOL.) */
+static void frame_snap_reports_what_snapping_changed(void)
+{
+    CHECK(snap_of_turn(0.0, 0, 0) == 0.0);
+    CHECK(snap_of_turn(0.0, 0, 1) == 0.0);
+    const double pi2 = 1.5707963267948966;
+    const double exact90 = snap_of_turn(pi2, 1, 0);
+    CHECK_MSG(exact90 > 0.0 && exact90 <= MSD_SNAP_TOL, "pi/2: frame_snap %.3g", exact90);
+    const double cad[4] = {1.5707963, 1.5707963 + 3e-8, 3.1415926535, 1.5708};
+    for (int i = 0; i < 4; ++i) {
+        const double f = snap_of_turn(cad[i], 1, 1), fx = snap_of_turn(cad[i], 1, 0);
+        CHECK_MSG(f == 0.0, "angle %.17g: frame_snap %.3g", cad[i], f);
+        CHECK_MSG(fx <= MSD_SNAP_TOL, "angle %.17g, axis x: frame_snap %.3g", cad[i], fx);
+    }
+    tu_rng r = {7};
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    tu_random_model(&r, MSD_MAX_LINKS, TU_AXES_RANDOM, &base, links);
+    msd_model m;
+    CHECK_STATUS(msd_model_build(&m, &base, links, MSD_MAX_LINKS), MSD_OK);
+    CHECK(m.frame_snap == 0.0);
+    printf("  frame_snap: pi/2 as a quaternion %.3g (tolerance %.3g); CAD angles 0\n", exact90,
+           MSD_SNAP_TOL);
+}
+
 int main(void)
 {
     RUN(internal_frames_are_proper_rotations_about_the_joint_axis);
     RUN(link_vector_turns_internal_vectors_into_link_frames);
+    RUN(frame_snap_reports_what_snapping_changed);
     return TU_RESULT();
 }
