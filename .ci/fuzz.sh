@@ -13,10 +13,10 @@
 #                                    the slow all-in-one targets, fuzzed only when named)
 # Environment: FUZZ_TIME (s per target), FUZZ_BUDGET, FUZZ_MIN, FUZZ_BUILD (build dir, default
 #   build-fuzz), FUZZ_TIMEOUT (s allowed per input, default 10), MSD_FUZZ_TOLERATE_KNOWN=1
-#   (known library bugs are noted instead of failing; see tests/fuzz/README.md). Until the
-#   findings in tests/fuzz/findings/README.md are fixed, the targets that meet them tolerate
-#   them by default (`tolerated` below; the notes are printed); MSD_FUZZ_TOLERATE_KNOWN=0 makes
-#   them strict.
+#   (known library bugs are noted instead of failing; see tests/fuzz/README.md). While a
+#   finding in tests/fuzz/findings/README.md is open, the targets that meet it may tolerate it
+#   by default (`tolerated` below; the notes are printed; none is open today, so every target is
+#   strict); MSD_FUZZ_TOLERATE_KNOWN=0 makes them strict.
 # New corpus entries go to <build>/corpus/<target> (kept between runs, so coverage
 # accumulates); crashes to <build>/artifacts/. Reproduce one with
 #   <build>/fuzz_step <build>/artifacts/fuzz_step-crash-...   (MSD_FUZZ_DUMP=1: the model)
@@ -49,16 +49,13 @@ mkdir -p "$bdir/artifacts"
   exit 1
 }
 
-# the seeds of each target: tests/fuzz/corpus_<name without fuzz_>; the targets that meet the
-# open findings (tests/fuzz/findings/README.md) tolerate them: those that compare
-# msd_mass_matrix with the kinematics (set 0 once they are fixed; fuzz_matrix, msd_eigenvalues,
-# is strict again: its two findings are fixed)
+# the seeds of each target: tests/fuzz/corpus_<name without fuzz_>; a target that meets an
+# open finding (tests/fuzz/findings/README.md) may be listed in `tolerated` until it is fixed
+# (echo 1 for it). None is listed: the last open ones (msd_mass_matrix against the kinematics at
+# large joint angles and nearly parallel axes, and msd_eigenvalues' two) are fixed.
 seeds_of() { echo "tests/fuzz/corpus_${1#fuzz_}"; }
 tolerated() {
-  case "$1" in
-    fuzz_robotics|fuzz_kinematics|fuzz_mass_derivative|fuzz_inverse_dynamics) echo 1 ;;
-    *) echo 0 ;;
-  esac
+  echo 0
 }
 
 status=0

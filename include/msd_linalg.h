@@ -27,8 +27,13 @@ msd_status msd_singular_values(const double *A, int rows, int cols, int ld, doub
  * ones, e.g. of a Jordan block, only to its root). Order: increasing modulus, then increasing
  * real part; a complex pair adjacent with the positive imaginary part first. A is not
  * modified. MSD_ERR_NULL, MSD_ERR_SIZE (n or ld out of range), MSD_ERR_NONFINITE (NaN or
- * Inf in A), MSD_ERR_CONVERGENCE (the iteration bound reached: met about once in 4 million
- * random sparse matrices, on nilpotent blocks); re and im are written only on success, and
+ * Inf in A), MSD_ERR_CONVERGENCE (the iteration bound reached: on matrices whose entries are
+ * of one scale about once in 4 million random sparse ones, on nilpotent blocks, and none in
+ * 2 million at n 2..6 with one entry in three non-zero; far more often on such sparse
+ * matrices whose entries spread widely, measured with magnitudes 2^-e, e uniform in 0..S: none
+ * in 200,000 for S <= 100, 0.005 % at S = 150, 0.12 % at 300, 7 % at 700, 14 % at 1100, rising
+ * with n: 30 % at n = 6, S = 1100; scaling rows and columns to a narrower range first, or
+ * handling this status, is then the caller's); re and im are written only on success, and
  * either may overlap A. */
 /* 2 MSD_SO_MAX (msd_second_order.h): the first-order system of the largest second-order form */
 #define MSD_EIG_MAX (6 + 2 * MSD_MAX_LINKS)

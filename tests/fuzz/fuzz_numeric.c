@@ -268,7 +268,7 @@ static void check_diagnostics(fz_reader *r, const msd_model *m, const msd_state 
     FZ_REQUIRE(memcmp(&Ja[m->n >= 0 && m->n <= MSD_MAX_LINKS ? m->n : MSD_MAX_LINKS], &pat,
                       sizeof(pat)) == 0); /* nothing written past n */
     if (sj == MSD_OK) {
-        FZ_KNOWN(fz_finite(Ja, m->n), "msd_axial_inertias: MSD_OK with Inf entries");
+        FZ_REQUIRE(fz_finite(Ja, m->n)); /* a finding, fixed: repro_findings.c 2 */
     } else {
         for (int k = 0; k <= MSD_MAX_LINKS; ++k) {
             FZ_REQUIRE(memcmp(&Ja[k], &pat, sizeof(pat)) == 0);
@@ -282,7 +282,7 @@ static void check_diagnostics(fz_reader *r, const msd_model *m, const msd_state 
     const msd_status sm = FZ_STATUS(msd_mass_matrix(m, s, (fz_u8(r) & 1) ? &work : NULL,
                                                     mass_matrix));
     if (sm == MSD_OK) {
-        FZ_KNOWN(fz_finite(mass_matrix, dof * dof), "msd_mass_matrix: MSD_OK with Inf entries");
+        FZ_REQUIRE(fz_finite(mass_matrix, dof * dof)); /* fixed: repro_findings.c 2 */
         for (int i = 0; i < dof; ++i) {
             for (int j = 0; j < i; ++j) {
                 FZ_REQUIRE(memcmp(&mass_matrix[i * dof + j], &mass_matrix[j * dof + i],
@@ -572,7 +572,7 @@ static int build_model(fz_reader *r, int n, int rebuild)
                 fz_finite(model.c_int[k], 3) && fz_finite(model.b_int[k], 3) &&
                 fz_finite(&model.j_int[k].m[0][0], 9);
     }
-    FZ_KNOWN(sane, "msd_model_build: MSD_OK with non-finite derived constants");
+    FZ_REQUIRE(sane); /* a finding, fixed: repro_findings.c 1 */
     if (!sane) {
         return 0;
     }

@@ -103,8 +103,9 @@ static double gam(int k)
 }
 
 /* FZ_KNOWN, and MSD_FUZZ_STRICT_ID=<text>: only the known bug whose id contains <text> aborts
- * (the others pass silently), to collect and minimise the inputs of one finding at a time. */
-static void rb_known(int ok, const char *id, const char *file, int line)
+ * (the others pass silently), to collect and minimise the inputs of one finding at a time.
+ * (No check of this file is a known bug today: kept for the next finding.) */
+__attribute__((unused)) static void rb_known(int ok, const char *id, const char *file, int line)
 {
     static const char *only = NULL;
     static int read = 0;
@@ -179,7 +180,7 @@ typedef struct ctx {
     double M[MSD_MAX_DOF * MSD_MAX_DOF];
     double r0[3];                          /* msd_base_position */
     int near_origin;                       /* |r_0| <= 1e3: Newton-Euler cross-checks apply */
-    int moderate;                          /* all |theta_k| <= 1e3 (check_mass_from_jacobians) */
+    int moderate;                          /* every slide's |theta_k| <= 1e3 m */
     int hw_kept;                           /* the PAPER form of the state has its wheel momenta */
     int consistent;                        /* msd_mass_matrix = M from the point Jacobians */
 } ctx;
@@ -1116,13 +1117,16 @@ static void check_coriolis(fz_reader *r)
 /* M = sum_k J_k^T diag(m_k 1, R_k I_k R_k^T) J_k with J_k = [J_b J] (msd_point_jacobian) at the
  * centre of mass of body k: an independent construction (inertial components, absolute
  * positions) of msd_mass_matrix (internal joint frames, composite inertias). The terms carry
- * the Jacobians' round-off, u of the positions (|r_0| <= 1e3 m); allowed: 1e-9 of the sum of the
- * terms' magnitudes, entry by entry, plus 1e-12 of the largest such sum.
- * Joint angles: the kinematics turn joint k by theta_k (msd_joint_rotation), the dynamics by
- * the internal angle fl(theta_k + theta_offset_k) (frames.c, rotation.c), which is off by up to
- * u |theta_k| and loses the offset altogether beyond 2^53 rad (a finding: tests/fuzz/findings).
- * The checks that compare the two (here, the inverse dynamics and dM/dtheta against M) need
- * |theta_k| <= 1e3 (cx.moderate); beyond it this one is a known bug. */
+ * the Jacobians' round-off, u of the positions (|r_0| <= 1e3 m, every slide's |theta_k| <= 1e3
+ * m: cx.moderate); allowed: 1e-9 of the sum of the terms' magnitudes, entry by entry, plus
+ * 1e-12 of the largest such sum.
+ * Held at any revolute angle and any angle between consecutive joint axes (two findings, fixed
+ * in 51e07f6, tests/fuzz/findings/README.md: the dynamics turned joint k by the rounded sum
+ * fl(theta_k + theta_offset_k), off by u |theta_k| and without the offset beyond 2^53 rad; the
+ * frame normal form of nearly parallel axes was off by u / sin(angle), M by 7e-5 of its largest
+ * entry at sin 1e-12; now the offset turns by angle sums and the z turn comes from the in-plane
+ * block). The checks that compare the dynamics with the kinematics (here, the inverse dynamics
+ * and dM/dtheta against M) run where this one held (cx.consistent). */
 static double mj_sum[MSD_MAX_DOF * MSD_MAX_DOF], mj_mag[MSD_MAX_DOF * MSD_MAX_DOF];
 static int mj_ok; /* mj_mag holds the magnitudes (the inverse dynamics' checks scale by them) */
 
@@ -1131,24 +1135,10 @@ static void check_mass_from_jacobians(void)
     const msd_model *m = cx.m;
     const int n = m->n, dof = cx.dof;
     mj_ok = 0;
-    /* consecutive joint axes (or joint 1 and the base z axis) at an angle of sin 1e-13..1e-3:
-     * the frame normal form is off by about u / sin (a finding: tests/fuzz/findings), which
-     * exceeds the 1e-12 of the largest entry allowed below up to sin = u / 1e-12 = 1.1e-4
-     * (fuzz_kinematics found M off by 4.6e-12 of it at sin 3.2e-5) */
-    int near_parallel = 0;
-    for (int k = 1; k <= n; ++k) {
-        const int p = m->parent[k]; /* the axis of the parent joint, or the base z axis */
-        const double *z = p == 0 ? (const double[3]){0.0, 0.0, 1.0} : m->axis[p];
-        double v[3];
-        for (int i = 0; i < 3; ++i) {
-            v[i] = m->R_fixed[k].m[i][0] * m->axis[k][0] + m->R_fixed[k].m[i][1] * m->axis[k][1] +
-                   m->R_fixed[k].m[i][2] * m->axis[k][2];
-        }
-        const double sa = hypot(hypot(z[1] * v[2] - z[2] * v[1], z[2] * v[0] - z[0] * v[2]),
-                                z[0] * v[1] - z[1] * v[0]);
-        near_parallel |= sa > 1e-13 && sa < 1e-3;
+    cx.consistent = 0; /* until measured below */
+    if (!cx.moderate) {
+        return;
     }
-    cx.consistent = cx.moderate && !near_parallel; /* until measured below */
     if (cx.kin_st != MSD_OK || cx.mass_st != MSD_OK || !cx.near_origin) {
         return;
     }
@@ -1207,22 +1197,11 @@ static void check_mass_from_jacobians(void)
      * small the entry: a 1e9 kg link 1.7e9 m out on its own axis loses its 1e9 kg m^2 axial
      * inertia in 3e27 (the model's inertia_scale bounds these inertias about the joints) */
     const double iscale = absmax(m->inertia_scale, n + 1);
-    int close = 1;
     for (int e = 0; e < dof * dof; ++e) {
         const double tol = 1e-9 * mj_mag[e] + 1e-12 * big + 32.0 * FZ_U * iscale + 1e-300;
-        if (cx.moderate && !near_parallel) {
-            FZ_NEAR(cx.M[e], mj_sum[e], tol);
-        }
-        close &= fabs(cx.M[e] - mj_sum[e]) <= tol;
+        FZ_NEAR(cx.M[e], mj_sum[e], tol);
     }
-    if (!cx.moderate) {
-        FZ_KNOWN(close, "msd_mass_matrix vs the kinematics: joint angle + offset rounded "
-                        "(|theta| large)");
-    } else if (near_parallel) {
-        FZ_KNOWN(close, "msd_mass_matrix vs the kinematics: nearly parallel consecutive axes "
-                        "(decompose_zxz)");
-    }
-    cx.consistent = close;
+    cx.consistent = 1;
     mj_ok = isfinite(big);
 }
 
@@ -1268,7 +1247,11 @@ static double subnormal_terms(int i)
  * dynamics: |M|_terms |V| times the largest angular rate (|w_0| + sum |thetadot_k|), plus
  * max |C| sum |V_j| (C holds the gyroscopic terms of the bodies and the wheels, which
  * Newton-Euler forms and cancels: with wheel momenta of 1e144 and rates of 1e146 they are
- * 1e290 where the result is 1e279) */
+ * 1e290 where the result is 1e279), plus 3 |w_0| sum_i |h_i|: each wheel's w_0 x h_i a_i, of
+ * which an evaluation may sum some with the bodies' terms before the wheels' cancel (two wheels
+ * on -x and +x with h = -1.8e304 N m s each: one of q(0) and C V lost the base's own
+ * I w = 0.80 kg m^2 x 282 rad/s = 227 N m s about x beside them, 471 N m in q(0) where 0.95 was
+ * allowed; corpus_inverse_dynamics/regress_cancelling_wheel_momenta) */
 static double velocity_terms(double V[MSD_MAX_DOF])
 {
     for (int i = 0; i < 3; ++i) {
@@ -1284,9 +1267,16 @@ static double velocity_terms(double V[MSD_MAX_DOF])
     for (int j = 0; j < cx.dof; ++j) {
         vsum += fabs(V[j]);
     }
+    double hsum = 0.0;
+    for (int i = 0; i < cx.m->n_wheels; ++i) {
+        hsum += fabs(cx.s->hw[i]); /* the same in both forms (check_wheel_momenta_kept) */
+    }
+    const double wmax = absmax(cx.V.w_base, 3);
     /* rate 0 with a base velocity so large that M's terms times it overflow: the first term is
-     * 0, not 0 * Inf = NaN (a NaN bound made every comparison's tolerance 1e-290) */
-    return (rate > 0.0 ? rate * mj_norm(V) : 0.0) + absmax(C_buf, cx.dof * cx.dof) * vsum;
+     * 0, not 0 * Inf = NaN (a NaN bound made every comparison's tolerance 1e-290); likewise
+     * the wheels' */
+    return (rate > 0.0 ? rate * mj_norm(V) : 0.0) + absmax(C_buf, cx.dof * cx.dof) * vsum +
+           (wmax > 0.0 && hsum > 0.0 ? 3.0 * wmax * hsum : 0.0);
 }
 
 static void read_accel(fz_reader *r, int n, msd_rates *a)
@@ -1792,7 +1782,11 @@ static int setup(fz_reader *r, int n, const uint8_t hdr[4], const msd_loads **ld
     cx.mass_st = FZ_STATUS(msd_mass_matrix(&rb_model, &rb_state, NULL, cx.M));
     const msd_status sb = FZ_STATUS(msd_base_position(&rb_model, &rb_state, NULL, cx.r0));
     cx.near_origin = sb == MSD_OK && absmax(cx.r0, 3) <= 1e3;
-    cx.moderate = absmax(rb_state.theta, rb_model.n) <= 1e3;
+    cx.moderate = 1; /* the slides keep the bodies near the origin; revolute angles: any */
+    for (int k = 1; k <= rb_model.n; ++k) {
+        cx.moderate &= rb_model.link[k - 1].type != MSD_JOINT_PRISMATIC ||
+                       fabs(rb_state.theta[k - 1]) <= 1e3;
+    }
     check_wheel_momenta_kept();
     if (sb != MSD_OK) {
         check_refused(&rb_model, &rb_state, "a state that msd_base_position refuses accepted");
