@@ -429,7 +429,21 @@ static void check_step(const msd_model *m, msd_state *s, const msd_loads *ld, fz
     }
     FZ_REQUIRE(fz_state_finite(m, s));
     FZ_REQUIRE(s->form == before.form);
-    FZ_REQUIRE(s->t == before.t + dt);
+    /* the clock (msd.h, THE CLOCK): t + t_lo is t_0 + t_lo_0 + dt by compensated summation, t
+     * the rounded sum, |t_lo| <= ulp(t) / 2. With t_lo_0 = 0 the sum is exact in two doubles:
+     * t = fl(t_0 + dt) and t_lo its rounding error (Knuth's TwoSum); otherwise t_lo_0, at most
+     * half an ulp of t_0, moves t by at most one ulp from fl(t_0 + dt). */
+    const double t_sum = before.t + dt;
+    const double t_lo_bound = 0.5 * (nextafter(fabs(s->t), INFINITY) - fabs(s->t));
+    FZ_REQUIRE(isfinite(s->t_lo) && fabs(s->t_lo) <= t_lo_bound);
+    if (before.t_lo == 0.0) {
+        const double bv = t_sum - before.t;
+        const double two_sum_err = (before.t - (t_sum - bv)) + (dt - bv);
+        FZ_REQUIRE(s->t == t_sum && s->t_lo == two_sum_err);
+    } else {
+        FZ_REQUIRE(s->t == t_sum || s->t == nextafter(t_sum, INFINITY) ||
+                   s->t == nextafter(t_sum, -INFINITY));
+    }
     const double qn = sqrt(s->q_base[0] * s->q_base[0] + s->q_base[1] * s->q_base[1] +
                            s->q_base[2] * s->q_base[2] + s->q_base[3] * s->q_base[3]);
     FZ_REQUIRE(fabs(qn - 1.0) < 1e-12);
