@@ -30,8 +30,8 @@
  *  - on MSD_OK the outputs are finite (rates, derivatives, the stepped state and its unit
  *    attitude, energy, momenta, centre of mass, axial inertias, mass matrix, rotations);
  *  - structure: the mass matrix is exactly symmetric and its joint diagonal is exactly the
- *    axial inertias; joint rotations are orthonormal; msd_step's t advances by exactly dt and
- *    its info is consistent with the method (RK4: 4 evaluations; RK45: 7; adaptive:
+ *    axial inertias; joint rotations are orthonormal; msd_step's t + t_lo advances by dt
+ *    (compensated: t = fl(t + dt), t_lo its error, from t_lo = 0) and its info is consistent with the method (RK4: 4 evaluations; RK45: 7; adaptive:
  *    at most 1 + 6 attempts <= 1 + 6 cap, err_norm <= 1 unless the cap was hit); a step
  *    that fails after evaluating reports what it spent within the same cap;
  *  - determinism: the work contents never matter (a garbage-filled and a zeroed workspace,
@@ -430,19 +430,24 @@ static void check_step(const msd_model *m, msd_state *s, const msd_loads *ld, fz
     FZ_REQUIRE(fz_state_finite(m, s));
     FZ_REQUIRE(s->form == before.form);
     /* the clock (msd.h, THE CLOCK): t + t_lo is t_0 + t_lo_0 + dt by compensated summation, t
-     * the rounded sum, |t_lo| <= ulp(t) / 2. With t_lo_0 = 0 the sum is exact in two doubles:
-     * t = fl(t_0 + dt) and t_lo its rounding error (Knuth's TwoSum); otherwise t_lo_0, at most
-     * half an ulp of t_0, moves t by at most one ulp from fl(t_0 + dt). */
+     * the rounded sum, |t_lo| <= ulp(t) / 2. t_0 + dt = t_sum + e exactly (Knuth's TwoSum):
+     * from t_lo_0 = 0, t = t_sum and t_lo = e; otherwise the total is kept to the round-off of
+     * the small terms, (t - t_sum) + t_lo = e + t_lo_0 (t - t_sum exact: a few ulps apart; t
+     * may be several ulps of t_sum away where |t| falls into a lower binade) */
     const double t_sum = before.t + dt;
+    const double bv = t_sum - before.t;
+    const double two_sum_err = (before.t - (t_sum - bv)) + (dt - bv);
     const double t_lo_bound = 0.5 * (nextafter(fabs(s->t), INFINITY) - fabs(s->t));
     FZ_REQUIRE(isfinite(s->t_lo) && fabs(s->t_lo) <= t_lo_bound);
     if (before.t_lo == 0.0) {
-        const double bv = t_sum - before.t;
-        const double two_sum_err = (before.t - (t_sum - bv)) + (dt - bv);
         FZ_REQUIRE(s->t == t_sum && s->t_lo == two_sum_err);
     } else {
-        FZ_REQUIRE(s->t == t_sum || s->t == nextafter(t_sum, INFINITY) ||
-                   s->t == nextafter(t_sum, -INFINITY));
+        const double moved = s->t - t_sum;
+        const double left = (moved + s->t_lo) - (two_sum_err + before.t_lo);
+        FZ_REQUIRE(fabs(left) <= 4.0 * DBL_EPSILON *
+                                     (fabs(moved) + fabs(s->t_lo) + fabs(two_sum_err) +
+                                      fabs(before.t_lo)) +
+                                 4.0 * 0x1p-1074);
     }
     const double qn = sqrt(s->q_base[0] * s->q_base[0] + s->q_base[1] * s->q_base[1] +
                            s->q_base[2] * s->q_base[2] + s->q_base[3] * s->q_base[3]);
