@@ -246,6 +246,7 @@ static const state_field STATE_FIELDS[] = {
     {"q_base", offsetof(msd_state, q_base), 4},
     {"theta", offsetof(msd_state, theta), 0},
     {"t", offsetof(msd_state, t), 1},
+    {"t_lo", offsetof(msd_state, t_lo), 1},
 };
 
 static void nonfinite_state_is_rejected_by_every_function_and_untouched(void)
@@ -345,6 +346,15 @@ static void state_quaternion_far_from_unit_is_rejected_and_untouched(void)
         }
         try_all_state_fns(cls, &m, &bad, &ld, MSD_ERR_QUATERNION);
         try_state_set(cls, &m, POS, q, THETA, &v, 0.0, MSD_ERR_QUATERNION);
+    }
+    /* the clock's remainder above half an ulp of t (msd.h, THE CLOCK): MSD_ERR_DT */
+    {
+        msd_state bad;
+        memcpy(&bad, &good, sizeof(bad));
+        bad.t = 100.0;
+        bad.t_lo = 1e-13; /* ulp(100) = 1.4e-14 */
+        try_all_state_fns("state t_lo above ulp(t) / 2 (t 100 s, t_lo 1e-13 s)", &m, &bad, &ld,
+                          MSD_ERR_DT);
     }
     /* within 1e-6: accepted */
     msd_state near;

@@ -218,7 +218,7 @@ static double exact_cond1(const double *A, int dof, int scaled)
 
 /* msd_mass_matrix_condition against kappa_1 of M and of its unit-diagonal scaling computed
  * independently (Gauss-Jordan in long double): to 1e-12 relative on random chains of every
- * size and axis kind (kappa up to ~1e4), to kappa * 1e-14 on two joints on one axis with an
+ * size and axis kind and on random trees with slides (kappa up to ~1e5), to kappa * 1e-14 on two joints on one axis with an
  * ever lighter body between them (the condition grows as 1 / its mass), and the bad input. */
 static void condition_numbers_match_an_independent_computation(void)
 {
@@ -247,6 +247,39 @@ static void condition_numbers_match_an_independent_computation(void)
             worst_ratio = fmax(worst_ratio, fmax(fabs(k - ke) / ke, fabs(ks - kse) / kse));
             ++cases;
         }
+    }
+    /* random trees with prismatic joints (parents drawn before each child, every third joint
+     * a slide) */
+    for (int trial = 0; trial < 24; ++trial) {
+        const int n = 2 + trial % (MSD_MAX_LINKS - 1);
+        tu_rng r = {900u + (uint64_t)trial};
+        msd_body base;
+        msd_link links[MSD_MAX_LINKS];
+        int parent[MSD_MAX_LINKS];
+        tu_random_model(&r, n, TU_AXES_RANDOM, &base, links);
+        for (int k = 0; k < n; ++k) {
+            parent[k] = (int)(tu_uniform(&r, 0.0, 1.0) * (k + 1)) % (k + 1);
+            links[k].type = k % 3 == 2 ? MSD_JOINT_PRISMATIC : MSD_JOINT_REVOLUTE;
+        }
+        CHECK_STATUS(msd_model_build_tree(&m, &base, links, parent, n), MSD_OK);
+        double theta[MSD_MAX_LINKS], pos[3] = {0.0, 0.0, 0.0}, q[4];
+        tu_random_quat(&r, q);
+        for (int k = 0; k < n; ++k) {
+            theta[k] = tu_uniform(&r, -1.0, 1.0);
+        }
+        msd_state s;
+        CHECK_STATUS(msd_state_set(&m, pos, q, theta, NULL, 0.0, &s), MSD_OK);
+        const int dof = 6 + n;
+        static double M[MSD_MAX_DOF * MSD_MAX_DOF];
+        CHECK_STATUS(msd_mass_matrix(&m, &s, NULL, M), MSD_OK);
+        const double ke = exact_cond1(M, dof, 0), kse = exact_cond1(M, dof, 1);
+        double k = 0.0, ks = 0.0;
+        CHECK_STATUS(msd_mass_matrix_condition(&m, &s, &work, &ks, &k), MSD_OK);
+        CHECK_MSG(fabs(k - ke) <= 1e-12 * ke, "tree n %d: cond %.17g exact %.17g", n, k, ke);
+        CHECK_MSG(fabs(ks - kse) <= 1e-12 * kse, "tree n %d: scaled %.17g exact %.17g", n, ks,
+                  kse);
+        worst_ratio = fmax(worst_ratio, fmax(fabs(k - ke) / ke, fabs(ks - kse) / kse));
+        ++cases;
     }
     /* two joints on one axis through one point, the body between them ever lighter: the two
      * joint rates become indistinguishable, and the scaled condition grows as 1 / its mass
@@ -291,7 +324,7 @@ static void condition_numbers_match_an_independent_computation(void)
         }
         last = ks;
     }
-    printf("  %d random models: largest relative difference from the independent value %.3g; "
+    printf("  %d random chains and trees: largest relative difference from the independent value %.3g; "
            "two joints on one axis with 1e-9 of a body between them: scaled condition %.3g\n",
            cases, worst_ratio, last);
     /* bad input */
