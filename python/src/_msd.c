@@ -754,6 +754,11 @@ static PyObject *Model_get_n(ModelObject *self, void *c)
     (void)c;
     return PyLong_FromLong(self->m.n);
 }
+static PyObject *Model_get_frame_snap(ModelObject *self, void *c)
+{
+    (void)c;
+    return PyFloat_FromDouble(self->m.frame_snap);
+}
 static PyObject *Model_get_dof(ModelObject *self, void *c)
 {
     (void)c;
@@ -856,6 +861,9 @@ static PyMethodDef Model_methods[] = {
 
 static PyGetSetDef Model_getset[] = {
     {"n", (getter)Model_get_n, NULL, "number of links (joints)", NULL},
+    {"frame_snap", (getter)Model_get_frame_snap, NULL,
+     "largest change snapping made to a cosine or sine of the internal joint frames (<= 4 ulp of "
+     "1; msd.h, THE MODEL AS GIVEN)", NULL},
     {"dof", (getter)Model_get_dof, NULL, "degrees of freedom, 6 + n", NULL},
     {"total_mass", (getter)Model_get_mass, NULL, "total mass, kg", NULL},
     {"warnings", (getter)Model_get_warnings, NULL, "warnings of the URDF load (tuple of str)",
@@ -1845,6 +1853,14 @@ static PyObject *Sim_mass_matrix(SimObject *self, PyObject *Py_UNUSED(ignored))
     return arr2(dof, dof, M, dof);
 }
 
+static PyObject *Sim_mass_matrix_condition(SimObject *self, PyObject *Py_UNUSED(ignored))
+{
+    double ks = 0.0, k = 0.0;
+    CHECK(msd_mass_matrix_condition(SIM_MODEL(self), &self->state, &self->work, &ks, &k),
+          "mass_matrix_condition");
+    return make_dict("scaled", PyFloat_FromDouble(ks), "unscaled", PyFloat_FromDouble(k), NULL);
+}
+
 static PyObject *Sim_base_position(SimObject *self, PyObject *Py_UNUSED(ignored))
 {
     double r[3];
@@ -2253,6 +2269,10 @@ static PyMethodDef Sim_methods[] = {
     M_NOARGS(axial_inertias, "J^a_k (n): subtree axial inertias about each joint axis, kg m^2\n"
                              "(prismatic: subtree mass, kg)."),
     M_NOARGS(mass_matrix, "M (6+n, 6+n) at the state's joint angles, rows/columns in V's order."),
+    M_NOARGS(mass_matrix_condition,
+             "dict scaled, unscaled: the 1-norm condition numbers of D^-1/2 M D^-1/2 (D = diag M;\n"
+             "unit-free: expect relative errors of about scaled * 1e-16 in the rates) and of M\n"
+             "(SI units) at the state's joint angles (msd_mass_matrix_condition)."),
     M_NOARGS(base_position, "Inertial position of O_0 (m), in either form."),
     M_NOARGS(kinematics, "dict R (n+1, 3, 3) inertial <- body k, r (n+1, 3) O_k inertial (m), axis\n"
                          "(n+1, 3) joint axes inertial (row 0 unused)."),

@@ -350,3 +350,17 @@ def test_a_running_sim_refuses_step_and_run():
     t.join()
     assert refused == 2
     sim.step(0.01)                  # usable again once the run is over
+
+
+def test_mass_matrix_condition_against_numpy():
+    """msd_mass_matrix_condition through the binding: kappa_1 of M and of its unit-diagonal
+    scaling against NumPy's inverse (np.linalg.cond with p=1), and the model's frame_snap."""
+    m = msd.Model.from_urdf(os.path.join(MODELS, "free_floating_7dof.urdf"))
+    assert 0.0 <= m.frame_snap <= 8.9e-16
+    sim = msd.Sim(m, theta=np.linspace(-0.5, 0.7, m.n))
+    c = sim.mass_matrix_condition()
+    M = sim.mass_matrix()
+    d = 1.0 / np.sqrt(np.diag(M))
+    S = M * d[:, None] * d[None, :]
+    assert abs(c["unscaled"] - np.linalg.cond(M, 1)) <= 1e-10 * c["unscaled"]
+    assert abs(c["scaled"] - np.linalg.cond(S, 1)) <= 1e-10 * c["scaled"]
