@@ -4,9 +4,10 @@
  * shared machines: read medians, and ratios measured in one run).
  *
  * With --trees, the same for the two 16-body trees of bench/tree_models.h (the force at the
- * deepest body).
+ * deepest body). With --condition, the cost of msd_mass_matrix_condition (both outputs) against
+ * msd_derivatives on the same model, in alternating blocks, N = nmin..nmax.
  *
- *   msd_bench [--csv] [--calls K] [--nmin A] [--nmax B] [--trees]
+ *   msd_bench [--csv] [--calls K] [--nmin A] [--nmax B] [--trees | --condition]
  */
 #define _POSIX_C_SOURCE 199309L
 #include "msd.h"
@@ -116,6 +117,23 @@ static stats time_step(sys *x, int samples, const msd_step_options *o)
     return s;
 }
 
+static stats time_condition(sys *x, int samples)
+{
+    double *t = malloc(sizeof(double) * (size_t)samples);
+    double ks = 0.0, k = 0.0;
+    for (int i = 0; i < samples; ++i) {
+        const double t0 = now_ns();
+        for (int b = 0; b < BATCH; ++b) {
+            msd_mass_matrix_condition(&x->m, &x->s, &x->w, &ks, &k);
+        }
+        t[i] = (now_ns() - t0) / BATCH;
+        sink = ks + k;
+    }
+    stats s = summarise(t, samples);
+    free(t);
+    return s;
+}
+
 /* Stage split: each stage timed alone (median of batches), in pipeline order. */
 enum { ST_ROT, ST_MASSPROP, ST_MATRIX, ST_CHOL, ST_SOLVE, ST_MOMENTA, ST_LOADS, ST_ARTIC, ST_COUNT };
 static const char *STAGE_NAMES[ST_COUNT] = {"rotations", "mass_props", "mass_matrix", "cholesky",
@@ -170,7 +188,7 @@ static void time_stages(sys *x, int samples, double out[ST_COUNT])
 
 int main(int argc, char **argv)
 {
-    int csv = 0, samples = 4000, nmin = 1, nmax = MSD_MAX_LINKS, trees = 0;
+    int csv = 0, samples = 4000, nmin = 1, nmax = MSD_MAX_LINKS, trees = 0, condition = 0;
     for (int i = 1; i < argc; ++i) {
         if (strcmp(argv[i], "--csv") == 0) {
             csv = 1;
@@ -180,16 +198,42 @@ int main(int argc, char **argv)
             nmin = atoi(argv[++i]);
         } else if (strcmp(argv[i], "--nmax") == 0 && i + 1 < argc) {
             nmax = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--condition") == 0) {
+            condition = 1;
         } else if (strcmp(argv[i], "--trees") == 0) {
             trees = 1;
         } else {
-            fprintf(stderr, "usage: msd_bench [--csv] [--calls K] [--nmin A] [--nmax B] [--trees]\n");
+            fprintf(stderr, "usage: msd_bench [--csv] [--calls K] [--nmin A] [--nmax B] [--trees | "
+                            "--condition]\n");
             return 2;
         }
     }
     if (samples < 10 || nmin < 0 || nmax > MSD_MAX_LINKS || nmin > nmax) {
         fprintf(stderr, "msd_bench: bad arguments\n");
         return 2;
+    }
+    if (condition) {
+        static sys c;
+        printf(csv ? "n,axes,deriv_med_ns,condition_med_ns,ratio\n"
+                   : "msd_mass_matrix_condition (both outputs) against msd_derivatives, median ns "
+                     "per call, alternating blocks of %d calls\n%3s %-7s %11s %11s %7s\n",
+               samples * BATCH / 8, "N", "axes", "derivatives", "condition", "ratio");
+        for (int n = nmin; n <= nmax; ++n) {
+            for (int axes = 0; axes < 2; ++axes) {
+                make_system(n, axes == 0 ? TU_AXES_RANDOM : TU_AXES_ALIGNED, &c);
+                double dm[8], cm[8];
+                for (int r = 0; r < 8; ++r) {
+                    dm[r] = time_derivatives(&c, samples / 8).median;
+                    cm[r] = time_condition(&c, samples / 8).median;
+                }
+                qsort(dm, 8, sizeof(double), cmp_double);
+                qsort(cm, 8, sizeof(double), cmp_double);
+                const double d = 0.5 * (dm[3] + dm[4]), k = 0.5 * (cm[3] + cm[4]);
+                printf(csv ? "%d,%s,%.1f,%.1f,%.2f\n" : "%3d %-7s %11.0f %11.0f %7.2f\n", n,
+                       axes == 0 ? "random" : "aligned", d, k, k / d);
+            }
+        }
+        return 0;
     }
     msd_step_options rk45 = msd_step_options_default();
     rk45.method = MSD_RK45;

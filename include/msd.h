@@ -607,8 +607,8 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
 
 /* How well posed the model is at the state's joint angles: the 1-norm condition number of M,
  * kappa_1 = ||M||_1 ||M^-1||_1, from one factorisation of M and one triangular solve per
- * column of M^-1, which give both outputs (O(dof^3) in all: bench/ msd_bench measures it in
- * evaluations' worth, "Condition numbers" in bench/RESULTS.md); computed in doubles,
+ * column of M^-1, which give both outputs (O(dof^3) in all: 2.3 to 5 times an evaluation for
+ * N = 1..16, `msd_bench --condition`, bench/RESULTS.md "Condition numbers"); computed in doubles,
  * so it is accurate to about kappa_1 * 1e-16 relative (the exact value is meaningless beyond
  * 1e16 anyway).
  *   cond_scaled  of D^-1/2 M D^-1/2 (D = diag(M)): independent of the units, and what limits
