@@ -121,7 +121,7 @@ typedef enum msd_status {
     MSD_ERR_NONFINITE,       /* NaN or Inf in an input, or produced by the evaluation */
     MSD_ERR_SINGULAR,        /* the generalised mass matrix is not numerically positive definite */
     MSD_ERR_DT,              /* a time step that is not finite and positive, or a state's
-                                clock remainder t_lo above half an ulp of t (THE CLOCK) */
+                                clock remainder t_lo above |t| 2^-53 (THE CLOCK) */
     MSD_ERR_OPTION,          /* an option out of range (integrator method, tolerance, cap;
                                 rate method; state form) */
     MSD_ERR_MODEL,           /* the model fails the checks made at every call (msd_model):
@@ -266,8 +266,9 @@ typedef struct msd_state {
  * t + (t_lo + c dt) rounded once. msd_state_set sets t_lo = 0, and every function that
  * returns a changed state keeps t_lo; a program that writes t itself must write t_lo = 0
  * (the time is then t exactly). Every function taking a state checks t_lo: NaN or Inf is
- * MSD_ERR_NONFINITE, |t_lo| > ulp(t) / 2 is MSD_ERR_DT (a stale remainder, or an
- * uninitialised one in a program that fills the fields one by one). A state derivative has
+ * MSD_ERR_NONFINITE, |t_lo| > |t| 2^-53 is MSD_ERR_DT (a stale remainder, or an
+ * uninitialised one in a program that fills the fields one by one; a remainder msd_step made
+ * is at most half an ulp of t, never above that bound, which is half an ulp to one ulp). A state derivative has
  * t = 1 and t_lo = 0. */
 
 /* Generalised velocity V. */

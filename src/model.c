@@ -626,10 +626,9 @@ msd_status msd_check_state(const msd_model *m, const msd_state *s)
     if (fabs(qn - 1.0) > QUAT_NORM_TOL) {
         return MSD_ERR_QUATERNION;
     }
-    /* the clock's remainder is below half an ulp of t (msd.h, THE CLOCK): a stale or
-     * uninitialised t_lo would shift the time silently */
-    const double at = fabs(s->t);
-    if (fabs(s->t_lo) > 0.5 * (nextafter(at, INFINITY) - at)) {
+    /* the clock's remainder is at most half an ulp of t, which is at most |t| 2^-53 (msd.h,
+     * THE CLOCK): a stale or uninitialised t_lo would shift the time silently */
+    if (fabs(s->t_lo) > fabs(s->t) * 0x1p-53) {
         return MSD_ERR_DT;
     }
     return MSD_OK;

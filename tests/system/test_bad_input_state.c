@@ -347,13 +347,13 @@ static void state_quaternion_far_from_unit_is_rejected_and_untouched(void)
         try_all_state_fns(cls, &m, &bad, &ld, MSD_ERR_QUATERNION);
         try_state_set(cls, &m, POS, q, THETA, &v, 0.0, MSD_ERR_QUATERNION);
     }
-    /* the clock's remainder above half an ulp of t (msd.h, THE CLOCK): MSD_ERR_DT */
+    /* the clock's remainder above |t| 2^-53 (msd.h, THE CLOCK): MSD_ERR_DT */
     {
         msd_state bad;
         memcpy(&bad, &good, sizeof(bad));
         bad.t = 100.0;
         bad.t_lo = 1e-13; /* ulp(100) = 1.4e-14 */
-        try_all_state_fns("state t_lo above ulp(t) / 2 (t 100 s, t_lo 1e-13 s)", &m, &bad, &ld,
+        try_all_state_fns("state t_lo above |t| 2^-53 (t 100 s, t_lo 1e-13 s)", &m, &bad, &ld,
                           MSD_ERR_DT);
     }
     /* within 1e-6: accepted */

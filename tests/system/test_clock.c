@@ -215,9 +215,9 @@ static void remainder_is_kept_and_checked(void)
     }
 }
 
-/* A remainder above half an ulp of t (stale, or uninitialised in a program that fills the
- * fields one by one) is MSD_ERR_DT from every function taking a state, the state untouched;
- * exactly half an ulp is a valid remainder. An end time that overflows only once the
+/* A remainder above |t| 2^-53 (stale, or uninitialised in a program that fills the fields one
+ * by one) is MSD_ERR_DT from every function taking a state, the state untouched; exactly half
+ * an ulp, the most msd_step makes, is a valid remainder. An end time that overflows only once the
  * remainder is added is refused before any evaluation (*info untouched). */
 static void remainder_out_of_range_is_refused(void)
 {
@@ -230,7 +230,7 @@ static void remainder_out_of_range_is_refused(void)
         const double t = ts[i], half = 0.5 * (nextafter(fabs(t), INFINITY) - fabs(t));
         msd_state b = s;
         b.t = t;
-        b.t_lo = t == 0.0 ? 1e-300 : nextafter(half, INFINITY);
+        b.t_lo = t == 0.0 ? 1e-300 : nextafter(fabs(t) * 0x1p-53, INFINITY);
         const msd_state before = b;
         msd_state d;
         msd_rates r;
