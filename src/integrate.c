@@ -34,11 +34,13 @@ static int field_len(int f, int n, int wheels)
     return FIELDS[f].fixed_len > 0 ? FIELDS[f].fixed_len : (FIELDS[f].fixed_len == 0 ? n : wheels);
 }
 
-/* out = y + h sum_j c[j] k[j] over every integrated field (out may alias y). Returns whether
+/* out = y + h sum_j c[j] k[j] over every integrated field (out may alias y), but the time:
+ * out.t = t + (t_lo + node h) with the stage's exact node (the rounded sum of the c[j] can be
+ * an ulp or two off it: Dormand-Prince's b sum to 1 - 2u), rounded once. Returns whether
  * every field written is finite (a trial stage that overflowed is not evaluated: the load
  * callback never sees a state that is not finite). */
 static int state_combine(const msd_model *m, msd_state *out, const msd_state *y, double h,
-                         const double *c, const msd_state *k, int count)
+                         const double *c, const msd_state *k, int count, double node)
 {
     int finite = 1;
     for (int f = 0; f < FIELD_COUNT; ++f) {
@@ -53,7 +55,7 @@ static int state_combine(const msd_model *m, msd_state *out, const msd_state *y,
                 }
             }
             /* the time: the step's start time t + t_lo, rounded once with the stage's part */
-            of[i] = f == 0 ? yf[i] + (y->t_lo + h * acc) : yf[i] + h * acc;
+            of[i] = f == 0 ? yf[i] + (y->t_lo + h * node) : yf[i] + h * acc;
             finite &= isfinite(of[i]) != 0;
         }
     }
@@ -96,20 +98,20 @@ static msd_status step_rk4(const msd_model *m, const msd_state *y, const msd_loa
     msd_state k[4], ys = *y; /* entries past n stay as in y */
     msd_status st = stage_eval(m, y, 1, loads, w, &k[0], evals); /* y is checked finite */
     if (st == MSD_OK) {
-        const int finite = state_combine(m, &ys, y, h, HALF, &k[0], 1);
+        const int finite = state_combine(m, &ys, y, h, HALF, &k[0], 1, 0.5);
         st = stage_eval(m, &ys, finite, loads, w, &k[1], evals);
     }
     if (st == MSD_OK) {
-        const int finite = state_combine(m, &ys, y, h, HALF, &k[1], 1);
+        const int finite = state_combine(m, &ys, y, h, HALF, &k[1], 1, 0.5);
         st = stage_eval(m, &ys, finite, loads, w, &k[2], evals);
     }
     if (st == MSD_OK) {
-        const int finite = state_combine(m, &ys, y, h, ONE, &k[2], 1);
+        const int finite = state_combine(m, &ys, y, h, ONE, &k[2], 1, 1.0);
         st = stage_eval(m, &ys, finite, loads, w, &k[3], evals);
     }
     if (st == MSD_OK) {
         *out = *y;
-        (void)state_combine(m, out, y, h, FINAL, k, 4); /* checked by the caller */
+        (void)state_combine(m, out, y, h, FINAL, k, 4, 1.0); /* checked by the caller */
     }
     return st;
 }
@@ -126,6 +128,9 @@ static const double DP_A[7][6] = {
     {35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0},
 };
 /* error weights b5 - b4 (b5 is the last row of A: first same as last) */
+/* the nodes c_s: the stage times' fractions of the step (the row sums of DP_A, exactly) */
+static const double DP_NODE[7] = {0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0};
+
 static const double DP_E[7] = {71.0 / 57600.0,      0.0,         -71.0 / 16695.0, 71.0 / 1920.0,
                                -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0};
 
@@ -140,7 +145,7 @@ static msd_status step_dp(const msd_model *m, const msd_state *y, const msd_load
     msd_state ys = *y; /* entries past n stay as in y */
     msd_status st = MSD_OK;
     for (int s = 1; s < 7 && st == MSD_OK; ++s) {
-        const int finite = state_combine(m, &ys, y, h, DP_A[s], k, s);
+        const int finite = state_combine(m, &ys, y, h, DP_A[s], k, s, DP_NODE[s]);
         st = stage_eval(m, &ys, finite, loads, w, &k[s], evals);
     }
     if (st == MSD_OK) {
@@ -149,7 +154,7 @@ static msd_status step_dp(const msd_model *m, const msd_state *y, const msd_load
         msd_state zero;
         memset(&zero, 0, sizeof(zero));
         *err = zero;
-        if (!state_combine(m, err, &zero, h, DP_E, k, 7)) {
+        if (!state_combine(m, err, &zero, h, DP_E, k, 7, 0.0)) {
             st = MSD_ERR_NONFINITE;
         }
     }

@@ -364,3 +364,17 @@ def test_mass_matrix_condition_against_numpy():
     S = M * d[:, None] * d[None, :]
     assert abs(c["unscaled"] - np.linalg.cond(M, 1)) <= 1e-10 * c["unscaled"]
     assert abs(c["scaled"] - np.linalg.cond(S, 1)) <= 1e-10 * c["scaled"]
+
+
+def test_byte_order_and_float32_inputs_are_the_same_values():
+    """README, Python: any byte order is accepted (same values, same bits), float32 is cast
+    safely (the float32 values themselves, widened)."""
+    m = msd.Model.from_urdf(os.path.join(MODELS, "free_floating_7dof.urdf"))
+    th = np.linspace(-0.5, 0.5, m.n)
+    a = msd.Sim(m, theta=th).mass_matrix()
+    b = msd.Sim(m, theta=th.astype(">f8")).mass_matrix()
+    assert np.array_equal(a, b)
+    t32 = th.astype(np.float32)
+    c = msd.Sim(m, theta=t32).mass_matrix()
+    d = msd.Sim(m, theta=t32.astype(np.float64)).mass_matrix()
+    assert np.array_equal(c, d)

@@ -176,6 +176,68 @@ static void rk45_clock_is_exact(void)
     }
 }
 
+/* RK45 stage times (Dormand-Prince nodes 0, 1/5, 3/10, 4/5, 8/9, 1, 1) of fixed steps: each
+ * rounded once from the exact start time plus c dt (c dt itself rounded), so within an ulp of
+ * the exact k dt + c dt; the reference in 128-bit integers and long double. */
+static const double DP_C[7] = {0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0};
+
+typedef struct rk45_probe {
+    exact_dt dt;
+    long step;
+    int stage;
+    double worst_ulps;
+    long checked;
+} rk45_probe;
+
+static int rk45_probe_loads(const msd_model *m, const msd_state *s, const msd_rates *r,
+                            const double *Ja, msd_loads *l, void *user)
+{
+    (void)m;
+    (void)r;
+    (void)Ja;
+    (void)l;
+    rk45_probe *p = (rk45_probe *)user;
+    const int node = p->stage; /* every msd_step evaluates its 7 stages */
+    if (node < 7) {
+        const i128 units = (i128)p->dt.mant * p->step;
+        const long double start = ldexpl((long double)units, p->dt.ex);
+        const long double exact = start + (long double)DP_C[node] * ldexpl((long double)p->dt.mant, p->dt.ex);
+        const double e = (double)exact;
+        const double err = e > 0.0 ? (double)fabsl((long double)s->t - exact) / ulp(e) : 0.0;
+        p->worst_ulps = fmax(p->worst_ulps, err);
+        p->checked += 1;
+    }
+    p->stage += 1;
+    return 0;
+}
+
+static void rk45_stage_times_are_rounded_once(void)
+{
+    static msd_model m;
+    static msd_work w;
+    msd_state s;
+    base_only(&m, &s);
+    rk45_probe p;
+    memset(&p, 0, sizeof(p));
+    const double dt = 0.0035;
+    p.dt = split(dt);
+    msd_loads loads;
+    msd_loads_zero(&loads);
+    loads.callback = rk45_probe_loads;
+    loads.user = &p;
+    const msd_step_options o = tu_rk45(0, 0.0, 1);
+    for (long k = 0; k < 20000; ++k) {
+        p.step = k;
+        p.stage = 0;
+        CHECK_STATUS(msd_step(&m, &s, &loads, dt, &o, &w, NULL), MSD_OK);
+    }
+    printf("  RK45 fixed, 20000 steps of 3.5 ms: %ld stage times, worst %.2f ulp from the exact "
+           "time\n",
+           p.checked, p.worst_ulps);
+    CHECK(p.checked == 7 * 20000);
+    CHECK(p.worst_ulps <= 1.0);
+}
+
 /* t_lo is kept by the functions that return a changed state, zeroed by msd_state_set,
  * and a non-finite t_lo is rejected with the state untouched. */
 static void remainder_is_kept_and_checked(void)
@@ -200,6 +262,17 @@ static void remainder_is_kept_and_checked(void)
     CHECK_STATUS(msd_change_body(&m, &c, 0, &more, MSD_CHANGE_KEEP_RATES), MSD_OK);
     CHECK(c.t == t && c.t_lo == lo);
     CHECK_STATUS(msd_change_body(&m, &c, 0, &more, MSD_CHANGE_KEEP_MOMENTA), MSD_OK);
+    CHECK(c.t == t && c.t_lo == lo);
+    msd_body part;
+    memset(&part, 0, sizeof(part));
+    part.mass = 10.0;
+    part.com[0] = 1.0;
+    part.inertia[0][0] = part.inertia[1][1] = part.inertia[2][2] = 1.0;
+    const double v[3] = {0.1, 0.0, 0.0}, wv[3] = {0.0, 0.0, 0.01};
+    CHECK_STATUS(msd_capture(&m, &c, 0, &part, v, wv), MSD_OK);
+    CHECK(c.t == t && c.t_lo == lo);
+    msd_body remaining = more; /* the body before the capture, the part leaving again */
+    CHECK_STATUS(msd_release(&m, &c, 0, &remaining, &part, NULL, NULL), MSD_OK);
     CHECK(c.t == t && c.t_lo == lo);
     msd_state d;
     CHECK_STATUS(msd_derivatives(&m, &c, NULL, &w, &d), MSD_OK);
@@ -270,6 +343,7 @@ int main(int argc, char **argv)
     }
     RUN(rk4_clock_is_exact_over_many_steps);
     RUN(rk45_clock_is_exact);
+    RUN(rk45_stage_times_are_rounded_once);
     RUN(remainder_is_kept_and_checked);
     RUN(remainder_out_of_range_is_refused);
     return TU_RESULT();
