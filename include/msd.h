@@ -261,7 +261,7 @@ typedef struct msd_state {
 /* THE CLOCK. msd_step advances the time by compensated summation: t and t_lo together hold
  * the sum of the initial time and every dt taken, to about u^2 relative (u = 2^-53), and t is
  * that sum rounded to a double, so that after any number of steps t is within an ulp of the
- * exact sum of the dt's (1.6e6 steps of 0.000625 s: repeated addition is 1.9e-8 s off). The
+ * exact sum of the dt's (10^7 steps of 0.000625 s: repeated addition is 8.6e-7 s off). The
  * time of an evaluation inside a step (what a load callback or the joint controller sees) is
  * t + (t_lo + c dt) rounded once. msd_state_set sets t_lo = 0, and every function that
  * returns a changed state keeps t_lo; a program that writes t itself must write t_lo = 0
@@ -299,8 +299,7 @@ typedef struct msd_rates {
  *   double wheel_friction[MSD_MAX_WHEELS]  its viscous friction, N m s
  *   double frame_snap                  the largest change, at most MSD_SNAP_TOL, that snapping
  *                                      made to one cosine or sine of the internal frames (0
- *                                      when nothing was snapped; a joint's rotation, three
- *                                      such turns, moves by at most 3 frame_snap; see below)
+ *                                      when nothing was snapped; see below)
  * The total mass is msd_model_mass(model). Every other field is storage.
  *
  * THE MODEL AS GIVEN. msd_model_build rewrites each joint's fixed rotation R(q_k) in an
@@ -608,7 +607,7 @@ msd_status msd_mass_matrix(const msd_model *model, const msd_state *state, msd_w
 
 /* How well posed the model is at the state's joint angles: the 1-norm condition number of M,
  * kappa_1 = ||M||_1 ||M^-1||_1, from one factorisation of M and one triangular solve per
- * column of M^-1, which give both outputs (O(dof^3) in all: 2.3 to 5 times an evaluation for
+ * column of M^-1, which give both outputs (O(dof^3) in all: 2.3 to 5.1 times an evaluation for
  * N = 1..16, `msd_bench --condition`, bench/RESULTS.md "Condition numbers"); computed in doubles,
  * so it is accurate to about kappa_1 * 1e-16 relative (the exact value is meaningless beyond
  * 1e16 anyway).

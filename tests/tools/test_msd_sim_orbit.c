@@ -244,6 +244,8 @@ static void circular_orbit_closes_after_one_period(void)
                   bound_v);
         CHECK_MSG(norm3(dr) < 0.1 * prev, "tol %g: %g m, not below a tenth of %g m", tols[i],
                   norm3(dr), prev);
+        printf("  tol %g: closure after one period %.3g m (bound %.3g m), %.3g m/s\n", tols[i],
+               norm3(dr), bound_r, norm3(dv));
         prev = norm3(dr);
         /* half a period: opposite the start (the row at 10 x 300 s is not half; check the
          * radius all along instead: a circle) */
@@ -296,6 +298,9 @@ static void j2_regresses_the_node(void)
         CHECK_CLOSE(i0, inc, 1e-14, 1.0);
         const double secular = -1.5 * n * J2 * (R / a) * (R / a) * cos(inc) * t_end;
         if (j2) {
+            printf("  J2: the node moved %.4f deg in three orbits, the secular theory %.4f deg\n",
+                   (n1 - n0) * 180.0 / 3.14159265358979323846,
+                   secular * 180.0 / 3.14159265358979323846);
             CHECK_MSG(fabs((n1 - n0) / secular - 1.0) < 0.01, "node moved %g rad, theory %g rad",
                       n1 - n0, secular);
             CHECK_MSG(fabs(i1 - i0) < 1e-5, "inclination moved %g rad", i1 - i0);

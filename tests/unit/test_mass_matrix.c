@@ -223,7 +223,7 @@ static double exact_cond1(const double *A, int dof, int scaled)
 static void condition_numbers_match_an_independent_computation(void)
 {
     static msd_model m;
-    double worst_ratio = 0.0;
+    double worst_ratio = 0.0, kmin = INFINITY, kmax = 0.0;
     int cases = 0;
     for (int n = 0; n <= MSD_MAX_LINKS; ++n) {
         for (int axes = 0; axes < 4; ++axes) {
@@ -245,6 +245,10 @@ static void condition_numbers_match_an_independent_computation(void)
             CHECK_MSG(fabs(ks - kse) <= 1e-12 * kse, "n %d: scaled cond %.17g exact %.17g", n, ks,
                       kse);
             worst_ratio = fmax(worst_ratio, fmax(fabs(k - ke) / ke, fabs(ks - kse) / kse));
+            if (n > 0) {
+                kmin = fmin(kmin, ks);
+                kmax = fmax(kmax, ks);
+            }
             ++cases;
         }
     }
@@ -279,7 +283,41 @@ static void condition_numbers_match_an_independent_computation(void)
         CHECK_MSG(fabs(ks - kse) <= 1e-12 * kse, "tree n %d: scaled %.17g exact %.17g", n, ks,
                   kse);
         worst_ratio = fmax(worst_ratio, fmax(fabs(k - ke) / ke, fabs(ks - kse) / kse));
+        kmin = fmin(kmin, ks);
+        kmax = fmax(kmax, ks);
         ++cases;
+    }
+    /* msd.h: random arms of 1..16 links have scaled condition numbers of 10 to 1e5 */
+    CHECK_MSG(kmin >= 10.0 && kmax <= 1e5, "scaled condition over the random models %.3g..%.3g",
+              kmin, kmax);
+    /* msd.h: a light body at the tip does not raise the scaled condition number (the scaling
+     * absorbs it), while the unscaled one grows as 1 / its mass */
+    {
+        msd_body base;
+        msd_link links[4];
+        msd_state s;
+        msd_rates v;
+        double ks0 = 0.0, k0 = 0.0;
+        for (int e = 0; e <= 10; e += 5) {
+            random_chain(31u, 4, 0, &base, links, &m, &s, &v);
+            links[3].body.mass *= pow(10.0, -e);
+            for (int i = 0; i < 3; ++i) {
+                for (int j = 0; j < 3; ++j) {
+                    links[3].body.inertia[i][j] *= pow(10.0, -e);
+                }
+            }
+            CHECK_STATUS(msd_model_build(&m, &base, links, 4), MSD_OK);
+            double ks = 0.0, k = 0.0;
+            CHECK_STATUS(msd_mass_matrix_condition(&m, &s, &work, &ks, &k), MSD_OK);
+            if (e == 0) {
+                ks0 = ks;
+                k0 = k;
+            } else {
+                CHECK_MSG(ks <= 2.0 * ks0, "tip 1e-%d: scaled %.3g against %.3g", e, ks, ks0);
+                CHECK_MSG(k >= 1e-2 * pow(10.0, e) * k0, "tip 1e-%d: unscaled %.3g against %.3g",
+                          e, k, k0);
+            }
+        }
     }
     /* two joints on one axis through one point, the body between them ever lighter: the two
      * joint rates become indistinguishable, and the scaled condition grows as 1 / its mass
@@ -324,9 +362,10 @@ static void condition_numbers_match_an_independent_computation(void)
         }
         last = ks;
     }
-    printf("  %d random chains and trees: largest relative difference from the independent value %.3g; "
-           "two joints on one axis with 1e-9 of a body between them: scaled condition %.3g\n",
-           cases, worst_ratio, last);
+    printf("  %d random chains and trees (scaled condition %.3g..%.3g): largest relative "
+           "difference from the independent value %.3g; two joints on one axis with 1e-9 of a "
+           "body between them: scaled condition %.3g\n",
+           cases, kmin, kmax, worst_ratio, last);
     /* bad input */
     msd_body base;
     msd_link links[2];

@@ -169,6 +169,32 @@ static void aligned_geometry_gives_exact_turns(void)
     CHECK_MSG(general == 0, "%d of %d turns are general", general, total);
 }
 
+/* An axis is a coordinate axis only when its other two components are exactly 0 (msd.h, THE
+ * MODEL AS GIVEN): 1e-300, a subnormal or an ulp off leaves it general, with the small
+ * components kept in the kernels' axis; offsets of exact turns stay exact. */
+static void nearly_coordinate_axes_are_not_snapped(void)
+{
+    const double tiny[4] = {1e-300, 4.9e-324, 2.2e-16, 1e-20};
+    for (int i = 0; i < 4; ++i) {
+        tu_rng r = {5};
+        msd_body base;
+        msd_link links[2];
+        tu_random_model(&r, 2, TU_AXES_ALIGNED, &base, links);
+        links[1].axis[0] = 1.0;
+        links[1].axis[1] = tiny[i];
+        links[1].axis[2] = 0.0;
+        msd_model m;
+        CHECK_STATUS(msd_model_build(&m, &base, links, 2), MSD_OK);
+        CHECK_MSG(m.axis_kind[2] == MSD_AXIS_GENERAL, "axis (1, %g, 0): kind %d", tiny[i],
+                  (int)m.axis_kind[2]);
+        CHECK_MSG(m.axis[2][1] == tiny[i] && m.axis[2][0] == 1.0, "axis (1, %g, 0) stored as "
+                  "(%.17g, %.17g, %g)", tiny[i], m.axis[2][0], m.axis[2][1], m.axis[2][2]);
+        links[1].axis[1] = 0.0;
+        CHECK_STATUS(msd_model_build(&m, &base, links, 2), MSD_OK);
+        CHECK(m.axis_kind[2] == MSD_AXIS_X);
+    }
+}
+
 /* ---- model validation ---- */
 
 /* Axisymmetric bodies (two equal principal moments: cylinders, discs, a slender rod) and
@@ -223,6 +249,7 @@ int main(void)
     RUN(internal_frames_reproduce_the_joint_rotations);
     RUN(tree_frames_reproduce_the_joint_rotations);
     RUN(aligned_geometry_gives_exact_turns);
+    RUN(nearly_coordinate_axes_are_not_snapped);
     RUN(axisymmetric_inertias_in_any_orientation_are_accepted);
     RUN(setters_refuse_a_model_that_was_not_built);
     return TU_RESULT();
