@@ -127,10 +127,9 @@ static const double DP_A[7][6] = {
     {9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0},
     {35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0},
 };
-/* error weights b5 - b4 (b5 is the last row of A: first same as last) */
 /* the nodes c_s: the stage times' fractions of the step (the row sums of DP_A, exactly) */
 static const double DP_NODE[7] = {0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0};
-
+/* error weights b5 - b4 (b5 is the last row of A: first same as last) */
 static const double DP_E[7] = {71.0 / 57600.0,      0.0,         -71.0 / 16695.0, 71.0 / 1920.0,
                                -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0};
 
