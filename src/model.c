@@ -616,7 +616,8 @@ msd_status msd_check_state(const msd_model *m, const msd_state *s)
     if (s->form != MSD_FORM_PAPER && s->form != MSD_FORM_ORBIT) {
         return MSD_ERR_OPTION;
     }
-    if (!isfinite(s->t) || !isfinite(s->t_lo) || !msd_all_finite(s->P0, 3) || !msd_all_finite(s->H0, 3) ||
+    if (!isfinite(s->t) || !isfinite(s->t_lo) || !msd_all_finite(s->P0, 3) ||
+        !msd_all_finite(s->H0, 3) ||
         !msd_all_finite(s->r_inertial, 3) || !msd_all_finite(s->q_base, 4) ||
         !msd_all_finite(s->Ha, m->n) || !msd_all_finite(s->theta, m->n) ||
         !msd_all_finite(s->hw, m->n_wheels)) {
