@@ -100,7 +100,6 @@ struct msd_model {
     int U_identity[MSD_MAX_LINKS + 1];          /* 1 when U_k is exactly the identity */
     msd_turn turn_gamma[MSD_MAX_LINKS + 1];     /* Rz(gamma_k) (identity for k >= 2) */
     msd_turn turn_alpha[MSD_MAX_LINKS + 1];     /* Rx(alpha_k) */
-    double theta_offset[MSD_MAX_LINKS + 1];     /* internal angle = theta_k + theta_offset_k, rad */
     msd_turn turn_offset[MSD_MAX_LINKS + 1];    /* Rz(theta_offset_k), snapped like the other
                                                    turns: the kernels turn theta_k's cosine and
                                                    sine by it (angle sums; a multiple of 90 deg

@@ -133,22 +133,20 @@ static void frame_with_z(const double a[3], msd_mat3 *U)
  * D00 - D11 = (1 - c_a) cos(g1 - g2), D10 + D01 = (1 - c_a) sin(g1 - g2).
  * Near parallel axes (s_a small) g1 and g2 are each determined only to u / s_a, their sum
  * (c_a > 0) or difference (c_a < 0) to u: g1 is taken from the small entries and g2 from the
- * well-determined sum or difference (as cosines and sines throughout, no angles), so an error e in g1 tilts the rebuilt axis by s_a e = u and
- * the rebuilt D is within a few ulp of D at every alpha (docs/equations.md, "Internal frames"). */
+ * well-determined sum or difference (as cosines and sines throughout, no angles), so an error
+ * e in g1 tilts the rebuilt axis by s_a e = u and the rebuilt D is within a few ulp of D at
+ * every alpha (docs/equations.md, "Internal frames"). */
 static void decompose_zxz(const msd_mat3 *D, turn_cs *g1, turn_cs *alpha, turn_cs *g2)
 {
     const double ca = D->m[2][2];
     const double sa = hypot(D->m[0][2], D->m[1][2]);
     *alpha = turn_of(sa, ca);
-    if (ca >= 0.0) {
-        const turn_cs sum = turn_of(D->m[1][0] - D->m[0][1], D->m[0][0] + D->m[1][1]);
-        *g1 = sa > 0.0 ? turn_of(D->m[0][2], -D->m[1][2]) : sum;
-        *g2 = turn_minus(sum, *g1);
-    } else {
-        const turn_cs diff = turn_of(D->m[1][0] + D->m[0][1], D->m[0][0] - D->m[1][1]);
-        *g1 = sa > 0.0 ? turn_of(D->m[0][2], -D->m[1][2]) : diff;
-        *g2 = turn_minus(*g1, diff);
-    }
+    /* g1 + g2 (c_a >= 0) or g1 - g2: all of the z turn when the axes are parallel (s_a = 0) */
+    const turn_cs in_plane = ca >= 0.0
+                                 ? turn_of(D->m[1][0] - D->m[0][1], D->m[0][0] + D->m[1][1])
+                                 : turn_of(D->m[1][0] + D->m[0][1], D->m[0][0] - D->m[1][1]);
+    *g1 = sa > 0.0 ? turn_of(D->m[0][2], -D->m[1][2]) : in_plane;
+    *g2 = ca >= 0.0 ? turn_minus(in_plane, *g1) : turn_minus(*g1, in_plane);
 }
 
 /* The constants of body k in its internal frame (U_k fixed): c_int, j_int, b_int (in the
@@ -215,7 +213,6 @@ void msd_build_frames(msd_model *m)
     m->turn_gamma[0] = make_turn(none, &moved);
     m->turn_alpha[0] = make_turn(none, &moved);
     for (int k = 0; k <= n; ++k) {
-        m->theta_offset[k] = 0.0;
         m->turn_offset[k] = make_turn(none, &moved);
     }
     for (int k = 1; k <= n; ++k) {
@@ -241,7 +238,6 @@ void msd_build_frames(msd_model *m)
             msd_mat3 Rz1;
             turn_matrix(2, &tz1, &Rz1);
             m3_mul(&m->U[p], &m->U[p], &Rz1);
-            m->theta_offset[p] = atan2(tz1.s, tz1.c);
             m->turn_offset[p] = tz1;
             m->turn_gamma[k] = make_turn(none, &moved);
             absorbed[p] = 1;

@@ -36,14 +36,17 @@ static int field_len(int f, int n, int wheels)
 
 /* out = y + h sum_j c[j] k[j] over every integrated field (out may alias y), but the time:
  * out.t = t + (t_lo + node h) with the stage's exact node (the rounded sum of the c[j] can be
- * an ulp or two off it: Dormand-Prince's b sum to 1 - 2u), rounded once. Returns whether
- * every field written is finite (a trial stage that overflowed is not evaluated: the load
- * callback never sees a state that is not finite). */
+ * an ulp or two off it: Dormand-Prince's b sum to 1 - 2u), rounded once, and out.t_lo = 0 (a
+ * stage state's t is its time). Returns whether every field written is finite (a trial stage
+ * that overflowed is not evaluated: the load callback never sees a state that is not
+ * finite). */
 static int state_combine(const msd_model *m, msd_state *out, const msd_state *y, double h,
                          const double *c, const msd_state *k, int count, double node)
 {
-    int finite = 1;
-    for (int f = 0; f < FIELD_COUNT; ++f) {
+    out->t = y->t + (y->t_lo + h * node);
+    out->t_lo = 0.0;
+    int finite = isfinite(out->t) != 0;
+    for (int f = 1; f < FIELD_COUNT; ++f) { /* FIELDS[0] is the time */
         const int len = field_len(f, m->n, m->n_wheels);
         const double *yf = field_cptr(y, f);
         double *of = field_ptr(out, f);
@@ -54,26 +57,24 @@ static int state_combine(const msd_model *m, msd_state *out, const msd_state *y,
                     acc = acc + c[j] * field_cptr(&k[j], f)[i];
                 }
             }
-            /* the time: the step's start time t + t_lo, rounded once with the stage's part */
-            of[i] = f == 0 ? yf[i] + (y->t_lo + h * node) : yf[i] + h * acc;
+            of[i] = yf[i] + h * acc;
             finite &= isfinite(of[i]) != 0;
         }
     }
-    out->t_lo = 0.0; /* a stage state's t is its time */
     return finite;
 }
 
 /* The time after a step, t + t_lo + dt, as a rounded sum and its remainder (Knuth's TwoSum of
  * t and dt, the old remainder added to the new, then renormalised; Higham, "Accuracy and
  * Stability of Numerical Algorithms", 4.3). */
-static void clock_advance(const msd_state *s, double dt, msd_state *out)
+static void clock_advance(const msd_state *s, double dt, double *t, double *t_lo)
 {
     const double sum = s->t + dt;
     const double bt = sum - s->t;
     const double err = (s->t - (sum - bt)) + (dt - bt);
     const double lo = err + s->t_lo;
-    out->t = sum + lo;
-    out->t_lo = lo - (out->t - sum);
+    *t = sum + lo;
+    *t_lo = lo - (*t - sum);
 }
 
 /* One evaluation at a stage state: MSD_ERR_NONFINITE without evaluating when the stage state
@@ -310,9 +311,9 @@ msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *l
     if (!isfinite(dt) || !(dt > 0.0)) {
         return MSD_ERR_DT;
     }
-    msd_state end_time; /* the end time exactly as clock_advance will form it */
-    clock_advance(state, dt, &end_time);
-    if (!isfinite(end_time.t) || !isfinite(end_time.t_lo)) {
+    double t_end, t_end_lo; /* formed once, before any evaluation */
+    clock_advance(state, dt, &t_end, &t_end_lo);
+    if (!isfinite(t_end) || !isfinite(t_end_lo)) {
         return MSD_ERR_NONFINITE; /* the end time overflows: no evaluation spent on it */
     }
     const msd_step_options o = opts != NULL ? *opts : msd_step_options_default();
@@ -332,7 +333,8 @@ msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *l
     }
     if (st == MSD_OK) {
         q4_normalise(out.q_base, out.q_base);
-        clock_advance(state, dt, &out); /* exactly, whatever the sub-steps summed to */
+        out.t = t_end; /* exactly, whatever the sub-steps summed to */
+        out.t_lo = t_end_lo;
         st = msd_check_state(model, &out);
     }
     if (info != NULL) {

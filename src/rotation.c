@@ -61,30 +61,12 @@ MSD_KERNEL void rotations(const msd_model *m, const double *theta, msd_work *w, 
         if (joint_slides(m, plain, k)) { /* a constant rotation: the offset's turn alone */
             c = o->c;
             s = o->s;
-        } else {
-            const double ct = cos(theta[k - 1]), st = sin(theta[k - 1]);
-            switch (o->kind) {
-            case MSD_TURN_0:
-                c = ct;
-                s = st;
-                break;
-            case MSD_TURN_90:
-                c = -st;
-                s = ct;
-                break;
-            case MSD_TURN_M90:
-                c = st;
-                s = -ct;
-                break;
-            case MSD_TURN_180:
-                c = -ct;
-                s = -st;
-                break;
-            default: /* cos(t + g), sin(t + g) */
-                c = ct * o->c - st * o->s;
-                s = st * o->c + ct * o->s;
-                break;
-            }
+        } else { /* (cos(t + g), sin(t + g)) = Rz(g) (cos t, sin t) */
+            const double cs[3] = {cos(theta[k - 1]), sin(theta[k - 1]), 0.0};
+            double turned[3];
+            rz_apply(o, 0, cs, turned);
+            c = turned[0];
+            s = turned[1];
         }
         w->cos_theta[k] = c;
         w->sin_theta[k] = s;
