@@ -39,9 +39,19 @@ typedef struct turn_cs {
     double c, s;
 } turn_cs;
 
-/* The turn of the direction (x, y), normalised; (1, 0) for the zero vector. */
+/* The turn of the direction (x, y), normalised; (1, 0) for the zero vector. Tiny directions
+ * (entries of size sin(alpha) for all but exactly parallel axes, down to subnormals) are first
+ * scaled by a power of two (exact), so that the length and the quotients keep every bit the
+ * entries have: a subnormal length would make (c, s) far from unit. */
 static turn_cs turn_of(double y, double x)
 {
+    const double big = fmax(fabs(x), fabs(y));
+    if (big > 0.0 && big < 0x1p-900) {
+        int e;
+        (void)frexp(big, &e);
+        x = ldexp(x, -e);
+        y = ldexp(y, -e);
+    }
     const double r = hypot(x, y);
     const turn_cs t = {r > 0.0 ? x / r : 1.0, r > 0.0 ? y / r : 0.0};
     return t;

@@ -195,6 +195,48 @@ static void nearly_coordinate_axes_are_not_snapped(void)
     }
 }
 
+/* An axis whose other components are subnormal, with the next joint on the exact coordinate
+ * axis (fuzz_kinematics found (1 - u, 4.9e-324, 4.9e-324) behind a 120-degree turn: the two
+ * axes a subnormal angle apart, the decomposition's tiny turn lost its length and M was off by
+ * 499): the same mass matrix as with the exact coordinate axis, to round-off. */
+static void axis_with_subnormal_components_is_accurate(void)
+{
+    tu_rng r = {17};
+    msd_body base;
+    msd_link links[3];
+    tu_random_model(&r, 3, TU_AXES_RANDOM, &base, links);
+    links[0].q[0] = links[0].q[1] = links[0].q[2] = links[0].q[3] = 0.5;
+    links[1].q[0] = 1.0; /* joint 2 on the exact x axis, parallel to joint 1's to a subnormal */
+    links[1].q[1] = links[1].q[2] = links[1].q[3] = 0.0;
+    links[1].axis[0] = 1.0;
+    links[1].axis[1] = links[1].axis[2] = 0.0;
+    const double tiny[3] = {4.9406564584124654e-324, 1e-310, 1e-300};
+    for (int i = 0; i < 3; ++i) {
+        links[0].axis[0] = 0.99999999999999989;
+        links[0].axis[1] = tiny[i];
+        links[0].axis[2] = tiny[i];
+        msd_model m, exact;
+        CHECK_STATUS(msd_model_build(&m, &base, links, 3), MSD_OK);
+        links[0].axis[1] = links[0].axis[2] = 0.0;
+        CHECK_STATUS(msd_model_build(&exact, &base, links, 3), MSD_OK);
+        const double pos[3] = {0.0, 0.0, 0.0}, q[4] = {1.0, 0.0, 0.0, 0.0};
+        const double theta[3] = {0.3, -0.7, 1.1};
+        msd_state s, se;
+        CHECK_STATUS(msd_state_set(&m, pos, q, theta, NULL, 0.0, &s), MSD_OK);
+        CHECK_STATUS(msd_state_set(&exact, pos, q, theta, NULL, 0.0, &se), MSD_OK);
+        static double M[9 * 9], Me[9 * 9];
+        CHECK_STATUS(msd_mass_matrix(&m, &s, NULL, M), MSD_OK);
+        CHECK_STATUS(msd_mass_matrix(&exact, &se, NULL, Me), MSD_OK);
+        double worst = 0.0, scale = 0.0;
+        for (int e = 0; e < 81; ++e) {
+            worst = fmax(worst, fabs(M[e] - Me[e]));
+            scale = fmax(scale, fabs(Me[e]));
+        }
+        CHECK_MSG(worst <= 1e-14 * scale, "axis (1, %g, %g): M off by %.3g of %.3g", tiny[i],
+                  tiny[i], worst, scale);
+    }
+}
+
 /* ---- model validation ---- */
 
 /* Axisymmetric bodies (two equal principal moments: cylinders, discs, a slender rod) and
@@ -250,6 +292,7 @@ int main(void)
     RUN(tree_frames_reproduce_the_joint_rotations);
     RUN(aligned_geometry_gives_exact_turns);
     RUN(nearly_coordinate_axes_are_not_snapped);
+    RUN(axis_with_subnormal_components_is_accurate);
     RUN(axisymmetric_inertias_in_any_orientation_are_accepted);
     RUN(setters_refuse_a_model_that_was_not_built);
     return TU_RESULT();
