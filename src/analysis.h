@@ -1,6 +1,7 @@
 /* analysis.h - what the rooms of the design-time analysis share (kinematics.c,
- * inverse_dynamics.c, coriolis.c, linalg.c, difference.c, linearize.c, second_order.c): their
- * public headers, and the internal routines one room offers the others. Not installed. */
+ * inverse_dynamics.c, coriolis.c, linalg.c, difference.c, linearize.c, linearize_exact.c,
+ * second_order.c): their public headers, and the internal routines one room offers the
+ * others. Not installed. */
 #ifndef MSD_ANALYSIS_H
 #define MSD_ANALYSIS_H
 
@@ -48,5 +49,15 @@ typedef msd_status (*msd_diff_fn)(void *ctx, double offset, double *out);
  * D(h) = (fn(+h) - fn(-h)) / 2h, col = (4 D(h/2) - D(h)) / 3. Stops at fn's first error; col
  * is then partly written. */
 msd_status msd_difference_column(msd_diff_fn fn, void *ctx, double h, int count, double *col);
+
+/* ---- linearize_exact.c ---- */
+
+/* A = df/dx (nx x nx) and B = df/du (nx x nu), row-major in msd_linearize's orders, in closed
+ * form (docs/equations.md section 15), at a state and loads (may be NULL); work holds the
+ * evaluation afterwards. MSD_ERR_UNSUPPORTED (outputs untouched) for the ORBIT form, a load
+ * callback or a uniform field: the caller then differences (msd_linearize). Model and state
+ * are checked as msd_linearize checks them. */
+msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
+                               const msd_loads *loads, msd_work *work, double *A, double *B);
 
 #endif /* MSD_ANALYSIS_H */

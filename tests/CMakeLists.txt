@@ -31,7 +31,7 @@ endif()
 # (the fixtures); only the suites of internals see more, each named here: src/ for the unit
 # suites of src/ rooms that check internals; the suites of the programs' own modules add
 # tools/ below.
-set(MSD_TESTS_OF_SRC_INTERNALS unit_model unit_out_file)
+set(MSD_TESTS_OF_SRC_INTERNALS unit_model unit_out_file unit_linearize_exact)
 function(msd_test_suite name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
@@ -68,6 +68,7 @@ msd_test_suite(unit_gravity_orbit unit/test_gravity_orbit.c)
 msd_test_suite(unit_integrators unit/test_integrators.c)
 msd_test_suite(unit_step_failures unit/test_step_failures.c)
 msd_test_suite(unit_linearize unit/test_linearize.c)
+msd_test_suite(unit_linearize_exact unit/test_linearize_exact.c)
 msd_test_suite(unit_out_file unit/test_out_file.c)
 msd_test_suite(unit_rates_methods unit/test_rates_methods.c)
 msd_test_suite(unit_robotics unit/test_robotics.c)
