@@ -7,8 +7,10 @@
 
 #include <string.h>
 
-/* The tangents of the passes along one direction (dV, dtheta), every body in its internal
- * frame k' as the primal quantities of msd_work. */
+/* The tangents of the passes along one direction, every body in its internal frame k' as
+ * the primal quantities of msd_work. A direction is either a change dV of the rates (the
+ * momentum columns: the angles fixed) or a unit change of one joint angle theta_j at fixed V
+ * (the angle columns). */
 typedef struct lin_tangent {
     double w[MSD_MAX_LINKS + 1][3]; /* d w_k */
     double v[MSD_MAX_LINKS + 1][3]; /* d v_k */
@@ -18,58 +20,104 @@ typedef struct lin_tangent {
     double G[MSD_MAX_LINKS + 1][3]; /* d G_k */
 } lin_tangent;
 
-/* Section 15, outward (Eq. 35 differentiated): with d(A^T y)/dtheta_k = -e_z x (A^T y),
- *   revolute   dw_k = A^T dw_p - dth_k (z x w_k) + z dthd_k,  dv_k = A^T (dv_p + dw_p x b) - dth_k (z x v_k)
- *   prismatic  dw_k = A^T dw_p,  dv_k = A^T (dv_p + dw_p x b' + w_p x s_k dth_k) + z dthd_k */
-static void tangent_velocities(const msd_model *m, const msd_work *w, int plain, const double *dV,
-                               const double *dth, lin_tangent *t)
+/* What every direction reuses of the primal passes, per link c (parent p): the outboard
+ * momenta and loads turned into frame p, and their rates of change with theta_c
+ * (d(A_c x)/dtheta_c = A_c (e_z x x), revolute c). */
+typedef struct lin_primal {
+    double AQ[MSD_MAX_LINKS + 1][3];  /* A_c Q_c */
+    double AP[MSD_MAX_LINKS + 1][3];  /* A_c P_c = A_c Q_c + M_c (v_p + u_c) */
+    double AzQ[MSD_MAX_LINKS + 1][3]; /* A_c (z x Q_c) */
+    double AzH[MSD_MAX_LINKS + 1][3]; /* A_c (z x H_c) */
+    double AF[MSD_MAX_LINKS + 1][3];  /* A_c F_c */
+    double AzF[MSD_MAX_LINKS + 1][3]; /* A_c (z x F_c) */
+    double AzG[MSD_MAX_LINKS + 1][3]; /* A_c (z x G_c) */
+} lin_primal;
+
+/* y = A_c (z x x) */
+static void turned_z_cross(const msd_model *m, const msd_work *w, int c, const double x[3],
+                           double y[3])
 {
-    v3_copy(t->v[0], &dV[0]);
-    v3_copy(t->w[0], &dV[3]);
-    for (int k = 1; k <= m->n; ++k) {
-        const int p = tree_parent(m, plain, k);
-        double y[3];
-        joint_apply_t(m, w, k, t->w[p], t->w[k]);
-        v3_copy(y, t->v[p]);
-        v3_add_cross(y, t->w[p], joint_b(m, w, plain, k));
-        if (joint_slides(m, plain, k)) {
-            double db[3] = {0.0, 0.0, 0.0};
-            v3_add_scaled(db, dth[k - 1], m->slide_int[k]);
-            v3_add_cross(y, w->w[p], db);
-            joint_apply_t(m, w, k, y, t->v[k]);
-            t->v[k][2] += dV[5 + k];
-        } else {
-            double zw[3], zv[3];
-            joint_apply_t(m, w, k, y, t->v[k]);
-            z_cross(w->w[k], zw);
-            z_cross(w->v[k], zv);
-            v3_add_scaled(t->w[k], -dth[k - 1], zw);
-            v3_add_scaled(t->v[k], -dth[k - 1], zv);
-            t->w[k][2] += dV[5 + k];
+    double zx[3];
+    z_cross(x, zx);
+    joint_apply(m, w, c, zx, y);
+}
+
+static void primal_products(const msd_model *m, const msd_work *w, int plain, int loaded,
+                            lin_primal *q)
+{
+    for (int c = 1; c <= m->n; ++c) {
+        const int p = tree_parent(m, plain, c);
+        const double Mc = m->mass_composite[c];
+        double u[3];
+        joint_apply(m, w, c, w->Q[c], q->AQ[c]);
+        v3_cross(u, w->w[p], joint_b(m, w, plain, c));
+        if (joint_slides(m, plain, c)) {
+            v3_add_scaled(u, w->rates.thetadot[c - 1], m->slide_int[c]);
+        }
+        for (int i = 0; i < 3; ++i) {
+            q->AP[c][i] = q->AQ[c][i] + Mc * (w->v[p][i] + u[i]);
+        }
+        turned_z_cross(m, w, c, w->Q[c], q->AzQ[c]);
+        turned_z_cross(m, w, c, w->H[c], q->AzH[c]);
+        if (loaded) {
+            joint_apply(m, w, c, w->F[c], q->AF[c]);
+            turned_z_cross(m, w, c, w->F[c], q->AzF[c]);
+            turned_z_cross(m, w, c, w->G[c], q->AzG[c]);
         }
     }
 }
 
-/* out = d(A_c x) = A_c dx + dth_c A_c (z x x) (revolute c; prismatic: A_c dx) */
-static void tangent_turn(const msd_model *m, const msd_work *w, int plain, int c, double dth,
-                         const double x[3], const double dx[3], double out[3])
+/* Section 15, outward (Eq. 35 differentiated). Rates (j = 0), from dw_0, dv_0 of dV:
+ *   dw_k = A^T dw_p (+ z dthd_k revolute),  dv_k = A^T (dv_p + dw_p x b) (+ z dthd_k prismatic)
+ * angle j (j >= 1; zero before j, which precedes its subtree), with d(A^T y)/dtheta_j =
+ * -z x (A^T y): revolute dw_j = -z x w_j, dv_j = -z x v_j; prismatic dw_j = 0,
+ * dv_j = A^T (w_p x s_j); then as above without the rates. */
+static void tangent_velocities(const msd_model *m, const msd_work *w, int plain, const double *dV,
+                               int j, lin_tangent *t)
 {
-    joint_apply(m, w, c, dx, out);
-    if (!joint_slides(m, plain, c) && dth != 0.0) {
-        double zx[3], Azx[3];
-        z_cross(x, zx);
-        joint_apply(m, w, c, zx, Azx);
-        v3_add_scaled(out, dth, Azx);
+    const int first = j > 0 ? j : 1;
+    for (int k = 0; k < first; ++k) {
+        v3_zero(t->w[k]);
+        v3_zero(t->v[k]);
+    }
+    if (j == 0) {
+        v3_copy(t->v[0], &dV[0]);
+        v3_copy(t->w[0], &dV[3]);
+    }
+    for (int k = first; k <= m->n; ++k) {
+        const int p = tree_parent(m, plain, k), slides = joint_slides(m, plain, k);
+        double y[3];
+        joint_apply_t(m, w, k, t->w[p], t->w[k]);
+        v3_copy(y, t->v[p]);
+        v3_add_cross(y, t->w[p], joint_b(m, w, plain, k));
+        if (k == j && slides) {
+            v3_add_cross(y, w->w[p], m->slide_int[k]);
+        }
+        joint_apply_t(m, w, k, y, t->v[k]);
+        if (k == j && !slides) {
+            double zw[3], zv[3];
+            z_cross(w->w[k], zw);
+            z_cross(w->v[k], zv);
+            for (int i = 0; i < 3; ++i) {
+                t->w[k][i] -= zw[i];
+                t->v[k][i] -= zv[i];
+            }
+        }
+        if (j == 0) {
+            t->v[k][2] += slides ? dV[5 + k] : 0.0;
+            t->w[k][2] += slides ? 0.0 : dV[5 + k];
+        }
     }
 }
 
 /* Section 15, inward (section 6 differentiated), k = N..0, every child c with A = A_c, b = b'_c,
- * db = s_c dth_c (prismatic c), u = w_k x b (+ s_c thetadot_c):
- *   dQ_k = dw_k x c_k + sum_c (d(A Q_c) + M_c du),  du = dw_k x b + w_k x db (+ s_c dthd_c)
- *   dH_k = c_k x dv_k + j_k dw_k + sum_c (d(A H_c) + db x AP + b x dAP),
- *   AP = A Q_c + M_c (v_k + u),  dAP = d(A Q_c) + M_c (dv_k + du) */
+ * u = w_k x b (+ s_c thetadot_c):
+ *   dQ_k = dw_k x c_k + sum_c (d(A Q_c) + M_c du),  du = dw_k x b (+ s_c dthd_c) [+ w_k x s_j]
+ *   dH_k = c_k x dv_k + j_k dw_k + sum_c (d(A H_c) + b x dAP) [+ s_j x A P_j],
+ *   d(A x_c) = A dx_c [+ A (z x x_j)],  dAP = d(A Q_c) + M_c (dv_k + du)
+ * (bracketed: the child c = j of an angle direction, prismatic or revolute). */
 static void tangent_momenta(const msd_model *m, const msd_work *w, int plain, const double *dV,
-                            const double *dth, lin_tangent *t)
+                            int j, const lin_primal *q, lin_tangent *t)
 {
     for (int k = m->n; k >= 0; --k) {
         const double *c = m->c_int[k];
@@ -82,77 +130,80 @@ static void tangent_momenta(const msd_model *m, const msd_work *w, int plain, co
         }
         for (int ch = tree_first_child(m, plain, k); ch != 0; ch = tree_next_child(m, plain, ch)) {
             const double *b = joint_b(m, w, plain, ch);
-            const double Mo = m->mass_composite[ch], dq = dth[ch - 1];
-            double AQ[3], dAQ[3], dAH[3], u[3], du[3], db[3] = {0.0, 0.0, 0.0};
-            joint_apply(m, w, ch, w->Q[ch], AQ);
-            tangent_turn(m, w, plain, ch, dq, w->Q[ch], t->Q[ch], dAQ);
-            tangent_turn(m, w, plain, ch, dq, w->H[ch], t->H[ch], dAH);
-            v3_cross(u, w->w[k], b);
+            const double Mo = m->mass_composite[ch];
+            const int slides = joint_slides(m, plain, ch);
+            double dAQ[3], dAH[3], du[3];
+            joint_apply(m, w, ch, t->Q[ch], dAQ);
+            joint_apply(m, w, ch, t->H[ch], dAH);
             v3_cross(du, t->w[k], b);
-            if (joint_slides(m, plain, ch)) {
-                v3_add_scaled(u, w->rates.thetadot[ch - 1], m->slide_int[ch]);
+            if (j == 0 && slides) {
                 v3_add_scaled(du, dV[5 + ch], m->slide_int[ch]);
-                v3_add_scaled(db, dq, m->slide_int[ch]);
-                v3_add_cross(du, w->w[k], db);
             }
-            double AP[3], dAP[3];
+            if (ch == j && slides) {
+                v3_add_cross(du, w->w[k], m->slide_int[ch]);
+                v3_add_cross(dH, m->slide_int[ch], q->AP[ch]);
+            } else if (ch == j) {
+                for (int i = 0; i < 3; ++i) {
+                    dAQ[i] += q->AzQ[ch][i];
+                    dAH[i] += q->AzH[ch][i];
+                }
+            }
+            double dAP[3];
             for (int i = 0; i < 3; ++i) {
                 dQ[i] += dAQ[i] + Mo * du[i];
-                AP[i] = AQ[i] + Mo * (w->v[k][i] + u[i]);
                 dAP[i] = dAQ[i] + Mo * (t->v[k][i] + du[i]);
                 dH[i] += dAH[i];
             }
-            v3_add_cross(dH, db, AP);
             v3_add_cross(dH, b, dAP);
         }
     }
 }
 
-/* Section 15, the composite loads (section 7 differentiated; only the joint angles move them):
- *   dF_k = sum_c d(A F_c),  dG_k = sum_c (d(A G_c) + db x A F_c + b x d(A F_c)) */
-static void tangent_loads(const msd_model *m, const msd_work *w, int plain, const double *dth,
-                          lin_tangent *t)
+/* Section 15, the composite loads of an angle direction (section 7 differentiated): only the
+ * ancestors of j change. At p = p(j): revolute dF_p = A (z x F_j), dG_p = A (z x G_j) +
+ * b x dF_p; prismatic dF_p = 0, dG_p = s_j x A F_j; then from each k to its parent p:
+ * dF_p = A_k dF_k, dG_p = A_k dG_k + b_k x A_k dF_k. */
+static void tangent_loads(const msd_model *m, const msd_work *w, int plain, int j,
+                          const lin_primal *q, lin_tangent *t)
 {
-    for (int k = m->n; k >= 0; --k) {
-        double *dF = t->F[k], *dG = t->G[k];
-        v3_zero(dF);
-        v3_zero(dG);
-        for (int ch = tree_first_child(m, plain, k); ch != 0; ch = tree_next_child(m, plain, ch)) {
-            const double dq = dth[ch - 1];
-            double AF[3], dAF[3], dAG[3], db[3] = {0.0, 0.0, 0.0};
-            joint_apply(m, w, ch, w->F[ch], AF);
-            tangent_turn(m, w, plain, ch, dq, w->F[ch], t->F[ch], dAF);
-            tangent_turn(m, w, plain, ch, dq, w->G[ch], t->G[ch], dAG);
-            if (joint_slides(m, plain, ch)) {
-                v3_add_scaled(db, dq, m->slide_int[ch]);
-            }
-            for (int i = 0; i < 3; ++i) {
-                dF[i] += dAF[i];
-                dG[i] += dAG[i];
-            }
-            v3_add_cross(dG, db, AF);
-            v3_add_cross(dG, joint_b(m, w, plain, ch), dAF);
-        }
+    memset(t->F, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
+    memset(t->G, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
+    int k = j, p = tree_parent(m, plain, j);
+    if (joint_slides(m, plain, j)) {
+        v3_cross(t->G[p], m->slide_int[j], q->AF[j]);
+    } else {
+        v3_copy(t->F[p], q->AzF[j]);
+        v3_copy(t->G[p], q->AzG[j]);
+        v3_add_cross(t->G[p], joint_b(m, w, plain, j), q->AzF[j]);
+    }
+    while (p > 0) {
+        k = p;
+        p = tree_parent(m, plain, k);
+        double AF[3];
+        joint_apply(m, w, k, t->F[k], AF);
+        joint_apply(m, w, k, t->G[k], t->G[p]);
+        v3_copy(t->F[p], AF);
+        v3_add_cross(t->G[p], joint_b(m, w, plain, k), AF);
     }
 }
 
-/* The tangent along (dV, dth) of d(M V) (dp, dof entries) and of the momentum rows of f
- * (dfm: dP_0, dH_0, dHa; 6 + n entries) at fixed states P_0, H_0:
+/* The tangent along a direction (dV for j = 0, theta_j for j >= 1) of d(M V) (dp, dof entries)
+ * and of the momentum rows of f (dfm: dP_0, dH_0, dHa; 6 + n entries) at fixed states P_0, H_0:
  *   d dP_0 = dF_0 - dw_0 x P_0,   d dH_0 = dG_0 - dw_0 x H_0 - dv_0 x Q_0 - v_0 x dQ_0
  *   revolute  d dHa_k = (dG_k - dw_k x H_k - w_k x dH_k - dv_k x Q_k - v_k x dQ_k)_z + du_k
  *   prismatic d dPa_k = (dF_k - dw_k x P_k - w_k x dP_k)_z + du_k,  dP_k = dQ_k + M_k dv_k
- *   du_k = -spring_k dth_k - damper_k dthd_k.  loaded: whether w->F, w->G are not all zero. */
+ *   du_k = -spring_k dtheta_k - damper_k dthd_k.  loaded: whether w->F, w->G are not all zero. */
 static void tangent(const msd_model *m, const msd_state *s, const msd_work *w, int plain,
-                    int loaded, const double *dV, const double *dth, lin_tangent *t, double *dp,
-                    double *dfm)
+                    int loaded, const double *dV, int j, const lin_primal *q, lin_tangent *t,
+                    double *dp, double *dfm)
 {
-    tangent_velocities(m, w, plain, dV, dth, t);
-    tangent_momenta(m, w, plain, dV, dth, t);
-    if (loaded) {
-        tangent_loads(m, w, plain, dth, t);
+    tangent_velocities(m, w, plain, dV, j, t);
+    tangent_momenta(m, w, plain, dV, j, q, t);
+    if (loaded && j > 0) {
+        tangent_loads(m, w, plain, j, q, t);
     } else {
-        memset(t->F, 0, sizeof(t->F));
-        memset(t->G, 0, sizeof(t->G));
+        memset(t->F, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
+        memset(t->G, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
     }
     const double M0 = m->mass_composite[0];
     for (int i = 0; i < 3; ++i) {
@@ -169,7 +220,7 @@ static void tangent(const msd_model *m, const msd_state *s, const msd_work *w, i
     for (int k = 1; k <= m->n; ++k) {
         const msd_link *l = &m->link[k - 1];
         const double *wk = w->w[k], *vk = w->v[k], *dw = t->w[k], *dv = t->v[k];
-        const double du = -l->spring_k * dth[k - 1] - l->damper_c * dV[5 + k];
+        const double du = j == 0 ? -l->damper_c * dV[5 + k] : (k == j ? -l->spring_k : 0.0);
         if (joint_slides(m, plain, k)) {
             const double Mk = m->mass_composite[k];
             const double P[2] = {w->Q[k][0] + Mk * vk[0], w->Q[k][1] + Mk * vk[1]};
@@ -248,17 +299,17 @@ static void input_matrix(const msd_model *m, int nx, int nu, double *B)
 /* Columns of the momentum states (section 15): dV = M^-1 e_j, the rates' part only (the direct
  * terms of P_0 and H_0 are added by direct_terms). */
 static void momentum_columns(const msd_model *m, const msd_state *s, const msd_attitude *a,
-                             const msd_work *w, int plain, int loaded, int nx, double *Al)
+                             const msd_work *w, int plain, const lin_primal *q, int nx,
+                             double *Al)
 {
     const int dof = 6 + m->n;
-    static const double zero[MSD_MAX_LINKS] = {0.0};
     lin_tangent t;
     double e[MSD_MAX_DOF] = {0.0}, dV[MSD_MAX_DOF], dp[MSD_MAX_DOF], col[MSD_LIN_MAX_X] = {0.0};
     for (int j = 0; j < dof; ++j) {
         e[j] = 1.0;
         msd_stage_solve(m, w, e, dV);
         e[j] = 0.0;
-        tangent(m, s, w, plain, loaded, dV, zero, &t, dp, col);
+        tangent(m, s, w, plain, 0, dV, 0, q, &t, dp, col);
         kinematic_rows(m, s, a, dV, col);
         for (int i = 0; i < nx; ++i) {
             Al[i * nx + j] = col[i];
@@ -269,17 +320,15 @@ static void momentum_columns(const msd_model *m, const msd_state *s, const msd_a
 /* Columns of the joint angles: the explicit tangent at fixed V, plus the rates' change
  * dV = -M^-1 d(M V)/dtheta_j carried by the momentum columns already formed (linear in dV). */
 static void angle_columns(const msd_model *m, const msd_state *s, const msd_work *w, int plain,
-                          int loaded, int nx, double *Al)
+                          int loaded, const lin_primal *q, int nx, double *Al)
 {
     const int n = m->n, dof = 6 + n;
     static const double zeroV[MSD_MAX_DOF] = {0.0};
     lin_tangent t;
-    double dth[MSD_MAX_LINKS] = {0.0}, dp[MSD_MAX_DOF], col[MSD_LIN_MAX_X] = {0.0};
-    for (int j = 0; j < n; ++j) {
-        dth[j] = 1.0;
-        tangent(m, s, w, plain, loaded, zeroV, dth, &t, dp, col);
-        dth[j] = 0.0;
-        const int cj = 13 + n + j;
+    double dp[MSD_MAX_DOF], col[MSD_LIN_MAX_X] = {0.0};
+    for (int j = 1; j <= n; ++j) {
+        tangent(m, s, w, plain, loaded, zeroV, j, q, &t, dp, col);
+        const int cj = 12 + n + j;
         for (int i = 0; i < nx; ++i) {
             double acc = i < dof ? col[i] : 0.0;
             for (int c = 0; c < dof; ++c) {
@@ -382,8 +431,10 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     /* A is assembled in local storage and written only when every entry is finite */
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
     memset(Al, 0, sizeof(double) * (size_t)(nx * nx));
-    momentum_columns(m, state, &att, work, plain, loaded, nx, Al);
-    angle_columns(m, state, work, plain, loaded, nx, Al);
+    lin_primal q;
+    primal_products(m, work, plain, loaded, &q);
+    momentum_columns(m, state, &att, work, plain, &q, nx, Al);
+    angle_columns(m, state, work, plain, loaded, &q, nx, Al);
     wheel_columns(m, nx, Al);
     direct_terms(m, state, &att, work, nx, Al);
     if (!msd_all_finite(Al, nx * nx)) {
