@@ -1,8 +1,8 @@
 /* linearize_exact.c - A = df/dx and B = df/du of the momentum-state dynamics in closed form
  * (docs/equations.md section 15): the tangent-linear form of the velocity, momentum and load
- * passes of one evaluation, with V = M^-1 p solved by the evaluation's factor. PAPER form, no
- * load callback, no uniform field; anything else is MSD_ERR_UNSUPPORTED, for the caller to
- * fall back to differences (linearize.c). */
+ * passes of one evaluation, with V = M^-1 p solved by the evaluation's factor. PAPER form
+ * (with or without the uniform field), no load callback; anything else is
+ * MSD_ERR_UNSUPPORTED, for the caller to fall back to differences (linearize.c). */
 #include "analysis.h"
 
 #include <string.h>
@@ -31,6 +31,7 @@ typedef struct lin_primal {
     double AF[MSD_MAX_LINKS + 1][3];  /* A_c F_c */
     double AzF[MSD_MAX_LINKS + 1][3]; /* A_c (z x F_c) */
     double AzG[MSD_MAX_LINKS + 1][3]; /* A_c (z x G_c) */
+    double a[MSD_MAX_LINKS + 1][3];   /* the uniform field in frame k (body k; zero if none) */
 } lin_primal;
 
 /* y = A_c (z x x) */
@@ -43,8 +44,12 @@ static void turned_z_cross(const msd_model *m, const msd_work *w, int c, const d
 }
 
 static void primal_products(const msd_model *m, const msd_work *w, int plain, int loaded,
-                            lin_primal *q)
+                            const double a_base[3], lin_primal *q)
 {
+    v3_copy(q->a[0], a_base);
+    for (int c = 1; c <= m->n; ++c) {
+        joint_apply_t(m, w, c, q->a[tree_parent(m, plain, c)], q->a[c]);
+    }
     for (int c = 1; c <= m->n; ++c) {
         const int p = tree_parent(m, plain, c);
         const double Mc = m->mass_composite[c];
@@ -159,31 +164,60 @@ static void tangent_momenta(const msd_model *m, const msd_work *w, int plain, co
     }
 }
 
-/* Section 15, the composite loads of an angle direction (section 7 differentiated): only the
- * ancestors of j change. At p = p(j): revolute dF_p = A (z x F_j), dG_p = A (z x G_j) +
- * b x dF_p; prismatic dF_p = 0, dG_p = s_j x A F_j; then from each k to its parent p:
- * dF_p = A_k dF_k, dG_p = A_k dG_k + b_k x A_k dF_k. */
+/* Section 15, the composite loads (section 7 differentiated), of an angle direction j >= 1
+ * or, j = 0, of a change da_0 of the uniform field in the base frame (an attitude direction).
+ * The field acts as the per-body loads m_k a_k at the centres of mass (f_k += m_k a_k,
+ * g_k += c_k x a_k: the composites are msd_form_loads' M_k a_k and C_k x a_k), so with
+ * da_k = A^T da_p outward (angle j: da_j = -z x a_j revolute, 0 prismatic, zero before j):
+ *   dF_k = m_k da_k + sum_c d(A F_c),  dG_k = c_k x da_k + sum_c (d(A G_c) + b x d(A F_c))
+ *   [+ s_j x A F_j for the prismatic child j; d(A x_c) = A dx_c + A (z x x_j) for c = j]. */
 static void tangent_loads(const msd_model *m, const msd_work *w, int plain, int j,
-                          const lin_primal *q, lin_tangent *t)
+                          const double da0[3], const lin_primal *q, lin_tangent *t)
 {
-    memset(t->F, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
-    memset(t->G, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
-    int k = j, p = tree_parent(m, plain, j);
-    if (joint_slides(m, plain, j)) {
-        v3_cross(t->G[p], m->slide_int[j], q->AF[j]);
-    } else {
-        v3_copy(t->F[p], q->AzF[j]);
-        v3_copy(t->G[p], q->AzG[j]);
-        v3_add_cross(t->G[p], joint_b(m, w, plain, j), q->AzF[j]);
+    double da[MSD_MAX_LINKS + 1][3];
+    const int first = j > 0 ? j : 1;
+    for (int k = 0; k < first; ++k) {
+        v3_zero(da[k]);
     }
-    while (p > 0) {
-        k = p;
-        p = tree_parent(m, plain, k);
-        double AF[3];
-        joint_apply(m, w, k, t->F[k], AF);
-        joint_apply(m, w, k, t->G[k], t->G[p]);
-        v3_copy(t->F[p], AF);
-        v3_add_cross(t->G[p], joint_b(m, w, plain, k), AF);
+    if (j == 0) {
+        v3_copy(da[0], da0);
+    }
+    for (int k = first; k <= m->n; ++k) {
+        joint_apply_t(m, w, k, da[tree_parent(m, plain, k)], da[k]);
+        if (k == j && !joint_slides(m, plain, k)) {
+            double za[3];
+            z_cross(q->a[k], za);
+            for (int i = 0; i < 3; ++i) {
+                da[k][i] -= za[i];
+            }
+        }
+    }
+    const double mass0 = m->base.mass;
+    for (int k = m->n; k >= 0; --k) {
+        double *dF = t->F[k], *dG = t->G[k];
+        const double mk = k == 0 ? mass0 : m->link[k - 1].body.mass;
+        for (int i = 0; i < 3; ++i) {
+            dF[i] = mk * da[k][i];
+        }
+        v3_cross(dG, m->c_int[k], da[k]);
+        for (int ch = tree_first_child(m, plain, k); ch != 0; ch = tree_next_child(m, plain, ch)) {
+            double dAF[3], dAG[3];
+            joint_apply(m, w, ch, t->F[ch], dAF);
+            joint_apply(m, w, ch, t->G[ch], dAG);
+            if (ch == j && joint_slides(m, plain, ch)) {
+                v3_add_cross(dG, m->slide_int[ch], q->AF[ch]);
+            } else if (ch == j) {
+                for (int i = 0; i < 3; ++i) {
+                    dAF[i] += q->AzF[ch][i];
+                    dAG[i] += q->AzG[ch][i];
+                }
+            }
+            for (int i = 0; i < 3; ++i) {
+                dF[i] += dAF[i];
+                dG[i] += dAG[i];
+            }
+            v3_add_cross(dG, joint_b(m, w, plain, ch), dAF);
+        }
     }
 }
 
@@ -200,7 +234,8 @@ static void tangent(const msd_model *m, const msd_state *s, const msd_work *w, i
     tangent_velocities(m, w, plain, dV, j, t);
     tangent_momenta(m, w, plain, dV, j, q, t);
     if (loaded && j > 0) {
-        tangent_loads(m, w, plain, j, q, t);
+        static const double none[3] = {0.0, 0.0, 0.0};
+        tangent_loads(m, w, plain, j, none, q, t);
     } else {
         memset(t->F, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
         memset(t->G, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
@@ -260,19 +295,46 @@ static void kinematic_rows(const msd_model *m, const msd_state *s, const msd_att
     }
 }
 
-/* What the closed form supports: PAPER form, no callback, no uniform field. */
+/* What the closed form supports: PAPER form, no callback. */
 static msd_status supported(const msd_state *s, const msd_loads *loads)
 {
-    if (s->form != MSD_FORM_PAPER) {
+    if (s->form != MSD_FORM_PAPER || (loads != NULL && loads->callback != NULL)) {
         return MSD_ERR_UNSUPPORTED;
     }
-    if (loads != NULL) {
-        const double *au = loads->accel_inertial;
-        if (loads->callback != NULL || au[0] != 0.0 || au[1] != 0.0 || au[2] != 0.0) {
-            return MSD_ERR_UNSUPPORTED;
+    return MSD_OK;
+}
+
+/* The uniform field's share of the attitude columns: a_0 = R_h^T a / |q|^2 moves by
+ * da_0 = 2 vec(q* (x) [0; a] (x) e_i) / |q|^2 - 2 q_i a_0 / |q|^2, and with it the composite
+ * loads (tangent_loads, j = 0) in the momentum rows. */
+static void field_attitude_terms(const msd_model *m, const msd_state *s, const msd_attitude *a,
+                                 const double au[3], const msd_work *w, int plain,
+                                 const lin_primal *q, int nx, double *Al)
+{
+    const int n = m->n;
+    const double *qb = s->q_base;
+    const double qc[4] = {qb[0], -qb[1], -qb[2], -qb[3]};
+    const double ap[4] = {0.0, au[0], au[1], au[2]};
+    double qa[4];
+    q4_mul(qa, qc, ap);
+    lin_tangent t;
+    for (int j = 0; j < 4; ++j) {
+        double ej[4] = {0.0, 0.0, 0.0, 0.0}, prod[4], da0[3];
+        ej[j] = 1.0;
+        q4_mul(prod, qa, ej);
+        for (int i = 0; i < 3; ++i) {
+            da0[i] = 2.0 * prod[1 + i] * a->inv - 2.0 * qb[j] * a->inv * q->a[0][i];
+        }
+        tangent_loads(m, w, plain, 0, da0, q, &t);
+        const int cj = 9 + n + j;
+        for (int i = 0; i < 3; ++i) {
+            Al[i * nx + cj] += t.F[0][i];
+            Al[(3 + i) * nx + cj] += t.G[0][i];
+        }
+        for (int k = 1; k <= n; ++k) {
+            Al[(5 + k) * nx + cj] += joint_slides(m, plain, k) ? t.F[k][2] : t.G[k][2];
         }
     }
-    return MSD_OK;
 }
 
 /* B: the inputs enter with constant coefficients (joint torques dHa, F_0 dP_0, G_0 dH_0 in the
@@ -422,21 +484,34 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     const msd_model *m = model;
     const int plain = model_plain(m);
     const int n = m->n, nx = 13 + 2 * n + m->n_wheels, nu = 6 + n + m->n_wheels;
-    int loaded = 0;
+    msd_attitude att;
+    msd_quat_to_matrix_homogeneous(state->q_base, &att.Rh, &att.inv);
+    /* the uniform field in the base frame, as msd_form_loads forms it */
+    const double *au = loads != NULL ? loads->accel_inertial : NULL;
+    const int uniform = au != NULL && (au[0] != 0.0 || au[1] != 0.0 || au[2] != 0.0);
+    double a_base[3] = {0.0, 0.0, 0.0};
+    if (uniform) {
+        m3t_mul_v(a_base, &att.Rh, au);
+        for (int i = 0; i < 3; ++i) {
+            a_base[i] *= att.inv;
+        }
+    }
+    int loaded = uniform;
     for (int k = 0; k <= n; ++k) {
         loaded |= v3_dot(work->F[k], work->F[k]) != 0.0 || v3_dot(work->G[k], work->G[k]) != 0.0;
     }
-    msd_attitude att;
-    msd_quat_to_matrix_homogeneous(state->q_base, &att.Rh, &att.inv);
     /* A is assembled in local storage and written only when every entry is finite */
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
     memset(Al, 0, sizeof(double) * (size_t)(nx * nx));
     lin_primal q;
-    primal_products(m, work, plain, loaded, &q);
+    primal_products(m, work, plain, loaded, a_base, &q);
     momentum_columns(m, state, &att, work, plain, &q, nx, Al);
     angle_columns(m, state, work, plain, loaded, &q, nx, Al);
     wheel_columns(m, nx, Al);
     direct_terms(m, state, &att, work, nx, Al);
+    if (uniform) {
+        field_attitude_terms(m, state, &att, au, work, plain, &q, nx, Al);
+    }
     if (!msd_all_finite(Al, nx * nx)) {
         return MSD_ERR_NONFINITE;
     }

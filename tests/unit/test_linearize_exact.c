@@ -1,6 +1,6 @@
 /* test_linearize_exact.c - the closed-form A = df/dx and B = df/du (src/linearize_exact.c) of
  * random chains and trees (revolute and prismatic joints, springs, dampers, wheels, loads,
- * both rate methods) agree with msd_linearize's differences and with an independent
+ * uniform fields, both rate methods) agree with msd_linearize's differences and with an independent
  * sixth-order central difference of msd_derivatives written here; what the closed form does
  * not cover is refused with MSD_ERR_UNSUPPORTED. */
 #include "analysis.h"
@@ -73,6 +73,11 @@ static int random_case(tu_rng *r, int n, int tree, msd_model *m, msd_state *s, m
     }
     for (int i = 0; i < wheels; ++i) {
         ld->u_wheel[i] = tu_uniform(r, -0.1, 0.1);
+    }
+    if (tu_uniform(r, 0.0, 1.0) < 0.5) { /* a uniform field, now and then */
+        for (int i = 0; i < 3; ++i) {
+            ld->accel_inertial[i] = tu_uniform(r, -10.0, 10.0);
+        }
     }
     for (int f = 0; f < 3; ++f) {
         const int body = (int)(tu_next(r) % (uint64_t)(n + 1));
@@ -397,8 +402,8 @@ static int dummy_callback(const msd_model *m, const msd_state *s, const msd_rate
     return 0;
 }
 
-/* ORBIT form, a load callback and a uniform field are left to the differences: the status
- * says so and the outputs are untouched. */
+/* The ORBIT form and a load callback are left to the differences: the status says so and the
+ * outputs are untouched. */
 static void unsupported_cases_are_refused(void)
 {
     tu_rng r = {5};
@@ -413,9 +418,6 @@ static void unsupported_cases_are_refused(void)
     msd_loads lc = ld;
     lc.callback = dummy_callback;
     CHECK_STATUS(msd_linearize_exact(&m, &s, &lc, &work, A, B), MSD_ERR_UNSUPPORTED);
-    msd_loads lf = ld;
-    lf.accel_inertial[1] = -9.81;
-    CHECK_STATUS(msd_linearize_exact(&m, &s, &lf, &work, A, B), MSD_ERR_UNSUPPORTED);
     msd_state so = s;
     CHECK_STATUS(msd_state_convert(&m, &so, MSD_FORM_ORBIT), MSD_OK);
     CHECK_STATUS(msd_linearize_exact(&m, &so, &ld, &work, A, B), MSD_ERR_UNSUPPORTED);
