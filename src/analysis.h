@@ -54,7 +54,7 @@ msd_status msd_difference_column(msd_diff_fn fn, void *ctx, double h, int count,
 
 /* A = df/dx (nx x nx) and B = df/du (nx x nu), row-major in msd_linearize's orders, in closed
  * form (docs/equations.md section 15), at a state and loads (may be NULL); work holds the
- * evaluation afterwards. MSD_ERR_UNSUPPORTED (outputs untouched) for the ORBIT form or a load
+ * evaluation afterwards. Either form; MSD_ERR_UNSUPPORTED (outputs untouched) for a load
  * callback: the caller then differences (msd_linearize). Model and state
  * are checked as msd_linearize checks them. */
 msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,

@@ -1,8 +1,9 @@
 /* linearize_exact.c - A = df/dx and B = df/du of the momentum-state dynamics in closed form
  * (docs/equations.md section 15): the tangent-linear form of the velocity, momentum and load
- * passes of one evaluation, with V = M^-1 p solved by the evaluation's factor. PAPER form
- * (with or without the uniform field), no load callback; anything else is
- * MSD_ERR_UNSUPPORTED, for the caller to fall back to differences (linearize.c). */
+ * passes of one evaluation, with V = M^-1 p solved by the evaluation's factor. Both forms
+ * (PAPER with or without the uniform field), no load callback: a callback's loads may depend
+ * on anything, so it is MSD_ERR_UNSUPPORTED, for the caller to fall back to differences
+ * (linearize.c). */
 #include "analysis.h"
 
 #include <string.h>
@@ -31,8 +32,25 @@ typedef struct lin_primal {
     double AF[MSD_MAX_LINKS + 1][3];  /* A_c F_c */
     double AzF[MSD_MAX_LINKS + 1][3]; /* A_c (z x F_c) */
     double AzG[MSD_MAX_LINKS + 1][3]; /* A_c (z x G_c) */
-    double a[MSD_MAX_LINKS + 1][3];   /* the uniform field in frame k (body k; zero if none) */
+    double a[MSD_MAX_LINKS + 1][3];   /* the field in frame k (body k; zero if none): PAPER
+                                         the uniform field, ORBIT -a_cm (the fictitious one) */
+    /* ORBIT form: the attitude, the composite external forces before the centre-of-mass
+     * frame's share, and their turn A_c (z x F_c) */
+    int orbit;
+    const msd_attitude *att;
+    double Fu[MSD_MAX_LINKS + 1][3];
+    double AzFu[MSD_MAX_LINKS + 1][3];
 } lin_primal;
+
+/* out = R x (R_h x / |q|^2, as form.c rotates the ORBIT derivatives out) */
+static void rotate_out(const msd_attitude *a, const double x[3], double out[3])
+{
+    double t[3];
+    m3_mul_v(t, &a->Rh, x);
+    for (int i = 0; i < 3; ++i) {
+        out[i] = t[i] * a->inv;
+    }
+}
 
 /* y = A_c (z x x) */
 static void turned_z_cross(const msd_model *m, const msd_work *w, int c, const double x[3],
@@ -175,13 +193,12 @@ static void tangent_loads(const msd_model *m, const msd_work *w, int plain, int 
                           const double da0[3], const lin_primal *q, lin_tangent *t)
 {
     double da[MSD_MAX_LINKS + 1][3];
-    const int first = j > 0 ? j : 1;
+    const int seeded = da0[0] != 0.0 || da0[1] != 0.0 || da0[2] != 0.0;
+    const int first = j > 0 && !seeded ? j : 1;
     for (int k = 0; k < first; ++k) {
         v3_zero(da[k]);
     }
-    if (j == 0) {
-        v3_copy(da[0], da0);
-    }
+    v3_copy(da[0], da0);
     for (int k = first; k <= m->n; ++k) {
         joint_apply_t(m, w, k, da[tree_parent(m, plain, k)], da[k]);
         if (k == j && !joint_slides(m, plain, k)) {
@@ -233,25 +250,43 @@ static void tangent(const msd_model *m, const msd_state *s, const msd_work *w, i
 {
     tangent_velocities(m, w, plain, dV, j, t);
     tangent_momenta(m, w, plain, dV, j, q, t);
+    const double M0 = m->mass_composite[0];
+    double dFu0[3] = {0.0, 0.0, 0.0}, da0[3] = {0.0, 0.0, 0.0};
+    if (loaded && j > 0 && q->orbit && !joint_slides(m, plain, j)) {
+        /* ORBIT: the external force turned to the base, dF_0 = A_0,p(j) A_j (z x F_j), moves
+         * a_cm = F_0 / M_0: the field -a_cm changes by -dF_0 / M_0 */
+        v3_copy(dFu0, q->AzFu[j]);
+        for (int k = tree_parent(m, plain, j); k > 0; k = tree_parent(m, plain, k)) {
+            double y[3];
+            joint_apply(m, w, k, dFu0, y);
+            v3_copy(dFu0, y);
+        }
+        for (int i = 0; i < 3; ++i) {
+            da0[i] = -dFu0[i] / M0;
+        }
+    }
     if (loaded && j > 0) {
-        static const double none[3] = {0.0, 0.0, 0.0};
-        tangent_loads(m, w, plain, j, none, q, t);
+        tangent_loads(m, w, plain, j, da0, q, t);
     } else {
         memset(t->F, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
         memset(t->G, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
     }
-    const double M0 = m->mass_composite[0];
     for (int i = 0; i < 3; ++i) {
         dp[i] = t->Q[0][i] + M0 * t->v[0][i];
         dp[3 + i] = t->H[0][i];
     }
     double *dP0 = &dfm[0], *dH0 = &dfm[3];
-    v3_copy(dP0, t->F[0]);
-    v3_sub_cross(dP0, t->w[0], s->P0);
-    v3_copy(dH0, t->G[0]);
-    v3_sub_cross(dH0, t->w[0], s->H0);
-    v3_sub_cross(dH0, t->v[0], w->Q[0]);
-    v3_sub_cross(dH0, w->v[0], t->Q[0]);
+    if (q->orbit) { /* dP_I/dt = R F_0, dL_I/dt = R G'_0: the loads only */
+        rotate_out(q->att, dFu0, dP0);
+        rotate_out(q->att, t->G[0], dH0);
+    } else {
+        v3_copy(dP0, t->F[0]);
+        v3_sub_cross(dP0, t->w[0], s->P0);
+        v3_copy(dH0, t->G[0]);
+        v3_sub_cross(dH0, t->w[0], s->H0);
+        v3_sub_cross(dH0, t->v[0], w->Q[0]);
+        v3_sub_cross(dH0, w->v[0], t->Q[0]);
+    }
     for (int k = 1; k <= m->n; ++k) {
         const msd_link *l = &m->link[k - 1];
         const double *wk = w->w[k], *vk = w->v[k], *dw = t->w[k], *dv = t->v[k];
@@ -282,8 +317,8 @@ static void kinematic_rows(const msd_model *m, const msd_state *s, const msd_att
     const int n = m->n;
     double r[3];
     m3_mul_v(r, &a->Rh, &dV[0]);
-    for (int i = 0; i < 3; ++i) {
-        col[6 + n + i] = r[i] * a->inv;
+    for (int i = 0; i < 3; ++i) { /* ORBIT: dR_cm/dt = P_I / M does not see the rates */
+        col[6 + n + i] = s->form == MSD_FORM_ORBIT ? 0.0 : r[i] * a->inv;
     }
     const double hw[3] = {0.5 * dV[3], 0.5 * dV[4], 0.5 * dV[5]};
     q4_mul_pure(&col[9 + n], s->q_base, hw);
@@ -295,10 +330,10 @@ static void kinematic_rows(const msd_model *m, const msd_state *s, const msd_att
     }
 }
 
-/* What the closed form supports: PAPER form, no callback. */
-static msd_status supported(const msd_state *s, const msd_loads *loads)
+/* What the closed form supports: either form, no callback. */
+static msd_status supported(const msd_loads *loads)
 {
-    if (s->form != MSD_FORM_PAPER || (loads != NULL && loads->callback != NULL)) {
+    if (loads != NULL && loads->callback != NULL) {
         return MSD_ERR_UNSUPPORTED;
     }
     return MSD_OK;
@@ -457,6 +492,143 @@ static void direct_terms(const msd_model *m, const msd_state *s, const msd_attit
     }
 }
 
+/* ---- the ORBIT form (docs/orbit_form.md): p = [0; R^T L_I - sum_i h_i a_i; Ha'], relative
+ * velocities, loads of the frame that translates with the centre of mass ---- */
+
+/* The composite external forces before the centre-of-mass frame's share (section 7's
+ * recursion on the forces alone; F_0 / M_0 = a_cm) and their turns A_c (z x F_c). */
+static void orbit_forces(const msd_model *m, const msd_loads *ld, const msd_work *w, int plain,
+                         lin_primal *q)
+{
+    for (int k = m->n; k >= 0; --k) {
+        double *F = q->Fu[k];
+        if (ld == NULL) {
+            v3_zero(F);
+        } else if (m->U_identity[k]) {
+            v3_copy(F, ld->force[k]);
+        } else {
+            m3t_mul_v(F, &m->U[k], ld->force[k]);
+        }
+        for (int c = tree_first_child(m, plain, k); c != 0; c = tree_next_child(m, plain, c)) {
+            double AF[3];
+            joint_apply(m, w, c, q->Fu[c], AF);
+            for (int i = 0; i < 3; ++i) {
+                F[i] += AF[i];
+            }
+        }
+    }
+    for (int c = 1; c <= m->n; ++c) {
+        turned_z_cross(m, w, c, q->Fu[c], q->AzFu[c]);
+    }
+}
+
+/* d(R_h x / |q|^2)/dq_j = 2 vec(e_j (x) [0; x] (x) q*) / |q|^2 - 2 q_j R_h x / |q|^4 */
+static void rotate_out_derivative(const msd_attitude *a, const double *q, const double x[3],
+                                  int j, double out[3])
+{
+    const double qc[4] = {q[0], -q[1], -q[2], -q[3]};
+    const double xq[4] = {0.0, x[0], x[1], x[2]};
+    double xqc[4], prod[4], Rx[3];
+    double ej[4] = {0.0, 0.0, 0.0, 0.0};
+    ej[j] = 1.0;
+    q4_mul(xqc, xq, qc);
+    q4_mul(prod, ej, xqc);
+    m3_mul_v(Rx, &a->Rh, x);
+    for (int i = 0; i < 3; ++i) {
+        out[i] = 2.0 * prod[1 + i] * a->inv - 2.0 * q[j] * a->inv * a->inv * Rx[i];
+    }
+}
+
+/* ORBIT columns, from the rates' parts of the momentum columns (which must not be used after):
+ * the attitude moves p_w = R^T L_I by d(R_h^T L_I / |q|^2)/dq_j = 2 vec(q* (x) [0; L_I] (x)
+ * e_j) / |q|^2 - 2 q_j p_w / |q|^2 (carried by the H_0 columns) and rotates dP_I/dt = R F_0,
+ * dL_I/dt = R G'_0 out; L_I enters as p_w = R^T L_I (column i: sum_c R_ic (H_0 column c));
+ * P_I only in dR_cm/dt = P_I / M. */
+static void orbit_columns(const msd_model *m, const msd_state *s, const msd_attitude *a,
+                          const msd_work *w, const lin_primal *q, int nx, double *Al)
+{
+    const int n = m->n;
+    const double *qb = s->q_base, *w0 = w->rates.w_base;
+    const double qc[4] = {qb[0], -qb[1], -qb[2], -qb[3]};
+    const double Lq[4] = {0.0, s->H0[0], s->H0[1], s->H0[2]};
+    const double hw[3] = {0.5 * w0[0], 0.5 * w0[1], 0.5 * w0[2]};
+    double qL[4], pw[3];
+    q4_mul(qL, qc, Lq);
+    m3t_mul_v(pw, &a->Rh, s->H0);
+    for (int j = 0; j < 4; ++j) {
+        double ej[4] = {0.0, 0.0, 0.0, 0.0}, prod[4], dp[3], dq[4], r[3];
+        ej[j] = 1.0;
+        q4_mul(prod, qL, ej);
+        for (int i = 0; i < 3; ++i) {
+            dp[i] = 2.0 * prod[1 + i] * a->inv - 2.0 * qb[j] * a->inv * (pw[i] * a->inv);
+        }
+        const int cj = 9 + n + j;
+        for (int i = 0; i < nx; ++i) {
+            Al[i * nx + cj] =
+                dp[0] * Al[i * nx + 3] + dp[1] * Al[i * nx + 4] + dp[2] * Al[i * nx + 5];
+        }
+        rotate_out_derivative(a, qb, q->Fu[0], j, r);
+        for (int i = 0; i < 3; ++i) {
+            Al[i * nx + cj] += r[i];
+        }
+        rotate_out_derivative(a, qb, w->G[0], j, r);
+        for (int i = 0; i < 3; ++i) {
+            Al[(3 + i) * nx + cj] += r[i];
+        }
+        q4_mul_pure(dq, ej, hw);
+        for (int i = 0; i < 4; ++i) {
+            Al[(9 + n + i) * nx + cj] += dq[i];
+        }
+    }
+    for (int i = 0; i < nx; ++i) {
+        const double h[3] = {Al[i * nx + 3], Al[i * nx + 4], Al[i * nx + 5]};
+        for (int c = 0; c < 3; ++c) { /* R_ic = (R_h)_ic / |q|^2 */
+            Al[i * nx + 3 + c] = (a->Rh.m[c][0] * h[0] + a->Rh.m[c][1] * h[1] +
+                                  a->Rh.m[c][2] * h[2]) * a->inv;
+        }
+        for (int c = 0; c < 3; ++c) {
+            Al[i * nx + c] = 0.0;
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        Al[(6 + n + i) * nx + i] = 1.0 / m->mass_composite[0];
+    }
+}
+
+/* ORBIT inputs: F_0 enters dP_I/dt = R F_0 and, through a_cm = F_0 / M_0, the loads of the
+ * centre-of-mass frame (the field -a_cm: tangent_loads with da_0 = -dF_0 / M_0); G_0 enters
+ * dL_I/dt = R G_0. */
+static void orbit_inputs(const msd_model *m, const msd_work *w, int plain, const lin_primal *q,
+                         int nx, int nu, double *B)
+{
+    const int n = m->n;
+    lin_tangent t;
+    for (int j = 0; j < 3; ++j) {
+        double e[3], da0[3], r[3];
+        for (int i = 0; i < 3; ++i) {
+            e[i] = m->U_identity[0] ? (i == j ? 1.0 : 0.0) : m->U[0].m[j][i];
+            da0[i] = -e[i] / m->mass_composite[0];
+        }
+        for (int i = 0; i < nx; ++i) {
+            B[i * nu + n + j] = 0.0;
+            B[i * nu + n + 3 + j] = 0.0;
+        }
+        tangent_loads(m, w, plain, 0, da0, q, &t);
+        rotate_out(q->att, e, r);
+        for (int i = 0; i < 3; ++i) {
+            B[i * nu + n + j] = r[i];
+            B[(3 + i) * nu + n + 3 + j] = r[i];
+        }
+        rotate_out(q->att, t.G[0], r);
+        for (int i = 0; i < 3; ++i) {
+            B[(3 + i) * nu + n + j] = r[i];
+        }
+        for (int k = 1; k <= n; ++k) {
+            B[(5 + k) * nu + n + j] = joint_slides(m, plain, k) ? t.F[k][2] : t.G[k][2];
+        }
+    }
+}
+
 msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
                                const msd_loads *loads, msd_work *work, double *A, double *B)
 {
@@ -468,7 +640,7 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
         st = MSD_ERR_NULL;
     }
     if (st == MSD_OK) {
-        st = supported(state, loads);
+        st = supported(loads);
     }
     msd_state d;
     memset(&d, 0, sizeof(d));
@@ -487,9 +659,14 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     msd_attitude att;
     msd_quat_to_matrix_homogeneous(state->q_base, &att.Rh, &att.inv);
     /* the uniform field in the base frame, as msd_form_loads forms it */
+    const int orbit = state->form == MSD_FORM_ORBIT;
     const double *au = loads != NULL ? loads->accel_inertial : NULL;
-    const int uniform = au != NULL && (au[0] != 0.0 || au[1] != 0.0 || au[2] != 0.0);
+    const int uniform =
+        !orbit && au != NULL && (au[0] != 0.0 || au[1] != 0.0 || au[2] != 0.0);
     double a_base[3] = {0.0, 0.0, 0.0};
+    lin_primal q;
+    q.orbit = orbit;
+    q.att = &att;
     if (uniform) {
         m3t_mul_v(a_base, &att.Rh, au);
         for (int i = 0; i < 3; ++i) {
@@ -497,18 +674,30 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
         }
     }
     int loaded = uniform;
+    if (orbit) { /* the field of the centre-of-mass frame, -a_cm */
+        orbit_forces(m, loads, work, plain, &q);
+        for (int i = 0; i < 3; ++i) {
+            a_base[i] = -q.Fu[0][i] / m->mass_composite[0];
+        }
+        for (int k = 0; k <= n; ++k) {
+            loaded |= v3_dot(q.Fu[k], q.Fu[k]) != 0.0;
+        }
+    }
     for (int k = 0; k <= n; ++k) {
         loaded |= v3_dot(work->F[k], work->F[k]) != 0.0 || v3_dot(work->G[k], work->G[k]) != 0.0;
     }
     /* A is assembled in local storage and written only when every entry is finite */
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
     memset(Al, 0, sizeof(double) * (size_t)(nx * nx));
-    lin_primal q;
     primal_products(m, work, plain, loaded, a_base, &q);
     momentum_columns(m, state, &att, work, plain, &q, nx, Al);
     angle_columns(m, state, work, plain, loaded, &q, nx, Al);
     wheel_columns(m, nx, Al);
-    direct_terms(m, state, &att, work, nx, Al);
+    if (orbit) {
+        orbit_columns(m, state, &att, work, &q, nx, Al);
+    } else {
+        direct_terms(m, state, &att, work, nx, Al);
+    }
     if (uniform) {
         field_attitude_terms(m, state, &att, au, work, plain, &q, nx, Al);
     }
@@ -517,5 +706,8 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     }
     memcpy(A, Al, sizeof(double) * (size_t)(nx * nx));
     input_matrix(m, nx, nu, B);
+    if (orbit) {
+        orbit_inputs(m, work, plain, &q, nx, nu, B);
+    }
     return MSD_OK;
 }

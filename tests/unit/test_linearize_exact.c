@@ -1,6 +1,6 @@
 /* test_linearize_exact.c - the closed-form A = df/dx and B = df/du (src/linearize_exact.c) of
  * random chains and trees (revolute and prismatic joints, springs, dampers, wheels, loads,
- * uniform fields, both rate methods) agree with msd_linearize's differences and with an independent
+ * uniform fields, both rate methods, both forms) agree with msd_linearize's differences and with an independent
  * sixth-order central difference of msd_derivatives written here; what the closed form does
  * not cover is refused with MSD_ERR_UNSUPPORTED. */
 #include "analysis.h"
@@ -322,7 +322,7 @@ static void exact_matches_differences_for_chains_and_trees(void)
 {
     tu_rng r = {20261224};
     double worst_lin_A = 0.0, worst_lin_B = 0.0, worst_or_A = 0.0, worst_or_B = 0.0;
-    int cases = 0;
+    int cases = 0, orbit_cases = 0;
     for (int trial = 0; trial < 64; ++trial) {
         const int n = 1 + trial % 16, tree = (trial / 16) % 2;
         msd_model m;
@@ -330,6 +330,9 @@ static void exact_matches_differences_for_chains_and_trees(void)
         msd_loads ld;
         if (!random_case(&r, n, tree, &m, &s, &ld)) {
             continue; /* a random model that does not build (singular): another one */
+        }
+        if (trial % 3 == 2) { /* the same physical state in the ORBIT form */
+            CHECK_STATUS(msd_state_convert(&m, &s, MSD_FORM_ORBIT), MSD_OK);
         }
         int nx, nu;
         CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
@@ -361,11 +364,12 @@ static void exact_matches_differences_for_chains_and_trees(void)
         worst_or_A = fmax(worst_or_A, oa);
         worst_or_B = fmax(worst_or_B, ob);
         ++cases;
+        orbit_cases += s.form == MSD_FORM_ORBIT;
     }
     CHECK(cases >= 48);
-    printf("  %d cases; worst relative to the largest entry: A %.3g B %.3g vs msd_linearize, "
+    printf("  %d cases (%d ORBIT); worst relative to the largest entry: A %.3g B %.3g vs msd_linearize, "
            "A %.3g B %.3g vs sixth-order differences\n",
-           cases, worst_lin_A, worst_lin_B, worst_or_A, worst_or_B);
+           cases, orbit_cases, worst_lin_A, worst_lin_B, worst_or_A, worst_or_B);
 }
 
 /* Both rate methods give one f, so one A: the two agree to round-off. */
@@ -402,8 +406,8 @@ static int dummy_callback(const msd_model *m, const msd_state *s, const msd_rate
     return 0;
 }
 
-/* The ORBIT form and a load callback are left to the differences: the status says so and the
- * outputs are untouched. */
+/* A load callback is left to the differences: the status says so and the outputs are
+ * untouched. */
 static void unsupported_cases_are_refused(void)
 {
     tu_rng r = {5};
@@ -420,8 +424,7 @@ static void unsupported_cases_are_refused(void)
     CHECK_STATUS(msd_linearize_exact(&m, &s, &lc, &work, A, B), MSD_ERR_UNSUPPORTED);
     msd_state so = s;
     CHECK_STATUS(msd_state_convert(&m, &so, MSD_FORM_ORBIT), MSD_OK);
-    CHECK_STATUS(msd_linearize_exact(&m, &so, &ld, &work, A, B), MSD_ERR_UNSUPPORTED);
-    CHECK_STATUS(msd_linearize_exact(&m, &so, NULL, &work, A, B), MSD_ERR_UNSUPPORTED);
+    CHECK_STATUS(msd_linearize_exact(&m, &so, &lc, &work, A, B), MSD_ERR_UNSUPPORTED);
     CHECK(A[0] == 7.0 && A[MSD_LIN_MAX_X * MSD_LIN_MAX_X - 1] == 7.0 && B[0] == 7.0);
     /* and the ordinary refusals */
     CHECK_STATUS(msd_linearize_exact(&m, &s, &ld, &work, NULL, B), MSD_ERR_NULL);
