@@ -95,7 +95,7 @@ static void primal_products(const msd_model *m, const msd_work *w, int plain, in
  * angle j (j >= 1; zero before j, which precedes its subtree), with d(A^T y)/dtheta_j =
  * -z x (A^T y): revolute dw_j = -z x w_j, dv_j = -z x v_j; prismatic dw_j = 0,
  * dv_j = A^T (w_p x s_j); then as above without the rates. */
-static void tangent_velocities(const msd_model *m, const msd_work *w, int plain, const double *dV,
+MSD_KERNEL void tangent_velocities(const msd_model *m, const msd_work *w, int plain, const double *dV,
                                int j, lin_tangent *t)
 {
     const int first = j > 0 ? j : 1;
@@ -139,7 +139,7 @@ static void tangent_velocities(const msd_model *m, const msd_work *w, int plain,
  *   dH_k = c_k x dv_k + j_k dw_k + sum_c (d(A H_c) + b x dAP) [+ s_j x A P_j],
  *   d(A x_c) = A dx_c [+ A (z x x_j)],  dAP = d(A Q_c) + M_c (dv_k + du)
  * (bracketed: the child c = j of an angle direction, prismatic or revolute). */
-static void tangent_momenta(const msd_model *m, const msd_work *w, int plain, const double *dV,
+MSD_KERNEL void tangent_momenta(const msd_model *m, const msd_work *w, int plain, const double *dV,
                             int j, const lin_primal *q, lin_tangent *t)
 {
     for (int k = m->n; k >= 0; --k) {
@@ -244,7 +244,7 @@ static void tangent_loads(const msd_model *m, const msd_work *w, int plain, int 
  *   revolute  d dHa_k = (dG_k - dw_k x H_k - w_k x dH_k - dv_k x Q_k - v_k x dQ_k)_z + du_k
  *   prismatic d dPa_k = (dF_k - dw_k x P_k - w_k x dP_k)_z + du_k,  dP_k = dQ_k + M_k dv_k
  *   du_k = -spring_k dtheta_k - damper_k dthd_k.  loaded: whether w->F, w->G are not all zero. */
-static void tangent(const msd_model *m, const msd_state *s, const msd_work *w, int plain,
+MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *w, int plain,
                     int loaded, const double *dV, int j, const lin_primal *q, lin_tangent *t,
                     double *dp, double *dfm)
 {
@@ -395,7 +395,7 @@ static void input_matrix(const msd_model *m, int nx, int nu, double *B)
 
 /* Columns of the momentum states (section 15): dV = M^-1 e_j, the rates' part only (the direct
  * terms of P_0 and H_0 are added by direct_terms). */
-static void momentum_columns(const msd_model *m, const msd_state *s, const msd_attitude *a,
+MSD_KERNEL void momentum_columns(const msd_model *m, const msd_state *s, const msd_attitude *a,
                              const msd_work *w, int plain, const lin_primal *q, int nx,
                              double *Al)
 {
@@ -416,7 +416,7 @@ static void momentum_columns(const msd_model *m, const msd_state *s, const msd_a
 
 /* Columns of the joint angles: the explicit tangent at fixed V, plus the rates' change
  * dV = -M^-1 d(M V)/dtheta_j carried by the momentum columns already formed (linear in dV). */
-static void angle_columns(const msd_model *m, const msd_state *s, const msd_work *w, int plain,
+MSD_KERNEL void angle_columns(const msd_model *m, const msd_state *s, const msd_work *w, int plain,
                           int loaded, const lin_primal *q, int nx, double *Al)
 {
     const int n = m->n, dof = 6 + n;
@@ -690,8 +690,13 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
     memset(Al, 0, sizeof(double) * (size_t)(nx * nx));
     primal_products(m, work, plain, loaded, a_base, &q);
-    momentum_columns(m, state, &att, work, plain, &q, nx, Al);
-    angle_columns(m, state, work, plain, loaded, &q, nx, Al);
+    if (plain) { /* each kernel compiled for the chain of revolute joints and for any tree */
+        momentum_columns(m, state, &att, work, 1, &q, nx, Al);
+        angle_columns(m, state, work, 1, loaded, &q, nx, Al);
+    } else {
+        momentum_columns(m, state, &att, work, 0, &q, nx, Al);
+        angle_columns(m, state, work, 0, loaded, &q, nx, Al);
+    }
     wheel_columns(m, nx, Al);
     if (orbit) {
         orbit_columns(m, state, &att, work, &q, nx, Al);
