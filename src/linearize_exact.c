@@ -8,10 +8,8 @@
 
 #include <string.h>
 
-/* The tangents of the passes along one direction, every body in its internal frame k' as
- * the primal quantities of msd_work. A direction is either a change dV of the rates (the
- * momentum columns: the angles fixed) or a unit change of one joint angle theta_j at fixed V
- * (the angle columns). */
+/* The tangents of the passes along a unit change of one joint angle theta_j at fixed rates V,
+ * every body in its internal frame k' as the primal quantities of msd_work. */
 typedef struct lin_tangent {
     double w[MSD_MAX_LINKS + 1][3]; /* d w_k */
     double v[MSD_MAX_LINKS + 1][3]; /* d v_k */
@@ -90,24 +88,18 @@ static void primal_products(const msd_model *m, const msd_work *w, int plain, in
     }
 }
 
-/* Section 15, outward (Eq. 35 differentiated). Rates (j = 0), from dw_0, dv_0 of dV:
- *   dw_k = A^T dw_p (+ z dthd_k revolute),  dv_k = A^T (dv_p + dw_p x b) (+ z dthd_k prismatic)
- * angle j (j >= 1; zero before j, which precedes its subtree), with d(A^T y)/dtheta_j =
- * -z x (A^T y): revolute dw_j = -z x w_j, dv_j = -z x v_j; prismatic dw_j = 0,
- * dv_j = A^T (w_p x s_j); then as above without the rates. */
-MSD_KERNEL void tangent_velocities(const msd_model *m, const msd_work *w, int plain, const double *dV,
-                               int j, lin_tangent *t)
+/* Section 15, outward (Eq. 35 differentiated) along theta_j at fixed V: zero before j (which
+ * precedes its subtree); with d(A^T y)/dtheta_j = -z x (A^T y), revolute dw_j = -z x w_j,
+ * dv_j = -z x v_j, prismatic dw_j = 0, dv_j = A^T (w_p x s_j); beyond j
+ *   dw_k = A^T dw_p,  dv_k = A^T (dv_p + dw_p x b'_k). */
+MSD_KERNEL void tangent_velocities(const msd_model *m, const msd_work *w, const int plain, int j,
+                                   lin_tangent *t)
 {
-    const int first = j > 0 ? j : 1;
-    for (int k = 0; k < first; ++k) {
+    for (int k = 0; k < j; ++k) {
         v3_zero(t->w[k]);
         v3_zero(t->v[k]);
     }
-    if (j == 0) {
-        v3_copy(t->v[0], &dV[0]);
-        v3_copy(t->w[0], &dV[3]);
-    }
-    for (int k = first; k <= m->n; ++k) {
+    for (int k = j; k <= m->n; ++k) {
         const int p = tree_parent(m, plain, k), slides = joint_slides(m, plain, k);
         double y[3];
         joint_apply_t(m, w, k, t->w[p], t->w[k]);
@@ -126,21 +118,17 @@ MSD_KERNEL void tangent_velocities(const msd_model *m, const msd_work *w, int pl
                 t->v[k][i] -= zv[i];
             }
         }
-        if (j == 0) {
-            t->v[k][2] += slides ? dV[5 + k] : 0.0;
-            t->w[k][2] += slides ? 0.0 : dV[5 + k];
-        }
     }
 }
 
-/* Section 15, inward (section 6 differentiated), k = N..0, every child c with A = A_c, b = b'_c,
- * u = w_k x b (+ s_c thetadot_c):
- *   dQ_k = dw_k x c_k + sum_c (d(A Q_c) + M_c du),  du = dw_k x b (+ s_c dthd_c) [+ w_k x s_j]
+/* Section 15, inward (section 6 differentiated) along theta_j, k = N..0, every child c with
+ * A = A_c, b = b'_c:
+ *   dQ_k = dw_k x c_k + sum_c (d(A Q_c) + M_c du),  du = dw_k x b [+ w_k x s_j]
  *   dH_k = c_k x dv_k + j_k dw_k + sum_c (d(A H_c) + b x dAP) [+ s_j x A P_j],
  *   d(A x_c) = A dx_c [+ A (z x x_j)],  dAP = d(A Q_c) + M_c (dv_k + du)
- * (bracketed: the child c = j of an angle direction, prismatic or revolute). */
-MSD_KERNEL void tangent_momenta(const msd_model *m, const msd_work *w, int plain, const double *dV,
-                            int j, const lin_primal *q, lin_tangent *t)
+ * (bracketed: the child c = j, prismatic or revolute). */
+MSD_KERNEL void tangent_momenta(const msd_model *m, const msd_work *w, const int plain, int j,
+                                const lin_primal *q, lin_tangent *t)
 {
     for (int k = m->n; k >= 0; --k) {
         const double *c = m->c_int[k];
@@ -154,15 +142,11 @@ MSD_KERNEL void tangent_momenta(const msd_model *m, const msd_work *w, int plain
         for (int ch = tree_first_child(m, plain, k); ch != 0; ch = tree_next_child(m, plain, ch)) {
             const double *b = joint_b(m, w, plain, ch);
             const double Mo = m->mass_composite[ch];
-            const int slides = joint_slides(m, plain, ch);
             double dAQ[3], dAH[3], du[3];
             joint_apply(m, w, ch, t->Q[ch], dAQ);
             joint_apply(m, w, ch, t->H[ch], dAH);
             v3_cross(du, t->w[k], b);
-            if (j == 0 && slides) {
-                v3_add_scaled(du, dV[5 + ch], m->slide_int[ch]);
-            }
-            if (ch == j && slides) {
+            if (ch == j && joint_slides(m, plain, ch)) {
                 v3_add_cross(du, w->w[k], m->slide_int[ch]);
                 v3_add_cross(dH, m->slide_int[ch], q->AP[ch]);
             } else if (ch == j) {
@@ -238,21 +222,22 @@ static void tangent_loads(const msd_model *m, const msd_work *w, int plain, int 
     }
 }
 
-/* The tangent along a direction (dV for j = 0, theta_j for j >= 1) of d(M V) (dp, dof entries)
- * and of the momentum rows of f (dfm: dP_0, dH_0, dHa; 6 + n entries) at fixed states P_0, H_0:
- *   d dP_0 = dF_0 - dw_0 x P_0,   d dH_0 = dG_0 - dw_0 x H_0 - dv_0 x Q_0 - v_0 x dQ_0
- *   revolute  d dHa_k = (dG_k - dw_k x H_k - w_k x dH_k - dv_k x Q_k - v_k x dQ_k)_z + du_k
- *   prismatic d dPa_k = (dF_k - dw_k x P_k - w_k x dP_k)_z + du_k,  dP_k = dQ_k + M_k dv_k
- *   du_k = -spring_k dtheta_k - damper_k dthd_k.  loaded: whether w->F, w->G are not all zero. */
-MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *w, int plain,
-                    int loaded, const double *dV, int j, const lin_primal *q, lin_tangent *t,
-                    double *dp, double *dfm)
+/* The tangent along theta_j at fixed V of d(M V) (dp = M_,j V, dof entries) and of the
+ * momentum rows of f (dfm: dP_0, dH_0, dHa; 6 + n entries) at fixed states P_0, H_0:
+ *   PAPER d dP_0 = dF_0 - dw_0 x P_0,   d dH_0 = dG_0 - dw_0 x H_0 - dv_0 x Q_0 - v_0 x dQ_0
+ *   ORBIT d dP_I = R dF_0,  d dL_I = R dG'_0  (dF_0 = A_0,p(j) A_j (z x F_j) moves a_cm)
+ *   revolute  d dHa_k = (dG_k - dw_k x H_k - w_k x dH_k - dv_k x Q_k - v_k x dQ_k)_z
+ *   prismatic d dPa_k = (dF_k - dw_k x P_k - w_k x dP_k)_z,  dP_k = dQ_k + M_k dv_k
+ *   and the spring, -spring_j in row j.  loaded: whether there are loads to turn. */
+MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *w,
+                        const int plain, int loaded, int j, const lin_primal *q, lin_tangent *t,
+                        double *dp, double *dfm)
 {
-    tangent_velocities(m, w, plain, dV, j, t);
-    tangent_momenta(m, w, plain, dV, j, q, t);
+    tangent_velocities(m, w, plain, j, t);
+    tangent_momenta(m, w, plain, j, q, t);
     const double M0 = m->mass_composite[0];
     double dFu0[3] = {0.0, 0.0, 0.0}, da0[3] = {0.0, 0.0, 0.0};
-    if (loaded && j > 0 && q->orbit && !joint_slides(m, plain, j)) {
+    if (loaded && q->orbit && !joint_slides(m, plain, j)) {
         /* ORBIT: the external force turned to the base, dF_0 = A_0,p(j) A_j (z x F_j), moves
          * a_cm = F_0 / M_0: the field -a_cm changes by -dF_0 / M_0 */
         v3_copy(dFu0, q->AzFu[j]);
@@ -265,7 +250,7 @@ MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *
             da0[i] = -dFu0[i] / M0;
         }
     }
-    if (loaded && j > 0) {
+    if (loaded) {
         tangent_loads(m, w, plain, j, da0, q, t);
     } else {
         memset(t->F, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
@@ -288,9 +273,8 @@ MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *
         v3_sub_cross(dH0, w->v[0], t->Q[0]);
     }
     for (int k = 1; k <= m->n; ++k) {
-        const msd_link *l = &m->link[k - 1];
         const double *wk = w->w[k], *vk = w->v[k], *dw = t->w[k], *dv = t->v[k];
-        const double du = j == 0 ? -l->damper_c * dV[5 + k] : (k == j ? -l->spring_k : 0.0);
+        const double du = k == j ? -m->link[k - 1].spring_k : 0.0;
         if (joint_slides(m, plain, k)) {
             const double Mk = m->mass_composite[k];
             const double P[2] = {w->Q[k][0] + Mk * vk[0], w->Q[k][1] + Mk * vk[1]};
@@ -305,6 +289,39 @@ MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *
         dp[5 + k] = dH[2];
         dfm[5 + k] = t->G[k][2] - (dw[0] * H[1] - dw[1] * H[0]) - (wk[0] * dH[1] - wk[1] * dH[0]) -
                      (dv[0] * Q[1] - dv[1] * Q[0]) - (vk[0] * dQ[1] - vk[1] * dQ[0]) + du;
+    }
+}
+
+/* The momentum rows' share of a change dV of the rates, dMV = M dV (theta and the states
+ * fixed; section 15): with the joint rows Lagrange's dHa_k/dt = 1/2 V^T M_,k V + loads +
+ * u_joint,k, their rates part is (M_,k V) . dV - d_k dthd_k, (M_,k V) the angle tangents dp_k;
+ * the base rows (PAPER; ORBIT: none) -dw_0 x P_0 and -dw_0 x H_0 - dv_0 x Q_0 - v_0 x dQ_0,
+ * dQ_0 = dMV_v - M_0 dv_0 (Q_0 = (M V)_v - M_0 v_0 as the momenta stage forms it). */
+static void rates_rows(const msd_model *m, const msd_state *s, const msd_work *w,
+                       double (*DP)[MSD_MAX_DOF], const double *dV, const double *dMV,
+                       double *col)
+{
+    const int n = m->n, dof = 6 + n;
+    if (s->form == MSD_FORM_ORBIT) {
+        for (int i = 0; i < 6; ++i) {
+            col[i] = 0.0;
+        }
+    } else {
+        double dQ0[3];
+        for (int i = 0; i < 3; ++i) {
+            dQ0[i] = dMV[i] - m->mass_composite[0] * dV[i];
+        }
+        v3_cross(&col[0], s->P0, &dV[3]);
+        v3_cross(&col[3], s->H0, &dV[3]);
+        v3_add_cross(&col[3], w->Q[0], &dV[0]);
+        v3_sub_cross(&col[3], w->v[0], dQ0);
+    }
+    for (int k = 0; k < n; ++k) {
+        double acc = -m->link[k].damper_c * dV[6 + k];
+        for (int c = 0; c < dof; ++c) {
+            acc += DP[k][c] * dV[c];
+        }
+        col[6 + k] = acc;
     }
 }
 
@@ -393,45 +410,60 @@ static void input_matrix(const msd_model *m, int nx, int nu, double *B)
     }
 }
 
-/* Columns of the momentum states (section 15): dV = M^-1 e_j, the rates' part only (the direct
- * terms of P_0 and H_0 are added by direct_terms). */
-MSD_KERNEL void momentum_columns(const msd_model *m, const msd_state *s, const msd_attitude *a,
-                             const msd_work *w, int plain, const lin_primal *q, int nx,
-                             double *Al)
+/* The angle tangents of every joint (row j - 1 of DP: dp_j = M_,j V; of dyn: the momentum
+ * rows at fixed V). */
+MSD_KERNEL void angle_tangents(const msd_model *m, const msd_state *s, const msd_work *w,
+                               const int plain, int loaded, const lin_primal *q,
+                               double (*DP)[MSD_MAX_DOF], double (*dyn)[MSD_MAX_DOF])
 {
-    const int dof = 6 + m->n;
     lin_tangent t;
-    double e[MSD_MAX_DOF] = {0.0}, dV[MSD_MAX_DOF], dp[MSD_MAX_DOF], col[MSD_LIN_MAX_X] = {0.0};
-    for (int j = 0; j < dof; ++j) {
-        e[j] = 1.0;
-        msd_stage_solve(m, w, e, dV);
-        e[j] = 0.0;
-        tangent(m, s, w, plain, 0, dV, 0, q, &t, dp, col);
-        kinematic_rows(m, s, a, dV, col);
-        for (int i = 0; i < nx; ++i) {
-            Al[i * nx + j] = col[i];
-        }
+    for (int j = 1; j <= m->n; ++j) {
+        tangent(m, s, w, plain, loaded, j, q, &t, DP[j - 1], dyn[j - 1]);
     }
 }
 
-/* Columns of the joint angles: the explicit tangent at fixed V, plus the rates' change
- * dV = -M^-1 d(M V)/dtheta_j carried by the momentum columns already formed (linear in dV). */
-MSD_KERNEL void angle_columns(const msd_model *m, const msd_state *s, const msd_work *w, int plain,
-                          int loaded, const lin_primal *q, int nx, double *Al)
+/* Columns of the momentum states and the joint angles (section 15): Minv = M^-1 by solves with
+ * the evaluation's factor; the momentum columns' rates part from dV = M^-1 e_c (the direct
+ * terms of P_0 and H_0 are direct_terms'); the angle columns: the tangent at fixed V plus the
+ * rates' change dV = -M^-1 dp_j. */
+static void state_columns(const msd_model *m, const msd_state *s, const msd_attitude *a,
+                          const msd_work *w, int plain, int loaded, const lin_primal *q, int nx,
+                          double *Al)
 {
     const int n = m->n, dof = 6 + n;
-    static const double zeroV[MSD_MAX_DOF] = {0.0};
-    lin_tangent t;
-    double dp[MSD_MAX_DOF], col[MSD_LIN_MAX_X] = {0.0};
-    for (int j = 1; j <= n; ++j) {
-        tangent(m, s, w, plain, loaded, zeroV, j, q, &t, dp, col);
-        const int cj = 12 + n + j;
+    double Minv[MSD_MAX_DOF][MSD_MAX_DOF], DP[MSD_MAX_LINKS][MSD_MAX_DOF];
+    double dyn[MSD_MAX_LINKS][MSD_MAX_DOF];
+    double e[MSD_MAX_DOF] = {0.0}, col[MSD_LIN_MAX_X] = {0.0};
+    if (plain) { /* the kernel compiled for the chain of revolute joints and for any tree */
+        angle_tangents(m, s, w, 1, loaded, q, DP, dyn);
+    } else {
+        angle_tangents(m, s, w, 0, loaded, q, DP, dyn);
+    }
+    for (int c = 0; c < dof; ++c) { /* Minv[c] = M^-1 e_c (a column; M is symmetric) */
+        e[c] = 1.0;
+        msd_stage_solve(m, w, e, Minv[c]);
+        rates_rows(m, s, w, DP, Minv[c], e, col);
+        e[c] = 0.0;
+        kinematic_rows(m, s, a, Minv[c], col);
         for (int i = 0; i < nx; ++i) {
-            double acc = i < dof ? col[i] : 0.0;
+            Al[i * nx + c] = col[i];
+        }
+    }
+    for (int j = 0; j < n; ++j) {
+        double dV[MSD_MAX_DOF], dMV[MSD_MAX_DOF];
+        for (int r = 0; r < dof; ++r) {
+            double acc = 0.0;
             for (int c = 0; c < dof; ++c) {
-                acc -= Al[i * nx + c] * dp[c];
+                acc -= Minv[r][c] * DP[j][c];
             }
-            Al[i * nx + cj] = acc;
+            dV[r] = acc;
+            dMV[r] = -DP[j][r];
+        }
+        rates_rows(m, s, w, DP, dV, dMV, col);
+        kinematic_rows(m, s, a, dV, col);
+        const int cj = 13 + n + j;
+        for (int i = 0; i < nx; ++i) {
+            Al[i * nx + cj] = (i < dof ? dyn[j][i] : 0.0) + col[i];
         }
     }
 }
@@ -690,13 +722,7 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
     memset(Al, 0, sizeof(double) * (size_t)(nx * nx));
     primal_products(m, work, plain, loaded, a_base, &q);
-    if (plain) { /* each kernel compiled for the chain of revolute joints and for any tree */
-        momentum_columns(m, state, &att, work, 1, &q, nx, Al);
-        angle_columns(m, state, work, 1, loaded, &q, nx, Al);
-    } else {
-        momentum_columns(m, state, &att, work, 0, &q, nx, Al);
-        angle_columns(m, state, work, 0, loaded, &q, nx, Al);
-    }
+    state_columns(m, state, &att, work, plain, loaded, &q, nx, Al);
     wheel_columns(m, nx, Al);
     if (orbit) {
         orbit_columns(m, state, &att, work, &q, nx, Al);
