@@ -292,37 +292,27 @@ MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *
     }
 }
 
-/* The momentum rows' share of a change dV of the rates, dMV = M dV (theta and the states
- * fixed; section 15): with the joint rows Lagrange's dHa_k/dt = 1/2 V^T M_,k V + loads +
- * u_joint,k, their rates part is (M_,k V) . dV - d_k dthd_k, (M_,k V) the angle tangents dp_k;
- * the base rows (PAPER; ORBIT: none) -dw_0 x P_0 and -dw_0 x H_0 - dv_0 x Q_0 - v_0 x dQ_0,
- * dQ_0 = dMV_v - M_0 dv_0 (Q_0 = (M V)_v - M_0 v_0 as the momenta stage forms it). */
-static void rates_rows(const msd_model *m, const msd_state *s, const msd_work *w,
-                       double (*DP)[MSD_MAX_DOF], const double *dV, const double *dMV,
-                       double *col)
+/* The base rows' share of a change dV of the rates, dMV = M dV (theta and the states fixed;
+ * section 15): PAPER -dw_0 x P_0 and -dw_0 x H_0 - dv_0 x Q_0 - v_0 x dQ_0, dQ_0 = dMV_v -
+ * M_0 dv_0 (Q_0 = (M V)_v - M_0 v_0 as the momenta stage forms it); ORBIT none. (The joint
+ * rows' share is Lagrange's (M_,k V) . dV - d_k dthd_k: state_columns.) */
+static void base_rates_rows(const msd_model *m, const msd_state *s, const msd_work *w,
+                            const double *dV, const double *dMV, double *col)
 {
-    const int n = m->n, dof = 6 + n;
     if (s->form == MSD_FORM_ORBIT) {
         for (int i = 0; i < 6; ++i) {
             col[i] = 0.0;
         }
-    } else {
-        double dQ0[3];
-        for (int i = 0; i < 3; ++i) {
-            dQ0[i] = dMV[i] - m->mass_composite[0] * dV[i];
-        }
-        v3_cross(&col[0], s->P0, &dV[3]);
-        v3_cross(&col[3], s->H0, &dV[3]);
-        v3_add_cross(&col[3], w->Q[0], &dV[0]);
-        v3_sub_cross(&col[3], w->v[0], dQ0);
+        return;
     }
-    for (int k = 0; k < n; ++k) {
-        double acc = -m->link[k].damper_c * dV[6 + k];
-        for (int c = 0; c < dof; ++c) {
-            acc += DP[k][c] * dV[c];
-        }
-        col[6 + k] = acc;
+    double dQ0[3];
+    for (int i = 0; i < 3; ++i) {
+        dQ0[i] = dMV[i] - m->mass_composite[0] * dV[i];
     }
+    v3_cross(&col[0], s->P0, &dV[3]);
+    v3_cross(&col[3], s->H0, &dV[3]);
+    v3_add_cross(&col[3], w->Q[0], &dV[0]);
+    v3_sub_cross(&col[3], w->v[0], dQ0);
 }
 
 /* The kinematic and wheel rows of a column whose rates move by dV (section 15):
@@ -422,16 +412,19 @@ MSD_KERNEL void angle_tangents(const msd_model *m, const msd_state *s, const msd
     }
 }
 
-/* Columns of the momentum states and the joint angles (section 15): Minv = M^-1 by solves with
- * the evaluation's factor; the momentum columns' rates part from dV = M^-1 e_c (the direct
- * terms of P_0 and H_0 are direct_terms'); the angle columns: the tangent at fixed V plus the
- * rates' change dV = -M^-1 dp_j. */
+/* Columns of the momentum states and the joint angles (section 15). Minv = M^-1 by solves
+ * with the evaluation's factor; X_j = M^-1 M_,j V (the angle's rates change is -X_j) and
+ * S = (M_,k V) . X_j (symmetric: M_,k V^T M^-1 M_,j V). The joint rows' rates part along dV
+ * is (M_,k V) . dV - d_k dthd_k: for the momentum column c, (X_k)_c (M^-1 symmetric); for the
+ * angle column j, -S_kj. The momentum columns hold the rates part only (the direct terms of
+ * P_0 and H_0 are direct_terms'). */
 static void state_columns(const msd_model *m, const msd_state *s, const msd_attitude *a,
                           const msd_work *w, int plain, int loaded, const lin_primal *q, int nx,
                           double *Al)
 {
     const int n = m->n, dof = 6 + n;
     double Minv[MSD_MAX_DOF][MSD_MAX_DOF], DP[MSD_MAX_LINKS][MSD_MAX_DOF];
+    double X[MSD_MAX_LINKS][MSD_MAX_DOF], S[MSD_MAX_LINKS][MSD_MAX_LINKS];
     double dyn[MSD_MAX_LINKS][MSD_MAX_DOF];
     double e[MSD_MAX_DOF] = {0.0}, col[MSD_LIN_MAX_X] = {0.0};
     if (plain) { /* the kernel compiled for the chain of revolute joints and for any tree */
@@ -442,8 +435,31 @@ static void state_columns(const msd_model *m, const msd_state *s, const msd_atti
     for (int c = 0; c < dof; ++c) { /* Minv[c] = M^-1 e_c (a column; M is symmetric) */
         e[c] = 1.0;
         msd_stage_solve(m, w, e, Minv[c]);
-        rates_rows(m, s, w, DP, Minv[c], e, col);
         e[c] = 0.0;
+    }
+    for (int j = 0; j < n; ++j) {
+        for (int r = 0; r < dof; ++r) {
+            double acc = 0.0;
+            for (int c = 0; c < dof; ++c) {
+                acc += Minv[r][c] * DP[j][c];
+            }
+            X[j][r] = acc;
+        }
+        for (int k = 0; k <= j; ++k) {
+            double acc = 0.0;
+            for (int c = 0; c < dof; ++c) {
+                acc += DP[k][c] * X[j][c];
+            }
+            S[k][j] = S[j][k] = acc;
+        }
+    }
+    for (int c = 0; c < dof; ++c) {
+        e[c] = 1.0;
+        base_rates_rows(m, s, w, Minv[c], e, col);
+        e[c] = 0.0;
+        for (int k = 0; k < n; ++k) {
+            col[6 + k] = X[k][c] - m->link[k].damper_c * Minv[c][6 + k];
+        }
         kinematic_rows(m, s, a, Minv[c], col);
         for (int i = 0; i < nx; ++i) {
             Al[i * nx + c] = col[i];
@@ -452,14 +468,13 @@ static void state_columns(const msd_model *m, const msd_state *s, const msd_atti
     for (int j = 0; j < n; ++j) {
         double dV[MSD_MAX_DOF], dMV[MSD_MAX_DOF];
         for (int r = 0; r < dof; ++r) {
-            double acc = 0.0;
-            for (int c = 0; c < dof; ++c) {
-                acc -= Minv[r][c] * DP[j][c];
-            }
-            dV[r] = acc;
+            dV[r] = -X[j][r];
             dMV[r] = -DP[j][r];
         }
-        rates_rows(m, s, w, DP, dV, dMV, col);
+        base_rates_rows(m, s, w, dV, dMV, col);
+        for (int k = 0; k < n; ++k) {
+            col[6 + k] = -S[k][j] - m->link[k].damper_c * dV[6 + k];
+        }
         kinematic_rows(m, s, a, dV, col);
         const int cj = 13 + n + j;
         for (int i = 0; i < nx; ++i) {

@@ -1,8 +1,8 @@
 /* test_linearize_exact.c - the closed-form A = df/dx and B = df/du (src/linearize_exact.c) of
  * random chains and trees (revolute and prismatic joints, springs, dampers, wheels, loads,
- * uniform fields, both rate methods, both forms) agree with msd_linearize's differences and with an independent
- * sixth-order central difference of msd_derivatives written here; what the closed form does
- * not cover is refused with MSD_ERR_UNSUPPORTED. */
+ * uniform fields, both rate methods, both forms) agree with msd_linearize's differences and
+ * with an independent sixth-order central difference of msd_derivatives written here; a load
+ * callback, which the closed form does not cover, is refused with MSD_ERR_UNSUPPORTED. */
 #include "analysis.h"
 #include "msd_robotics.h"
 #include "test_util.h"
@@ -324,7 +324,7 @@ static void exact_matches_differences_for_chains_and_trees(void)
     double worst_lin_A = 0.0, worst_lin_B = 0.0, worst_or_A = 0.0, worst_or_B = 0.0;
     int cases = 0, orbit_cases = 0;
     for (int trial = 0; trial < 64; ++trial) {
-        const int n = 1 + trial % 16, tree = (trial / 16) % 2;
+        const int n = trial % 17, tree = (trial / 17) % 2; /* n = 0: the base and wheels alone */
         msd_model m;
         msd_state s;
         msd_loads ld;
@@ -367,8 +367,8 @@ static void exact_matches_differences_for_chains_and_trees(void)
         orbit_cases += s.form == MSD_FORM_ORBIT;
     }
     CHECK(cases >= 48);
-    printf("  %d cases (%d ORBIT); worst relative to the largest entry: A %.3g B %.3g vs msd_linearize, "
-           "A %.3g B %.3g vs sixth-order differences\n",
+    printf("  %d cases (%d ORBIT); worst relative to the largest entry: A %.3g B %.3g vs "
+           "msd_linearize, A %.3g B %.3g vs sixth-order differences\n",
            cases, orbit_cases, worst_lin_A, worst_lin_B, worst_or_A, worst_or_B);
 }
 
