@@ -412,8 +412,8 @@ MSD_KERNEL void angle_tangents(const msd_model *m, const msd_state *s, const msd
     }
 }
 
-/* Columns of the momentum states and the joint angles (section 15). Minv = M^-1 by solves
- * with the evaluation's factor; X_j = M^-1 M_,j V (the angle's rates change is -X_j) and
+/* Columns of the momentum states and the joint angles (section 15). Minv = M^-1 from the
+ * evaluation's factor (msd_stage_inverse); X_j = M^-1 M_,j V (the angle's rates change is -X_j) and
  * S = (M_,k V) . X_j (symmetric: M_,k V^T M^-1 M_,j V). The joint rows' rates part along dV
  * is (M_,k V) . dV - d_k dthd_k: for the momentum column c, (X_k)_c (M^-1 symmetric); for the
  * angle column j, -S_kj. The momentum columns hold the rates part only (the direct terms of
@@ -432,11 +432,7 @@ static void state_columns(const msd_model *m, const msd_state *s, const msd_atti
     } else {
         angle_tangents(m, s, w, 0, loaded, q, DP, dyn);
     }
-    for (int c = 0; c < dof; ++c) { /* Minv[c] = M^-1 e_c (a column; M is symmetric) */
-        e[c] = 1.0;
-        msd_stage_solve(m, w, e, Minv[c]);
-        e[c] = 0.0;
-    }
+    msd_stage_inverse(m, w, Minv);
     for (int j = 0; j < n; ++j) {
         for (int r = 0; r < dof; ++r) {
             double acc = 0.0;

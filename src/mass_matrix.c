@@ -359,6 +359,46 @@ void msd_stage_solve(const msd_model *m, const msd_work *w, const double *b, dou
     }
 }
 
+/* M^-1 from the factor (stages.h). A chain's M = L D L^T gives M^-1 = L^-T D^-1 L^-1: Y = L^-1
+ * by columns (Y_cc = 1, Y_ic = -sum_{k = c..i-1} L_ik Y_kc; the translational rows of L are
+ * the identity, the base block's structural zeros are stored as 0), then
+ * (M^-1)_rc = sum_{k >= max(r, c)} Y_kr D_k^-1 Y_kc: dof^3 / 3 products where dof solves take
+ * dof^3. A tree: one solve per column. */
+void msd_stage_inverse(const msd_model *m, const msd_work *w, double (*Minv)[MSD_MAX_DOF])
+{
+    const int dof = w->dof;
+    if (!m->chain) {
+        double e[MSD_MAX_DOF] = {0.0};
+        for (int c = 0; c < dof; ++c) {
+            e[c] = 1.0;
+            msd_stage_solve(m, w, e, Minv[c]); /* a column; M^-1 is symmetric */
+            e[c] = 0.0;
+        }
+        return;
+    }
+    double Y[MSD_MAX_DOF][MSD_MAX_DOF];
+    for (int c = 0; c < dof; ++c) {
+        Y[c][c] = 1.0;
+        for (int i = c + 1; i < dof; ++i) {
+            double acc = 0.0;
+            for (int k = i < 3 ? i : c; k < i; ++k) {
+                acc -= w->L[i][k] * Y[k][c];
+            }
+            Y[i][c] = acc;
+        }
+    }
+    for (int c = 0; c < dof; ++c) {
+        for (int r = 0; r <= c; ++r) {
+            double acc = 0.0;
+            for (int k = c; k < dof; ++k) {
+                acc += Y[k][r] * w->D_inv[k] * Y[k][c];
+            }
+            Minv[r][c] = acc;
+            Minv[c][r] = acc;
+        }
+    }
+}
+
 /* The position stage of the Cholesky path (stages.h). */
 msd_status msd_factor_mass_matrix(const msd_model *m, const double *theta, msd_work *w)
 {

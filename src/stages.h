@@ -33,6 +33,9 @@ void msd_stage_mass_matrix(const msd_model *m, msd_work *w);
 msd_status msd_stage_cholesky(const msd_model *m, msd_work *w);
 /* solve M x = b with the factor of msd_stage_cholesky (dof entries) */
 void msd_stage_solve(const msd_model *m, const msd_work *w, const double *b, double *x);
+/* M^-1 (dof x dof, symmetric) from the factor of msd_stage_cholesky (the analytic
+ * linearisation, src/linearize_exact.c) */
+void msd_stage_inverse(const msd_model *m, const msd_work *w, double (*Minv)[MSD_MAX_DOF]);
 /* the O(N) path's inward pass (rotations done): articulated inertias, M factorised without
  * forming it, and in the same pass the momenta p carried inward; MSD_ERR_SINGULAR for a joint
  * pivot (src/articulated.c) */
