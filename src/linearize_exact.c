@@ -32,6 +32,7 @@ typedef struct lin_primal {
     double AzG[MSD_MAX_LINKS + 1][3]; /* A_c (z x G_c) */
     double a[MSD_MAX_LINKS + 1][3];   /* the field in frame k (body k; zero if none): PAPER
                                          the uniform field, ORBIT -a_cm (the fictitious one) */
+    int field; /* a is not zero: the uniform field or ORBIT */
     /* ORBIT form: the attitude, the composite external forces before the centre-of-mass
      * frame's share, and their turn A_c (z x F_c) */
     int orbit;
@@ -222,6 +223,34 @@ static void tangent_loads(const msd_model *m, const msd_work *w, int plain, int 
     }
 }
 
+/* The composite loads' tangent along theta_j without a field: only the ancestors of j change.
+ * At p = p(j): revolute dF_p = A (z x F_j), dG_p = A (z x G_j) + b x dF_p; prismatic
+ * dF_p = 0, dG_p = s_j x A F_j; then from each k to its parent p: dF_p = A_k dF_k,
+ * dG_p = A_k dG_k + b_k x A_k dF_k. */
+static void tangent_loads_path(const msd_model *m, const msd_work *w, int plain, int j,
+                               const lin_primal *q, lin_tangent *t)
+{
+    memset(t->F, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
+    memset(t->G, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
+    int p = tree_parent(m, plain, j);
+    if (joint_slides(m, plain, j)) {
+        v3_cross(t->G[p], m->slide_int[j], q->AF[j]);
+    } else {
+        v3_copy(t->F[p], q->AzF[j]);
+        v3_copy(t->G[p], q->AzG[j]);
+        v3_add_cross(t->G[p], joint_b(m, w, plain, j), q->AzF[j]);
+    }
+    while (p > 0) {
+        const int k = p;
+        double AF[3];
+        p = tree_parent(m, plain, k);
+        joint_apply(m, w, k, t->F[k], AF);
+        joint_apply(m, w, k, t->G[k], t->G[p]);
+        v3_copy(t->F[p], AF);
+        v3_add_cross(t->G[p], joint_b(m, w, plain, k), AF);
+    }
+}
+
 /* The tangent along theta_j at fixed V of d(M V) (dp = M_,j V, dof entries) and of the
  * momentum rows of f (dfm: dP_0, dH_0, dHa; 6 + n entries) at fixed states P_0, H_0:
  *   PAPER d dP_0 = dF_0 - dw_0 x P_0,   d dH_0 = dG_0 - dw_0 x H_0 - dv_0 x Q_0 - v_0 x dQ_0
@@ -250,7 +279,9 @@ MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *
             da0[i] = -dFu0[i] / M0;
         }
     }
-    if (loaded) {
+    if (loaded && !q->field) {
+        tangent_loads_path(m, w, plain, j, q, t);
+    } else if (loaded) {
         tangent_loads(m, w, plain, j, da0, q, t);
     } else {
         memset(t->F, 0, sizeof(double) * 3 * (size_t)(m->n + 1));
@@ -400,6 +431,21 @@ static void input_matrix(const msd_model *m, int nx, int nu, double *B)
     }
 }
 
+/* a . b over count >= 6 entries, in two sums (even and odd entries) */
+static double dot(const double *a, const double *b, int count)
+{
+    double s0 = 0.0, s1 = 0.0;
+    int i = 0;
+    for (; i + 1 < count; i += 2) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+    }
+    if (i < count) {
+        s0 += a[i] * b[i];
+    }
+    return s0 + s1;
+}
+
 /* The angle tangents of every joint (row j - 1 of DP: dp_j = M_,j V; of dyn: the momentum
  * rows at fixed V). */
 MSD_KERNEL void angle_tangents(const msd_model *m, const msd_state *s, const msd_work *w,
@@ -435,18 +481,10 @@ static void state_columns(const msd_model *m, const msd_state *s, const msd_atti
     msd_stage_inverse(m, w, Minv);
     for (int j = 0; j < n; ++j) {
         for (int r = 0; r < dof; ++r) {
-            double acc = 0.0;
-            for (int c = 0; c < dof; ++c) {
-                acc += Minv[r][c] * DP[j][c];
-            }
-            X[j][r] = acc;
+            X[j][r] = dot(Minv[r], DP[j], dof);
         }
         for (int k = 0; k <= j; ++k) {
-            double acc = 0.0;
-            for (int c = 0; c < dof; ++c) {
-                acc += DP[k][c] * X[j][c];
-            }
-            S[k][j] = S[j][k] = acc;
+            S[k][j] = S[j][k] = dot(DP[k], X[j], dof);
         }
     }
     for (int c = 0; c < dof; ++c) {
@@ -709,6 +747,7 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     double a_base[3] = {0.0, 0.0, 0.0};
     lin_primal q;
     q.orbit = orbit;
+    q.field = orbit || uniform;
     q.att = &att;
     if (uniform) {
         m3t_mul_v(a_base, &att.Rh, au);
@@ -731,7 +770,11 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     }
     /* A is assembled in local storage and written only when every entry is finite */
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
-    memset(Al, 0, sizeof(double) * (size_t)(nx * nx));
+    for (int i = 0; i < nx; ++i) { /* the columns of R_0 and q_0; the others are written whole */
+        for (int j = 6 + n; j < 13 + n; ++j) {
+            Al[i * nx + j] = 0.0;
+        }
+    }
     primal_products(m, work, plain, loaded, a_base, &q);
     state_columns(m, state, &att, work, plain, loaded, &q, nx, Al);
     wheel_columns(m, nx, Al);
