@@ -60,6 +60,7 @@ static void turned_z_cross(const msd_model *m, const msd_work *w, int c, const d
     joint_apply(m, w, c, zx, y);
 }
 
+/* The products every angle direction reuses (lin_primal) and the field a_0 in every frame. */
 static void primal_products(const msd_model *m, const msd_work *w, int plain, int loaded,
                             const double a_base[3], lin_primal *q)
 {
@@ -177,12 +178,9 @@ MSD_KERNEL void tangent_momenta(const msd_model *m, const msd_work *w, const int
 static void tangent_loads(const msd_model *m, const msd_work *w, int plain, int j,
                           const double da0[3], const lin_primal *q, lin_tangent *t)
 {
-    double da[MSD_MAX_LINKS + 1][3];
+    double da[MSD_MAX_LINKS + 1][3] = {{0.0}}; /* zero before first */
     const int seeded = da0[0] != 0.0 || da0[1] != 0.0 || da0[2] != 0.0;
     const int first = j > 0 && !seeded ? j : 1;
-    for (int k = 0; k < first; ++k) {
-        v3_zero(da[k]);
-    }
     v3_copy(da[0], da0);
     for (int k = first; k <= m->n; ++k) {
         joint_apply_t(m, w, k, da[tree_parent(m, plain, k)], da[k]);
@@ -323,12 +321,12 @@ MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *
     }
 }
 
-/* The base rows' share of a change dV of the rates, dMV = M dV (theta and the states fixed;
- * section 15): PAPER -dw_0 x P_0 and -dw_0 x H_0 - dv_0 x Q_0 - v_0 x dQ_0, dQ_0 = dMV_v -
- * M_0 dv_0 (Q_0 = (M V)_v - M_0 v_0 as the momenta stage forms it); ORBIT none. (The joint
- * rows' share is Lagrange's (M_,k V) . dV - d_k dthd_k: state_columns.) */
+/* The base rows' share of a change dV of the rates, dMV = (M dV)_v (its linear rows; theta and
+ * the states fixed; section 15): PAPER -dw_0 x P_0 and -dw_0 x H_0 - dv_0 x Q_0 - v_0 x dQ_0,
+ * dQ_0 = dMV - M_0 dv_0 (Q_0 = (M V)_v - M_0 v_0 as the momenta stage forms it); ORBIT none.
+ * (The joint rows' share is Lagrange's (M_,k V) . dV - d_k dthd_k: state_columns.) */
 static void base_rates_rows(const msd_model *m, const msd_state *s, const msd_work *w,
-                            const double *dV, const double *dMV, double *col)
+                            const double *dV, const double dMV[3], double *col)
 {
     if (s->form == MSD_FORM_ORBIT) {
         for (int i = 0; i < 6; ++i) {
@@ -390,7 +388,8 @@ static void field_attitude_terms(const msd_model *m, const msd_state *s, const m
     const double ap[4] = {0.0, au[0], au[1], au[2]};
     double qa[4];
     q4_mul(qa, qc, ap);
-    lin_tangent t;
+    lin_tangent t; /* (n >= 0 always: tangent_loads sets it; the analyser cannot know) */
+    memset(&t, 0, sizeof(t));
     for (int j = 0; j < 4; ++j) {
         double ej[4] = {0.0, 0.0, 0.0, 0.0}, prod[4], da0[3];
         ej[j] = 1.0;
@@ -472,7 +471,7 @@ static void state_columns(const msd_model *m, const msd_state *s, const msd_atti
     double Minv[MSD_MAX_DOF][MSD_MAX_DOF], DP[MSD_MAX_LINKS][MSD_MAX_DOF];
     double X[MSD_MAX_LINKS][MSD_MAX_DOF], S[MSD_MAX_LINKS][MSD_MAX_LINKS];
     double dyn[MSD_MAX_LINKS][MSD_MAX_DOF];
-    double e[MSD_MAX_DOF] = {0.0}, col[MSD_LIN_MAX_X] = {0.0};
+    double col[MSD_LIN_MAX_X] = {0.0};
     if (plain) { /* the kernel compiled for the chain of revolute joints and for any tree */
         angle_tangents(m, s, w, 1, loaded, q, DP, dyn);
     } else {
@@ -488,9 +487,8 @@ static void state_columns(const msd_model *m, const msd_state *s, const msd_atti
         }
     }
     for (int c = 0; c < dof; ++c) {
-        e[c] = 1.0;
+        const double e[3] = {c == 0 ? 1.0 : 0.0, c == 1 ? 1.0 : 0.0, c == 2 ? 1.0 : 0.0};
         base_rates_rows(m, s, w, Minv[c], e, col);
-        e[c] = 0.0;
         for (int k = 0; k < n; ++k) {
             col[6 + k] = X[k][c] - m->link[k].damper_c * Minv[c][6 + k];
         }
@@ -500,10 +498,10 @@ static void state_columns(const msd_model *m, const msd_state *s, const msd_atti
         }
     }
     for (int j = 0; j < n; ++j) {
-        double dV[MSD_MAX_DOF], dMV[MSD_MAX_DOF];
+        double dV[MSD_MAX_DOF];
+        const double dMV[3] = {-DP[j][0], -DP[j][1], -DP[j][2]};
         for (int r = 0; r < dof; ++r) {
             dV[r] = -X[j][r];
-            dMV[r] = -DP[j][r];
         }
         base_rates_rows(m, s, w, dV, dMV, col);
         for (int k = 0; k < n; ++k) {
@@ -581,6 +579,7 @@ static void direct_terms(const msd_model *m, const msd_state *s, const msd_attit
 static void orbit_forces(const msd_model *m, const msd_loads *ld, const msd_work *w, int plain,
                          lin_primal *q)
 {
+    v3_zero(q->Fu[0]); /* (n >= 0 always: the loop sets it; the analyser cannot know) */
     for (int k = m->n; k >= 0; --k) {
         double *F = q->Fu[k];
         if (ld == NULL) {
@@ -683,7 +682,8 @@ static void orbit_inputs(const msd_model *m, const msd_work *w, int plain, const
                          int nx, int nu, double *B)
 {
     const int n = m->n;
-    lin_tangent t;
+    lin_tangent t; /* (n >= 0 always: tangent_loads sets it; the analyser cannot know) */
+    memset(&t, 0, sizeof(t));
     for (int j = 0; j < 3; ++j) {
         double e[3], da0[3], r[3];
         for (int i = 0; i < 3; ++i) {
@@ -770,11 +770,7 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     }
     /* A is assembled in local storage and written only when every entry is finite */
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
-    for (int i = 0; i < nx; ++i) { /* the columns of R_0 and q_0; the others are written whole */
-        for (int j = 6 + n; j < 13 + n; ++j) {
-            Al[i * nx + j] = 0.0;
-        }
-    }
+    memset(Al, 0, sizeof(double) * (size_t)(nx * nx));
     primal_products(m, work, plain, loaded, a_base, &q);
     state_columns(m, state, &att, work, plain, loaded, &q, nx, Al);
     wheel_columns(m, nx, Al);

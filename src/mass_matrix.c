@@ -368,11 +368,10 @@ void msd_stage_inverse(const msd_model *m, const msd_work *w, double (*Minv)[MSD
 {
     const int dof = w->dof;
     if (!m->chain) {
-        double e[MSD_MAX_DOF] = {0.0};
         for (int c = 0; c < dof; ++c) {
+            double e[MSD_MAX_DOF] = {0.0};
             e[c] = 1.0;
             msd_stage_solve(m, w, e, Minv[c]); /* a column; M^-1 is symmetric */
-            e[c] = 0.0;
         }
         return;
     }
