@@ -134,20 +134,29 @@ MSD_KERNEL void tangent_momenta(const msd_model *m, const msd_work *w, const int
 {
     for (int k = m->n; k >= 0; --k) {
         const double *c = m->c_int[k];
-        double *dQ = t->Q[k], *dH = t->H[k], jw[3];
-        v3_cross(dQ, t->w[k], c);
-        v3_cross(dH, c, t->v[k]);
-        m3_mul_v(jw, &m->j_int[k], t->w[k]);
-        for (int i = 0; i < 3; ++i) {
-            dH[i] += jw[i];
+        const int moving = k >= j; /* dw_k = dv_k = 0 before j (tangent_velocities) */
+        double *dQ = t->Q[k], *dH = t->H[k];
+        if (moving) {
+            double jw[3];
+            v3_cross(dQ, t->w[k], c);
+            v3_cross(dH, c, t->v[k]);
+            m3_mul_v(jw, &m->j_int[k], t->w[k]);
+            for (int i = 0; i < 3; ++i) {
+                dH[i] += jw[i];
+            }
+        } else {
+            v3_zero(dQ);
+            v3_zero(dH);
         }
         for (int ch = tree_first_child(m, plain, k); ch != 0; ch = tree_next_child(m, plain, ch)) {
             const double *b = joint_b(m, w, plain, ch);
             const double Mo = m->mass_composite[ch];
-            double dAQ[3], dAH[3], du[3];
+            double dAQ[3], dAH[3], du[3] = {0.0, 0.0, 0.0};
             joint_apply(m, w, ch, t->Q[ch], dAQ);
             joint_apply(m, w, ch, t->H[ch], dAH);
-            v3_cross(du, t->w[k], b);
+            if (moving) {
+                v3_cross(du, t->w[k], b);
+            }
             if (ch == j && joint_slides(m, plain, ch)) {
                 v3_add_cross(du, w->w[k], m->slide_int[ch]);
                 v3_add_cross(dH, m->slide_int[ch], q->AP[ch]);
