@@ -92,6 +92,7 @@ set(MSD_CORE_SOURCES
 set(MSD_ANALYSIS_SOURCES
   src/difference.c
   src/linearize.c
+  src/step_jacobian.c
   src/second_order.c)
 set(MSD_URDF_SOURCES
   src/urdf/load.c

@@ -29,6 +29,40 @@ msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu);
 msd_status msd_linearize(const msd_model *model, const msd_state *state, const msd_loads *loads,
                          double *A, double *B, double *f);
 
+/* STEP JACOBIANS: the derivatives of one msd_step, x_{k+1} = Psi(x_k, u), for covariance
+ * propagation (P_{k+1} = Phi P_k Phi^T + ...) and discrete-time estimation and control:
+ *     Phi = d x_{k+1} / d x_k  (nx x nx),   Gamma = d x_{k+1} / d u  (nx x nu),
+ * x and u as above, u (the loads' joint torques, base force and moment, wheel torques) held
+ * over the step, as msd_step holds it. They are the exact derivatives of the discrete map, by
+ * the chain rule through the integrator's stages: with A_s, B_s = df/dx, df/du at the state of
+ * stage s (msd_linearize's differences there) and dy_s = dy + h sum_j a_sj dk_j,
+ * dk_s = A_s dy_s + B_s du, the new state's y + h sum_j b_j k_j, then the normalisation of its
+ * quaternion, q / |q|, whose derivative is (1 - qn qn^T) / |q| (qn = q / |q|); the clock's t is
+ * not part of x. Their accuracy is that of the stage linearisations (about 1e-11 relative).
+ * The workspace holds the stage Jacobians (about 270 KB at the default capacities): allocate it
+ * statically or on the heap, once. */
+typedef struct msd_step_jacobian_work {
+    msd_work work;
+    double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
+    double B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    double f[MSD_LIN_MAX_X];
+    double T[MSD_LIN_MAX_X * (MSD_LIN_MAX_X + MSD_LIN_MAX_U)];     /* d y_s / d (x, u) */
+    double dk[6][MSD_LIN_MAX_X * (MSD_LIN_MAX_X + MSD_LIN_MAX_U)]; /* d k_s / d (x, u) */
+} msd_step_jacobian_work;
+
+/* Phi (nx x nx) and Gamma (nx x nu), row-major, of one msd_step of dt from state with loads
+ * (may be NULL) and opts (NULL: RK4; RK4 or RK45 with adaptive = 0: an adaptive step's choice
+ * of sub-steps is not a differentiable map, MSD_ERR_OPTION), and next (may be NULL) the state
+ * that msd_step gives, bit for bit. Cost: the step, then one linearisation per stage (RK4 4,
+ * RK45 6: the seventh, first-same-as-last stage does not enter the new state) and the products
+ * of the chain rule. Errors as msd_step's and msd_linearize's; MSD_ERR_NULL for a NULL work,
+ * Phi or Gamma, MSD_ERR_ALIAS when an argument lies in *work or Phi and Gamma overlap. On
+ * error Phi, Gamma and next are untouched (*work is scratch). */
+msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
+                              const msd_loads *loads, double dt, const msd_step_options *opts,
+                              msd_step_jacobian_work *work, double *Phi, double *Gamma,
+                              msd_state *next);
+
 #ifdef __cplusplus
 }
 #endif

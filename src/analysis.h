@@ -49,4 +49,12 @@ typedef msd_status (*msd_diff_fn)(void *ctx, double offset, double *out);
  * is then partly written. */
 msd_status msd_difference_column(msd_diff_fn fn, void *ctx, double h, int count, double *col);
 
+/* ---- linearize.c ---- */
+
+/* msd_linearize's A (nx x nx), B (nx x nu) and f (nx) at a state without its checks (a stage
+ * state of the integrator, whose quaternion is off unit norm), in the workspace w; the outputs
+ * are partly written on error. */
+msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
+                            const msd_loads *loads, msd_work *w, double *A, double *B, double *f);
+
 #endif /* MSD_ANALYSIS_H */

@@ -89,25 +89,39 @@ static msd_status stage_eval(const msd_model *m, const msd_state *ys, int finite
     return msd_eval(m, ys, loads, w, k);
 }
 
+/* The stage states of a step, kept for its Jacobians (msd_step_jacobians): trace[s] = the
+ * state stage s is evaluated at; NULL in msd_step. */
+static void trace_stage(msd_state *trace, int stage, const msd_state *ys)
+{
+    if (trace != NULL) {
+        trace[stage] = *ys;
+    }
+}
+
 /* ---- RK4 ---- */
 
+static const double RK4_FINAL[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+
 static msd_status step_rk4(const msd_model *m, const msd_state *y, const msd_loads *loads,
-                           double h, msd_work *w, msd_state *out, int *evals)
+                           double h, msd_work *w, msd_state *out, int *evals, msd_state *trace)
 {
     static const double HALF[1] = {0.5}, ONE[1] = {1.0};
-    static const double FINAL[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+    const double *FINAL = RK4_FINAL;
     msd_state k[4], ys = *y; /* entries past n stay as in y */
     msd_status st = stage_eval(m, y, 1, loads, w, &k[0], evals); /* y is checked finite */
     if (st == MSD_OK) {
         const int finite = state_combine(m, &ys, y, h, HALF, &k[0], 1, 0.5);
+        trace_stage(trace, 1, &ys);
         st = stage_eval(m, &ys, finite, loads, w, &k[1], evals);
     }
     if (st == MSD_OK) {
         const int finite = state_combine(m, &ys, y, h, HALF, &k[1], 1, 0.5);
+        trace_stage(trace, 2, &ys);
         st = stage_eval(m, &ys, finite, loads, w, &k[2], evals);
     }
     if (st == MSD_OK) {
         const int finite = state_combine(m, &ys, y, h, ONE, &k[2], 1, 1.0);
+        trace_stage(trace, 3, &ys);
         st = stage_eval(m, &ys, finite, loads, w, &k[3], evals);
     }
     if (st == MSD_OK) {
@@ -134,18 +148,36 @@ static const double DP_NODE[7] = {0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9
 static const double DP_E[7] = {71.0 / 57600.0,      0.0,         -71.0 / 16695.0, 71.0 / 1920.0,
                                -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0};
 
+/* The tableau of a fixed step (msd_internal.h) */
+int msd_step_tableau(msd_method method, double a[7][6], double b[7])
+{
+    memset(a, 0, sizeof(double) * 7 * 6);
+    memset(b, 0, sizeof(double) * 7);
+    if (method == MSD_RK4) {
+        a[1][0] = 0.5;
+        a[2][1] = 0.5;
+        a[3][2] = 1.0;
+        memcpy(b, RK4_FINAL, sizeof(RK4_FINAL));
+        return 4;
+    }
+    memcpy(a, DP_A, sizeof(double) * 6 * 6);
+    memcpy(b, DP_A[6], sizeof(double) * 6);
+    return 6;
+}
+
 /* One DP trial of size h from y with k[0] = f(y) given. Fills k[1..6] (k[6] = f(y_new)),
  * *out = y_new (5th order) and *err = local error estimate (4th vs 5th order); *evals counts
  * the evaluations made. MSD_ERR_NONFINITE when the trial overflowed (a stage state, a stage
  * derivative or the error estimate not finite): it stops at the first such stage. */
 static msd_status step_dp(const msd_model *m, const msd_state *y, const msd_loads *loads,
                           double h, msd_work *w, msd_state k[7], msd_state *out, msd_state *err,
-                          int *evals)
+                          int *evals, msd_state *trace)
 {
     msd_state ys = *y; /* entries past n stay as in y */
     msd_status st = MSD_OK;
     for (int s = 1; s < 7 && st == MSD_OK; ++s) {
         const int finite = state_combine(m, &ys, y, h, DP_A[s], k, s, DP_NODE[s]);
+        trace_stage(trace, s, &ys);
         st = stage_eval(m, &ys, finite, loads, w, &k[s], evals);
     }
     if (st == MSD_OK) {
@@ -204,7 +236,7 @@ static double step_factor(double e)
  * y0, a singular mass matrix, a failing callback) fails the call at once. */
 static msd_status step_rk45(const msd_model *m, const msd_state *y0, const msd_loads *loads,
                             double dt, const msd_step_options *o, msd_work *w, msd_state *out,
-                            msd_step_info *info)
+                            msd_step_info *info, msd_state *trace)
 {
     msd_state k[7], y = *y0, yn, err;
     const double tol = o->tol > 0.0 ? o->tol : 1.0;
@@ -220,7 +252,7 @@ static msd_status step_rk45(const msd_model *m, const msd_state *y0, const msd_l
         if (last || h >= remaining * (1.0 - 1e-12)) {
             h = remaining;
         }
-        st = step_dp(m, &y, loads, h, w, k, &yn, &err, &info->evaluations);
+        st = step_dp(m, &y, loads, h, w, k, &yn, &err, &info->evaluations, trace);
         if (st == MSD_ERR_NONFINITE && o->adaptive) {
             if (h <= remaining / (double)(cap - attempt)) {
                 info->cap_hit = 1; /* no smaller step can reach dt within the cap */
@@ -287,8 +319,10 @@ static msd_status check_options(const msd_step_options *o)
     return MSD_OK;
 }
 
-msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *loads, double dt,
-                    const msd_step_options *opts, msd_work *work, msd_step_info *info)
+/* msd_step with its stage states kept (src/msd_internal.h) */
+msd_status msd_step_traced(const msd_model *model, msd_state *state, const msd_loads *loads,
+                           double dt, const msd_step_options *opts, msd_work *work,
+                           msd_step_info *info, msd_state *trace)
 {
     msd_status st = msd_check_model(model);
     if (st != MSD_OK) {
@@ -325,11 +359,17 @@ msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *l
     msd_step_info inf;
     memset(&inf, 0, sizeof(inf));
     msd_state out;
+    if (trace != NULL) {
+        trace[0] = *state;
+    }
     if (o.method == MSD_RK4) {
-        st = step_rk4(model, state, loads, dt, work, &out, &inf.evaluations);
+        st = step_rk4(model, state, loads, dt, work, &out, &inf.evaluations, trace);
         inf.substeps = st == MSD_OK ? 1 : 0;
+        if (st == MSD_OK && trace != NULL) {
+            trace[4] = out;
+        }
     } else {
-        st = step_rk45(model, state, loads, dt, &o, work, &out, &inf);
+        st = step_rk45(model, state, loads, dt, &o, work, &out, &inf, o.adaptive ? NULL : trace);
     }
     if (st == MSD_OK) {
         q4_normalise(out.q_base, out.q_base);
@@ -345,4 +385,10 @@ msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *l
     }
     *state = out;
     return MSD_OK;
+}
+
+msd_status msd_step(const msd_model *model, msd_state *state, const msd_loads *loads, double dt,
+                    const msd_step_options *opts, msd_work *work, msd_step_info *info)
+{
+    return msd_step_traced(model, state, loads, dt, opts, work, info, NULL);
 }

@@ -112,6 +112,47 @@ static msd_status column(const msd_model *m, msd_state *s, msd_loads *l, double 
     return st;
 }
 
+msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
+                            const msd_loads *loads, msd_work *w, double *A, double *B, double *f)
+{
+    msd_state s = *state;
+    msd_loads l;
+    if (loads != NULL) {
+        l = *loads;
+    } else {
+        msd_loads_zero(&l);
+    }
+    double *xe[MSD_LIN_MAX_X], *ue[MSD_LIN_MAX_U];
+    const int nx = state_entries(model, &s, xe);
+    const int nu = input_entries(model, &l, ue);
+    double col[MSD_LIN_MAX_X] = {0.0};
+    static const double REL_STEP = 1e-4;
+    msd_status st = eval_vector(model, &s, &l, w, f);
+    for (int j = 0; j < nx && st == MSD_OK; ++j) {
+        st = column(model, &s, &l, xe[j], REL_STEP * (1.0 + fabs(*xe[j])), w, nx, col);
+        for (int i = 0; i < nx; ++i) {
+            A[i * nx + j] = col[i];
+        }
+    }
+    for (int j = 0; j < nu && st == MSD_OK; ++j) {
+        st = column(model, &s, &l, ue[j], REL_STEP * (1.0 + fabs(*ue[j])), w, nx, col);
+        for (int i = 0; i < nx; ++i) {
+            B[i * nu + j] = col[i];
+        }
+    }
+    for (int i = 0; i < nx * nx && st == MSD_OK; ++i) {
+        if (!isfinite(A[i])) {
+            st = MSD_ERR_NONFINITE;
+        }
+    }
+    for (int i = 0; i < nx * nu && st == MSD_OK; ++i) {
+        if (!isfinite(B[i])) {
+            st = MSD_ERR_NONFINITE;
+        }
+    }
+    return st;
+}
+
 msd_status msd_linearize(const msd_model *model, const msd_state *state, const msd_loads *loads,
                          double *A, double *B, double *f)
 {
@@ -125,44 +166,12 @@ msd_status msd_linearize(const msd_model *model, const msd_state *state, const m
     if (st != MSD_OK) {
         return st;
     }
-    msd_state s = *state;
-    msd_loads l;
-    if (loads != NULL) {
-        l = *loads;
-    } else {
-        msd_loads_zero(&l);
-    }
+    const int nx = 13 + 2 * model->n + model->n_wheels, nu = 6 + model->n + model->n_wheels;
     msd_work w;
-    double *xe[MSD_LIN_MAX_X], *ue[MSD_LIN_MAX_U];
-    const int nx = state_entries(model, &s, xe);
-    const int nu = input_entries(model, &l, ue);
-    double f0[MSD_LIN_MAX_X] = {0.0}, col[MSD_LIN_MAX_X] = {0.0};
-    static const double REL_STEP = 1e-4;
-    st = eval_vector(model, &s, &l, &w, f0);
-    /* A and B are assembled in local order and written only when every column succeeded */
+    /* A and B are assembled locally and written only when every column succeeded */
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X] = {0.0}, Bl[MSD_LIN_MAX_X * MSD_LIN_MAX_U] = {0.0};
-    for (int j = 0; j < nx && st == MSD_OK; ++j) {
-        st = column(model, &s, &l, xe[j], REL_STEP * (1.0 + fabs(*xe[j])), &w, nx, col);
-        for (int i = 0; i < nx; ++i) {
-            Al[i * nx + j] = col[i];
-        }
-    }
-    for (int j = 0; j < nu && st == MSD_OK; ++j) {
-        st = column(model, &s, &l, ue[j], REL_STEP * (1.0 + fabs(*ue[j])), &w, nx, col);
-        for (int i = 0; i < nx; ++i) {
-            Bl[i * nu + j] = col[i];
-        }
-    }
-    for (int i = 0; i < nx * nx && st == MSD_OK; ++i) {
-        if (!isfinite(Al[i])) {
-            st = MSD_ERR_NONFINITE;
-        }
-    }
-    for (int i = 0; i < nx * nu && st == MSD_OK; ++i) {
-        if (!isfinite(Bl[i])) {
-            st = MSD_ERR_NONFINITE;
-        }
-    }
+    double f0[MSD_LIN_MAX_X] = {0.0};
+    st = msd_linearize_at(model, state, loads, &w, Al, Bl, f0);
     if (st != MSD_OK) {
         return st;
     }

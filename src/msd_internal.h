@@ -30,4 +30,18 @@ msd_status msd_chain_pose(const msd_model *m, const double *theta, int last,
                           const msd_mat3 *R_root, const double r_root[3], msd_mat3 *R,
                           double (*r)[3]);
 
+/* ---- the integrator (src/integrate.c) ---- */
+
+/* msd_step with its stage states kept in trace (7 states; NULL: msd_step itself): for RK4 and
+ * fixed-step RK45, trace[s] is the state stage s was evaluated at (s = 0..3; 0..6, trace[6]
+ * the 5th-order result) and trace[4] (RK4) or trace[6] (RK45) the new state before its
+ * quaternion was normalised; the adaptive RK45 leaves trace unwritten past trace[0]. */
+msd_status msd_step_traced(const msd_model *model, msd_state *state, const msd_loads *loads,
+                           double dt, const msd_step_options *opts, msd_work *work,
+                           msd_step_info *info, msd_state *trace);
+/* The tableau of msd_step's fixed step of method: a[s][j] of the stage states
+ * y_s = y + h sum_j a[s][j] k_j (s, j < the count returned: RK4 4, RK45 6, the stages that
+ * enter the new state), and b[j] of the new state y + h sum_j b[j] k_j. */
+int msd_step_tableau(msd_method method, double a[7][6], double b[7]);
+
 #endif /* MSD_INTERNAL_H */

@@ -1,0 +1,134 @@
+/* step_jacobian.c - Phi = d x_{k+1} / d x_k and Gamma = d x_{k+1} / d u of one fixed msd_step
+ * (RK4, fixed-step RK45), by the chain rule through the integrator's stages
+ * (include/msd_linearize.h, docs/equations.md section 15). The tangent of every stage is a
+ * matrix over z = (x, u): T_s = d y_s / d z, dk_s = d k_s / d z = A_s T_s + [0 B_s]. */
+#include "analysis.h"
+
+#include <string.h>
+
+/* T = [1 0] + h sum_{j < count} c[j] dk_j (nx x nz) */
+static void combine(int nx, int nz, double h, const double *c, int count,
+                    double (*dk)[MSD_LIN_MAX_X * (MSD_LIN_MAX_X + MSD_LIN_MAX_U)], double *T)
+{
+    memset(T, 0, sizeof(double) * (size_t)(nx * nz));
+    for (int i = 0; i < nx; ++i) {
+        T[i * nz + i] = 1.0;
+    }
+    for (int j = 0; j < count; ++j) {
+        if (c[j] == 0.0) {
+            continue;
+        }
+        const double w = h * c[j];
+        const double *K = dk[j];
+        for (int i = 0; i < nx * nz; ++i) {
+            T[i] += w * K[i];
+        }
+    }
+}
+
+/* dk = A T + [0 B]: A is nx x nx (its zero entries, many in A, skipped: exact), T nx x nz */
+static void stage_tangent(int nx, int nu, const double *A, const double *B, const double *T,
+                          double *dk)
+{
+    const int nz = nx + nu;
+    for (int i = 0; i < nx; ++i) {
+        double *row = &dk[i * nz];
+        memset(row, 0, sizeof(double) * (size_t)nx);
+        memcpy(&row[nx], &B[i * nu], sizeof(double) * (size_t)nu);
+        for (int k = 0; k < nx; ++k) {
+            const double a = A[i * nx + k];
+            if (a == 0.0) {
+                continue;
+            }
+            const double *t = &T[k * nz];
+            for (int j = 0; j < nz; ++j) {
+                row[j] += a * t[j];
+            }
+        }
+    }
+}
+
+/* The rows of q (at index iq) of the tangent Y times the derivative of q / |q|:
+ * (1 - qn qn^T) / |q|. */
+static void normalisation_rows(const double q[4], int iq, int nz, double *Y)
+{
+    const double nq = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    const double qn[4] = {q[0] / nq, q[1] / nq, q[2] / nq, q[3] / nq};
+    for (int j = 0; j < nz; ++j) {
+        double dot = 0.0;
+        for (int i = 0; i < 4; ++i) {
+            dot += qn[i] * Y[(iq + i) * nz + j];
+        }
+        for (int i = 0; i < 4; ++i) {
+            double *y = &Y[(iq + i) * nz + j];
+            *y = (*y - qn[i] * dot) / nq;
+        }
+    }
+}
+
+msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
+                              const msd_loads *loads, double dt, const msd_step_options *opts,
+                              msd_step_jacobian_work *work, double *Phi, double *Gamma,
+                              msd_state *next)
+{
+    msd_status st = msd_check_model(model);
+    if (st == MSD_OK) {
+        st = msd_check_state(model, state);
+    }
+    if (st == MSD_OK && (work == NULL || Phi == NULL || Gamma == NULL)) {
+        st = MSD_ERR_NULL;
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    const int nx = 13 + 2 * model->n + model->n_wheels, nu = 6 + model->n + model->n_wheels;
+    const int nz = nx + nu;
+    const size_t phi_size = sizeof(double) * (size_t)(nx * nx);
+    const size_t gamma_size = sizeof(double) * (size_t)(nx * nu);
+    const size_t ws = sizeof(*work);
+    if (msd_overlaps(work, ws, model, sizeof(*model)) || msd_overlaps(work, ws, state, sizeof(*state)) ||
+        msd_overlaps(work, ws, loads, sizeof(*loads)) || msd_overlaps(work, ws, opts, sizeof(*opts)) ||
+        msd_overlaps(work, ws, Phi, phi_size) || msd_overlaps(work, ws, Gamma, gamma_size) ||
+        msd_overlaps(work, ws, next, sizeof(*next)) || msd_overlaps(Phi, phi_size, Gamma, gamma_size)) {
+        return MSD_ERR_ALIAS;
+    }
+    const msd_step_options o = opts != NULL ? *opts : msd_step_options_default();
+    if (o.method == MSD_RK45 && o.adaptive != 0) {
+        return MSD_ERR_OPTION; /* the sub-steps an adaptive step chooses: not differentiable */
+    }
+    /* the step itself, keeping its stage states (msd_step's own checks of dt and opts) */
+    msd_state trace[7], out = *state;
+    st = msd_step_traced(model, &out, loads, dt, &o, &work->work, NULL, trace);
+    if (st != MSD_OK) {
+        return st;
+    }
+    double a[7][6], b[7];
+    const int stages = msd_step_tableau(o.method, a, b);
+    for (int s = 0; s < stages && st == MSD_OK; ++s) {
+        st = msd_linearize_at(model, &trace[s], loads, &work->work, work->A, work->B, work->f);
+        if (st == MSD_OK) {
+            combine(nx, nz, dt, a[s], s, work->dk, work->T);
+            stage_tangent(nx, nu, work->A, work->B, work->T, work->dk[s]);
+        }
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    /* the new state, y + h sum b_j k_j, then q / |q| (the state before it is trace[stages]) */
+    combine(nx, nz, dt, b, stages, work->dk, work->T);
+    const double *q = trace[o.method == MSD_RK4 ? 4 : 6].q_base;
+    normalisation_rows(q, 9 + model->n, nz, work->T); /* x: P0, H0, Ha, r, q, ... */
+    for (int i = 0; i < nx * nz; ++i) {
+        if (!isfinite(work->T[i])) {
+            return MSD_ERR_NONFINITE;
+        }
+    }
+    for (int i = 0; i < nx; ++i) {
+        memcpy(&Phi[i * nx], &work->T[i * nz], sizeof(double) * (size_t)nx);
+        memcpy(&Gamma[i * nu], &work->T[i * nz + nx], sizeof(double) * (size_t)nu);
+    }
+    if (next != NULL) {
+        *next = out;
+    }
+    return MSD_OK;
+}
