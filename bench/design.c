@@ -1,6 +1,8 @@
 /* design.c - cost of the control-design functions (msd_robotics.h): msd_linearize (A, B),
  * msd_second_order_form and msd_second_order_eigenvalues, on random chains N = 1, 2, 4, 8, 16
- * at rest (a steady motion). Median of 21 calls each, microseconds. */
+ * at rest (a steady motion), and msd_step_jacobians (RK4, fixed-step RK45; dt 0.01 s) with
+ * their ratios to msd_linearize measured in the same run. Median of 21 calls each,
+ * microseconds. */
 #define _POSIX_C_SOURCE 199309L
 #include "bench_util.h"
 #include "msd_robotics.h"
@@ -12,6 +14,9 @@
 #define REPS 21
 
 static double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+static msd_step_jacobian_work jw;
+
+#define TIMED 5
 
 int main(void)
 {
@@ -19,13 +24,18 @@ int main(void)
     static msd_state s;
     static msd_second_order so;
     tu_rng r = {2026};
-    printf("N,linearize_us,second_order_form_us,second_order_eigenvalues_us\n");
+    const msd_step_options rk4 = msd_step_options_default();
+    msd_step_options rk45 = rk4;
+    rk45.method = MSD_RK45;
+    printf("N,linearize_us,second_order_form_us,second_order_eigenvalues_us,"
+           "step_jacobians_rk4_us,step_jacobians_rk45_us,rk4_over_linearize,"
+           "rk45_over_linearize\n");
     for (int n = 1; n <= 16; n *= 2) {
         if (!tu_random_system(&r, n, TU_AXES_RANDOM, 0.0, &m, &s)) {
             fprintf(stderr, "model N = %d failed\n", n);
             return 1;
         }
-        double t[3][REPS];
+        double t[TIMED][REPS];
         for (int rep = 0; rep < REPS; ++rep) {
             double re[MSD_EIG_MAX], im[MSD_EIG_MAX];
             double t0 = now_ns();
@@ -39,6 +49,14 @@ int main(void)
                 st = msd_second_order_eigenvalues(&so, re, im);
             }
             double t3 = now_ns();
+            if (st == MSD_OK) {
+                st = msd_step_jacobians(&m, &s, NULL, 0.01, &rk4, &jw, A, B, NULL);
+            }
+            double t4 = now_ns();
+            if (st == MSD_OK) {
+                st = msd_step_jacobians(&m, &s, NULL, 0.01, &rk45, &jw, A, B, NULL);
+            }
+            double t5 = now_ns();
             if (st != MSD_OK) {
                 fprintf(stderr, "N = %d: %s\n", n, msd_status_str(st));
                 return 1;
@@ -46,11 +64,16 @@ int main(void)
             t[0][rep] = (t1 - t0) * 1e-3;
             t[1][rep] = (t2 - t1) * 1e-3;
             t[2][rep] = (t3 - t2) * 1e-3;
+            t[3][rep] = (t4 - t3) * 1e-3;
+            t[4][rep] = (t5 - t4) * 1e-3;
         }
-        for (int k = 0; k < 3; ++k) {
+        for (int k = 0; k < TIMED; ++k) {
             qsort(t[k], REPS, sizeof(double), cmp_double);
         }
-        printf("%d,%.1f,%.1f,%.1f\n", n, t[0][REPS / 2], t[1][REPS / 2], t[2][REPS / 2]);
+        const double lin = t[0][REPS / 2];
+        printf("%d,%.1f,%.1f,%.1f,%.1f,%.1f,%.2f,%.2f\n", n, lin, t[1][REPS / 2],
+               t[2][REPS / 2], t[3][REPS / 2], t[4][REPS / 2], t[3][REPS / 2] / lin,
+               t[4][REPS / 2] / lin);
     }
     return 0;
 }

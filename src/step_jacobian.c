@@ -1,7 +1,7 @@
 /* step_jacobian.c - Phi = d x_{k+1} / d x_k and Gamma = d x_{k+1} / d u of one fixed msd_step
  * (RK4, fixed-step RK45), by the chain rule through the integrator's stages
- * (include/msd_linearize.h, docs/equations.md section 15). The tangent of every stage is a
- * matrix over z = (x, u): T_s = d y_s / d z, dk_s = d k_s / d z = A_s T_s + [0 B_s]. */
+ * (include/msd_linearize.h; docs/equations.md section 12, "Step Jacobians"). The tangent of
+ * every stage is a matrix over z = (x, u): T_s = d y_s / d z, dk_s = A_s T_s + [0 B_s]. */
 #include "analysis.h"
 
 #include <string.h>

@@ -2034,6 +2034,43 @@ static PyObject *Sim_linearize(SimObject *self, PyObject *args, PyObject *kw)
     return r;
 }
 
+static PyObject *Sim_step_jacobians(SimObject *self, PyObject *args, PyObject *kw)
+{
+    static char *kwlist[] = {"dt", "loads", NULL};
+    double dt;
+    int on = 1;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "d|p", kwlist, &dt, &on)) {
+        return NULL;
+    }
+    if (busy(self)) {
+        return NULL;
+    }
+    int nx, nu;
+    CHECK(msd_linear_sizes(SIM_MODEL(self), &nx, &nu), "step_jacobians");
+    /* the workspace (about 270 KB) and the outputs, for this call */
+    msd_step_jacobian_work *jw = PyMem_Malloc(sizeof(*jw));
+    double *Phi = PyMem_Malloc(sizeof(double) * (size_t)(nx * nx + nx * nu + nx));
+    if (jw == NULL || Phi == NULL) {
+        PyMem_Free(jw);
+        PyMem_Free(Phi);
+        return PyErr_NoMemory();
+    }
+    double *Gamma = Phi + nx * nx, *x = Gamma + nx * nu;
+    msd_state next;
+    msd_status st = msd_step_jacobians(SIM_MODEL(self), &self->state, use_loads(self, on), dt,
+                                       &self->opts, jw, Phi, Gamma, &next);
+    PyMem_Free(jw);
+    if (st != MSD_OK) {
+        PyMem_Free(Phi);
+        return step_error(self, st, "step_jacobians");
+    }
+    state_to_vec(SIM_MODEL(self), &next, x);
+    PyObject *r = Py_BuildValue("NNN", arr2(nx, nx, Phi, nx), arr2(nx, nu, Gamma, nu),
+                                arr1(nx, x));
+    PyMem_Free(Phi);
+    return r;
+}
+
 static PyObject *so_dict(const msd_second_order *so)
 {
     const int f = so->f;
@@ -2298,6 +2335,12 @@ static PyMethodDef Sim_methods[] = {
     M_KW(linearize, "linearize(loads=True) -> (A (nx, nx), B (nx, nu), f (nx)): df/dx, df/du of\n"
                     "the state derivative (x: state_vector's order; u = [joint torques (n); F_0\n"
                     "(3); G_0 (3); wheel torques]); the controller's feedback is part of A."),
+    M_KW(step_jacobians,
+         "step_jacobians(dt, loads=True) -> (Phi (nx, nx), Gamma (nx, nu), x_next (nx)): the\n"
+         "derivatives of one step of dt with the sim's options (RK4 or fixed-step RK45; adaptive\n"
+         "is refused) by the chain rule through its stages, dx_next/dx and dx_next/du (x and u\n"
+         "as linearize), and the state vector the step gives, bit for bit. The sim is not\n"
+         "stepped."),
     M_KW(second_order, "second_order(loads=True) -> dict f, omega, M, D, G, K, N (f x f), H, h0:\n"
                        "M y'' + (D + G) y' + (K + N) y = h0 + H u about the steady motion\n"
                        "(msd_second_order.h; y = [phi (3); dtheta (n)]; joint rates must be 0)."),

@@ -231,6 +231,45 @@ def test_linearize_orders_as_state_vector():
     assert bits_equal(sim2.state_vector(), x)
 
 
+def test_step_jacobians_match_differences_of_step():
+    m = msd.load_urdf(ARM7)
+    for method in ("rk4", "rk45"):
+        sim = msd.Sim(m, w_base=[0.01, -0.02, 0.03], thetadot=np.linspace(-0.1, 0.1, 7))
+        sim.set_integrator(method=method)
+        dt = 0.02
+        Phi, Gamma, x_next = sim.step_jacobians(dt)
+        x0 = sim.state_vector()
+        stepped = sim.copy()
+        stepped.step(dt)
+        assert bits_equal(x_next, stepped.state_vector())
+        assert bits_equal(sim.state_vector(), x0)  # the sim is not stepped
+        nx = x0.size
+        iq = 9 + 7  # P0, H0, Ha (7), r: then q
+        D = np.zeros((nx, nx))
+        for j in range(nx):
+            h = 1e-4 * (1.0 + abs(x0[j]))
+            cols = []
+            for hh in (h, h / 2):
+                f = []
+                for sgn in (1.0, -1.0):
+                    x = x0.copy()
+                    x[j] += sgn * hh
+                    # a step does not depend on |q| (msd_linearize.h): normalise the moved q
+                    x[iq:iq + 4] /= np.linalg.norm(x[iq:iq + 4])
+                    s2 = sim.copy()
+                    s2.set_state_vector(x)
+                    s2.step(dt)
+                    f.append(s2.state_vector())
+                cols.append((f[0] - f[1]) / (2 * hh))
+            D[:, j] = (4 * cols[1] - cols[0]) / 3
+        assert np.max(np.abs(Phi - D)) < 1e-8 * np.max(np.abs(D))
+        assert Gamma.shape == (nx, 7 + 6)
+    sim.set_integrator(method="rk45", adaptive=True, tol=1e-9)
+    with pytest.raises(msd.Error) as e:
+        sim.step_jacobians(0.01)
+    assert e.value.status == "MSD_ERR_OPTION"
+
+
 def nutation(iz):
     return msd.Model(mass=[400.0, 2.0], com=np.zeros((2, 3)),
                      inertia=[np.diag([80.0, 100.0, iz]), np.diag([0.5, 0.5, 0.5e-9])],

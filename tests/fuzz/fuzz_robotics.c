@@ -9,7 +9,7 @@
  *   fuzz_mass_derivative dM/dtheta_k;
  *   fuzz_coriolis        the Coriolis matrix (and dM/dtheta_k for each joint);
  *   fuzz_inverse_dynamics both inverse dynamics;
- *   fuzz_linearize       msd_linearize;
+ *   fuzz_linearize       msd_linearize, msd_step_jacobians (RK4, fixed-step RK45);
  *   fuzz_second_order    the second-order form and its eigenvalues;
  *   fuzz_matrix          the matrix path: msd_eigenvalues, msd_singular_values,
  *                        msd_second_order_eigenvalues of raw input.
@@ -1481,6 +1481,47 @@ static void check_linear_sizes(const msd_model *m, int built)
     FZ_REQUIRE(fz_pat_is(&x, sizeof(x)));
 }
 
+/* msd_step_jacobians with the fuzzed loads, RK4 or fixed-step RK45: it fails where msd_step
+ * fails, with its status; on success next is msd_step's state bit for bit and Phi, Gamma are
+ * finite and written only in their nx x nx and nx x nu entries; on failure nothing is written
+ * (the stage linearisations may fail where the step did not: a stage derivative that is not
+ * finite when a column moves, a callback that fails later). */
+static msd_step_jacobian_work jac_work;
+static msd_work jac_step_work;
+
+static void check_step_jacobians(fz_reader *r, const msd_loads *ld, fz_cb *cb)
+{
+    const msd_model *m = cx.m;
+    const msd_state *s = cx.s;
+    const int nx = 13 + 2 * m->n + m->n_wheels, nu = 6 + m->n + m->n_wheels;
+    msd_step_options o = msd_step_options_default();
+    o.method = (fz_u8(r) & 1) ? MSD_RK45 : MSD_RK4;
+    const double dt = fz_real(r, 1e-4, 0.1);
+    static msd_state next;
+    fz_pat_fill(lin_A, sizeof(lin_A));
+    fz_pat_fill(lin_B, sizeof(lin_B));
+    fz_pat_fill(&next, sizeof(next));
+    snap_take(m, s, ld);
+    fz_cb_reset(cb);
+    const msd_status st =
+        FZ_STATUS(msd_step_jacobians(m, s, ld, dt, &o, &jac_work, lin_A, lin_B, &next));
+    snap_check(m, s, ld);
+    (void)note("step_jacobians", st);
+    msd_state stepped = *s;
+    fz_cb_reset(cb);
+    const msd_status st_step = FZ_STATUS(msd_step(m, &stepped, ld, dt, &o, &jac_step_work, NULL));
+    FZ_REQUIRE(st_step == MSD_OK || st == st_step);
+    if (st != MSD_OK) {
+        FZ_REQUIRE(fz_pat_is(lin_A, sizeof(lin_A)) && fz_pat_is(lin_B, sizeof(lin_B)) &&
+                   fz_pat_is(&next, sizeof(next)));
+        return;
+    }
+    FZ_REQUIRE(st_step == MSD_OK && memcmp(&next, &stepped, sizeof(next)) == 0);
+    FZ_REQUIRE(fz_pat_is(&lin_A[nx * nx], sizeof(lin_A) - sizeof(double) * (size_t)(nx * nx)));
+    FZ_REQUIRE(fz_pat_is(&lin_B[nx * nu], sizeof(lin_B) - sizeof(double) * (size_t)(nx * nu)));
+    FZ_REQUIRE(fz_finite(lin_A, nx * nx) && fz_finite(lin_B, nx * nu));
+}
+
 static void check_linearize(fz_reader *r, const msd_loads *ld, fz_cb *cb)
 {
     const msd_model *m = cx.m;
@@ -1540,6 +1581,7 @@ static void check_linearize(fz_reader *r, const msd_loads *ld, fz_cb *cb)
         want[k++] = d.hw[i];
     }
     FZ_REQUIRE(k == nx && memcmp(want, lin_f, sizeof(double) * (size_t)nx) == 0);
+    check_step_jacobians(r, ld, cb);
 }
 
 /* ---- second-order form ---- */
@@ -1665,6 +1707,8 @@ static void check_refused(const msd_model *m, const msd_state *s, const char *wh
     bad |= FZ_STATUS(msd_mass_matrix_derivative(m, s, 1, big)) == MSD_OK;
     bad |= FZ_STATUS(msd_coriolis_matrix(m, s, big, big2)) == MSD_OK;
     bad |= FZ_STATUS(msd_linearize(m, s, NULL, big, big2, big2)) == MSD_OK;
+    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, &jac_work, big, big2, NULL)) ==
+           MSD_OK;
     bad |= FZ_STATUS(msd_second_order_form(m, s, NULL, &so)) == MSD_OK;
     if (bad) {
         fz_fail(__FILE__, __LINE__, why);
@@ -1698,6 +1742,11 @@ static void check_nulls(const msd_model *m, const msd_state *s)
     bad |= FZ_STATUS(msd_coriolis_matrix(m, s, NULL, x)) == MSD_OK;
     bad |= FZ_STATUS(msd_linearize(m, s, NULL, NULL, big, NULL)) == MSD_OK;
     bad |= FZ_STATUS(msd_linearize(m, s, NULL, big, NULL, NULL)) == MSD_OK;
+    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, NULL, big, x, NULL)) == MSD_OK;
+    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, &jac_work, NULL, x, NULL)) ==
+           MSD_OK;
+    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, &jac_work, big, NULL, NULL)) ==
+           MSD_OK;
     bad |= FZ_STATUS(msd_second_order_form(m, s, NULL, NULL)) == MSD_OK;
     bad |= FZ_STATUS(msd_singular_values(NULL, 1, 1, 1, x)) == MSD_OK;
     bad |= FZ_STATUS(msd_singular_values(x, 1, 1, 1, NULL)) == MSD_OK;
