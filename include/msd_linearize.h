@@ -25,7 +25,9 @@ msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu);
  * msd_derivatives at the state and loads (loads may be NULL; its callback, e.g. a controller,
  * is part of f, so A includes its feedback), and f itself (nx; may be NULL). By fourth-order
  * (Richardson) central differences with steps 1e-4 (1 + |x_i|): truncation O(1e-16), round-off
- * about 1e-11 relative (tested to 1e-8 against independent differences). In either form. */
+ * about 1e-16 |f| / 1e-4: against an extended-precision reference (tests/system/
+ * test_linearize_xp.c) up to 5e-12 of A's largest entry and 1.1e-9 of B's (its unit entries,
+ * differenced against momentum rates of 1e4), tested to 1e-8. In either form. */
 msd_status msd_linearize(const msd_model *model, const msd_state *state, const msd_loads *loads,
                          double *A, double *B, double *f);
 
@@ -38,7 +40,7 @@ msd_status msd_linearize(const msd_model *model, const msd_state *state, const m
  * stage s (msd_linearize's differences there) and dy_s = dy + h sum_j a_sj dk_j,
  * dk_s = A_s dy_s + B_s du, the new state's y + h sum_j b_j k_j, then the normalisation of its
  * quaternion, q / |q|, whose derivative is (1 - qn qn^T) / |q| (qn = q / |q|); the clock's t is
- * not part of x. Their accuracy is that of the stage linearisations (about 1e-11 relative).
+ * not part of x. Their accuracy is that of the stage linearisations (msd_linearize above).
  * The workspace holds the stage Jacobians (about 270 KB at the default capacities): allocate it
  * statically or on the heap, once. */
 typedef struct msd_step_jacobian_work {

@@ -116,6 +116,12 @@ if(TARGET msd_oracle)
   target_compile_options(system_xp_oracle PRIVATE ${MSD_TEST_FLAGS})
   target_link_libraries(system_xp_oracle PRIVATE msd_oracle_xp msd_oracle msd_static m)
   add_test(NAME system_xp_oracle COMMAND system_xp_oracle 40)
+  add_executable(system_linearize_xp system/test_linearize_xp.c)
+  target_include_directories(system_linearize_xp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+                                                         ${PROJECT_SOURCE_DIR}/models)
+  target_compile_options(system_linearize_xp PRIVATE ${MSD_TEST_FLAGS})
+  target_link_libraries(system_linearize_xp PRIVATE msd_oracle_xp msd_static m)
+  add_test(NAME system_linearize_xp COMMAND system_linearize_xp)
 endif()
 
 # ---- tools/: the installed programs (msd-sim, msd-mc, msd-mc-merge) and their output ----

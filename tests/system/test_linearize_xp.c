@@ -1,0 +1,227 @@
+/* test_linearize_xp.c - A = df/dx and B = df/du of msd_linearize against an independent
+ * evaluation: the extended-precision reference of tests/oracle_xp/ (long double, the model as
+ * given, no code shared with src/) gives f(x, u) from the balance laws, and eighth-order
+ * central differences of it in long double give its Jacobians to about 1e-16 (truncation
+ * h^8, round-off 1e-19 / h). Chains and trees with prismatic joints, springs and dampers,
+ * joint torques and external loads on several bodies, in the PAPER form without wheels or a
+ * uniform field (what the reference models). The worst differences are printed; the test
+ * holds msd_linearize to the round-off of its differences (measured: up to 1.1e-9 of B's
+ * largest entry, the unit coefficients of the joint torques differenced against momentum
+ * rates of 1e4 and more; 5e-12 of A's).
+ * Where long double has fewer than 64 bits at run time (valgrind), the differences are printed
+ * and not enforced. */
+#include "msd_linearize.h"
+#include "test_util.h"
+#include "xp_ref.h"
+
+#include <float.h>
+#include <string.h>
+
+#define TOL_DIFFERENCE 1e-8 /* msd_linearize, relative to each matrix's largest entry */
+
+/* A state of the reference: x in msd_linearize.h's order, theta separately as doubles (the
+ * reference takes its angles as doubles; they move by exact multiples of a power of two). */
+typedef struct ref_point {
+    xl x[MSD_LIN_MAX_X];
+    double theta[MSD_MAX_LINKS];
+    msd_loads loads;
+} ref_point;
+
+/* f(x, u) of the reference in msd_linearize.h's order: V = M^-1 p, dp/dt from the balance
+ * laws, dr/dt = R(q / |q|) v_0, dq/dt = 1/2 q (x) [0; w_0], dtheta/dt = thetadot. */
+static void ref_f(const xp_model *m, const ref_point *pt, xl *f)
+{
+    const int n = m->n, dof = 6 + n;
+    static xp_frames fr;
+    xp_frames_compute(m, pt->theta, 0.0L, NULL, &fr);
+    xl M[XP_MAX_DOF * XP_MAX_DOF], V[XP_MAX_DOF], pdot[XP_MAX_DOF];
+    xp_mass_matrix(m, &fr, M);
+    CHECK(xp_cholesky(M, dof) == 0);
+    for (int i = 0; i < 6 + n; ++i) {
+        V[i] = pt->x[i];
+    }
+    xp_chol_solve(M, dof, V);
+    xp_momentum_rate(m, &fr, pt->theta, V, &pt->loads, pdot);
+    for (int i = 0; i < dof; ++i) {
+        f[i] = pdot[i];
+    }
+    const xl *q = &pt->x[9 + n];
+    xl R[3][3];
+    xp_quat_matrix(q, R);
+    for (int i = 0; i < 3; ++i) {
+        f[6 + n + i] = R[i][0] * V[0] + R[i][1] * V[1] + R[i][2] * V[2];
+    }
+    const xl *w = &V[3];
+    f[9 + n] = -0.5L * (q[1] * w[0] + q[2] * w[1] + q[3] * w[2]);
+    f[10 + n] = 0.5L * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]);
+    f[11 + n] = 0.5L * (q[0] * w[1] + q[3] * w[0] - q[1] * w[2]);
+    f[12 + n] = 0.5L * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
+    for (int k = 0; k < n; ++k) {
+        f[13 + n + k] = V[6 + k];
+    }
+}
+
+/* Move variable j of z = (x, u) by s h: x entries in long double, theta and u as doubles (the
+ * offsets are exact: theta and u are multiples of 2^-30, h a power of two). */
+static void move(const xp_model *m, ref_point *pt, int j, xl offset)
+{
+    const int n = m->n, nx = 13 + 2 * n;
+    if (j < 13 + n) {
+        pt->x[j] += offset;
+    } else if (j < nx) {
+        pt->theta[j - 13 - n] += (double)offset;
+    } else {
+        const int i = j - nx;
+        double *u = i < n ? &pt->loads.u[i]
+                          : (i < n + 3 ? &pt->loads.force[0][i - n] : &pt->loads.moment[0][i - n - 3]);
+        *u += (double)offset;
+    }
+}
+
+/* Column j of the reference's [A B] by eighth-order central differences. */
+static void ref_column_h(const xp_model *m, const ref_point *p0, int j, xl h, xl *col)
+{
+    static const xl c[4] = {672.0L, -168.0L, 32.0L, -3.0L};
+    const int nx = 13 + 2 * m->n;
+    xl fp[MSD_LIN_MAX_X], fm[MSD_LIN_MAX_X];
+    for (int i = 0; i < nx; ++i) {
+        col[i] = 0.0L;
+    }
+    for (int k = 1; k <= 4; ++k) {
+        ref_point a = *p0, b = *p0;
+        move(m, &a, j, k * h);
+        move(m, &b, j, -k * h);
+        ref_f(m, &a, fp);
+        ref_f(m, &b, fm);
+        for (int i = 0; i < nx; ++i) {
+            col[i] += c[k - 1] * (fp[i] - fm[i]);
+        }
+    }
+    for (int i = 0; i < nx; ++i) {
+        col[i] /= 840.0L * h;
+    }
+}
+
+/* The reference's step, 2^-8: its truncation error (h^8) and round-off (1e-19 / h) are both
+ * below 1e-15 of the column (the self-check compares it with the step 2^-9). */
+static void ref_column(const xp_model *m, const ref_point *p0, int j, xl *col)
+{
+    ref_column_h(m, p0, j, 0x1p-8L, col);
+}
+
+static double round_to(double v, double unit)
+{
+    return nearbyint(v / unit) * unit;
+}
+
+/* A random system: a chain (parents NULL) or a tree with prismatic joints; springs, dampers. */
+static void random_case(tu_rng *r, int n, int tree, msd_model *m, xp_model *xm, ref_point *pt,
+                        msd_state *s)
+{
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    int parent[MSD_MAX_LINKS];
+    tu_random_model(r, n, TU_AXES_RANDOM, &base, links);
+    for (int k = 1; k <= n; ++k) {
+        parent[k - 1] = tree ? (int)(tu_next(r) % (unsigned)k) : k - 1;
+        if (tree && tu_next(r) % 3 == 0) {
+            links[k - 1].type = MSD_JOINT_PRISMATIC;
+        }
+        links[k - 1].spring_k = tu_uniform(r, 0.0, 3.0);
+        links[k - 1].spring_theta0 = tu_uniform(r, -0.3, 0.3);
+        links[k - 1].damper_c = tu_uniform(r, 0.0, 0.5);
+    }
+    CHECK_STATUS(msd_model_build_tree(m, &base, links, parent, n), MSD_OK);
+    xp_model_from_msd(&base, links, parent, n, xm);
+    double pos[3], q[4], theta[MSD_MAX_LINKS];
+    for (int i = 0; i < 3; ++i) {
+        pos[i] = tu_uniform(r, -5.0, 5.0);
+    }
+    tu_random_quat(r, q);
+    for (int k = 0; k < n; ++k) {
+        theta[k] = round_to(tu_uniform(r, -1.5, 1.5), 0x1p-30);
+    }
+    msd_rates v;
+    tu_random_rates(r, n, 0.5, &v);
+    CHECK_STATUS(msd_state_set(m, pos, q, theta, &v, 0.0, s), MSD_OK);
+    memset(pt, 0, sizeof(*pt));
+    msd_loads_zero(&pt->loads);
+    for (int k = 0; k < n; ++k) {
+        pt->loads.u[k] = round_to(tu_uniform(r, -1.0, 1.0), 0x1p-30);
+        pt->theta[k] = s->theta[k];
+    }
+    for (int i = 0; i < 3; ++i) {
+        pt->loads.force[0][i] = round_to(tu_uniform(r, -2.0, 2.0), 0x1p-30);
+        pt->loads.moment[0][i] = round_to(tu_uniform(r, -1.0, 1.0), 0x1p-30);
+        pt->loads.force[n][i] += tu_uniform(r, -1.0, 1.0);
+        pt->loads.moment[n / 2][i] += tu_uniform(r, -0.5, 0.5);
+    }
+    const double *fields[5] = {s->P0, s->H0, s->Ha, s->r_inertial, s->q_base};
+    const int len[5] = {3, 3, n, 3, 4};
+    int j = 0;
+    for (int f = 0; f < 5; ++f) {
+        for (int i = 0; i < len[f]; ++i) {
+            pt->x[j++] = fields[f][i];
+        }
+    }
+}
+
+static void linearisation_matches_the_extended_precision_reference(void)
+{
+    const int extended = LDBL_MANT_DIG >= 64;
+    tu_rng r = {16016};
+    static msd_model m;
+    static xp_model xm;
+    static double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    double worst = 0.0;
+    for (int trial = 0; trial < 10; ++trial) {
+        const int n = 1 + (trial * 7) % 16, tree = trial % 2;
+        ref_point pt;
+        msd_state s;
+        random_case(&r, n, tree, &m, &xm, &pt, &s);
+        int nx, nu;
+        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
+        CHECK_STATUS(msd_linearize(&m, &s, &pt.loads, A, B, NULL), MSD_OK);
+        double ea = 0.0, sa = 0.0, eb = 0.0, sb = 0.0;
+        xl col[MSD_LIN_MAX_X], col2[MSD_LIN_MAX_X];
+        double self = 0.0, scale = 0.0;
+        for (int j = 0; j < nx + nu; ++j) {
+            ref_column(&xm, &pt, j, col);
+            ref_column_h(&xm, &pt, j, 0x1p-9L, col2);
+            for (int i = 0; i < nx; ++i) {
+                self = fmax(self, (double)fabsl(col2[i] - col[i]));
+                scale = fmax(scale, (double)fabsl(col[i]));
+            }
+            for (int i = 0; i < nx; ++i) {
+                const double got = j < nx ? A[i * nx + j] : B[i * nu + (j - nx)];
+                const double e = (double)fabsl((xl)got - col[i]);
+                if (j < nx) {
+                    ea = fmax(ea, e);
+                    sa = fmax(sa, (double)fabsl(col[i]));
+                } else {
+                    eb = fmax(eb, e);
+                    sb = fmax(sb, (double)fabsl(col[i]));
+                }
+            }
+        }
+        const double rel = fmax(ea / sa, eb / sb);
+        printf("  %s n = %2d: A %.2e of %.2e, B %.2e of %.2e (the reference's steps 2^-8 and "
+               "2^-9 agree to %.1e of its largest entry)\n",
+               tree ? "tree " : "chain", n, ea, sa, eb, sb, self / scale);
+        if (extended) {
+            CHECK_MSG(self < 1e-14 * scale, "the reference's differences %.3e apart", self / scale);
+        }
+        worst = fmax(worst, rel);
+    }
+    printf("  msd_linearize: worst %.2e of the largest entry (held to %.0e)%s\n", worst,
+           TOL_DIFFERENCE, extended ? "" : "; not enforced: long double is not extended here");
+    if (extended) {
+        CHECK_MSG(worst < TOL_DIFFERENCE, "msd_linearize %.3e from the reference", worst);
+    }
+}
+
+int main(void)
+{
+    RUN(linearisation_matches_the_extended_precision_reference);
+    return tu_result();
+}
