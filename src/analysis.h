@@ -1,6 +1,7 @@
 /* analysis.h - what the rooms of the design-time analysis share (kinematics.c,
- * inverse_dynamics.c, coriolis.c, linalg.c, difference.c, linearize.c, second_order.c): their
- * public headers, and the internal routines one room offers the others. Not installed. */
+ * inverse_dynamics.c, coriolis.c, linalg.c, difference.c, linearize.c, linearize_exact.c,
+ * second_order.c): their public headers, and the internal routines one room offers the
+ * others. Not installed. */
 #ifndef MSD_ANALYSIS_H
 #define MSD_ANALYSIS_H
 
@@ -56,5 +57,15 @@ msd_status msd_difference_column(msd_diff_fn fn, void *ctx, double h, int count,
  * are partly written on error. */
 msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
                             const msd_loads *loads, msd_work *w, double *A, double *B, double *f);
+
+/* ---- linearize_exact.c ---- */
+
+/* A = df/dx (nx x nx) and B = df/du (nx x nu), row-major in msd_linearize's orders, in closed
+ * form (docs/equations.md section 15), at a state and loads (may be NULL); work holds the
+ * evaluation afterwards. Either form; MSD_ERR_UNSUPPORTED (outputs untouched) for a load
+ * callback: the caller then differences (msd_linearize). Model and state
+ * are checked as msd_linearize checks them. */
+msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
+                               const msd_loads *loads, msd_work *work, double *A, double *B);
 
 #endif /* MSD_ANALYSIS_H */
