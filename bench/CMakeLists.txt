@@ -52,8 +52,9 @@ target_compile_definitions(msd_crossover PRIVATE MSD_MAX_LINKS=64)
 target_compile_options(msd_crossover PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
 target_link_libraries(msd_crossover PRIVATE m)
 
-# Bounded cost per step, a 10^7-step run, and the cost of the control-design functions.
-foreach(prog bounded long_run design)
+# Bounded cost per step, a 10^7-step run, the cost of the control-design functions and of
+# the derivatives (A, B and the step Jacobians against an evaluation).
+foreach(prog bounded long_run design derivative_cost)
   add_executable(msd_${prog} ${prog}.c)
   target_include_directories(msd_${prog} PRIVATE ${PROJECT_SOURCE_DIR}/models)
   target_compile_options(msd_${prog} PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})

@@ -50,11 +50,13 @@ int main(void)
             }
             double t3 = now_ns();
             if (st == MSD_OK) {
-                st = msd_step_jacobians(&m, &s, NULL, 0.01, &rk4, &jw, A, B, NULL);
+                st = msd_step_jacobians(&m, &s, NULL, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, A, B,
+                                        NULL);
             }
             double t4 = now_ns();
             if (st == MSD_OK) {
-                st = msd_step_jacobians(&m, &s, NULL, 0.01, &rk45, &jw, A, B, NULL);
+                st = msd_step_jacobians(&m, &s, NULL, 0.01, &rk45, MSD_LINEARIZE_AUTO, &jw, A, B,
+                                        NULL);
             }
             double t5 = now_ns();
             if (st != MSD_OK) {

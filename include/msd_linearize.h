@@ -21,13 +21,34 @@ extern "C" {
 #define MSD_LIN_MAX_U (6 + MSD_MAX_LINKS + MSD_MAX_WHEELS)
 msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu);
 
+/* How A and B are formed. */
+typedef enum msd_linearize_method {
+    MSD_LINEARIZE_AUTO = 0,      /* in closed form when the loads have no callback, by
+                                    differences when they have one (the default) */
+    MSD_LINEARIZE_EXACT = 1,     /* in closed form only: MSD_ERR_UNSUPPORTED with a callback */
+    MSD_LINEARIZE_DIFFERENCE = 2 /* by differences always (the test oracle of the closed form) */
+} msd_linearize_method;
+
 /* A = df/dx (nx x nx) and B = df/du (nx x nu), row-major, of the state derivative f(x, u) of
- * msd_derivatives at the state and loads (loads may be NULL; its callback, e.g. a controller,
- * is part of f, so A includes its feedback), and f itself (nx; may be NULL). By fourth-order
- * (Richardson) central differences with steps 1e-4 (1 + |x_i|): truncation O(1e-16), round-off
- * about 1e-16 |f| / 1e-4: against an extended-precision reference (tests/system/
- * test_linearize_xp.c) up to 5e-12 of A's largest entry and 1.1e-9 of B's (its unit entries,
- * differenced against momentum rates of 1e4), tested to 1e-8. In either form. */
+ * msd_derivatives at the state and loads (loads may be NULL), and f itself (nx; may be NULL),
+ * in either form, with MSD_LINEARIZE_AUTO.
+ * IN CLOSED FORM (docs/equations.md section 15): the tangent-linear passes of one evaluation,
+ * every column exact to round-off; both forms, both rate methods, trees and prismatic joints,
+ * springs, dampers, wheels, the loads given and the uniform field. Against eighth-order
+ * differences of the extended-precision reference of tests/oracle_xp/ (which shares no code
+ * with src/): within 2e-14 of A's largest entry, B exact (tests/system/test_linearize_xp.c,
+ * tested to 1e-12). Cost: about an evaluation per column of A (bench/RESULTS.md).
+ * BY DIFFERENCES: fourth-order (Richardson) central differences of the evaluation with steps
+ * 1e-4 (1 + |x_i|): truncation O(1e-16), round-off about 1e-16 |f| / 1e-4: against the same
+ * reference up to 5e-12 of A's largest entry and 1.1e-9 of B's (its unit entries,
+ * differenced against momentum rates of 1e4), tested to 1e-8. A load callback (a controller,
+ * gravity) is part of f, so A includes its feedback: the closed form does not yet reach into a
+ * callback, so with one MSD_LINEARIZE_AUTO differences the whole f.
+ * A method out of range is MSD_ERR_OPTION; outputs are written only on success. */
+msd_status msd_linearize_by(const msd_model *model, const msd_state *state,
+                            const msd_loads *loads, msd_linearize_method method, double *A,
+                            double *B, double *f);
+/* msd_linearize_by with MSD_LINEARIZE_AUTO. */
 msd_status msd_linearize(const msd_model *model, const msd_state *state, const msd_loads *loads,
                          double *A, double *B, double *f);
 
@@ -40,7 +61,8 @@ msd_status msd_linearize(const msd_model *model, const msd_state *state, const m
  * stage s (msd_linearize's differences there) and dy_s = dy + h sum_j a_sj dk_j,
  * dk_s = A_s dy_s + B_s du, the new state's y + h sum_j b_j k_j, then the normalisation of its
  * quaternion, q / |q|, whose derivative is (1 - qn qn^T) / |q| (qn = q / |q|); the clock's t is
- * not part of x. Their accuracy is that of the stage linearisations (msd_linearize above).
+ * not part of x. A_s and B_s come from msd_linearize_by with the method given, so Phi and
+ * Gamma are as accurate as those.
  * The workspace holds the stage Jacobians (about 270 KB at the default capacities): allocate it
  * statically or on the heap, once. */
 typedef struct msd_step_jacobian_work {
@@ -54,16 +76,17 @@ typedef struct msd_step_jacobian_work {
 
 /* Phi (nx x nx) and Gamma (nx x nu), row-major, of one msd_step of dt from state with loads
  * (may be NULL) and opts (NULL: RK4; RK4 or RK45 with adaptive = 0: an adaptive step's choice
- * of sub-steps is not a differentiable map, MSD_ERR_OPTION), and next (may be NULL) the state
- * that msd_step gives, bit for bit. Cost: the step, then one linearisation per stage (RK4 4,
- * RK45 6: the seventh, first-same-as-last stage does not enter the new state) and the products
- * of the chain rule. Errors as msd_step's and msd_linearize's; MSD_ERR_NULL for a NULL work,
+ * of sub-steps is not a differentiable map, MSD_ERR_OPTION), the stage Jacobians by method
+ * (msd_linearize_by), and next (may be NULL) the state that msd_step gives, bit for bit.
+ * Cost: the step, then one linearisation per stage (RK4 4, RK45 6: the seventh,
+ * first-same-as-last stage does not enter the new state) and the products of the chain
+ * rule. Errors as msd_step's and msd_linearize's; MSD_ERR_NULL for a NULL work,
  * Phi or Gamma, MSD_ERR_ALIAS when an argument lies in *work or Phi and Gamma overlap. On
  * error Phi, Gamma and next are untouched (*work is scratch). */
 msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
                               const msd_loads *loads, double dt, const msd_step_options *opts,
-                              msd_step_jacobian_work *work, double *Phi, double *Gamma,
-                              msd_state *next);
+                              msd_linearize_method method, msd_step_jacobian_work *work,
+                              double *Phi, double *Gamma, msd_state *next);
 
 #ifdef __cplusplus
 }

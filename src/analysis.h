@@ -52,11 +52,17 @@ msd_status msd_difference_column(msd_diff_fn fn, void *ctx, double h, int count,
 
 /* ---- linearize.c ---- */
 
-/* msd_linearize's A (nx x nx), B (nx x nu) and f (nx) at a state without its checks (a stage
- * state of the integrator, whose quaternion is off unit norm), in the workspace w; the outputs
- * are partly written on error. */
+/* msd_linearize_by's A (nx x nx), B (nx x nu) and f (nx) at a state without its checks (a
+ * stage state of the integrator, whose quaternion is off unit norm), in the workspace w; the
+ * outputs are partly written on error. */
 msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
-                            const msd_loads *loads, msd_work *w, double *A, double *B, double *f);
+                            const msd_loads *loads, msd_linearize_method method, msd_work *w,
+                            double *A, double *B, double *f);
+static inline int msd_linearize_method_valid(msd_linearize_method method)
+{
+    return method == MSD_LINEARIZE_AUTO || method == MSD_LINEARIZE_EXACT ||
+           method == MSD_LINEARIZE_DIFFERENCE;
+}
 
 /* ---- linearize_exact.c ---- */
 
@@ -67,5 +73,11 @@ msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
  * are checked as msd_linearize checks them. */
 msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
                                const msd_loads *loads, msd_work *work, double *A, double *B);
+/* The same without the checks of model, state and pointers (a stage state of the integrator,
+ * whose quaternion is off unit norm), and with the state derivative f of the evaluation in
+ * *deriv; A, B and *deriv written only on success. */
+msd_status msd_linearize_exact_at(const msd_model *model, const msd_state *state,
+                                  const msd_loads *loads, msd_work *work, double *A, double *B,
+                                  msd_state *deriv);
 
 #endif /* MSD_ANALYSIS_H */

@@ -1,8 +1,9 @@
 /* linearize.c - the state-space matrices A = df/dx and B = df/du of the momentum-state
- * dynamics about a state and input, by fourth-order central differences of the derivative
- * evaluation (Richardson extrapolation of two central differences). The evaluation used is the
- * unchecked one of the integrator's stages: perturbed attitude quaternions are slightly off
- * unit norm, which the public checks would refuse. */
+ * dynamics about a state and input: in closed form (linearize_exact.c) or by fourth-order
+ * central differences of the derivative evaluation (Richardson extrapolation of two central
+ * differences), the test oracle and the fallback where the closed form does not reach (a load
+ * callback). The evaluation used is the unchecked one of the integrator's stages: perturbed
+ * attitude quaternions are slightly off unit norm, which the public checks would refuse. */
 #include "analysis.h"
 
 #include <string.h>
@@ -67,6 +68,16 @@ msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu)
     return MSD_OK;
 }
 
+/* The derivative d as the vector f, in the documented order. */
+static void derivative_vector(const msd_model *m, msd_state *d, double *f)
+{
+    double *e[MSD_LIN_MAX_X];
+    const int nx = state_entries(m, d, e);
+    for (int i = 0; i < nx; ++i) {
+        f[i] = *e[i];
+    }
+}
+
 /* f(x) as a vector, from one evaluation. */
 static msd_status eval_vector(const msd_model *m, const msd_state *s, const msd_loads *l,
                               msd_work *w, double *f)
@@ -74,15 +85,10 @@ static msd_status eval_vector(const msd_model *m, const msd_state *s, const msd_
     msd_state d;
     memset(&d, 0, sizeof(d));
     msd_status st = msd_eval(m, s, l, w, &d);
-    if (st != MSD_OK) {
-        return st;
+    if (st == MSD_OK) {
+        derivative_vector(m, &d, f);
     }
-    double *e[MSD_LIN_MAX_X];
-    const int nx = state_entries(m, &d, e);
-    for (int i = 0; i < nx; ++i) {
-        f[i] = *e[i];
-    }
-    return MSD_OK;
+    return st;
 }
 
 /* f with the scalar *p (part of s or l) at x0 + offset: the function of one column */
@@ -112,8 +118,10 @@ static msd_status column(const msd_model *m, msd_state *s, msd_loads *l, double 
     return st;
 }
 
-msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
-                            const msd_loads *loads, msd_work *w, double *A, double *B, double *f)
+/* A, B and f by fourth-order differences (the oracle and the fallback of the closed form) */
+static msd_status linearize_difference(const msd_model *model, const msd_state *state,
+                                       const msd_loads *loads, msd_work *w, double *A, double *B,
+                                       double *f)
 {
     msd_state s = *state;
     msd_loads l;
@@ -153,8 +161,26 @@ msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
     return st;
 }
 
-msd_status msd_linearize(const msd_model *model, const msd_state *state, const msd_loads *loads,
-                         double *A, double *B, double *f)
+msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
+                            const msd_loads *loads, msd_linearize_method method, msd_work *w,
+                            double *A, double *B, double *f)
+{
+    if (method != MSD_LINEARIZE_DIFFERENCE) {
+        msd_state d;
+        const msd_status st = msd_linearize_exact_at(model, state, loads, w, A, B, &d);
+        if (st == MSD_OK) {
+            derivative_vector(model, &d, f);
+        }
+        if (st != MSD_ERR_UNSUPPORTED || method == MSD_LINEARIZE_EXACT) {
+            return st;
+        }
+    }
+    return linearize_difference(model, state, loads, w, A, B, f);
+}
+
+msd_status msd_linearize_by(const msd_model *model, const msd_state *state,
+                            const msd_loads *loads, msd_linearize_method method, double *A,
+                            double *B, double *f)
 {
     msd_status st = msd_check_model(model);
     if (st == MSD_OK) {
@@ -162,6 +188,9 @@ msd_status msd_linearize(const msd_model *model, const msd_state *state, const m
     }
     if (st == MSD_OK && (A == NULL || B == NULL)) {
         st = MSD_ERR_NULL;
+    }
+    if (st == MSD_OK && !msd_linearize_method_valid(method)) {
+        st = MSD_ERR_OPTION;
     }
     if (st != MSD_OK) {
         return st;
@@ -171,7 +200,7 @@ msd_status msd_linearize(const msd_model *model, const msd_state *state, const m
     /* A and B are assembled locally and written only when every column succeeded */
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X] = {0.0}, Bl[MSD_LIN_MAX_X * MSD_LIN_MAX_U] = {0.0};
     double f0[MSD_LIN_MAX_X] = {0.0};
-    st = msd_linearize_at(model, state, loads, &w, Al, Bl, f0);
+    st = msd_linearize_at(model, state, loads, method, &w, Al, Bl, f0);
     if (st != MSD_OK) {
         return st;
     }
@@ -181,4 +210,10 @@ msd_status msd_linearize(const msd_model *model, const msd_state *state, const m
         memcpy(f, f0, sizeof(double) * (size_t)nx);
     }
     return MSD_OK;
+}
+
+msd_status msd_linearize(const msd_model *model, const msd_state *state, const msd_loads *loads,
+                         double *A, double *B, double *f)
+{
+    return msd_linearize_by(model, state, loads, MSD_LINEARIZE_AUTO, A, B, f);
 }

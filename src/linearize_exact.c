@@ -639,9 +639,18 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     if (st == MSD_OK && (A == NULL || B == NULL || work == NULL)) {
         st = MSD_ERR_NULL;
     }
-    if (st == MSD_OK) {
-        st = supported(loads);
+    if (st != MSD_OK) {
+        return st;
     }
+    msd_state d;
+    return msd_linearize_exact_at(model, state, loads, work, A, B, &d);
+}
+
+msd_status msd_linearize_exact_at(const msd_model *model, const msd_state *state,
+                                  const msd_loads *loads, msd_work *work, double *A, double *B,
+                                  msd_state *deriv)
+{
+    msd_status st = supported(loads);
     msd_state d;
     memset(&d, 0, sizeof(d));
     if (st == MSD_OK) {
@@ -709,5 +718,6 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     if (orbit) {
         orbit_inputs(m, work, plain, &q, nx, nu, B);
     }
+    *deriv = d;
     return MSD_OK;
 }

@@ -68,8 +68,8 @@ static void normalisation_rows(const double q[4], int iq, int nz, double *Y)
 
 msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
                               const msd_loads *loads, double dt, const msd_step_options *opts,
-                              msd_step_jacobian_work *work, double *Phi, double *Gamma,
-                              msd_state *next)
+                              msd_linearize_method method, msd_step_jacobian_work *work,
+                              double *Phi, double *Gamma, msd_state *next)
 {
     msd_status st = msd_check_model(model);
     if (st == MSD_OK) {
@@ -86,13 +86,19 @@ msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
     const size_t phi_size = sizeof(double) * (size_t)(nx * nx);
     const size_t gamma_size = sizeof(double) * (size_t)(nx * nu);
     const size_t ws = sizeof(*work);
-    if (msd_overlaps(work, ws, model, sizeof(*model)) || msd_overlaps(work, ws, state, sizeof(*state)) ||
-        msd_overlaps(work, ws, loads, sizeof(*loads)) || msd_overlaps(work, ws, opts, sizeof(*opts)) ||
-        msd_overlaps(work, ws, Phi, phi_size) || msd_overlaps(work, ws, Gamma, gamma_size) ||
-        msd_overlaps(work, ws, next, sizeof(*next)) || msd_overlaps(Phi, phi_size, Gamma, gamma_size)) {
+    if (msd_overlaps(work, ws, model, sizeof(*model)) ||
+        msd_overlaps(work, ws, state, sizeof(*state)) ||
+        msd_overlaps(work, ws, loads, sizeof(*loads)) ||
+        msd_overlaps(work, ws, opts, sizeof(*opts)) || msd_overlaps(work, ws, Phi, phi_size) ||
+        msd_overlaps(work, ws, Gamma, gamma_size) ||
+        msd_overlaps(work, ws, next, sizeof(*next)) ||
+        msd_overlaps(Phi, phi_size, Gamma, gamma_size)) {
         return MSD_ERR_ALIAS;
     }
     const msd_step_options o = opts != NULL ? *opts : msd_step_options_default();
+    if (!msd_linearize_method_valid(method)) {
+        return MSD_ERR_OPTION;
+    }
     if (o.method == MSD_RK45 && o.adaptive != 0) {
         return MSD_ERR_OPTION; /* the sub-steps an adaptive step chooses: not differentiable */
     }
@@ -105,8 +111,14 @@ msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
     double a[7][6], b[7];
     const int stages = msd_step_tableau(o.method, a, b);
     for (int s = 0; s < stages && st == MSD_OK; ++s) {
-        st = msd_linearize_at(model, &trace[s], loads, &work->work, work->A, work->B, work->f);
-        if (st == MSD_OK) {
+        st = msd_linearize_at(model, &trace[s], loads, method, &work->work, work->A, work->B,
+                              work->f);
+        if (st == MSD_OK && s == 0) { /* T_0 = [1 0]: dk_0 = [A_0 B_0] */
+            for (int i = 0; i < nx; ++i) {
+                memcpy(&work->dk[0][i * nz], &work->A[i * nx], sizeof(double) * (size_t)nx);
+                memcpy(&work->dk[0][i * nz + nx], &work->B[i * nu], sizeof(double) * (size_t)nu);
+            }
+        } else if (st == MSD_OK) {
             combine(nx, nz, dt, a[s], s, work->dk, work->T);
             stage_tangent(nx, nu, work->A, work->B, work->T, work->dk[s]);
         }

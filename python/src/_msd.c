@@ -2010,11 +2010,31 @@ static PyObject *Sim_coriolis_matrix(SimObject *self, PyObject *Py_UNUSED(ignore
     return Py_BuildValue("NN", arr2(dof, dof, C, dof), arr2(dof, dof, Md, dof));
 }
 
+/* method='auto' | 'exact' | 'difference' (msd_linearize_method); -1 with ValueError */
+static int linearize_method(const char *name, msd_linearize_method *out)
+{
+    static const char *names[3] = {"auto", "exact", "difference"};
+    static const msd_linearize_method values[3] = {MSD_LINEARIZE_AUTO, MSD_LINEARIZE_EXACT,
+                                                   MSD_LINEARIZE_DIFFERENCE};
+    for (int i = 0; i < 3; ++i) {
+        if (strcmp(name, names[i]) == 0) {
+            *out = values[i];
+            return 0;
+        }
+    }
+    PyErr_Format(PyExc_ValueError, "method must be 'auto', 'exact' or 'difference', not '%.40s'",
+                 name);
+    return -1;
+}
+
 static PyObject *Sim_linearize(SimObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = {"loads", NULL};
+    static char *kwlist[] = {"loads", "method", NULL};
     int on = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|p", kwlist, &on)) {
+    const char *how = "auto";
+    msd_linearize_method method;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|ps", kwlist, &on, &how) ||
+        linearize_method(how, &method) != 0) {
         return NULL;
     }
     int nx, nu;
@@ -2024,7 +2044,8 @@ static PyObject *Sim_linearize(SimObject *self, PyObject *args, PyObject *kw)
         return PyErr_NoMemory();
     }
     double *B = A + nx * nx, *f = B + nx * nu;
-    msd_status st = msd_linearize(SIM_MODEL(self), &self->state, use_loads(self, on), A, B, f);
+    msd_status st =
+        msd_linearize_by(SIM_MODEL(self), &self->state, use_loads(self, on), method, A, B, f);
     if (st != MSD_OK) {
         PyMem_Free(A);
         return step_error(self, st, "linearize");
@@ -2036,10 +2057,13 @@ static PyObject *Sim_linearize(SimObject *self, PyObject *args, PyObject *kw)
 
 static PyObject *Sim_step_jacobians(SimObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = {"dt", "loads", NULL};
+    static char *kwlist[] = {"dt", "loads", "method", NULL};
     double dt;
     int on = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "d|p", kwlist, &dt, &on)) {
+    const char *how = "auto";
+    msd_linearize_method method;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "d|ps", kwlist, &dt, &on, &how) ||
+        linearize_method(how, &method) != 0) {
         return NULL;
     }
     if (busy(self)) {
@@ -2058,7 +2082,7 @@ static PyObject *Sim_step_jacobians(SimObject *self, PyObject *args, PyObject *k
     double *Gamma = Phi + nx * nx, *x = Gamma + nx * nu;
     msd_state next;
     msd_status st = msd_step_jacobians(SIM_MODEL(self), &self->state, use_loads(self, on), dt,
-                                       &self->opts, jw, Phi, Gamma, &next);
+                                       &self->opts, method, jw, Phi, Gamma, &next);
     PyMem_Free(jw);
     if (st != MSD_OK) {
         PyMem_Free(Phi);
@@ -2332,15 +2356,17 @@ static PyMethodDef Sim_methods[] = {
          "base wrench beyond the loads."),
     M_ARGS(mass_matrix_derivative, "mass_matrix_derivative(k) -> dM/dtheta_k (6+n, 6+n)."),
     M_NOARGS(coriolis_matrix, "(C, Mdot) (6+n, 6+n): msd_kinematics.h Eq. (3), C + C^T = Mdot."),
-    M_KW(linearize, "linearize(loads=True) -> (A (nx, nx), B (nx, nu), f (nx)): df/dx, df/du of\n"
-                    "the state derivative (x: state_vector's order; u = [joint torques (n); F_0\n"
-                    "(3); G_0 (3); wheel torques]); the controller's feedback is part of A."),
+    M_KW(linearize, "linearize(loads=True, method='auto') -> (A (nx, nx), B (nx, nu), f (nx)):\n"
+                    "df/dx, df/du of the state derivative (x: state_vector's order; u = [joint\n"
+                    "torques (n); F_0 (3); G_0 (3); wheel torques]); the controller's feedback is\n"
+                    "part of A. method: 'auto' (closed form, or differences with a load callback\n"
+                    "such as the controller or gravity), 'exact' (closed form only), 'difference'."),
     M_KW(step_jacobians,
-         "step_jacobians(dt, loads=True) -> (Phi (nx, nx), Gamma (nx, nu), x_next (nx)): the\n"
-         "derivatives of one step of dt with the sim's options (RK4 or fixed-step RK45; adaptive\n"
-         "is refused) by the chain rule through its stages, dx_next/dx and dx_next/du (x and u\n"
-         "as linearize), and the state vector the step gives, bit for bit. The sim is not\n"
-         "stepped."),
+         "step_jacobians(dt, loads=True, method='auto') -> (Phi (nx, nx), Gamma (nx, nu),\n"
+         "x_next (nx)): the derivatives of one step of dt with the sim's options (RK4 or\n"
+         "fixed-step RK45; adaptive is refused) by the chain rule through its stages,\n"
+         "dx_next/dx and dx_next/du (x, u and method as linearize), and the state vector the\n"
+         "step gives, bit for bit. The sim is not stepped."),
     M_KW(second_order, "second_order(loads=True) -> dict f, omega, M, D, G, K, N (f x f), H, h0:\n"
                        "M y'' + (D + G) y' + (K + N) y = h0 + H u about the steady motion\n"
                        "(msd_second_order.h; y = [phi (3); dtheta (n)]; joint rates must be 0)."),

@@ -1504,7 +1504,8 @@ static void check_step_jacobians(fz_reader *r, const msd_loads *ld, fz_cb *cb)
     snap_take(m, s, ld);
     fz_cb_reset(cb);
     const msd_status st =
-        FZ_STATUS(msd_step_jacobians(m, s, ld, dt, &o, &jac_work, lin_A, lin_B, &next));
+        FZ_STATUS(msd_step_jacobians(m, s, ld, dt, &o, MSD_LINEARIZE_AUTO, &jac_work, lin_A,
+                                     lin_B, &next));
     snap_check(m, s, ld);
     (void)note("step_jacobians", st);
     msd_state stepped = *s;
@@ -1707,8 +1708,8 @@ static void check_refused(const msd_model *m, const msd_state *s, const char *wh
     bad |= FZ_STATUS(msd_mass_matrix_derivative(m, s, 1, big)) == MSD_OK;
     bad |= FZ_STATUS(msd_coriolis_matrix(m, s, big, big2)) == MSD_OK;
     bad |= FZ_STATUS(msd_linearize(m, s, NULL, big, big2, big2)) == MSD_OK;
-    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, &jac_work, big, big2, NULL)) ==
-           MSD_OK;
+    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, MSD_LINEARIZE_AUTO, &jac_work,
+                                        big, big2, NULL)) == MSD_OK;
     bad |= FZ_STATUS(msd_second_order_form(m, s, NULL, &so)) == MSD_OK;
     if (bad) {
         fz_fail(__FILE__, __LINE__, why);
@@ -1742,11 +1743,12 @@ static void check_nulls(const msd_model *m, const msd_state *s)
     bad |= FZ_STATUS(msd_coriolis_matrix(m, s, NULL, x)) == MSD_OK;
     bad |= FZ_STATUS(msd_linearize(m, s, NULL, NULL, big, NULL)) == MSD_OK;
     bad |= FZ_STATUS(msd_linearize(m, s, NULL, big, NULL, NULL)) == MSD_OK;
-    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, NULL, big, x, NULL)) == MSD_OK;
-    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, &jac_work, NULL, x, NULL)) ==
-           MSD_OK;
-    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, &jac_work, big, NULL, NULL)) ==
-           MSD_OK;
+    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, MSD_LINEARIZE_AUTO, NULL, big,
+                                        x, NULL)) == MSD_OK;
+    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, MSD_LINEARIZE_AUTO, &jac_work,
+                                        NULL, x, NULL)) == MSD_OK;
+    bad |= FZ_STATUS(msd_step_jacobians(m, s, NULL, 0.01, NULL, MSD_LINEARIZE_AUTO, &jac_work,
+                                        big, NULL, NULL)) == MSD_OK;
     bad |= FZ_STATUS(msd_second_order_form(m, s, NULL, NULL)) == MSD_OK;
     bad |= FZ_STATUS(msd_singular_values(NULL, 1, 1, 1, x)) == MSD_OK;
     bad |= FZ_STATUS(msd_singular_values(x, 1, 1, 1, NULL)) == MSD_OK;

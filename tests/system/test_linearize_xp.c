@@ -1,13 +1,15 @@
-/* test_linearize_xp.c - A = df/dx and B = df/du of msd_linearize against an independent
+/* test_linearize_xp.c - A = df/dx and B = df/du of msd_linearize_by, in closed form and by
+ * differences, against an independent
  * evaluation: the extended-precision reference of tests/oracle_xp/ (long double, the model as
  * given, no code shared with src/) gives f(x, u) from the balance laws, and eighth-order
  * central differences of it in long double give its Jacobians to about 1e-16 (truncation
  * h^8, round-off 1e-19 / h). Chains and trees with prismatic joints, springs and dampers,
  * joint torques and external loads on several bodies, in the PAPER form without wheels or a
  * uniform field (what the reference models). The worst differences are printed; the test
- * holds msd_linearize to the round-off of its differences (measured: up to 1.1e-9 of B's
- * largest entry, the unit coefficients of the joint torques differenced against momentum
- * rates of 1e4 and more; 5e-12 of A's).
+ * holds the closed form to 1e-12 of each matrix's largest entry (measured 2e-14) and the
+ * differences to their round-off (measured: up to 1.1e-9 of B's largest entry, the unit
+ * coefficients of the joint torques differenced against momentum rates of 1e4 and more; 5e-12
+ * of A's).
  * Where long double has fewer than 64 bits at run time (valgrind), the differences are printed
  * and not enforced. */
 #include "msd_linearize.h"
@@ -17,7 +19,8 @@
 #include <float.h>
 #include <string.h>
 
-#define TOL_DIFFERENCE 1e-8 /* msd_linearize, relative to each matrix's largest entry */
+#define TOL_EXACT 1e-12     /* the closed form, relative to each matrix's largest entry */
+#define TOL_DIFFERENCE 1e-8 /* the differences */
 
 /* A state of the reference: x in msd_linearize.h's order, theta separately as doubles (the
  * reference takes its angles as doubles; they move by exact multiples of a power of two). */
@@ -72,8 +75,9 @@ static void move(const xp_model *m, ref_point *pt, int j, xl offset)
         pt->theta[j - 13 - n] += (double)offset;
     } else {
         const int i = j - nx;
-        double *u = i < n ? &pt->loads.u[i]
-                          : (i < n + 3 ? &pt->loads.force[0][i - n] : &pt->loads.moment[0][i - n - 3]);
+        double *u = i < n       ? &pt->loads.u[i]
+                    : i < n + 3 ? &pt->loads.force[0][i - n]
+                                : &pt->loads.moment[0][i - n - 3];
         *u += (double)offset;
     }
 }
@@ -173,7 +177,10 @@ static void linearisation_matches_the_extended_precision_reference(void)
     static msd_model m;
     static xp_model xm;
     static double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
-    double worst = 0.0;
+    double worst[2] = {0.0, 0.0};
+    static const msd_linearize_method methods[2] = {MSD_LINEARIZE_EXACT, MSD_LINEARIZE_DIFFERENCE};
+    static const char *names[2] = {"closed form", "differences"};
+    static const double tol[2] = {TOL_EXACT, TOL_DIFFERENCE};
     for (int trial = 0; trial < 10; ++trial) {
         const int n = 1 + (trial * 7) % 16, tree = trial % 2;
         ref_point pt;
@@ -181,42 +188,51 @@ static void linearisation_matches_the_extended_precision_reference(void)
         random_case(&r, n, tree, &m, &xm, &pt, &s);
         int nx, nu;
         CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
-        CHECK_STATUS(msd_linearize(&m, &s, &pt.loads, A, B, NULL), MSD_OK);
-        double ea = 0.0, sa = 0.0, eb = 0.0, sb = 0.0;
-        xl col[MSD_LIN_MAX_X], col2[MSD_LIN_MAX_X];
+        static xl ref[MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_LIN_MAX_X];
+        xl col2[MSD_LIN_MAX_X];
         double self = 0.0, scale = 0.0;
         for (int j = 0; j < nx + nu; ++j) {
-            ref_column(&xm, &pt, j, col);
+            ref_column(&xm, &pt, j, ref[j]);
             ref_column_h(&xm, &pt, j, 0x1p-9L, col2);
             for (int i = 0; i < nx; ++i) {
-                self = fmax(self, (double)fabsl(col2[i] - col[i]));
-                scale = fmax(scale, (double)fabsl(col[i]));
+                self = fmax(self, (double)fabsl(col2[i] - ref[j][i]));
+                scale = fmax(scale, (double)fabsl(ref[j][i]));
             }
-            for (int i = 0; i < nx; ++i) {
-                const double got = j < nx ? A[i * nx + j] : B[i * nu + (j - nx)];
-                const double e = (double)fabsl((xl)got - col[i]);
-                if (j < nx) {
-                    ea = fmax(ea, e);
-                    sa = fmax(sa, (double)fabsl(col[i]));
-                } else {
-                    eb = fmax(eb, e);
-                    sb = fmax(sb, (double)fabsl(col[i]));
+        }
+        printf("  %s n = %2d (the reference's steps 2^-8 and 2^-9 agree to %.1e of its largest "
+               "entry)\n",
+               tree ? "tree " : "chain", n, self / scale);
+        if (extended) {
+            CHECK_MSG(self < 1e-14 * scale, "the reference's differences %.3e apart",
+                      self / scale);
+        }
+        for (int k = 0; k < 2; ++k) {
+            CHECK_STATUS(msd_linearize_by(&m, &s, &pt.loads, methods[k], A, B, NULL), MSD_OK);
+            double ea = 0.0, sa = 0.0, eb = 0.0, sb = 0.0;
+            for (int j = 0; j < nx + nu; ++j) {
+                const xl *col = ref[j];
+                for (int i = 0; i < nx; ++i) {
+                    const double got = j < nx ? A[i * nx + j] : B[i * nu + (j - nx)];
+                    const double e = (double)fabsl((xl)got - col[i]);
+                    if (j < nx) {
+                        ea = fmax(ea, e);
+                        sa = fmax(sa, (double)fabsl(col[i]));
+                    } else {
+                        eb = fmax(eb, e);
+                        sb = fmax(sb, (double)fabsl(col[i]));
+                    }
                 }
             }
+            printf("    %-11s A %.2e of %.2e, B %.2e of %.2e\n", names[k], ea, sa, eb, sb);
+            worst[k] = fmax(worst[k], fmax(ea / sa, eb / sb));
         }
-        const double rel = fmax(ea / sa, eb / sb);
-        printf("  %s n = %2d: A %.2e of %.2e, B %.2e of %.2e (the reference's steps 2^-8 and "
-               "2^-9 agree to %.1e of its largest entry)\n",
-               tree ? "tree " : "chain", n, ea, sa, eb, sb, self / scale);
-        if (extended) {
-            CHECK_MSG(self < 1e-14 * scale, "the reference's differences %.3e apart", self / scale);
-        }
-        worst = fmax(worst, rel);
     }
-    printf("  msd_linearize: worst %.2e of the largest entry (held to %.0e)%s\n", worst,
-           TOL_DIFFERENCE, extended ? "" : "; not enforced: long double is not extended here");
-    if (extended) {
-        CHECK_MSG(worst < TOL_DIFFERENCE, "msd_linearize %.3e from the reference", worst);
+    for (int k = 0; k < 2; ++k) {
+        printf("  %s: worst %.2e of the largest entry (held to %.0e)%s\n", names[k], worst[k],
+               tol[k], extended ? "" : "; not enforced: long double is not extended here");
+        if (extended) {
+            CHECK_MSG(worst[k] < tol[k], "%s %.3e from the reference", names[k], worst[k]);
+        }
     }
 }
 

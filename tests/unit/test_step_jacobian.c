@@ -104,12 +104,12 @@ static double difference_column(const msd_model *m, const msd_state *s, const ms
  * a new position of 7e6 m, differenced with h = 1e-3, is known only to 3e-6); next checked
  * against msd_step bit for bit. */
 static double worst_error(const msd_model *m, const msd_state *s, const msd_loads *l, double dt,
-                          const msd_step_options *o)
+                          const msd_step_options *o, msd_linearize_method method)
 {
     int nx, nu;
     CHECK_STATUS(msd_linear_sizes(m, &nx, &nu), MSD_OK);
     msd_state next, ref = *s;
-    CHECK_STATUS(msd_step_jacobians(m, s, l, dt, o, &jw, Phi, Gam, &next), MSD_OK);
+    CHECK_STATUS(msd_step_jacobians(m, s, l, dt, o, method, &jw, Phi, Gam, &next), MSD_OK);
     static msd_work w;
     CHECK_STATUS(msd_step(m, &ref, l, dt, o, &w, NULL), MSD_OK);
     CHECK_MSG(memcmp(&next, &ref, sizeof(ref)) == 0, "next is not msd_step's state");
@@ -136,7 +136,8 @@ static double worst_error(const msd_model *m, const msd_state *s, const msd_load
     int ip = 0;
     for (int i = 0; i < nx * nx; ++i) {
         sp = fmax(sp, fabs(Dphi[i]));
-        const double e = fabs(Phi[i] - Dphi[i]) - 4.0 * DBL_EPSILON * fabs(*xn[i / nx]) / hx[i % nx];
+        const double e =
+            fabs(Phi[i] - Dphi[i]) - 4.0 * DBL_EPSILON * fabs(*xn[i / nx]) / hx[i % nx];
         if (e > ep) {
             ip = i;
         }
@@ -148,7 +149,8 @@ static double worst_error(const msd_model *m, const msd_state *s, const msd_load
     int ig = 0;
     for (int i = 0; i < nx * nu; ++i) {
         sg = fmax(sg, fabs(Dgam[i]));
-        const double e = fabs(Gam[i] - Dgam[i]) - 4.0 * DBL_EPSILON * fabs(*xn[i / nu]) / hu[i % nu];
+        const double e =
+            fabs(Gam[i] - Dgam[i]) - 4.0 * DBL_EPSILON * fabs(*xn[i / nu]) / hu[i % nu];
         if (e > eg) {
             ig = i;
         }
@@ -242,11 +244,13 @@ static void step_jacobians_match_differences_of_msd_step(void)
             CHECK_STATUS(msd_state_convert(&m, &s, MSD_FORM_ORBIT), MSD_OK);
         }
         random_loads(&r, &m, &l);
-        const double e = worst_error(&m, &s, &l, 0.05, o);
-        printf("  trial %d: n = %d, %s, %s: worst %.2e of the largest entry\n", trial, n,
-               o->method == MSD_RK4 ? "RK4" : "RK45", s.form == MSD_FORM_ORBIT ? "orbit" : "paper",
-               e);
-        worst = fmax(worst, e);
+        const double e = worst_error(&m, &s, &l, 0.05, o, MSD_LINEARIZE_AUTO);
+        const double ed = worst_error(&m, &s, &l, 0.05, o, MSD_LINEARIZE_DIFFERENCE);
+        printf("  trial %d: n = %d, %s, %s: worst %.2e (closed form), %.2e (differences) of the "
+               "largest entry\n",
+               trial, n, o->method == MSD_RK4 ? "RK4" : "RK45",
+               s.form == MSD_FORM_ORBIT ? "orbit" : "paper", e, ed);
+        worst = fmax(worst, fmax(e, ed));
     }
     CHECK_MSG(worst < 2e-9, "worst relative difference %.3e", worst);
 }
@@ -275,7 +279,7 @@ static void step_jacobians_include_a_load_callback(void)
     l.callback = msd_gravity_load_callback;
     l.user = &g;
     const msd_step_options rk4 = msd_step_options_default();
-    const double e = worst_error(&m, &s, &l, 0.1, &rk4);
+    const double e = worst_error(&m, &s, &l, 0.1, &rk4, MSD_LINEARIZE_AUTO);
     printf("  gravity with J2, orbit form, 0.1 s step: worst %.2e\n", e);
     CHECK_MSG(e < 2e-9, "worst relative difference %.3e", e);
 }
@@ -288,6 +292,13 @@ static int failing_callback(const msd_model *model, const msd_state *state,
     return 3;
 }
 
+static int quiet_callback(const msd_model *model, const msd_state *state, const msd_rates *rates,
+                          const double *Ja, msd_loads *loads, void *user)
+{
+    (void)model, (void)state, (void)rates, (void)Ja, (void)loads, (void)user;
+    return 0;
+}
+
 static void bad_input_has_its_status_and_leaves_the_outputs_untouched(void)
 {
     tu_rng r = {99};
@@ -298,6 +309,7 @@ static void bad_input_has_its_status_and_leaves_the_outputs_untouched(void)
     msd_state next;
     const msd_step_options rk4 = msd_step_options_default();
     msd_step_options adaptive = tu_rk45(1, 1e-9, 8), bad_method = rk4;
+    const msd_linearize_method bad_linearize = (msd_linearize_method)9;
     bad_method.method = (msd_method)7;
     msd_state bad_q = s, nan_state = s;
     bad_q.q_base[0] += 1e-3;
@@ -306,34 +318,36 @@ static void bad_input_has_its_status_and_leaves_the_outputs_untouched(void)
         const msd_state *state;
         double dt;
         const msd_step_options *o;
+        msd_linearize_method how;
         msd_step_jacobian_work *w;
         double *P, *G;
         msd_state *next;
         msd_status want;
     } cases[] = {
-        {&s, 0.01, &rk4, NULL, P, G, &next, MSD_ERR_NULL},
-        {&s, 0.01, &rk4, &jw, NULL, G, &next, MSD_ERR_NULL},
-        {&s, 0.01, &rk4, &jw, P, NULL, &next, MSD_ERR_NULL},
-        {NULL, 0.01, &rk4, &jw, P, G, &next, MSD_ERR_NULL},
-        {&s, 0.0, &rk4, &jw, P, G, &next, MSD_ERR_DT},
-        {&s, -1.0, &rk4, &jw, P, G, &next, MSD_ERR_DT},
-        {&s, NAN, &rk4, &jw, P, G, &next, MSD_ERR_DT},
-        {&s, 0.01, &adaptive, &jw, P, G, &next, MSD_ERR_OPTION},
-        {&s, 0.01, &bad_method, &jw, P, G, &next, MSD_ERR_OPTION},
-        {&bad_q, 0.01, &rk4, &jw, P, G, &next, MSD_ERR_QUATERNION},
-        {&nan_state, 0.01, &rk4, &jw, P, G, &next, MSD_ERR_NONFINITE},
-        {&s, 1e300, &rk4, &jw, P, G, &next, MSD_ERR_NONFINITE},
-        {&s, 0.01, &rk4, &jw, P, P + 3, &next, MSD_ERR_ALIAS},
-        {&s, 0.01, &rk4, &jw, P, G, (msd_state *)(void *)jw.T, MSD_ERR_ALIAS},
-        {&s, 0.01, &rk4, &jw, jw.dk[2], G, &next, MSD_ERR_ALIAS},
+        {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, NULL, P, G, &next, MSD_ERR_NULL},
+        {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, NULL, G, &next, MSD_ERR_NULL},
+        {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, P, NULL, &next, MSD_ERR_NULL},
+        {NULL, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_NULL},
+        {&s, 0.0, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_DT},
+        {&s, -1.0, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_DT},
+        {&s, NAN, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_DT},
+        {&s, 0.01, &adaptive, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_OPTION},
+        {&s, 0.01, &bad_method, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_OPTION},
+        {&bad_q, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_QUATERNION},
+        {&nan_state, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_NONFINITE},
+        {&s, 1e300, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_NONFINITE},
+        {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, P, P + 3, &next, MSD_ERR_ALIAS},
+        {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, (msd_state *)(void *)jw.T, MSD_ERR_ALIAS},
+        {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, jw.dk[2], G, &next, MSD_ERR_ALIAS},
+        {&s, 0.01, &rk4, bad_linearize, &jw, P, G, &next, MSD_ERR_OPTION},
     };
     for (size_t c = 0; c < sizeof(cases) / sizeof(cases[0]); ++c) {
         memset(P, 0xA5, sizeof(P));
         memset(G, 0xA5, sizeof(G));
         memset(&next, 0xA5, sizeof(next));
         const msd_status st = msd_step_jacobians(&m, cases[c].state, NULL, cases[c].dt,
-                                                 cases[c].o, cases[c].w, cases[c].P, cases[c].G,
-                                                 cases[c].next);
+                                                 cases[c].o, cases[c].how, cases[c].w,
+                                                 cases[c].P, cases[c].G, cases[c].next);
         CHECK_MSG(st == cases[c].want, "case %zu: status %d, want %d", c, (int)st,
                   (int)cases[c].want);
         const unsigned char *bytes[3] = {(const unsigned char *)P, (const unsigned char *)G,
@@ -351,14 +365,28 @@ static void bad_input_has_its_status_and_leaves_the_outputs_untouched(void)
     /* a model that is not built */
     static msd_model garbage;
     memset(&garbage, 0x5A, sizeof(garbage));
-    CHECK_STATUS(msd_step_jacobians(&garbage, &s, NULL, 0.01, NULL, &jw, P, G, NULL),
+    CHECK_STATUS(msd_step_jacobians(&garbage, &s, NULL, 0.01, NULL, MSD_LINEARIZE_AUTO, &jw, P,
+                                    G, NULL),
                  MSD_ERR_MODEL);
     /* a failing load callback: the step's status */
     msd_loads fail;
     msd_loads_zero(&fail);
     fail.callback = failing_callback;
-    CHECK_STATUS(msd_step_jacobians(&m, &s, &fail, 0.01, NULL, &jw, P, G, NULL),
+    CHECK_STATUS(msd_step_jacobians(&m, &s, &fail, 0.01, NULL, MSD_LINEARIZE_AUTO, &jw, P, G,
+                                    NULL),
                  MSD_ERR_CALLBACK);
+    /* the closed form alone does not reach into a callback */
+    msd_loads quiet;
+    msd_loads_zero(&quiet);
+    quiet.callback = quiet_callback;
+    memset(P, 0xA5, sizeof(P));
+    CHECK_STATUS(msd_step_jacobians(&m, &s, &quiet, 0.01, NULL, MSD_LINEARIZE_EXACT, &jw, P, G,
+                                    NULL),
+                 MSD_ERR_UNSUPPORTED);
+    CHECK(((const unsigned char *)P)[0] == 0xA5);
+    CHECK_STATUS(msd_step_jacobians(&m, &s, &quiet, 0.01, NULL, MSD_LINEARIZE_AUTO, &jw, P, G,
+                                    NULL),
+                 MSD_OK);
 }
 
 int main(void)

@@ -1,0 +1,114 @@
+/* derivative_cost.c - the cost of the derivatives against one evaluation, every N = 1..16, in
+ * one run: msd_derivatives, msd_linearize_by in closed form and by differences (A and B), and
+ * msd_step_jacobians (RK4, fixed-step RK45, dt 0.01 s) with the closed-form stage Jacobians,
+ * on random chains (random axes) moving at random rates with joint torques and a base force.
+ * Medians of 21 samples; an evaluation is timed as the mean of 200 calls per sample.
+ * Usage: msd_derivative_cost [--trees] (random trees with prismatic joints instead). */
+#define _POSIX_C_SOURCE 199309L
+#include "bench_util.h"
+#include "msd_linearize.h"
+#include "test_models.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define REPS 21
+#define BATCH 200
+
+static double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+static msd_step_jacobian_work jw;
+
+enum { T_EVAL, T_EXACT, T_DIFF, T_RK4, T_RK45, T_COUNT };
+
+static int system_of(tu_rng *r, int n, int tree, msd_model *m, msd_state *s)
+{
+    msd_body base;
+    msd_link links[MSD_MAX_LINKS];
+    int parent[MSD_MAX_LINKS];
+    tu_random_model(r, n, TU_AXES_RANDOM, &base, links);
+    for (int k = 1; k <= n; ++k) {
+        parent[k - 1] = tree ? (int)(tu_next(r) % (unsigned)k) : k - 1;
+        if (tree && tu_next(r) % 3 == 0) {
+            links[k - 1].type = MSD_JOINT_PRISMATIC;
+        }
+    }
+    if (msd_model_build_tree(m, &base, links, parent, n) != MSD_OK) {
+        return 0;
+    }
+    double pos[3] = {1.0, 2.0, 3.0}, q[4], theta[MSD_MAX_LINKS];
+    tu_random_quat(r, q);
+    for (int k = 0; k < n; ++k) {
+        theta[k] = tu_uniform(r, -1.5, 1.5);
+    }
+    msd_rates v;
+    tu_random_rates(r, n, 0.5, &v);
+    return msd_state_set(m, pos, q, theta, &v, 0.0, s) == MSD_OK;
+}
+
+int main(int argc, char **argv)
+{
+    const int tree = argc > 1 && strcmp(argv[1], "--trees") == 0;
+    static msd_model m;
+    static msd_state s;
+    static msd_work w;
+    tu_rng r = {2027};
+    const msd_step_options rk4 = msd_step_options_default();
+    msd_step_options rk45 = rk4;
+    rk45.method = MSD_RK45;
+    printf("%s, median microseconds; ratios in the same run\n", tree ? "trees" : "chains");
+    printf("N,derivatives_us,exact_AB_us,exact_over_derivatives,difference_AB_us,"
+           "difference_over_derivatives,step_rk4_us,rk4_over_exact,step_rk45_us,"
+           "rk45_over_exact\n");
+    for (int n = 1; n <= MSD_MAX_LINKS; ++n) {
+        if (!system_of(&r, n, tree, &m, &s)) {
+            fprintf(stderr, "model N = %d failed\n", n);
+            return 1;
+        }
+        msd_loads ld;
+        msd_loads_zero(&ld);
+        for (int k = 0; k < n; ++k) {
+            ld.u[k] = tu_uniform(&r, -1.0, 1.0);
+        }
+        ld.force[0][0] = 0.5;
+        double t[T_COUNT][REPS];
+        msd_status st = MSD_OK;
+        for (int rep = 0; rep < REPS && st == MSD_OK; ++rep) {
+            msd_state d;
+            double t0 = now_ns();
+            for (int b = 0; b < BATCH && st == MSD_OK; ++b) {
+                st = msd_derivatives(&m, &s, &ld, &w, &d);
+            }
+            double t1 = now_ns();
+            t[T_EVAL][rep] = (t1 - t0) * 1e-3 / BATCH;
+            const msd_linearize_method how[2] = {MSD_LINEARIZE_EXACT, MSD_LINEARIZE_DIFFERENCE};
+            for (int k = 0; k < 2 && st == MSD_OK; ++k) {
+                t0 = now_ns();
+                st = msd_linearize_by(&m, &s, &ld, how[k], A, B, NULL);
+                t1 = now_ns();
+                t[T_EXACT + k][rep] = (t1 - t0) * 1e-3;
+            }
+            const msd_step_options *o[2] = {&rk4, &rk45};
+            for (int k = 0; k < 2 && st == MSD_OK; ++k) {
+                t0 = now_ns();
+                st = msd_step_jacobians(&m, &s, &ld, 0.01, o[k], MSD_LINEARIZE_EXACT, &jw, A, B,
+                                        NULL);
+                t1 = now_ns();
+                t[T_RK4 + k][rep] = (t1 - t0) * 1e-3;
+            }
+        }
+        if (st != MSD_OK) {
+            fprintf(stderr, "N = %d: %s\n", n, msd_status_str(st));
+            return 1;
+        }
+        double med[T_COUNT];
+        for (int k = 0; k < T_COUNT; ++k) {
+            qsort(t[k], REPS, sizeof(double), cmp_double);
+            med[k] = t[k][REPS / 2];
+        }
+        printf("%d,%.3f,%.2f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f\n", n, med[T_EVAL], med[T_EXACT],
+               med[T_EXACT] / med[T_EVAL], med[T_DIFF], med[T_DIFF] / med[T_EVAL], med[T_RK4],
+               med[T_RK4] / med[T_EXACT], med[T_RK45], med[T_RK45] / med[T_EXACT]);
+    }
+    return 0;
+}
