@@ -54,6 +54,20 @@ foreach(ex free_floating_7dof grapple_13 realtime_loop leo_grapple resolved_rate
   target_link_libraries(${ex} PRIVATE msd_urdf m)
 endforeach()
 
+# covariance_propagation: the linear covariance of an msd-mc campaign's initial dispersions
+# through its run (msd_step_jacobians), with msd-mc's own set-up, sampling and step schedule
+# (the sources of tools/msd_sim and tools/msd_mc's dispersion file, compiled in); its check
+# against the campaign: tests/tools/covariance_vs_monte_carlo.sh.
+set(tools_dir ${PROJECT_SOURCE_DIR}/tools)
+add_executable(covariance_propagation covariance_propagation.c ${tools_dir}/msd_sim/sim_core.c
+               ${tools_dir}/msd_sim/scenario.c ${tools_dir}/msd_mc/dispersion.c
+               ${tools_dir}/common/line_tokens.c ${tools_dir}/common/tool_output.c
+               ${PROJECT_SOURCE_DIR}/src/out_file.c)
+target_include_directories(covariance_propagation PRIVATE ${tools_dir}/msd_sim ${tools_dir}/msd_mc
+                                                          ${tools_dir}/common ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(covariance_propagation PRIVATE ${MSD_WARNINGS} ${MSD_FP_FLAGS})
+target_link_libraries(covariance_propagation PRIVATE msd_urdf msd_analysis m)
+
 # Plots (when gnuplot is installed): `cmake --build build --target plots` runs the examples and
 # writes PNG files into build/examples/plots.
 find_program(GNUPLOT gnuplot)

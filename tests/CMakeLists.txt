@@ -354,3 +354,23 @@ add_test(NAME rooms_check_finds_planted_circles_and_api_calls
 # README names no src/ file that is gone (tests/check_architecture.sh; issue 13).
 add_test(NAME architecture_lists_every_room_and_public_function
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_architecture.sh ${PROJECT_SOURCE_DIR})
+
+# The example's linear covariance (examples/covariance_propagation.c, msd_step_jacobians)
+# against a 2000-run msd-mc campaign of the same manoeuvre and dispersions: every standard
+# deviation and correlation within 5 of the campaign's standard errors
+# (tests/tools/covariance_compare.py; Debian's python3 with numpy, skipped without numpy).
+if(TARGET covariance_propagation AND TARGET msd-mc)
+  if(EXISTS /usr/bin/python3)
+    set(MSD_TEST_PYTHON /usr/bin/python3)
+  else()
+    find_program(MSD_TEST_PYTHON python3)
+  endif()
+  if(MSD_TEST_PYTHON)
+    add_test(NAME covariance_propagation_agrees_with_monte_carlo
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/covariance_vs_monte_carlo.sh
+              $<TARGET_FILE:covariance_propagation> $<TARGET_FILE:msd-mc> ${MSD_TEST_PYTHON}
+              ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/covariance_vs_monte_carlo)
+    set_tests_properties(covariance_propagation_agrees_with_monte_carlo PROPERTIES
+      SKIP_RETURN_CODE 77)
+  endif()
+endif()
