@@ -494,8 +494,8 @@ int main(int argc, char **argv)
     for (long i = 1; i <= steps && st == MSD_OK; ++i) {
         const double h = sim_core_step_length(i, steps, &c->state, o.t_end, o.dt);
         static msd_state next;
-        st = msd_step_jacobians(&c->model, &c->state, &c->loads, h, &opt, &G.jw, G.Phi, G.Gamma,
-                                &next);
+        st = msd_step_jacobians(&c->model, &c->state, &c->loads, h, &opt, MSD_LINEARIZE_AUTO,
+                                &G.jw, G.Phi, G.Gamma, &next);
         if (st == MSD_OK) {
             c->state = next;
             static double Pn[NX * NX];

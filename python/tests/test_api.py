@@ -231,6 +231,20 @@ def test_linearize_orders_as_state_vector():
     assert bits_equal(sim2.state_vector(), x)
 
 
+def test_linearize_methods():
+    m = msd.load_urdf(ARM7)
+    sim = msd.Sim(m, w_base=[0.0, 0.02, 0.01], thetadot=np.full(7, 0.05))
+    Ae, Be, fe = sim.linearize(method="exact")
+    Ad, Bd, fd = sim.linearize(method="difference")
+    Aa, Ba, fa = sim.linearize()
+    assert bits_equal(Aa, Ae) and bits_equal(Ba, Be)  # auto: the closed form, no callback here
+    assert bits_equal(fe, fd)
+    assert np.max(np.abs(Ae - Ad)) < 1e-8 * np.max(np.abs(Ae))
+    assert np.max(np.abs(Be - Bd)) < 1e-8 * np.max(np.abs(Be))
+    with pytest.raises(ValueError):
+        sim.linearize(method="complex-step")
+
+
 def test_step_jacobians_match_differences_of_step():
     m = msd.load_urdf(ARM7)
     for method in ("rk4", "rk45"):
