@@ -119,8 +119,8 @@ static double round_to(double v, double unit)
 }
 
 /* A random system: a chain (parents NULL) or a tree with prismatic joints; springs, dampers. */
-static void random_case(tu_rng *r, int n, int tree, msd_model *m, xp_model *xm, ref_point *pt,
-                        msd_state *s)
+static void random_case(tu_rng *r, int n, int tree, int springs, msd_model *m, xp_model *xm,
+                        ref_point *pt, msd_state *s)
 {
     msd_body base;
     msd_link links[MSD_MAX_LINKS];
@@ -131,7 +131,7 @@ static void random_case(tu_rng *r, int n, int tree, msd_model *m, xp_model *xm, 
         if (tree && tu_next(r) % 3 == 0) {
             links[k - 1].type = MSD_JOINT_PRISMATIC;
         }
-        links[k - 1].spring_k = tu_uniform(r, 0.0, 3.0);
+        links[k - 1].spring_k = springs ? tu_uniform(r, 0.0, 3.0) : 0.0;
         links[k - 1].spring_theta0 = tu_uniform(r, -0.3, 0.3);
         links[k - 1].damper_c = tu_uniform(r, 0.0, 0.5);
     }
@@ -185,7 +185,7 @@ static void linearisation_matches_the_extended_precision_reference(void)
         const int n = 1 + (trial * 7) % 16, tree = trial % 2;
         ref_point pt;
         msd_state s;
-        random_case(&r, n, tree, &m, &xm, &pt, &s);
+        random_case(&r, n, tree, 1, &m, &xm, &pt, &s);
         int nx, nu;
         CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
         static xl ref[MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_LIN_MAX_X];
@@ -236,8 +236,172 @@ static void linearisation_matches_the_extended_precision_reference(void)
     }
 }
 
+/* ---- one RK4 step of the reference, for the step Jacobians ---- */
+
+/* f at a stage: the angles theta0 (doubles) + dth (long double; the reference's springs read
+ * the double angles, so the step cases have none), the rest in x as ref_f's. */
+static void ref_f_stage(const xp_model *m, const double *theta0, const xl *dth, const xl *x,
+                        const msd_loads *loads, xl *f)
+{
+    const int n = m->n, dof = 6 + n;
+    static xp_frames fr;
+    xp_frames_compute(m, theta0, 1.0L, dth, &fr);
+    xl M[XP_MAX_DOF * XP_MAX_DOF], V[XP_MAX_DOF], pdot[XP_MAX_DOF];
+    xp_mass_matrix(m, &fr, M);
+    CHECK(xp_cholesky(M, dof) == 0);
+    for (int i = 0; i < dof; ++i) {
+        V[i] = x[i];
+    }
+    xp_chol_solve(M, dof, V);
+    xp_momentum_rate(m, &fr, theta0, V, loads, pdot);
+    for (int i = 0; i < dof; ++i) {
+        f[i] = pdot[i];
+    }
+    const xl *q = &x[9 + n];
+    xl R[3][3];
+    xp_quat_matrix(q, R);
+    for (int i = 0; i < 3; ++i) {
+        f[6 + n + i] = R[i][0] * V[0] + R[i][1] * V[1] + R[i][2] * V[2];
+    }
+    const xl *w = &V[3];
+    f[9 + n] = -0.5L * (q[1] * w[0] + q[2] * w[1] + q[3] * w[2]);
+    f[10 + n] = 0.5L * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]);
+    f[11 + n] = 0.5L * (q[0] * w[1] + q[3] * w[0] - q[1] * w[2]);
+    f[12 + n] = 0.5L * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
+    for (int k = 0; k < n; ++k) {
+        f[13 + n + k] = V[6 + k];
+    }
+}
+
+/* x_{k+1} of one RK4 step of dt from z = (x, u) (x's angles as offsets from theta0), its
+ * quaternion normalised */
+static void ref_step(const xp_model *m, const double *theta0, const xl *z, const msd_loads *l0,
+                     double dt, xl *out)
+{
+    const int n = m->n, nx = 13 + 2 * n;
+    msd_loads l = *l0;
+    for (int k = 0; k < n; ++k) {
+        l.u[k] = (double)z[nx + k];
+    }
+    for (int i = 0; i < 3; ++i) {
+        l.force[0][i] = (double)z[nx + n + i];
+        l.moment[0][i] = (double)z[nx + n + 3 + i];
+    }
+    static const xl c[4] = {0.0L, 0.5L, 0.5L, 1.0L}, b[4] = {1.0L / 6, 1.0L / 3, 1.0L / 3, 1.0L / 6};
+    xl k[4][MSD_LIN_MAX_X], y[MSD_LIN_MAX_X];
+    for (int s = 0; s < 4; ++s) {
+        for (int i = 0; i < nx; ++i) {
+            y[i] = z[i] + (s > 0 ? (xl)dt * c[s] * k[s - 1][i] : 0.0L);
+        }
+        ref_f_stage(m, theta0, &y[13 + n], y, &l, k[s]);
+    }
+    for (int i = 0; i < nx; ++i) {
+        out[i] = z[i] + (xl)dt * (b[0] * k[0][i] + b[1] * k[1][i] + b[2] * k[2][i] +
+                                   b[3] * k[3][i]);
+    }
+    xl *q = &out[9 + n];
+    const xl nq = sqrtl(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int i = 0; i < 4; ++i) {
+        q[i] /= nq;
+    }
+}
+
+/* Phi and Gamma of msd_step_jacobians (RK4), both methods, against eighth-order differences of
+ * the reference's RK4 step (the same map, in long double: the chain rule through the stages, the
+ * stage Jacobians at stage states off unit norm and the normalisation checked at once). */
+static void step_jacobians_match_the_extended_precision_reference(void)
+{
+    const int extended = LDBL_MANT_DIG >= 64;
+    tu_rng r = {2412};
+    static msd_model m;
+    static xp_model xm;
+    static msd_step_jacobian_work jw;
+    static double Phi[MSD_LIN_MAX_X * MSD_LIN_MAX_X], Gam[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    const msd_step_options rk4 = msd_step_options_default();
+    double worst[2] = {0.0, 0.0};
+    static const msd_linearize_method methods[2] = {MSD_LINEARIZE_EXACT, MSD_LINEARIZE_DIFFERENCE};
+    static const char *names[2] = {"closed form", "differences"};
+    static const double tol[2] = {TOL_EXACT, TOL_DIFFERENCE};
+    for (int trial = 0; trial < 6; ++trial) {
+        const int n = 1 + (trial * 5) % 12, tree = trial % 2;
+        ref_point pt;
+        msd_state s;
+        /* no springs: the reference reads them at the double angles, not at a stage's */
+        random_case(&r, n, tree, 0, &m, &xm, &pt, &s);
+        const double dt = 0.05;
+        const int nx = 13 + 2 * n, nu = 6 + n;
+        xl z[MSD_LIN_MAX_X + MSD_LIN_MAX_U];
+        for (int i = 0; i < 13 + n; ++i) {
+            z[i] = pt.x[i];
+        }
+        for (int k = 0; k < n; ++k) {
+            z[13 + n + k] = 0.0L;
+            z[nx + k] = pt.loads.u[k];
+        }
+        for (int i = 0; i < 3; ++i) {
+            z[nx + n + i] = pt.loads.force[0][i];
+            z[nx + n + 3 + i] = pt.loads.moment[0][i];
+        }
+        static xl ref[MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_LIN_MAX_X];
+        static const xl c[4] = {672.0L, -168.0L, 32.0L, -3.0L};
+        const xl h = 0x1p-8L;
+        for (int j = 0; j < nx + nu; ++j) {
+            for (int i = 0; i < nx; ++i) {
+                ref[j][i] = 0.0L;
+            }
+            for (int kk = 1; kk <= 4; ++kk) {
+                xl zp[MSD_LIN_MAX_X + MSD_LIN_MAX_U], zm[MSD_LIN_MAX_X + MSD_LIN_MAX_U];
+                xl fp[MSD_LIN_MAX_X], fm[MSD_LIN_MAX_X];
+                memcpy(zp, z, sizeof(zp));
+                memcpy(zm, z, sizeof(zm));
+                zp[j] += kk * h; /* u entries: multiples of 2^-30 plus this, exact in doubles */
+                zm[j] -= kk * h;
+                ref_step(&xm, pt.theta, zp, &pt.loads, dt, fp);
+                ref_step(&xm, pt.theta, zm, &pt.loads, dt, fm);
+                for (int i = 0; i < nx; ++i) {
+                    ref[j][i] += c[kk - 1] * (fp[i] - fm[i]);
+                }
+            }
+            for (int i = 0; i < nx; ++i) {
+                ref[j][i] /= 840.0L * h;
+            }
+        }
+        for (int k = 0; k < 2; ++k) {
+            CHECK_STATUS(msd_step_jacobians(&m, &s, &pt.loads, dt, &rk4, methods[k], &jw, Phi,
+                                            Gam, NULL),
+                         MSD_OK);
+            double ea = 0.0, sa = 0.0, eb = 0.0, sb = 0.0;
+            for (int j = 0; j < nx + nu; ++j) {
+                for (int i = 0; i < nx; ++i) {
+                    const double got = j < nx ? Phi[i * nx + j] : Gam[i * nu + (j - nx)];
+                    const double e = (double)fabsl((xl)got - ref[j][i]);
+                    if (j < nx) {
+                        ea = fmax(ea, e);
+                        sa = fmax(sa, (double)fabsl(ref[j][i]));
+                    } else {
+                        eb = fmax(eb, e);
+                        sb = fmax(sb, (double)fabsl(ref[j][i]));
+                    }
+                }
+            }
+            printf("  %s n = %2d, %-11s: Phi %.2e of %.2e, Gamma %.2e of %.2e\n",
+                   tree ? "tree " : "chain", n, names[k], ea, sa, eb, sb);
+            worst[k] = fmax(worst[k], fmax(ea / sa, eb / sb));
+        }
+    }
+    for (int k = 0; k < 2; ++k) {
+        printf("  step Jacobians, %s: worst %.2e of the largest entry (held to %.0e)%s\n",
+               names[k], worst[k], tol[k],
+               extended ? "" : "; not enforced: long double is not extended here");
+        if (extended) {
+            CHECK_MSG(worst[k] < tol[k], "%s %.3e from the reference", names[k], worst[k]);
+        }
+    }
+}
+
 int main(void)
 {
     RUN(linearisation_matches_the_extended_precision_reference);
+    RUN(step_jacobians_match_the_extended_precision_reference);
     return tu_result();
 }
