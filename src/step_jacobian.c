@@ -26,24 +26,44 @@ static void combine(int nx, int nz, double h, const double *c, int count,
     }
 }
 
-/* dk = A T + [0 B]: A is nx x nx (its zero entries, many in A, skipped: exact), T nx x nz */
+/* dk = A T + [0 B]: A is nx x nx (its zero entries, many in A, skipped: exact), T nx x nz.
+ * Eight columns at a time are summed in registers over k (the order of the sum is k's either
+ * way). */
 static void stage_tangent(int nx, int nu, const double *A, const double *B, const double *T,
                           double *dk)
 {
     const int nz = nx + nu;
     for (int i = 0; i < nx; ++i) {
+        const double *a = &A[i * nx];
         double *row = &dk[i * nz];
-        memset(row, 0, sizeof(double) * (size_t)nx);
-        memcpy(&row[nx], &B[i * nu], sizeof(double) * (size_t)nu);
-        for (int k = 0; k < nx; ++k) {
-            const double a = A[i * nx + k];
-            if (a == 0.0) {
-                continue;
+        for (int j0 = 0; j0 < nz; j0 += 8) {
+            const int len = nz - j0 < 8 ? nz - j0 : 8;
+            double acc[8];
+            for (int c = 0; c < len; ++c) {
+                acc[c] = j0 + c < nx ? 0.0 : B[i * nu + j0 + c - nx];
             }
-            const double *t = &T[k * nz];
-            for (int j = 0; j < nz; ++j) {
-                row[j] += a * t[j];
+            if (len == 8) {
+                for (int k = 0; k < nx; ++k) {
+                    if (a[k] == 0.0) {
+                        continue;
+                    }
+                    const double *t = &T[k * nz + j0];
+                    for (int c = 0; c < 8; ++c) {
+                        acc[c] += a[k] * t[c];
+                    }
+                }
+            } else {
+                for (int k = 0; k < nx; ++k) {
+                    if (a[k] == 0.0) {
+                        continue;
+                    }
+                    const double *t = &T[k * nz + j0];
+                    for (int c = 0; c < len; ++c) {
+                        acc[c] += a[k] * t[c];
+                    }
+                }
             }
+            memcpy(&row[j0], acc, sizeof(double) * (size_t)len);
         }
     }
 }
