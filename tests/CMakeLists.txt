@@ -68,6 +68,7 @@ msd_test_suite(unit_gravity_orbit unit/test_gravity_orbit.c)
 msd_test_suite(unit_integrators unit/test_integrators.c)
 msd_test_suite(unit_step_failures unit/test_step_failures.c)
 msd_test_suite(unit_linearize unit/test_linearize.c)
+msd_test_suite(unit_step_jacobian unit/test_step_jacobian.c)
 msd_test_suite(unit_linearize_exact unit/test_linearize_exact.c)
 msd_test_suite(unit_out_file unit/test_out_file.c)
 msd_test_suite(unit_rates_methods unit/test_rates_methods.c)
@@ -116,6 +117,12 @@ if(TARGET msd_oracle)
   target_compile_options(system_xp_oracle PRIVATE ${MSD_TEST_FLAGS})
   target_link_libraries(system_xp_oracle PRIVATE msd_oracle_xp msd_oracle msd_static m)
   add_test(NAME system_xp_oracle COMMAND system_xp_oracle 40)
+  add_executable(system_linearize_xp system/test_linearize_xp.c)
+  target_include_directories(system_linearize_xp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+                                                         ${PROJECT_SOURCE_DIR}/models)
+  target_compile_options(system_linearize_xp PRIVATE ${MSD_TEST_FLAGS})
+  target_link_libraries(system_linearize_xp PRIVATE msd_oracle_xp msd_static m)
+  add_test(NAME system_linearize_xp COMMAND system_linearize_xp)
 endif()
 
 # ---- tools/: the installed programs (msd-sim, msd-mc, msd-mc-merge) and their output ----
@@ -354,3 +361,23 @@ add_test(NAME rooms_check_finds_planted_circles_and_api_calls
 # README names no src/ file that is gone (tests/check_architecture.sh; issue 13).
 add_test(NAME architecture_lists_every_room_and_public_function
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_architecture.sh ${PROJECT_SOURCE_DIR})
+
+# The example's linear covariance (examples/covariance_propagation.c, msd_step_jacobians)
+# against a 2000-run msd-mc campaign of the same manoeuvre and dispersions: every standard
+# deviation and correlation within 5 of the campaign's standard errors
+# (tests/tools/covariance_compare.py; Debian's python3 with numpy, skipped without numpy).
+if(TARGET covariance_propagation AND TARGET msd-mc)
+  if(EXISTS /usr/bin/python3)
+    set(MSD_TEST_PYTHON /usr/bin/python3)
+  else()
+    find_program(MSD_TEST_PYTHON python3)
+  endif()
+  if(MSD_TEST_PYTHON)
+    add_test(NAME covariance_propagation_agrees_with_monte_carlo
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/covariance_vs_monte_carlo.sh
+              $<TARGET_FILE:covariance_propagation> $<TARGET_FILE:msd-mc> ${MSD_TEST_PYTHON}
+              ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/covariance_vs_monte_carlo)
+    set_tests_properties(covariance_propagation_agrees_with_monte_carlo PROPERTIES
+      SKIP_RETURN_CODE 77)
+  endif()
+endif()
