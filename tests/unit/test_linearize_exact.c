@@ -1,6 +1,6 @@
 /* test_linearize_exact.c - the closed-form A = df/dx and B = df/du (src/linearize_exact.c) of
  * random chains and trees (revolute and prismatic joints, springs, dampers, wheels, loads,
- * uniform fields, both rate methods, both forms) agree with msd_linearize's differences and
+ * uniform fields, both rate methods, both forms) agree with msd_linearize_by's differences and
  * with an independent sixth-order central difference of msd_derivatives written here; a load
  * callback, which the closed form does not cover, is refused with MSD_ERR_UNSUPPORTED. */
 #include "analysis.h"
@@ -340,7 +340,8 @@ static void exact_matches_differences_for_chains_and_trees(void)
         msd_loads zero;
         msd_loads_zero(&zero);
         CHECK_STATUS(msd_linearize_exact(&m, &s, lp, &work, A, B), MSD_OK);
-        CHECK_STATUS(msd_linearize(&m, &s, lp, Ad, Bd, NULL), MSD_OK);
+        /* the differences, not msd_linearize's default (which is this closed form) */
+        CHECK_STATUS(msd_linearize_by(&m, &s, lp, MSD_LINEARIZE_DIFFERENCE, Ad, Bd, NULL), MSD_OK);
         CHECK(oracle_A(&m, &s, lp != NULL ? lp : &zero, nx, Ao));
         CHECK(oracle_B(&m, &s, lp != NULL ? lp : &zero, nx, nu, Bo));
         /* B's entries are 0 and 1: the differences' rounding, about 1.5 u |f| / h per entry
@@ -368,7 +369,7 @@ static void exact_matches_differences_for_chains_and_trees(void)
     }
     CHECK(cases >= 48);
     printf("  %d cases (%d ORBIT); worst relative to the largest entry: A %.3g B %.3g vs "
-           "msd_linearize, A %.3g B %.3g vs sixth-order differences\n",
+           "msd_linearize's differences, A %.3g B %.3g vs sixth-order differences\n",
            cases, orbit_cases, worst_lin_A, worst_lin_B, worst_or_A, worst_or_B);
 }
 
