@@ -119,13 +119,14 @@ static double round_to(double v, double unit)
 }
 
 /* A random system: a chain (parents NULL) or a tree with prismatic joints; springs, dampers. */
-static void random_case(tu_rng *r, int n, int tree, int springs, msd_model *m, xp_model *xm,
-                        ref_point *pt, msd_state *s)
+static void random_case(tu_rng *r, int n, int tree, int springs, double far, msd_model *m,
+                        xp_model *xm, ref_point *pt, msd_state *s)
 {
     msd_body base;
     msd_link links[MSD_MAX_LINKS];
     int parent[MSD_MAX_LINKS];
     tu_random_model(r, n, TU_AXES_RANDOM, &base, links);
+    links[n / 2].b[0] *= far; /* ill-scaled: one link far out */
     for (int k = 1; k <= n; ++k) {
         parent[k - 1] = tree ? (int)(tu_next(r) % (unsigned)k) : k - 1;
         if (tree && tu_next(r) % 3 == 0) {
@@ -185,7 +186,7 @@ static void linearisation_matches_the_extended_precision_reference(void)
         const int n = 1 + (trial * 7) % 16, tree = trial % 2;
         ref_point pt;
         msd_state s;
-        random_case(&r, n, tree, 1, &m, &xm, &pt, &s);
+        random_case(&r, n, tree, 1, 1.0, &m, &xm, &pt, &s);
         int nx, nu;
         CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
         static xl ref[MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_LIN_MAX_X];
@@ -327,7 +328,7 @@ static void step_jacobians_match_the_extended_precision_reference(void)
         ref_point pt;
         msd_state s;
         /* no springs: the reference reads them at the double angles, not at a stage's */
-        random_case(&r, n, tree, 0, &m, &xm, &pt, &s);
+        random_case(&r, n, tree, 0, 1.0, &m, &xm, &pt, &s);
         const double dt = 0.05;
         const int nx = 13 + 2 * n, nu = 6 + n;
         xl z[MSD_LIN_MAX_X + MSD_LIN_MAX_U];
@@ -399,9 +400,67 @@ static void step_jacobians_match_the_extended_precision_reference(void)
     }
 }
 
+/* Ill-scaled chains: one link's offset 1e3 or 1e4 times the others' (a 1 km boom). Both
+ * methods lose digits alike (measured: closed form 1.1e-9 and 3.0e-8 of A's largest entry,
+ * differences 2.1e-10 and 3.0e-8); the closed form is held to 1e-8 and 1e-6, with the
+ * reference's own steps 2^-8 and 2^-9 checked to agree to 1e-10. */
+static void linearisation_of_ill_scaled_chains(void)
+{
+    const int extended = LDBL_MANT_DIG >= 64;
+    tu_rng r = {16017};
+    static msd_model m;
+    static xp_model xm;
+    static double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    static const double far[2] = {1e3, 1e4}, tol[2] = {1e-8, 1e-6};
+    for (int f = 0; f < 2; ++f) {
+        double worst[2] = {0.0, 0.0};
+        for (int trial = 0; trial < 4; ++trial) {
+            const int n = 3 + 3 * trial;
+            ref_point pt;
+            msd_state s;
+            random_case(&r, n, 0, 1, far[f], &m, &xm, &pt, &s);
+            const int nx = 13 + 2 * n, nu = 6 + n;
+            static xl ref[MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_LIN_MAX_X];
+            xl col2[MSD_LIN_MAX_X];
+            double self = 0.0, scale = 0.0;
+            for (int j = 0; j < nx + nu; ++j) {
+                ref_column(&xm, &pt, j, ref[j]);
+                ref_column_h(&xm, &pt, j, 0x1p-9L, col2);
+                for (int i = 0; i < nx; ++i) {
+                    self = fmax(self, (double)fabsl(col2[i] - ref[j][i]));
+                    scale = fmax(scale, (double)fabsl(ref[j][i]));
+                }
+            }
+            if (extended) {
+                CHECK_MSG(self < 1e-10 * scale, "the reference's differences %.3e apart",
+                          self / scale);
+            }
+            const msd_linearize_method how[2] = {MSD_LINEARIZE_EXACT, MSD_LINEARIZE_DIFFERENCE};
+            for (int k = 0; k < 2; ++k) {
+                CHECK_STATUS(msd_linearize_by(&m, &s, &pt.loads, how[k], A, B, NULL), MSD_OK);
+                double e = 0.0, sc = 0.0;
+                for (int j = 0; j < nx; ++j) {
+                    for (int i = 0; i < nx; ++i) {
+                        e = fmax(e, (double)fabsl((xl)A[i * nx + j] - ref[j][i]));
+                        sc = fmax(sc, (double)fabsl(ref[j][i]));
+                    }
+                }
+                worst[k] = fmax(worst[k], e / sc);
+            }
+        }
+        printf("  one link %.0e times further out: A within %.2e (closed form), %.2e "
+               "(differences) of its largest entry\n",
+               far[f], worst[0], worst[1]);
+        if (extended) {
+            CHECK_MSG(worst[0] < tol[f], "closed form %.3e", worst[0]);
+        }
+    }
+}
+
 int main(void)
 {
     RUN(linearisation_matches_the_extended_precision_reference);
     RUN(step_jacobians_match_the_extended_precision_reference);
+    RUN(linearisation_of_ill_scaled_chains);
     return tu_result();
 }
