@@ -22,6 +22,13 @@
 #define TOL_EXACT 1e-12     /* the closed form, relative to each matrix's largest entry */
 #define TOL_DIFFERENCE 1e-8 /* the differences */
 
+/* long double has 64 bits at run time (valgrind emulates the x87 in double precision) */
+static int extended_precision(void)
+{
+    volatile long double one = 1.0L, tiny = LDBL_EPSILON;
+    return LDBL_MANT_DIG >= 64 && one + tiny != one;
+}
+
 /* A state of the reference: x in msd_linearize.h's order, theta separately as doubles (the
  * reference takes its angles as doubles; they move by exact multiples of a power of two). */
 typedef struct ref_point {
@@ -173,7 +180,7 @@ static void random_case(tu_rng *r, int n, int tree, int springs, double far, msd
 
 static void linearisation_matches_the_extended_precision_reference(void)
 {
-    const int extended = LDBL_MANT_DIG >= 64;
+    const int extended = extended_precision();
     tu_rng r = {16016};
     static msd_model m;
     static xp_model xm;
@@ -312,7 +319,7 @@ static void ref_step(const xp_model *m, const double *theta0, const xl *z, const
  * stage Jacobians at stage states off unit norm and the normalisation checked at once). */
 static void step_jacobians_match_the_extended_precision_reference(void)
 {
-    const int extended = LDBL_MANT_DIG >= 64;
+    const int extended = extended_precision();
     tu_rng r = {2412};
     static msd_model m;
     static xp_model xm;
@@ -406,7 +413,7 @@ static void step_jacobians_match_the_extended_precision_reference(void)
  * reference's own steps 2^-8 and 2^-9 checked to agree to 1e-10. */
 static void linearisation_of_ill_scaled_chains(void)
 {
-    const int extended = LDBL_MANT_DIG >= 64;
+    const int extended = extended_precision();
     tu_rng r = {16017};
     static msd_model m;
     static xp_model xm;
