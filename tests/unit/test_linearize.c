@@ -182,6 +182,13 @@ static void linearisation_matches_structure_and_differences(void)
     }
 }
 
+static int quiet_callback(const msd_model *model, const msd_state *state, const msd_rates *rates,
+                          const double *Ja, msd_loads *loads, void *user)
+{
+    (void)model, (void)state, (void)rates, (void)Ja, (void)loads, (void)user;
+    return 0;
+}
+
 static void bad_input_is_rejected(void)
 {
     tu_rng r = {2};
@@ -199,6 +206,35 @@ static void bad_input_is_rejected(void)
     int nx, nu;
     CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
     CHECK(nx == 13 + 4 && nu == 6 + 2);
+    /* the method: out of range; the closed form alone with a callback; every method refuses
+     * the same bad arguments; nothing written on error */
+    CHECK_STATUS(msd_linearize_by(&m, &s, NULL, (msd_linearize_method)3, A, B, NULL),
+                 MSD_ERR_OPTION);
+    CHECK_STATUS(msd_linearize_by(&m, &s, NULL, (msd_linearize_method)-1, A, B, NULL),
+                 MSD_ERR_OPTION);
+    msd_loads with_cb;
+    msd_loads_zero(&with_cb);
+    with_cb.callback = quiet_callback;
+    CHECK_STATUS(msd_linearize_by(&m, &s, &with_cb, MSD_LINEARIZE_EXACT, A, B, NULL),
+                 MSD_ERR_UNSUPPORTED);
+    static const msd_linearize_method all[3] = {MSD_LINEARIZE_AUTO, MSD_LINEARIZE_EXACT,
+                                                MSD_LINEARIZE_DIFFERENCE};
+    for (int k = 0; k < 3; ++k) {
+        CHECK_STATUS(msd_linearize_by(&m, &s, NULL, all[k], NULL, B, NULL), MSD_ERR_NULL);
+        CHECK_STATUS(msd_linearize_by(&m, &s, NULL, all[k], A, NULL, NULL), MSD_ERR_NULL);
+        CHECK_STATUS(msd_linearize_by(&m, &bad, NULL, all[k], A, B, NULL), MSD_ERR_NONFINITE);
+    }
+    CHECK(((unsigned char *)A)[0] == before);
+    /* with a callback AUTO differences; without, it is the closed form, bit for bit */
+    static double A2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    CHECK_STATUS(msd_linearize_by(&m, &s, &with_cb, MSD_LINEARIZE_AUTO, A, B, NULL), MSD_OK);
+    CHECK_STATUS(msd_linearize_by(&m, &s, &with_cb, MSD_LINEARIZE_DIFFERENCE, A2, B2, NULL),
+                 MSD_OK);
+    CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
+    CHECK_STATUS(msd_linearize(&m, &s, NULL, A, B, NULL), MSD_OK);
+    CHECK_STATUS(msd_linearize_by(&m, &s, NULL, MSD_LINEARIZE_EXACT, A2, B2, NULL), MSD_OK);
+    CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
+    CHECK(memcmp(B, B2, sizeof(double) * (size_t)(nx * nu)) == 0);
 }
 
 int main(void)
