@@ -26,44 +26,38 @@ static void combine(int nx, int nz, double h, const double *c, int count,
     }
 }
 
-/* dk = A T + [0 B]: A is nx x nx (its zero entries, many in A, skipped: exact), T nx x nz.
- * Eight columns at a time are summed in registers over k (the order of the sum is k's either
- * way). */
+/* Columns j0 .. j0 + len - 1 (len <= 8) of row i of dk = A T + [0 B], summed in registers
+ * over k (k ascending, A's zero entries skipped: exact). */
+static void tangent_block(int nx, int nu, const double *a, const double *Brow, const double *T,
+                          int j0, int len, double *out)
+{
+    const int nz = nx + nu;
+    double acc[8] = {0.0};
+    for (int c = 0; c < len; ++c) {
+        acc[c] = j0 + c < nx ? 0.0 : Brow[j0 + c - nx];
+    }
+    for (int k = 0; k < nx; ++k) {
+        if (a[k] != 0.0) {
+            const double *t = &T[(size_t)k * (size_t)nz + (size_t)j0];
+            for (int c = 0; c < len; ++c) {
+                acc[c] += a[k] * t[c];
+            }
+        }
+    }
+    memcpy(out, acc, sizeof(double) * (size_t)len);
+}
+
+/* dk = A T + [0 B]: A is nx x nx, T nx x nz, eight columns at a time */
 static void stage_tangent(int nx, int nu, const double *A, const double *B, const double *T,
                           double *dk)
 {
     const int nz = nx + nu;
     for (int i = 0; i < nx; ++i) {
-        const double *a = &A[i * nx];
-        double *row = &dk[i * nz];
+        const size_t row = (size_t)i * (size_t)nz;
         for (int j0 = 0; j0 < nz; j0 += 8) {
             const int len = nz - j0 < 8 ? nz - j0 : 8;
-            double acc[8];
-            for (int c = 0; c < len; ++c) {
-                acc[c] = j0 + c < nx ? 0.0 : B[i * nu + j0 + c - nx];
-            }
-            if (len == 8) {
-                for (int k = 0; k < nx; ++k) {
-                    if (a[k] == 0.0) {
-                        continue;
-                    }
-                    const double *t = &T[k * nz + j0];
-                    for (int c = 0; c < 8; ++c) {
-                        acc[c] += a[k] * t[c];
-                    }
-                }
-            } else {
-                for (int k = 0; k < nx; ++k) {
-                    if (a[k] == 0.0) {
-                        continue;
-                    }
-                    const double *t = &T[k * nz + j0];
-                    for (int c = 0; c < len; ++c) {
-                        acc[c] += a[k] * t[c];
-                    }
-                }
-            }
-            memcpy(&row[j0], acc, sizeof(double) * (size_t)len);
+            tangent_block(nx, nu, &A[(size_t)i * (size_t)nx], &B[(size_t)i * (size_t)nu], T, j0,
+                          len, &dk[row + (size_t)j0]);
         }
     }
 }
@@ -86,10 +80,13 @@ static void normalisation_rows(const double q[4], int iq, int nz, double *Y)
     }
 }
 
-msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
-                              const msd_loads *loads, double dt, const msd_step_options *opts,
-                              msd_linearize_method method, msd_step_jacobian_work *work,
-                              double *Phi, double *Gamma, msd_state *next)
+/* The checks before the step: msd_step's of model and state, the outputs, aliasing, the method
+ * and a fixed step. */
+static msd_status check_arguments(const msd_model *model, const msd_state *state,
+                                  const msd_loads *loads, const msd_step_options *opts,
+                                  msd_linearize_method method,
+                                  const msd_step_jacobian_work *work, const double *Phi,
+                                  const double *Gamma, const msd_state *next)
 {
     msd_status st = msd_check_model(model);
     if (st == MSD_OK) {
@@ -101,10 +98,9 @@ msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
     if (st != MSD_OK) {
         return st;
     }
-    const int nx = 13 + 2 * model->n + model->n_wheels, nu = 6 + model->n + model->n_wheels;
-    const int nz = nx + nu;
-    const size_t phi_size = sizeof(double) * (size_t)(nx * nx);
-    const size_t gamma_size = sizeof(double) * (size_t)(nx * nu);
+    const int nxi = 13 + 2 * model->n + model->n_wheels, nui = 6 + model->n + model->n_wheels;
+    const size_t nx = (size_t)nxi, nu = (size_t)nui;
+    const size_t phi_size = sizeof(double) * nx * nx, gamma_size = sizeof(double) * nx * nu;
     const size_t ws = sizeof(*work);
     if (msd_overlaps(work, ws, model, sizeof(*model)) ||
         msd_overlaps(work, ws, state, sizeof(*state)) ||
@@ -115,29 +111,64 @@ msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
         msd_overlaps(Phi, phi_size, Gamma, gamma_size)) {
         return MSD_ERR_ALIAS;
     }
-    const msd_step_options o = opts != NULL ? *opts : msd_step_options_default();
     if (!msd_linearize_method_valid(method)) {
         return MSD_ERR_OPTION;
     }
-    if (o.method == MSD_RK45 && o.adaptive != 0) {
+    if (opts != NULL && opts->method == MSD_RK45 && opts->adaptive != 0) {
         return MSD_ERR_OPTION; /* the sub-steps an adaptive step chooses: not differentiable */
     }
-    /* the step itself, keeping its stage states (msd_step's own checks of dt and opts) */
-    msd_state trace[7], out = *state;
-    st = msd_step_traced(model, &out, loads, dt, &o, &work->work, NULL, trace);
+    return MSD_OK;
+}
+
+/* T_0 = [1 0], so dk_0 = [A_0 B_0] */
+static void first_stage(int nx, int nu, const double *A, const double *B, double *dk)
+{
+    const size_t x = (size_t)nx, u = (size_t)nu;
+    for (size_t i = 0; i < x; ++i) {
+        memcpy(&dk[i * (x + u)], &A[i * x], sizeof(double) * x);
+        memcpy(&dk[i * (x + u) + x], &B[i * u], sizeof(double) * u);
+    }
+}
+
+/* Phi and Gamma, the two column blocks of T, if every entry is finite */
+static msd_status split_out(int nx, int nu, const double *T, double *Phi, double *Gamma)
+{
+    const size_t x = (size_t)nx, u = (size_t)nu;
+    for (size_t i = 0; i < x * (x + u); ++i) {
+        if (!isfinite(T[i])) {
+            return MSD_ERR_NONFINITE;
+        }
+    }
+    for (size_t i = 0; i < x; ++i) {
+        memcpy(&Phi[i * x], &T[i * (x + u)], sizeof(double) * x);
+        memcpy(&Gamma[i * u], &T[i * (x + u) + x], sizeof(double) * u);
+    }
+    return MSD_OK;
+}
+
+msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
+                              const msd_loads *loads, double dt, const msd_step_options *opts,
+                              msd_linearize_method method, msd_step_jacobian_work *work,
+                              double *Phi, double *Gamma, msd_state *next)
+{
+    msd_status st =
+        check_arguments(model, state, loads, opts, method, work, Phi, Gamma, next);
     if (st != MSD_OK) {
         return st;
     }
+    const int nx = 13 + 2 * model->n + model->n_wheels, nu = 6 + model->n + model->n_wheels;
+    const int nz = nx + nu;
+    const msd_step_options o = opts != NULL ? *opts : msd_step_options_default();
+    /* the step itself, keeping its stage states (msd_step's own checks of dt and opts) */
+    msd_state trace[7], out = *state;
+    st = msd_step_traced(model, &out, loads, dt, &o, &work->work, NULL, trace);
     double a[7][6], b[7];
     const int stages = msd_step_tableau(o.method, a, b);
     for (int s = 0; s < stages && st == MSD_OK; ++s) {
         st = msd_linearize_at(model, &trace[s], loads, method, &work->work, work->A, work->B,
                               work->f);
-        if (st == MSD_OK && s == 0) { /* T_0 = [1 0]: dk_0 = [A_0 B_0] */
-            for (int i = 0; i < nx; ++i) {
-                memcpy(&work->dk[0][i * nz], &work->A[i * nx], sizeof(double) * (size_t)nx);
-                memcpy(&work->dk[0][i * nz + nx], &work->B[i * nu], sizeof(double) * (size_t)nu);
-            }
+        if (st == MSD_OK && s == 0) {
+            first_stage(nx, nu, work->A, work->B, work->dk[0]);
         } else if (st == MSD_OK) {
             combine(nx, nz, dt, a[s], s, work->dk, work->T);
             stage_tangent(nx, nu, work->A, work->B, work->T, work->dk[s]);
@@ -146,21 +177,14 @@ msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
     if (st != MSD_OK) {
         return st;
     }
-    /* the new state, y + h sum b_j k_j, then q / |q| (the state before it is trace[stages]) */
+    /* the new state, y + h sum b_j k_j, then q / |q| (the state before it: trace[4] for RK4,
+     * trace[6] for RK45) */
     combine(nx, nz, dt, b, stages, work->dk, work->T);
     const double *q = trace[o.method == MSD_RK4 ? 4 : 6].q_base;
     normalisation_rows(q, 9 + model->n, nz, work->T); /* x: P0, H0, Ha, r, q, ... */
-    for (int i = 0; i < nx * nz; ++i) {
-        if (!isfinite(work->T[i])) {
-            return MSD_ERR_NONFINITE;
-        }
-    }
-    for (int i = 0; i < nx; ++i) {
-        memcpy(&Phi[i * nx], &work->T[i * nz], sizeof(double) * (size_t)nx);
-        memcpy(&Gamma[i * nu], &work->T[i * nz + nx], sizeof(double) * (size_t)nu);
-    }
-    if (next != NULL) {
+    st = split_out(nx, nu, work->T, Phi, Gamma);
+    if (st == MSD_OK && next != NULL) {
         *next = out;
     }
-    return MSD_OK;
+    return st;
 }
