@@ -45,7 +45,9 @@ typedef enum msd_linearize_method {
  * differenced against momentum rates of 1e4), tested to 1e-8. A load callback (a controller,
  * gravity) is part of f, so A includes its feedback: the closed form does not yet reach into a
  * callback, so with one MSD_LINEARIZE_AUTO differences the whole f.
- * A method out of range is MSD_ERR_OPTION; outputs are written only on success. */
+ * A method out of range is MSD_ERR_OPTION; outputs are written only on success. Stack: about
+ * 115 KB in closed form, 70 KB by differences (gcc 12 -O3 -fstack-usage, the frames down the
+ * deepest path, default capacities). */
 msd_status msd_linearize_by(const msd_model *model, const msd_state *state,
                             const msd_loads *loads, msd_linearize_method method, double *A,
                             double *B, double *f);
@@ -59,13 +61,15 @@ msd_status msd_linearize(const msd_model *model, const msd_state *state, const m
  * x and u as above, u (the loads' joint torques, base force and moment, wheel torques) held
  * over the step, as msd_step holds it. They are the exact derivatives of the discrete map, by
  * the chain rule through the integrator's stages: with A_s, B_s = df/dx, df/du at the state of
- * stage s (msd_linearize's differences there) and dy_s = dy + h sum_j a_sj dk_j,
+ * stage s and dy_s = dy + h sum_j a_sj dk_j,
  * dk_s = A_s dy_s + B_s du, the new state's y + h sum_j b_j k_j, then the normalisation of its
  * quaternion, q / |q|, whose derivative is (1 - qn qn^T) / |q| (qn = q / |q|); the clock's t is
- * not part of x. A_s and B_s come from msd_linearize_by with the method given, so Phi and
- * Gamma are as accurate as those.
- * The workspace holds the stage Jacobians (about 270 KB at the default capacities): allocate it
- * statically or on the heap, once. */
+ * not part of x. A_s and B_s are formed by the method given, as msd_linearize_by forms them but
+ * at the stage states, whose quaternions are off unit norm, so Phi and Gamma are as accurate
+ * as those (docs/equations.md section 12, "Step Jacobians").
+ * The workspace holds the stage Jacobians (295 KB at the default capacities): allocate it
+ * statically or on the heap, once; the call itself needs about 60 KB of stack (gcc 12 -O3
+ * -fstack-usage, the frames down its deepest path, default capacities). */
 typedef struct msd_step_jacobian_work {
     msd_work work;
     double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
@@ -81,8 +85,9 @@ typedef struct msd_step_jacobian_work {
  * (msd_linearize_by), and next (may be NULL) the state that msd_step gives, bit for bit.
  * Cost: the step, then one linearisation per stage (RK4 4, RK45 6: the seventh,
  * first-same-as-last stage does not enter the new state) and the products of the chain
- * rule. Errors as msd_step's and msd_linearize's; MSD_ERR_NULL for a NULL work,
- * Phi or Gamma, MSD_ERR_ALIAS when an argument lies in *work or Phi and Gamma overlap. On
+ * rule. Errors as msd_step's and msd_linearize's; MSD_ERR_NULL for a NULL work, Phi or Gamma;
+ * MSD_ERR_ALIAS when an argument lies in *work or Phi, Gamma and next overlap;
+ * MSD_ERR_UNSUPPORTED for MSD_LINEARIZE_EXACT with a load callback, before any evaluation. On
  * error Phi, Gamma and next are untouched (*work is scratch). */
 msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
                               const msd_loads *loads, double dt, const msd_step_options *opts,

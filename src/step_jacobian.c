@@ -80,11 +80,11 @@ static void normalisation_rows(const double q[4], int iq, int nz, double *Y)
     }
 }
 
-/* The checks before the step: msd_step's of model and state, the outputs, aliasing, the method
- * and a fixed step. */
+/* The checks before the step: msd_step's of model, state and dt, the outputs, aliasing, the
+ * method (the closed form alone refuses a callback before any evaluation) and a fixed step. */
 static msd_status check_arguments(const msd_model *model, const msd_state *state,
-                                  const msd_loads *loads, const msd_step_options *opts,
-                                  msd_linearize_method method,
+                                  const msd_loads *loads, double dt,
+                                  const msd_step_options *opts, msd_linearize_method method,
                                   const msd_step_jacobian_work *work, const double *Phi,
                                   const double *Gamma, const msd_state *next)
 {
@@ -108,11 +108,19 @@ static msd_status check_arguments(const msd_model *model, const msd_state *state
         msd_overlaps(work, ws, opts, sizeof(*opts)) || msd_overlaps(work, ws, Phi, phi_size) ||
         msd_overlaps(work, ws, Gamma, gamma_size) ||
         msd_overlaps(work, ws, next, sizeof(*next)) ||
-        msd_overlaps(Phi, phi_size, Gamma, gamma_size)) {
+        msd_overlaps(Phi, phi_size, Gamma, gamma_size) ||
+        msd_overlaps(next, sizeof(*next), Phi, phi_size) ||
+        msd_overlaps(next, sizeof(*next), Gamma, gamma_size)) {
         return MSD_ERR_ALIAS;
+    }
+    if (!isfinite(dt) || !(dt > 0.0)) {
+        return MSD_ERR_DT;
     }
     if (!msd_linearize_method_valid(method)) {
         return MSD_ERR_OPTION;
+    }
+    if (method == MSD_LINEARIZE_EXACT && loads != NULL && loads->callback != NULL) {
+        return MSD_ERR_UNSUPPORTED; /* as every stage would be */
     }
     if (opts != NULL && opts->method == MSD_RK45 && opts->adaptive != 0) {
         return MSD_ERR_OPTION; /* the sub-steps an adaptive step chooses: not differentiable */
@@ -152,7 +160,7 @@ msd_status msd_step_jacobians(const msd_model *model, const msd_state *state,
                               double *Phi, double *Gamma, msd_state *next)
 {
     msd_status st =
-        check_arguments(model, state, loads, opts, method, work, Phi, Gamma, next);
+        check_arguments(model, state, loads, dt, opts, method, work, Phi, Gamma, next);
     if (st != MSD_OK) {
         return st;
     }

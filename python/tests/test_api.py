@@ -276,8 +276,25 @@ def test_step_jacobians_match_differences_of_step():
                     f.append(s2.state_vector())
                 cols.append((f[0] - f[1]) / (2 * hh))
             D[:, j] = (4 * cols[1] - cols[0]) / 3
-        assert np.max(np.abs(Phi - D)) < 1e-8 * np.max(np.abs(D))
+        assert np.max(np.abs(Phi - D)) < 1e-9 * np.max(np.abs(D))
+        # Gamma: the joint torques and the base force and moment, through set_loads' u
         assert Gamma.shape == (nx, 7 + 6)
+        G = np.zeros_like(Gamma)
+        for j in range(7):
+            f = []
+            for sgn in (1.0, -1.0):
+                s2 = sim.copy()
+                u = np.zeros(7)
+                u[j] = sgn * 1.0  # the step is affine in u but for the stages' nonlinearity
+                s2.u = u
+                s2.step(dt)
+                f.append(s2.state_vector())
+            G[:, j] = (f[0] - f[1]) / 2.0
+        assert np.max(np.abs(Gamma[:, :7] - G[:, :7])) < 1e-6 * np.max(np.abs(Gamma[:, :7]))
+        Phi_d, Gamma_d, x_d = sim.step_jacobians(dt, method="difference", loads=False)
+        assert bits_equal(x_d, x_next)
+        assert np.max(np.abs(Phi_d - Phi)) < 1e-8 * np.max(np.abs(Phi))
+        assert np.max(np.abs(Gamma_d - Gamma)) < 1e-8 * np.max(np.abs(Gamma))
     sim.set_integrator(method="rk45", adaptive=True, tol=1e-9)
     with pytest.raises(msd.Error) as e:
         sim.step_jacobians(0.01)

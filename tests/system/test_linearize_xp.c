@@ -8,7 +8,7 @@
  * uniform field (what the reference models). The worst differences are printed; the test
  * holds the closed form to 1e-12 of each matrix's largest entry (measured 2e-14) and the
  * differences to their round-off (measured: up to 1.1e-9 of B's largest entry, the unit
- * coefficients of the joint torques differenced against momentum rates of 1e4 and more; 5e-12
+ * coefficients of the joint torques differenced against momentum rates of 1e4 and more; 3.2e-11
  * of A's).
  * Where long double has fewer than 64 bits at run time (valgrind), the differences are printed
  * and not enforced. */
@@ -21,6 +21,7 @@
 
 #define TOL_EXACT 1e-12     /* the closed form, relative to each matrix's largest entry */
 #define TOL_DIFFERENCE 1e-8 /* the differences */
+#define TOL_DIFFERENCE_A 3e-10 /* the differences' A (measured 3.2e-11) */
 
 /* long double has 64 bits at run time (valgrind emulates the x87 in double precision) */
 static int extended_precision(void)
@@ -185,10 +186,10 @@ static void linearisation_matches_the_extended_precision_reference(void)
     static msd_model m;
     static xp_model xm;
     static double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
-    double worst[2] = {0.0, 0.0};
+    double worst[2][2] = {{0.0, 0.0}, {0.0, 0.0}}; /* [method][A, B] */
     static const msd_linearize_method methods[2] = {MSD_LINEARIZE_EXACT, MSD_LINEARIZE_DIFFERENCE};
     static const char *names[2] = {"closed form", "differences"};
-    static const double tol[2] = {TOL_EXACT, TOL_DIFFERENCE};
+    static const double tol[2][2] = {{TOL_EXACT, TOL_EXACT}, {TOL_DIFFERENCE_A, TOL_DIFFERENCE}};
     for (int trial = 0; trial < 10; ++trial) {
         const int n = 1 + (trial * 7) % 16, tree = trial % 2;
         ref_point pt;
@@ -232,14 +233,20 @@ static void linearisation_matches_the_extended_precision_reference(void)
                 }
             }
             printf("    %-11s A %.2e of %.2e, B %.2e of %.2e\n", names[k], ea, sa, eb, sb);
-            worst[k] = fmax(worst[k], fmax(ea / sa, eb / sb));
+            worst[k][0] = fmax(worst[k][0], ea / sa);
+            worst[k][1] = fmax(worst[k][1], eb / sb);
         }
     }
     for (int k = 0; k < 2; ++k) {
-        printf("  %s: worst %.2e of the largest entry (held to %.0e)%s\n", names[k], worst[k],
-               tol[k], extended ? "" : "; not enforced: long double is not extended here");
+        printf("  %s: worst A %.2e, B %.2e of each matrix's largest entry (held to %.0e, "
+               "%.0e)%s\n",
+               names[k], worst[k][0], worst[k][1], tol[k][0], tol[k][1],
+               extended ? "" : "; not enforced: long double is not extended here");
         if (extended) {
-            CHECK_MSG(worst[k] < tol[k], "%s %.3e from the reference", names[k], worst[k]);
+            CHECK_MSG(worst[k][0] < tol[k][0], "%s: A %.3e from the reference", names[k],
+                      worst[k][0]);
+            CHECK_MSG(worst[k][1] < tol[k][1], "%s: B %.3e from the reference", names[k],
+                      worst[k][1]);
         }
     }
 }
@@ -326,7 +333,7 @@ static void step_jacobians_match_the_extended_precision_reference(void)
     static msd_step_jacobian_work jw;
     static double Phi[MSD_LIN_MAX_X * MSD_LIN_MAX_X], Gam[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
     const msd_step_options rk4 = msd_step_options_default();
-    double worst[2] = {0.0, 0.0};
+    double worst[2] = {0.0, 0.0}, noise = 0.0;
     static const msd_linearize_method methods[2] = {MSD_LINEARIZE_EXACT, MSD_LINEARIZE_DIFFERENCE};
     static const char *names[2] = {"closed form", "differences"};
     static const double tol[2] = {TOL_EXACT, TOL_DIFFERENCE};
@@ -350,30 +357,49 @@ static void step_jacobians_match_the_extended_precision_reference(void)
             z[nx + n + i] = pt.loads.force[0][i];
             z[nx + n + 3 + i] = pt.loads.moment[0][i];
         }
-        static xl ref[MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_LIN_MAX_X];
+        static xl ref[2][MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_LIN_MAX_X];
         static const xl c[4] = {672.0L, -168.0L, 32.0L, -3.0L};
-        const xl h = 0x1p-8L;
-        for (int j = 0; j < nx + nu; ++j) {
-            for (int i = 0; i < nx; ++i) {
-                ref[j][i] = 0.0L;
-            }
-            for (int kk = 1; kk <= 4; ++kk) {
-                xl zp[MSD_LIN_MAX_X + MSD_LIN_MAX_U], zm[MSD_LIN_MAX_X + MSD_LIN_MAX_U];
-                xl fp[MSD_LIN_MAX_X], fm[MSD_LIN_MAX_X];
-                memcpy(zp, z, sizeof(zp));
-                memcpy(zm, z, sizeof(zm));
-                zp[j] += kk * h; /* u entries: multiples of 2^-30 plus this, exact in doubles */
-                zm[j] -= kk * h;
-                ref_step(&xm, pt.theta, zp, &pt.loads, dt, fp);
-                ref_step(&xm, pt.theta, zm, &pt.loads, dt, fm);
+        for (int pass = 0; pass < 2; ++pass) { /* steps 2^-8, then 2^-9 for the self-check */
+            const xl h = pass == 0 ? 0x1p-8L : 0x1p-9L;
+            for (int j = 0; j < nx + nu; ++j) {
+                xl *col = ref[pass][j];
                 for (int i = 0; i < nx; ++i) {
-                    ref[j][i] += c[kk - 1] * (fp[i] - fm[i]);
+                    col[i] = 0.0L;
+                }
+                for (int kk = 1; kk <= 4; ++kk) {
+                    xl zp[MSD_LIN_MAX_X + MSD_LIN_MAX_U], zm[MSD_LIN_MAX_X + MSD_LIN_MAX_U];
+                    xl fp[MSD_LIN_MAX_X], fm[MSD_LIN_MAX_X];
+                    memcpy(zp, z, sizeof(zp));
+                    memcpy(zm, z, sizeof(zm));
+                    zp[j] += kk * h; /* u entries: multiples of 2^-30 plus this, exact */
+                    zm[j] -= kk * h;
+                    ref_step(&xm, pt.theta, zp, &pt.loads, dt, fp);
+                    ref_step(&xm, pt.theta, zm, &pt.loads, dt, fm);
+                    for (int i = 0; i < nx; ++i) {
+                        col[i] += c[kk - 1] * (fp[i] - fm[i]);
+                    }
+                }
+                for (int i = 0; i < nx; ++i) {
+                    col[i] /= 840.0L * h;
                 }
             }
+        }
+        /* the reference's own noise: its two steps' disagreement, per matrix */
+        double na = 0.0, nsa = 0.0, nb = 0.0, nsb = 0.0;
+        for (int j = 0; j < nx + nu; ++j) {
             for (int i = 0; i < nx; ++i) {
-                ref[j][i] /= 840.0L * h;
+                const double d = (double)fabsl(ref[0][j][i] - ref[1][j][i]);
+                const double v = (double)fabsl(ref[0][j][i]);
+                if (j < nx) {
+                    na = fmax(na, d);
+                    nsa = fmax(nsa, v);
+                } else {
+                    nb = fmax(nb, d);
+                    nsb = fmax(nsb, v);
+                }
             }
         }
+        noise = fmax(noise, fmax(na / nsa, nb / nsb));
         for (int k = 0; k < 2; ++k) {
             CHECK_STATUS(msd_step_jacobians(&m, &s, &pt.loads, dt, &rk4, methods[k], &jw, Phi,
                                             Gam, NULL),
@@ -382,13 +408,13 @@ static void step_jacobians_match_the_extended_precision_reference(void)
             for (int j = 0; j < nx + nu; ++j) {
                 for (int i = 0; i < nx; ++i) {
                     const double got = j < nx ? Phi[i * nx + j] : Gam[i * nu + (j - nx)];
-                    const double e = (double)fabsl((xl)got - ref[j][i]);
+                    const double e = (double)fabsl((xl)got - ref[0][j][i]);
                     if (j < nx) {
                         ea = fmax(ea, e);
-                        sa = fmax(sa, (double)fabsl(ref[j][i]));
+                        sa = fmax(sa, (double)fabsl(ref[0][j][i]));
                     } else {
                         eb = fmax(eb, e);
-                        sb = fmax(sb, (double)fabsl(ref[j][i]));
+                        sb = fmax(sb, (double)fabsl(ref[0][j][i]));
                     }
                 }
             }
@@ -396,6 +422,12 @@ static void step_jacobians_match_the_extended_precision_reference(void)
                    tree ? "tree " : "chain", n, names[k], ea, sa, eb, sb);
             worst[k] = fmax(worst[k], fmax(ea / sa, eb / sb));
         }
+    }
+    printf("  the step reference's own noise (its steps 2^-8 and 2^-9): %.2e of the largest "
+           "entry\n",
+           noise);
+    if (extended) {
+        CHECK_MSG(noise < TOL_EXACT, "the step reference's steps %.3e apart", noise);
     }
     for (int k = 0; k < 2; ++k) {
         printf("  step Jacobians, %s: worst %.2e of the largest entry (held to %.0e)%s\n",

@@ -219,10 +219,25 @@ static void bad_input_is_rejected(void)
                  MSD_ERR_UNSUPPORTED);
     static const msd_linearize_method all[3] = {MSD_LINEARIZE_AUTO, MSD_LINEARIZE_EXACT,
                                                 MSD_LINEARIZE_DIFFERENCE};
+    double f[MSD_LIN_MAX_X];
+    memset(B, 0xa5, sizeof(B));
+    memset(f, 0xa5, sizeof(f));
     for (int k = 0; k < 3; ++k) {
-        CHECK_STATUS(msd_linearize_by(&m, &s, NULL, all[k], NULL, B, NULL), MSD_ERR_NULL);
-        CHECK_STATUS(msd_linearize_by(&m, &s, NULL, all[k], A, NULL, NULL), MSD_ERR_NULL);
-        CHECK_STATUS(msd_linearize_by(&m, &bad, NULL, all[k], A, B, NULL), MSD_ERR_NONFINITE);
+        CHECK_STATUS(msd_linearize_by(&m, &s, NULL, all[k], NULL, B, f), MSD_ERR_NULL);
+        CHECK_STATUS(msd_linearize_by(&m, &s, NULL, all[k], A, NULL, f), MSD_ERR_NULL);
+        CHECK_STATUS(msd_linearize_by(&m, &bad, NULL, all[k], A, B, f), MSD_ERR_NONFINITE);
+    }
+    CHECK_STATUS(msd_linearize_by(&m, &s, &with_cb, MSD_LINEARIZE_EXACT, A, B, f),
+                 MSD_ERR_UNSUPPORTED);
+    const unsigned char *bytes[3] = {(const unsigned char *)A, (const unsigned char *)B,
+                                     (const unsigned char *)f};
+    const size_t sizes[3] = {sizeof(A), sizeof(B), sizeof(f)};
+    for (int b = 0; b < 3; ++b) {
+        int clean = 1;
+        for (size_t i = 0; i < sizes[b]; ++i) {
+            clean &= bytes[b][i] == 0xa5;
+        }
+        CHECK_MSG(clean, "output %d written on error", b);
     }
     CHECK(((unsigned char *)A)[0] == before);
     /* with a callback AUTO differences; without, it is the closed form, bit for bit */
@@ -231,6 +246,7 @@ static void bad_input_is_rejected(void)
     CHECK_STATUS(msd_linearize_by(&m, &s, &with_cb, MSD_LINEARIZE_DIFFERENCE, A2, B2, NULL),
                  MSD_OK);
     CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
+    CHECK(memcmp(B, B2, sizeof(double) * (size_t)(nx * nu)) == 0);
     CHECK_STATUS(msd_linearize(&m, &s, NULL, A, B, NULL), MSD_OK);
     CHECK_STATUS(msd_linearize_by(&m, &s, NULL, MSD_LINEARIZE_EXACT, A2, B2, NULL), MSD_OK);
     CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);

@@ -255,6 +255,55 @@ static void step_jacobians_match_differences_of_msd_step(void)
     CHECK_MSG(worst < 2e-9, "worst relative difference %.3e", worst);
 }
 
+/* The uniform field (loads.accel_inertial), in both forms: the closed-form stage Jacobians
+ * against the differences' through the same chain rule (the msd_step differences' own noise is
+ * too close to their agreement here: 6e-9 with fields). */
+static void step_jacobians_with_a_uniform_field(void)
+{
+    tu_rng r = {777};
+    static msd_model m;
+    msd_state s;
+    msd_loads l;
+    static double P2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], G2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    double worst = 0.0;
+    for (int trial = 0; trial < 6; ++trial) {
+        const int n = 2 + trial;
+        if (trial % 2 == 0) {
+            CHECK(tu_random_system(&r, n, TU_AXES_RANDOM, 0.5, &m, &s));
+        } else {
+            random_tree(&r, n, &m, &s);
+        }
+        if (trial % 3 == 1) {
+            CHECK_STATUS(msd_state_convert(&m, &s, MSD_FORM_ORBIT), MSD_OK);
+        }
+        random_loads(&r, &m, &l);
+        for (int i = 0; i < 3; ++i) {
+            l.accel_inertial[i] = tu_uniform(&r, -3.0, 3.0);
+        }
+        const msd_step_options o = trial < 3 ? msd_step_options_default() : tu_rk45(0, 1e-9, 1);
+        int nx, nu;
+        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
+        CHECK_STATUS(msd_step_jacobians(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_AUTO, &jw, Phi, Gam,
+                                        NULL),
+                     MSD_OK);
+        CHECK_STATUS(msd_step_jacobians(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_DIFFERENCE, &jw, P2,
+                                        G2, NULL),
+                     MSD_OK);
+        double ep = 0.0, sp = 0.0, eg = 0.0, sg = 0.0;
+        for (int i = 0; i < nx * nx; ++i) {
+            ep = fmax(ep, fabs(Phi[i] - P2[i]));
+            sp = fmax(sp, fabs(P2[i]));
+        }
+        for (int i = 0; i < nx * nu; ++i) {
+            eg = fmax(eg, fabs(Gam[i] - G2[i]));
+            sg = fmax(sg, fabs(G2[i]));
+        }
+        worst = fmax(worst, fmax(ep / sp, eg / sg));
+    }
+    printf("  uniform field: closed form and differences %.2e apart (largest entry)\n", worst);
+    CHECK_MSG(worst < 1e-8, "closed form and differences %.3e apart", worst);
+}
+
 /* Gravity (point mass and J2) by the library's callback, in a low orbit: its gradient is part
  * of Phi through every stage. */
 static void step_jacobians_include_a_load_callback(void)
@@ -340,6 +389,11 @@ static void bad_input_has_its_status_and_leaves_the_outputs_untouched(void)
         {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, (msd_state *)(void *)jw.T, MSD_ERR_ALIAS},
         {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, jw.dk[2], G, &next, MSD_ERR_ALIAS},
         {&s, 0.01, &rk4, bad_linearize, &jw, P, G, &next, MSD_ERR_OPTION},
+        {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, (msd_state *)(void *)(P + 5),
+         MSD_ERR_ALIAS},
+        {&s, 0.01, &rk4, MSD_LINEARIZE_AUTO, &jw, P, G, (msd_state *)(void *)(G + 2),
+         MSD_ERR_ALIAS},
+        {&s, 0.0, &adaptive, MSD_LINEARIZE_AUTO, &jw, P, G, &next, MSD_ERR_DT},
     };
     for (size_t c = 0; c < sizeof(cases) / sizeof(cases[0]); ++c) {
         memset(P, 0xA5, sizeof(P));
@@ -380,10 +434,22 @@ static void bad_input_has_its_status_and_leaves_the_outputs_untouched(void)
     msd_loads_zero(&quiet);
     quiet.callback = quiet_callback;
     memset(P, 0xA5, sizeof(P));
+    memset(G, 0xA5, sizeof(G));
     CHECK_STATUS(msd_step_jacobians(&m, &s, &quiet, 0.01, NULL, MSD_LINEARIZE_EXACT, &jw, P, G,
                                     NULL),
                  MSD_ERR_UNSUPPORTED);
-    CHECK(((const unsigned char *)P)[0] == 0xA5);
+    for (size_t i = 0; i < sizeof(P); ++i) {
+        if (((const unsigned char *)P)[i] != 0xA5) {
+            CHECK_MSG(0, "Phi written at byte %zu", i);
+            break;
+        }
+    }
+    for (size_t i = 0; i < sizeof(G); ++i) {
+        if (((const unsigned char *)G)[i] != 0xA5) {
+            CHECK_MSG(0, "Gamma written at byte %zu", i);
+            break;
+        }
+    }
     CHECK_STATUS(msd_step_jacobians(&m, &s, &quiet, 0.01, NULL, MSD_LINEARIZE_AUTO, &jw, P, G,
                                     NULL),
                  MSD_OK);
@@ -393,6 +459,7 @@ int main(void)
 {
     RUN(step_jacobians_match_differences_of_msd_step);
     RUN(step_jacobians_include_a_load_callback);
+    RUN(step_jacobians_with_a_uniform_field);
     RUN(bad_input_has_its_status_and_leaves_the_outputs_untouched);
     return tu_result();
 }
