@@ -37,11 +37,11 @@ typedef enum msd_linearize_method {
  * springs, dampers, wheels, the loads given and the uniform field. Against eighth-order
  * differences of the extended-precision reference of tests/oracle_xp/ (which shares no code
  * with src/): within 2e-14 of A's largest entry, B exact (tests/system/test_linearize_xp.c,
- * tested to 1e-12). Cost: 8 to 20 evaluations for N = 1..16 (bench/derivative_cost.c,
- * bench/RESULTS.md), against 90 to 270 by differences.
+ * tested to 1e-12). Cost: 5.3 to 10.2 evaluations for N = 1..16 (bench/derivative_cost.c,
+ * bench/RESULTS.md "Derivatives"), against 93 to 270 by differences.
  * BY DIFFERENCES: fourth-order (Richardson) central differences of the evaluation with steps
  * 1e-4 (1 + |x_i|): truncation O(1e-16), round-off about 1e-16 |f| / 1e-4: against the same
- * reference up to 5e-12 of A's largest entry and 1.1e-9 of B's (its unit entries,
+ * reference up to 3.2e-11 of A's largest entry and 1.1e-9 of B's (its unit entries,
  * differenced against momentum rates of 1e4), tested to 1e-8. A load callback (a controller,
  * gravity) is part of f, so A includes its feedback: the closed form does not yet reach into a
  * callback, so with one MSD_LINEARIZE_AUTO differences the whole f.
