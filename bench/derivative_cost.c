@@ -3,9 +3,12 @@
  * msd_step_jacobians (RK4, fixed-step RK45, dt 0.01 s) with the closed-form stage Jacobians,
  * on random chains (random axes) moving at random rates with joint torques and a base force.
  * Medians of 21 samples; an evaluation is timed as the mean of 200 calls per sample.
- * Usage: msd_derivative_cost [--trees] (random trees with prismatic joints instead). */
+ * Usage: msd_derivative_cost [--trees | --controller] (random trees with prismatic joints
+ * instead; or the joint controller as the load callback: msd_linearize's closed form with the
+ * controller's part differenced against the differences of the whole f). */
 #define _POSIX_C_SOURCE 199309L
 #include "bench_util.h"
+#include "msd_control.h"
 #include "msd_linearize.h"
 #include "test_models.h"
 
@@ -49,6 +52,8 @@ static int system_of(tu_rng *r, int n, int tree, msd_model *m, msd_state *s)
 int main(int argc, char **argv)
 {
     const int tree = argc > 1 && strcmp(argv[1], "--trees") == 0;
+    const int controlled = argc > 1 && strcmp(argv[1], "--controller") == 0;
+    static msd_control ctrl;
     static msd_model m;
     static msd_state s;
     static msd_work w;
@@ -56,7 +61,8 @@ int main(int argc, char **argv)
     const msd_step_options rk4 = msd_step_options_default();
     msd_step_options rk45 = rk4;
     rk45.method = MSD_RK45;
-    printf("%s, median microseconds; ratios in the same run\n", tree ? "trees" : "chains");
+    printf("%s, median microseconds; ratios in the same run\n",
+           tree ? "trees" : (controlled ? "chains under the joint controller" : "chains"));
     printf("N,derivatives_us,exact_AB_us,exact_over_derivatives,difference_AB_us,"
            "difference_over_derivatives,step_rk4_us,rk4_over_exact,step_rk45_us,"
            "rk45_over_exact\n");
@@ -71,6 +77,20 @@ int main(int argc, char **argv)
             ld.u[k] = tu_uniform(&r, -1.0, 1.0);
         }
         ld.force[0][0] = 0.5;
+        if (controlled) {
+            double target[MSD_MAX_LINKS];
+            for (int k = 0; k < n; ++k) {
+                target[k] = s.theta[k] + 0.2;
+            }
+            if (msd_control_init(&ctrl, &m, &s) != MSD_OK ||
+                msd_control_set_natural(&ctrl, MSD_CONTROL_ALL, 0.5, 0.7) != MSD_OK ||
+                msd_control_set_points(&ctrl, target, 0.0, MSD_CONTROL_STEP) != MSD_OK) {
+                fprintf(stderr, "controller N = %d failed\n", n);
+                return 1;
+            }
+            ld.callback = msd_control_load_callback;
+            ld.user = &ctrl;
+        }
         double t[T_COUNT][REPS];
         msd_status st = MSD_OK;
         for (int rep = 0; rep < REPS && st == MSD_OK; ++rep) {
@@ -81,7 +101,8 @@ int main(int argc, char **argv)
             }
             double t1 = now_ns();
             t[T_EVAL][rep] = (t1 - t0) * 1e-3 / BATCH;
-            const msd_linearize_method how[2] = {MSD_LINEARIZE_EXACT, MSD_LINEARIZE_DIFFERENCE};
+            const msd_linearize_method how[2] = {
+                controlled ? MSD_LINEARIZE_AUTO : MSD_LINEARIZE_EXACT, MSD_LINEARIZE_DIFFERENCE};
             for (int k = 0; k < 2 && st == MSD_OK; ++k) {
                 t0 = now_ns();
                 st = msd_linearize_by(&m, &s, &ld, how[k], A, B, NULL);
@@ -91,8 +112,7 @@ int main(int argc, char **argv)
             const msd_step_options *o[2] = {&rk4, &rk45};
             for (int k = 0; k < 2 && st == MSD_OK; ++k) {
                 t0 = now_ns();
-                st = msd_step_jacobians(&m, &s, &ld, 0.01, o[k], MSD_LINEARIZE_EXACT, &jw, A, B,
-                                        NULL);
+                st = msd_step_jacobians(&m, &s, &ld, 0.01, o[k], how[0], &jw, A, B, NULL);
                 t1 = now_ns();
                 t[T_RK4 + k][rep] = (t1 - t0) * 1e-3;
             }

@@ -23,8 +23,10 @@ msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu);
 
 /* How A and B are formed. */
 typedef enum msd_linearize_method {
-    MSD_LINEARIZE_AUTO = 0,      /* in closed form when the loads have no callback, by
-                                    differences when they have one (the default) */
+    MSD_LINEARIZE_AUTO = 0,      /* in closed form when the loads have no callback; with the
+                                    joint controller as the only callback, the closed form
+                                    with the controller's part alone differenced; by
+                                    differences with any other callback (the default) */
     MSD_LINEARIZE_EXACT = 1,     /* in closed form only: MSD_ERR_UNSUPPORTED with a callback */
     MSD_LINEARIZE_DIFFERENCE = 2 /* by differences always (the test oracle of the closed form) */
 } msd_linearize_method;
@@ -43,8 +45,14 @@ typedef enum msd_linearize_method {
  * 1e-4 (1 + |x_i|): truncation O(1e-16), round-off about 1e-16 |f| / 1e-4: against the same
  * reference up to 3.2e-11 of A's largest entry and 1.1e-9 of B's (its unit entries,
  * differenced against momentum rates of 1e4), tested to 1e-8. A load callback (a controller,
- * gravity) is part of f, so A includes its feedback: the closed form does not yet reach into a
- * callback, so with one MSD_LINEARIZE_AUTO differences the whole f.
+ * gravity) is part of f, so A includes its feedback. THE JOINT CONTROLLER alone
+ * (msd_control_load_callback with nothing chained): its torques depend on t, theta and thetadot
+ * only, so MSD_LINEARIZE_AUTO forms A = A_c + B_u dtau/dx with A_c, B_u the closed form at the
+ * loads the evaluation used (its torques frozen in them), dtau/dx = tau_theta + tau_thetadot
+ * dthetadot/dx, the partials by fourth-order differences of msd_control_torques alone and
+ * dthetadot/dx from A_c's theta rows (tests/unit/test_linearize.c: within 8.2e-10 of the
+ * differences of the whole f, limits included). Any other callback (gravity, a user's, a chain):
+ * MSD_LINEARIZE_AUTO differences the whole f; the closed form does not reach into it.
  * A method out of range is MSD_ERR_OPTION; outputs are written only on success. Stack: about
  * 115 KB in closed form, 70 KB by differences (gcc 12 -O3 -fstack-usage, the frames down the
  * deepest path, default capacities). */

@@ -5,6 +5,7 @@
  * callback). The evaluation used is the unchecked one of the integrator's stages: perturbed
  * attitude quaternions are slightly off unit norm, which the public checks would refuse. */
 #include "analysis.h"
+#include "msd_control.h"
 
 #include <string.h>
 
@@ -161,10 +162,125 @@ static msd_status linearize_difference(const msd_model *model, const msd_state *
     return st;
 }
 
+/* ---- the joint controller's part alone differenced ---- */
+
+/* The joint controller as the only load callback (none chained): its torques are a function of
+ * the state's t and theta and the rates' thetadot alone (msd_control.h, msd_control_torques),
+ * added to the joint torques u. */
+static const msd_control *controller_alone(const msd_loads *loads)
+{
+    if (loads == NULL || loads->callback != msd_control_load_callback || loads->user == NULL) {
+        return NULL;
+    }
+    const msd_control *c = loads->user;
+    return c->chain == NULL ? c : NULL;
+}
+
+/* tau of the controller with one angle or one rate moved (the function of one column) */
+typedef struct ctl_column {
+    const msd_control *c;
+    const msd_model *m;
+    msd_state s;
+    msd_rates r;
+    double *p; /* &s.theta[k] or &r.thetadot[k] */
+    double x0;
+} ctl_column;
+
+static msd_status ctl_eval(void *ctx, double offset, double *tau)
+{
+    ctl_column *c = ctx;
+    *c->p = c->x0 + offset;
+    return msd_control_torques(c->c, c->m, &c->s, &c->r, tau);
+}
+
+/* A += B_u dtau/dx, dtau/dx = tau_theta E_theta + tau_thetadot dthetadot/dx: the partials of
+ * the controller's torques by fourth-order differences of msd_control_torques alone, the rates'
+ * derivative dthetadot/dx from A's own theta rows (exact), B_u the joint-torque columns of B. */
+static msd_status add_controller(const msd_model *m, const msd_control *ctl,
+                                 const msd_state *state, const msd_rates *rates, double *A,
+                                 const double *B)
+{
+    const int n = m->n, nx = 13 + 2 * n + m->n_wheels, nu = 6 + n + m->n_wheels;
+    const int it = 13 + n; /* the theta rows and columns of x */
+    double Tth[MSD_MAX_LINKS][MSD_MAX_LINKS], Trt[MSD_MAX_LINKS][MSD_MAX_LINKS];
+    double col[MSD_DIFF_MAX] = {0.0};
+    ctl_column c;
+    c.c = ctl;
+    c.m = m;
+    c.s = *state;
+    c.r = *rates;
+    /* the controller sees the state as a callback does: its quaternion normalised (a stage
+     * state's is off unit norm, which msd_control_torques's checks would refuse) */
+    q4_normalise(c.s.q_base, c.s.q_base);
+    msd_status st = MSD_OK;
+    for (int k = 0; k < n && st == MSD_OK; ++k) {
+        for (int which = 0; which < 2 && st == MSD_OK; ++which) {
+            c.p = which == 0 ? &c.s.theta[k] : &c.r.thetadot[k];
+            c.x0 = *c.p;
+            st = msd_difference_column(ctl_eval, &c, 1e-4 * (1.0 + fabs(c.x0)), n, col);
+            *c.p = c.x0;
+            for (int i = 0; i < n; ++i) {
+                (which == 0 ? Tth : Trt)[i][k] = col[i];
+            }
+        }
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    for (int j = 0; j < nx; ++j) {
+        double d[MSD_MAX_LINKS]; /* column j of dtau/dx */
+        for (int i = 0; i < n; ++i) {
+            double acc = j >= it && j < it + n ? Tth[i][j - it] : 0.0;
+            for (int k = 0; k < n; ++k) {
+                acc += Trt[i][k] * A[(it + k) * nx + j];
+            }
+            d[i] = acc;
+        }
+        for (int r = 0; r < nx; ++r) {
+            double acc = 0.0;
+            for (int i = 0; i < n; ++i) {
+                acc += B[r * nu + i] * d[i];
+            }
+            A[r * nx + j] += acc;
+        }
+    }
+    return msd_all_finite(A, nx * nx) ? MSD_OK : MSD_ERR_NONFINITE;
+}
+
+/* AUTO with the controller alone: the closed form at the loads the evaluation used (the
+ * controller's torques of this state frozen in them), then the controller's part. */
+static msd_status linearize_with_controller(const msd_model *model, const msd_state *state,
+                                            const msd_loads *loads, const msd_control *ctl,
+                                            msd_work *w, double *A, double *B, double *f)
+{
+    msd_state d;
+    memset(&d, 0, sizeof(d));
+    msd_status st = msd_eval(model, state, loads, w, &d);
+    if (st != MSD_OK) {
+        return st;
+    }
+    msd_loads frozen = w->loads; /* the constant loads and the controller's torques */
+    frozen.callback = NULL;
+    frozen.user = NULL;
+    const msd_rates rates = w->rates;
+    st = msd_linearize_exact_at(model, state, &frozen, w, A, B, &d);
+    if (st == MSD_OK) {
+        st = add_controller(model, ctl, state, &rates, A, B);
+    }
+    if (st == MSD_OK) {
+        derivative_vector(model, &d, f);
+    }
+    return st;
+}
+
 msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
                             const msd_loads *loads, msd_linearize_method method, msd_work *w,
                             double *A, double *B, double *f)
 {
+    const msd_control *ctl = controller_alone(loads);
+    if (method == MSD_LINEARIZE_AUTO && ctl != NULL) {
+        return linearize_with_controller(model, state, loads, ctl, w, A, B, f);
+    }
     if (method != MSD_LINEARIZE_DIFFERENCE) {
         msd_state d;
         const msd_status st = msd_linearize_exact_at(model, state, loads, w, A, B, &d);

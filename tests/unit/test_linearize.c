@@ -1,6 +1,7 @@
 /* test_linearize.c - A = df/dx and B = df/du of the momentum-state dynamics: B has the exact
  * structure the loads enter with (unit coefficients), the kinematic block of A is the inverse
  * mass matrix (dtheta_dot/dp = M^-1), and A predicts independent directional differences. */
+#include "msd_control.h"
 #include "msd_robotics.h"
 #include "test_util.h"
 
@@ -253,9 +254,77 @@ static void bad_input_is_rejected(void)
     CHECK(memcmp(B, B2, sizeof(double) * (size_t)(nx * nu)) == 0);
 }
 
+/* The joint controller as the only callback: MSD_LINEARIZE_AUTO takes the closed form with the
+ * controller's part alone differenced (msd_linearize.h); against the differences of the whole
+ * f, both forms, with torque and rate limits; with a chained callback it differences the whole
+ * f, bit for bit the differences. */
+static int chained(const msd_model *model, const msd_state *state, const msd_rates *rates,
+                   const double *Ja, msd_loads *loads, void *user)
+{
+    (void)model, (void)state, (void)rates, (void)Ja, (void)user;
+    loads->moment[0][2] += 0.01;
+    return 0;
+}
+
+static void controller_part_alone_differenced(void)
+{
+    tu_rng r = {4141};
+    static double A2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    double worst = 0.0;
+    for (int trial = 0; trial < 8; ++trial) {
+        const int n = 1 + 2 * trial;
+        msd_model m;
+        msd_state s;
+        CHECK(tu_random_system(&r, n, trial % 4, 0.3, &m, &s));
+        if (trial % 2 == 1) {
+            CHECK_STATUS(msd_state_convert(&m, &s, MSD_FORM_ORBIT), MSD_OK);
+        }
+        static msd_control c;
+        CHECK_STATUS(msd_control_init(&c, &m, &s), MSD_OK);
+        CHECK_STATUS(msd_control_set_natural(&c, MSD_CONTROL_ALL, 0.5, 0.7), MSD_OK);
+        if (trial % 3 == 2) {
+            CHECK_STATUS(msd_control_set_limits(&c, MSD_CONTROL_ALL, 50.0, 0.5, INFINITY),
+                         MSD_OK);
+        }
+        double target[MSD_MAX_LINKS];
+        for (int k = 0; k < n; ++k) {
+            target[k] = s.theta[k] + tu_uniform(&r, -0.3, 0.3);
+        }
+        CHECK_STATUS(msd_control_set_points(&c, target, s.t, MSD_CONTROL_MOVE), MSD_OK);
+        msd_loads l;
+        msd_loads_zero(&l);
+        l.callback = msd_control_load_callback;
+        l.user = &c;
+        int nx, nu;
+        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A, B, NULL), MSD_OK);
+        CHECK_STATUS(msd_linearize_by(&m, &s, &l, MSD_LINEARIZE_DIFFERENCE, A2, B2, NULL), MSD_OK);
+        double ea = 0.0, sa = 0.0, eb = 0.0, sb = 0.0;
+        for (int i = 0; i < nx * nx; ++i) {
+            ea = fmax(ea, fabs(A[i] - A2[i]));
+            sa = fmax(sa, fabs(A2[i]));
+        }
+        for (int i = 0; i < nx * nu; ++i) {
+            eb = fmax(eb, fabs(B[i] - B2[i]));
+            sb = fmax(sb, fabs(B2[i]));
+        }
+        CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) != 0); /* not the differences */
+        worst = fmax(worst, fmax(ea / sa, eb / sb));
+        /* a chained callback: the differences of the whole f */
+        CHECK_STATUS(msd_control_set_chain(&c, chained, NULL), MSD_OK);
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A, B, NULL), MSD_OK);
+        CHECK_STATUS(msd_linearize_by(&m, &s, &l, MSD_LINEARIZE_DIFFERENCE, A2, B2, NULL), MSD_OK);
+        CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
+    }
+    printf("  controller: closed form with its part differenced, %.2e from the differences\n",
+           worst);
+    CHECK_MSG(worst < 1e-8, "%.3e from the differences", worst);
+}
+
 int main(void)
 {
     RUN(linearisation_matches_structure_and_differences);
     RUN(bad_input_is_rejected);
+    RUN(controller_part_alone_differenced);
     return TU_RESULT();
 }

@@ -5,6 +5,7 @@
  * library's callback; next is msd_step's result bit for bit; every bad input has its status
  * and leaves the outputs untouched. */
 #include "msd_robotics.h"
+#include "msd_control.h"
 #include "msd_gravity.h"
 #include "test_util.h"
 
@@ -304,6 +305,71 @@ static void step_jacobians_with_a_uniform_field(void)
     CHECK_MSG(worst < 1e-8, "closed form and differences %.3e apart", worst);
 }
 
+/* The joint controller as the callback: AUTO's closed form with the controller's part
+ * differenced at every stage (whose quaternion is off unit norm) against the differences of
+ * the whole f, and against differences of msd_step itself (wn 0.3 rad/s: with wn 1 the step's
+ * differences at h = 1e-3 carry a 2 % truncation error on one chain, which shrinks to the
+ * chain rule's value as h does: 1e-5 gives it to 3e-10). */
+static void step_jacobians_under_the_joint_controller(void)
+{
+    tu_rng r = {3131};
+    static msd_model m;
+    msd_state s;
+    static msd_control c;
+    static double P2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], G2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    double worst = 0.0, worst_step = 0.0;
+    for (int trial = 0; trial < 4; ++trial) {
+        const int n = 2 + 3 * trial;
+        CHECK(tu_random_system(&r, n, trial % 4, 0.5, &m, &s));
+        if (trial % 2 == 1) {
+            CHECK_STATUS(msd_state_convert(&m, &s, MSD_FORM_ORBIT), MSD_OK);
+        }
+        CHECK_STATUS(msd_control_init(&c, &m, &s), MSD_OK);
+        CHECK_STATUS(msd_control_set_natural(&c, MSD_CONTROL_ALL, 0.3, 0.7), MSD_OK);
+        double target[MSD_MAX_LINKS];
+        for (int k = 0; k < n; ++k) {
+            target[k] = s.theta[k] + 0.2;
+        }
+        CHECK_STATUS(msd_control_set_points(&c, target, s.t, MSD_CONTROL_STEP), MSD_OK);
+        msd_loads l;
+        msd_loads_zero(&l);
+        l.callback = msd_control_load_callback;
+        l.user = &c;
+        const msd_step_options o = trial < 2 ? msd_step_options_default() : tu_rk45(0, 1e-9, 1);
+        int nx, nu;
+        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
+        const double es = worst_error(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_AUTO);
+        if (getenv("SJ_DEBUG") != NULL) {
+            printf("    controller trial %d (n %d, %s, %s): %.3e\n", trial, n,
+                   o.method == MSD_RK4 ? "RK4" : "RK45", s.form == MSD_FORM_ORBIT ? "orbit" : "paper",
+                   es);
+        }
+        worst_step = fmax(worst_step, es);
+        CHECK_STATUS(msd_step_jacobians(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_AUTO, &jw, Phi, Gam,
+                                        NULL),
+                     MSD_OK);
+        CHECK_STATUS(msd_step_jacobians(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_DIFFERENCE, &jw, P2,
+                                        G2, NULL),
+                     MSD_OK);
+        double ep = 0.0, sp = 0.0, eg = 0.0, sg = 0.0;
+        for (int i = 0; i < nx * nx; ++i) {
+            ep = fmax(ep, fabs(Phi[i] - P2[i]));
+            sp = fmax(sp, fabs(P2[i]));
+        }
+        for (int i = 0; i < nx * nu; ++i) {
+            eg = fmax(eg, fabs(Gam[i] - G2[i]));
+            sg = fmax(sg, fabs(G2[i]));
+        }
+        worst = fmax(worst, fmax(ep / sp, eg / sg));
+    }
+    printf("  joint controller: %.2e from the differences' stage Jacobians, %.2e from msd_step's "
+           "differences\n",
+           worst, worst_step);
+    CHECK_MSG(worst < 1e-8, "%.3e from the differences", worst);
+    /* the msd_step differences' own noise here: 9.6e-9 without the controller (measured) */
+    CHECK_MSG(worst_step < 5e-8, "%.3e from msd_step's differences", worst_step);
+}
+
 /* Gravity (point mass and J2) by the library's callback, in a low orbit: its gradient is part
  * of Phi through every stage. */
 static void step_jacobians_include_a_load_callback(void)
@@ -460,6 +526,7 @@ int main(void)
     RUN(step_jacobians_match_differences_of_msd_step);
     RUN(step_jacobians_include_a_load_callback);
     RUN(step_jacobians_with_a_uniform_field);
+    RUN(step_jacobians_under_the_joint_controller);
     RUN(bad_input_has_its_status_and_leaves_the_outputs_untouched);
     return tu_result();
 }
