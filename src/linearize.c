@@ -220,7 +220,11 @@ static msd_status add_controller(const msd_model *m, const msd_control *ctl,
             st = msd_difference_column(ctl_eval, &c, 1e-4 * (1.0 + fabs(c.x0)), n, col);
             *c.p = c.x0;
             for (int i = 0; i < n; ++i) {
-                (which == 0 ? Tth : Trt)[i][k] = col[i];
+                if (which == 0) {
+                    Tth[i][k] = col[i];
+                } else {
+                    Trt[i][k] = col[i];
+                }
             }
         }
     }
