@@ -56,16 +56,6 @@ void msd_form_rates(const msd_model *m, const msd_state *s, const msd_attitude *
     }
 }
 
-/* out = R x / |q|^2 */
-static void rotate_out(const msd_mat3 *R, double inv, const double x[3], double out[3])
-{
-    double t[3];
-    m3_mul_v(t, R, x);
-    for (int i = 0; i < 3; ++i) {
-        out[i] = t[i] * inv;
-    }
-}
-
 /* PAPER form: a uniform acceleration a (inertial) on every body at its centre of mass adds, in
  * composite form, F_k += M_k a and G_k += C_k x a (a carried into frame k): exact, with no sum
  * over bodies of large forces whose moments cancel. (ORBIT form: it only accelerates the centre
@@ -135,12 +125,12 @@ void msd_form_loads(const msd_model *m, const msd_state *s, const msd_loads *ld,
         for (int i = 0; i < 3; ++i) {
             w->H[0][i] = H0[i] * a->inv; /* R^T L_I: relative motion about O_0 */
         }
-        rotate_out(&a->Rh, a->inv, w->F[0], d->P0); /* dP_I/dt = R F_0 (+ M a_uniform) */
+        m3_mul_v_scaled(d->P0, &a->Rh, a->inv, w->F[0]); /* dP_I/dt = R F_0 (+ M a_uniform) */
         if (uniform) {
             v3_add_scaled(d->P0, m->mass_composite[0], au);
         }
         centre_of_mass_frame_loads(m, w);
-        rotate_out(&a->Rh, a->inv, w->G[0], d->H0); /* dL_I/dt = R G'_0 */
+        m3_mul_v_scaled(d->H0, &a->Rh, a->inv, w->G[0]); /* dL_I/dt = R G'_0 */
     } else {
         v3_copy(w->H[0], s->H0);
     }
@@ -165,7 +155,7 @@ void msd_form_derivatives(const msd_model *m, const msd_state *s, const msd_atti
             d->r_inertial[i] = s->P0[i] * inv_mass;
         }
     } else {
-        rotate_out(&a->Rh, a->inv, w->rates.v_base, d->r_inertial);
+        m3_mul_v_scaled(d->r_inertial, &a->Rh, a->inv, w->rates.v_base);
     }
 }
 

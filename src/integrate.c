@@ -106,7 +106,6 @@ static msd_status step_rk4(const msd_model *m, const msd_state *y, const msd_loa
                            double h, msd_work *w, msd_state *out, int *evals, msd_state *trace)
 {
     static const double HALF[1] = {0.5}, ONE[1] = {1.0};
-    const double *FINAL = RK4_FINAL;
     msd_state k[4], ys = *y; /* entries past n stay as in y */
     msd_status st = stage_eval(m, y, 1, loads, w, &k[0], evals); /* y is checked finite */
     if (st == MSD_OK) {
@@ -126,7 +125,7 @@ static msd_status step_rk4(const msd_model *m, const msd_state *y, const msd_loa
     }
     if (st == MSD_OK) {
         *out = *y;
-        (void)state_combine(m, out, y, h, FINAL, k, 4, 1.0); /* checked by the caller */
+        (void)state_combine(m, out, y, h, RK4_FINAL, k, 4, 1.0); /* checked by the caller */
     }
     return st;
 }

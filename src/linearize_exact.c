@@ -41,16 +41,6 @@ typedef struct lin_primal {
     double AzFu[MSD_MAX_LINKS + 1][3];
 } lin_primal;
 
-/* out = R x (R_h x / |q|^2, as form.c rotates the ORBIT derivatives out) */
-static void rotate_out(const msd_attitude *a, const double x[3], double out[3])
-{
-    double t[3];
-    m3_mul_v(t, &a->Rh, x);
-    for (int i = 0; i < 3; ++i) {
-        out[i] = t[i] * a->inv;
-    }
-}
-
 /* y = A_c (z x x) */
 static void turned_z_cross(const msd_model *m, const msd_work *w, int c, const double x[3],
                            double y[3])
@@ -300,8 +290,8 @@ MSD_KERNEL void tangent(const msd_model *m, const msd_state *s, const msd_work *
     }
     double *dP0 = &dfm[0], *dH0 = &dfm[3];
     if (q->orbit) { /* dP_I/dt = R F_0, dL_I/dt = R G'_0: the loads only */
-        rotate_out(q->att, dFu0, dP0);
-        rotate_out(q->att, t->G[0], dH0);
+        m3_mul_v_scaled(dP0, &q->att->Rh, q->att->inv, dFu0); /* R x, as form.c */
+        m3_mul_v_scaled(dH0, &q->att->Rh, q->att->inv, t->G[0]);
     } else {
         v3_copy(dP0, t->F[0]);
         v3_sub_cross(dP0, t->w[0], s->P0);
@@ -704,12 +694,12 @@ static void orbit_inputs(const msd_model *m, const msd_work *w, int plain, const
             B[i * nu + n + 3 + j] = 0.0;
         }
         tangent_loads(m, w, plain, 0, da0, q, &t);
-        rotate_out(q->att, e, r);
+        m3_mul_v_scaled(r, &q->att->Rh, q->att->inv, e);
         for (int i = 0; i < 3; ++i) {
             B[i * nu + n + j] = r[i];
             B[(3 + i) * nu + n + 3 + j] = r[i];
         }
-        rotate_out(q->att, t.G[0], r);
+        m3_mul_v_scaled(r, &q->att->Rh, q->att->inv, t.G[0]);
         for (int i = 0; i < 3; ++i) {
             B[(3 + i) * nu + n + j] = r[i];
         }

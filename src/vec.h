@@ -90,6 +90,17 @@ static inline void m3_mul_v(double out[3], const msd_mat3 *M, const double x[3])
     out[2] = M->m[2][0] * x[0] + M->m[2][1] * x[1] + M->m[2][2] * x[2];
 }
 
+/* out = (M x) s: a rotation out of the homogeneous form, R x = (R_h x) / |q|^2 with
+ * s = 1 / |q|^2 (out may alias x) */
+static inline void m3_mul_v_scaled(double out[3], const msd_mat3 *M, double s, const double x[3])
+{
+    double t[3];
+    m3_mul_v(t, M, x);
+    for (int i = 0; i < 3; ++i) {
+        out[i] = t[i] * s;
+    }
+}
+
 /* out = M^T x (out may not alias x) */
 static inline void m3t_mul_v(double out[3], const msd_mat3 *M, const double x[3])
 {

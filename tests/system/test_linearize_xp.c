@@ -38,25 +38,26 @@ typedef struct ref_point {
     msd_loads loads;
 } ref_point;
 
-/* f(x, u) of the reference in msd_linearize.h's order: V = M^-1 p, dp/dt from the balance
- * laws, dr/dt = R(q / |q|) v_0, dq/dt = 1/2 q (x) [0; w_0], dtheta/dt = thetadot. */
-static void ref_f(const xp_model *m, const ref_point *pt, xl *f)
+/* f at a stage: the angles theta0 (doubles) + dth (long double; the reference's springs read
+ * the double angles, so the step cases have none), the rest in x as ref_f's. */
+static void ref_f_stage(const xp_model *m, const double *theta0, const xl *dth, const xl *x,
+                        const msd_loads *loads, xl *f)
 {
     const int n = m->n, dof = 6 + n;
     static xp_frames fr;
-    xp_frames_compute(m, pt->theta, 0.0L, NULL, &fr);
+    xp_frames_compute(m, theta0, 1.0L, dth, &fr);
     xl M[XP_MAX_DOF * XP_MAX_DOF], V[XP_MAX_DOF], pdot[XP_MAX_DOF];
     xp_mass_matrix(m, &fr, M);
     CHECK(xp_cholesky(M, dof) == 0);
-    for (int i = 0; i < 6 + n; ++i) {
-        V[i] = pt->x[i];
+    for (int i = 0; i < dof; ++i) {
+        V[i] = x[i];
     }
     xp_chol_solve(M, dof, V);
-    xp_momentum_rate(m, &fr, pt->theta, V, &pt->loads, pdot);
+    xp_momentum_rate(m, &fr, theta0, V, loads, pdot);
     for (int i = 0; i < dof; ++i) {
         f[i] = pdot[i];
     }
-    const xl *q = &pt->x[9 + n];
+    const xl *q = &x[9 + n];
     xl R[3][3];
     xp_quat_matrix(q, R);
     for (int i = 0; i < 3; ++i) {
@@ -70,6 +71,15 @@ static void ref_f(const xp_model *m, const ref_point *pt, xl *f)
     for (int k = 0; k < n; ++k) {
         f[13 + n + k] = V[6 + k];
     }
+}
+
+/* f(x, u) of the reference in msd_linearize.h's order: V = M^-1 p, dp/dt from the balance
+ * laws, dr/dt = R(q / |q|) v_0, dq/dt = 1/2 q (x) [0; w_0], dtheta/dt = thetadot (the stage
+ * function at the point's own angles). */
+static void ref_f(const xp_model *m, const ref_point *pt, xl *f)
+{
+    static const xl none[MSD_MAX_LINKS] = {0.0L};
+    ref_f_stage(m, pt->theta, none, pt->x, &pt->loads, f);
 }
 
 /* Move variable j of z = (x, u) by s h: x entries in long double, theta and u as doubles (the
@@ -252,41 +262,6 @@ static void linearisation_matches_the_extended_precision_reference(void)
 }
 
 /* ---- one RK4 step of the reference, for the step Jacobians ---- */
-
-/* f at a stage: the angles theta0 (doubles) + dth (long double; the reference's springs read
- * the double angles, so the step cases have none), the rest in x as ref_f's. */
-static void ref_f_stage(const xp_model *m, const double *theta0, const xl *dth, const xl *x,
-                        const msd_loads *loads, xl *f)
-{
-    const int n = m->n, dof = 6 + n;
-    static xp_frames fr;
-    xp_frames_compute(m, theta0, 1.0L, dth, &fr);
-    xl M[XP_MAX_DOF * XP_MAX_DOF], V[XP_MAX_DOF], pdot[XP_MAX_DOF];
-    xp_mass_matrix(m, &fr, M);
-    CHECK(xp_cholesky(M, dof) == 0);
-    for (int i = 0; i < dof; ++i) {
-        V[i] = x[i];
-    }
-    xp_chol_solve(M, dof, V);
-    xp_momentum_rate(m, &fr, theta0, V, loads, pdot);
-    for (int i = 0; i < dof; ++i) {
-        f[i] = pdot[i];
-    }
-    const xl *q = &x[9 + n];
-    xl R[3][3];
-    xp_quat_matrix(q, R);
-    for (int i = 0; i < 3; ++i) {
-        f[6 + n + i] = R[i][0] * V[0] + R[i][1] * V[1] + R[i][2] * V[2];
-    }
-    const xl *w = &V[3];
-    f[9 + n] = -0.5L * (q[1] * w[0] + q[2] * w[1] + q[3] * w[2]);
-    f[10 + n] = 0.5L * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]);
-    f[11 + n] = 0.5L * (q[0] * w[1] + q[3] * w[0] - q[1] * w[2]);
-    f[12 + n] = 0.5L * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
-    for (int k = 0; k < n; ++k) {
-        f[13 + n + k] = V[6 + k];
-    }
-}
 
 /* x_{k+1} of one RK4 step of dt from z = (x, u) (x's angles as offsets from theta0), its
  * quaternion normalised */

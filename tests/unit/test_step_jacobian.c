@@ -256,6 +256,31 @@ static void step_jacobians_match_differences_of_msd_step(void)
     CHECK_MSG(worst < 2e-9, "worst relative difference %.3e", worst);
 }
 
+/* The step Jacobians in closed form and by differences (of the whole f at every stage): their
+ * largest difference relative to each matrix's largest entry. */
+static double methods_apart(const msd_model *m, const msd_state *s, const msd_loads *l,
+                            const msd_step_options *o)
+{
+    static double P2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], G2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    int nx, nu;
+    CHECK_STATUS(msd_linear_sizes(m, &nx, &nu), MSD_OK);
+    CHECK_STATUS(msd_step_jacobians(m, s, l, 0.05, o, MSD_LINEARIZE_AUTO, &jw, Phi, Gam, NULL),
+                 MSD_OK);
+    CHECK_STATUS(msd_step_jacobians(m, s, l, 0.05, o, MSD_LINEARIZE_DIFFERENCE, &jw, P2, G2,
+                                    NULL),
+                 MSD_OK);
+    double ep = 0.0, sp = 0.0, eg = 0.0, sg = 0.0;
+    for (int i = 0; i < nx * nx; ++i) {
+        ep = fmax(ep, fabs(Phi[i] - P2[i]));
+        sp = fmax(sp, fabs(P2[i]));
+    }
+    for (int i = 0; i < nx * nu; ++i) {
+        eg = fmax(eg, fabs(Gam[i] - G2[i]));
+        sg = fmax(sg, fabs(G2[i]));
+    }
+    return fmax(ep / sp, eg / sg);
+}
+
 /* The uniform field (loads.accel_inertial), in both forms: the closed-form stage Jacobians
  * against the differences' through the same chain rule (the msd_step differences' own noise is
  * too close to their agreement here: 6e-9 with fields). */
@@ -265,7 +290,6 @@ static void step_jacobians_with_a_uniform_field(void)
     static msd_model m;
     msd_state s;
     msd_loads l;
-    static double P2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], G2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
     double worst = 0.0;
     for (int trial = 0; trial < 6; ++trial) {
         const int n = 2 + trial;
@@ -282,24 +306,7 @@ static void step_jacobians_with_a_uniform_field(void)
             l.accel_inertial[i] = tu_uniform(&r, -3.0, 3.0);
         }
         const msd_step_options o = trial < 3 ? msd_step_options_default() : tu_rk45(0, 1e-9, 1);
-        int nx, nu;
-        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
-        CHECK_STATUS(msd_step_jacobians(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_AUTO, &jw, Phi, Gam,
-                                        NULL),
-                     MSD_OK);
-        CHECK_STATUS(msd_step_jacobians(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_DIFFERENCE, &jw, P2,
-                                        G2, NULL),
-                     MSD_OK);
-        double ep = 0.0, sp = 0.0, eg = 0.0, sg = 0.0;
-        for (int i = 0; i < nx * nx; ++i) {
-            ep = fmax(ep, fabs(Phi[i] - P2[i]));
-            sp = fmax(sp, fabs(P2[i]));
-        }
-        for (int i = 0; i < nx * nu; ++i) {
-            eg = fmax(eg, fabs(Gam[i] - G2[i]));
-            sg = fmax(sg, fabs(G2[i]));
-        }
-        worst = fmax(worst, fmax(ep / sp, eg / sg));
+        worst = fmax(worst, methods_apart(&m, &s, &l, &o));
     }
     printf("  uniform field: closed form and differences %.2e apart (largest entry)\n", worst);
     CHECK_MSG(worst < 1e-8, "closed form and differences %.3e apart", worst);
@@ -316,7 +323,6 @@ static void step_jacobians_under_the_joint_controller(void)
     static msd_model m;
     msd_state s;
     static msd_control c;
-    static double P2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], G2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
     double worst = 0.0, worst_step = 0.0;
     for (int trial = 0; trial < 4; ++trial) {
         const int n = 2 + 3 * trial;
@@ -336,8 +342,6 @@ static void step_jacobians_under_the_joint_controller(void)
         l.callback = msd_control_load_callback;
         l.user = &c;
         const msd_step_options o = trial < 2 ? msd_step_options_default() : tu_rk45(0, 1e-9, 1);
-        int nx, nu;
-        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
         const double es = worst_error(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_AUTO);
         if (getenv("SJ_DEBUG") != NULL) {
             printf("    controller trial %d (n %d, %s, %s): %.3e\n", trial, n,
@@ -345,22 +349,7 @@ static void step_jacobians_under_the_joint_controller(void)
                    es);
         }
         worst_step = fmax(worst_step, es);
-        CHECK_STATUS(msd_step_jacobians(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_AUTO, &jw, Phi, Gam,
-                                        NULL),
-                     MSD_OK);
-        CHECK_STATUS(msd_step_jacobians(&m, &s, &l, 0.05, &o, MSD_LINEARIZE_DIFFERENCE, &jw, P2,
-                                        G2, NULL),
-                     MSD_OK);
-        double ep = 0.0, sp = 0.0, eg = 0.0, sg = 0.0;
-        for (int i = 0; i < nx * nx; ++i) {
-            ep = fmax(ep, fabs(Phi[i] - P2[i]));
-            sp = fmax(sp, fabs(P2[i]));
-        }
-        for (int i = 0; i < nx * nu; ++i) {
-            eg = fmax(eg, fabs(Gam[i] - G2[i]));
-            sg = fmax(sg, fabs(G2[i]));
-        }
-        worst = fmax(worst, fmax(ep / sp, eg / sg));
+        worst = fmax(worst, methods_apart(&m, &s, &l, &o));
     }
     printf("  joint controller: %.2e from the differences' stage Jacobians, %.2e from msd_step's "
            "differences\n",
