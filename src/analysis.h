@@ -31,6 +31,16 @@ msd_status msd_chain_kinematics(const msd_model *model, const double *theta,
 msd_status msd_mass_and_base_factor(const msd_model *model, const msd_state *state, double *M,
                                     msd_mat6 *L);
 
+/* ---- coriolis.c ---- */
+
+/* out[c][l - 1] = dM/dtheta_l u[c] (dof entries) for every joint l = 1..n and each of count
+ * vectors u[c] (dof entries), at the joint angles theta, in O(n dof) per vector (the subtree
+ * momenta; docs/equations.md section 13). Model and angles unchecked; MSD_ERR_NONFINITE only
+ * from the kinematics. */
+msd_status msd_mass_derivative_products(const msd_model *model, const double *theta, int count,
+                                        const double (*u)[MSD_MAX_DOF],
+                                        double (*out)[MSD_MAX_LINKS][MSD_MAX_DOF]);
+
 /* ---- linalg.c ---- */
 
 /* Cholesky of a symmetric positive definite 6 x 6 matrix in place (lower triangle: L, with

@@ -340,3 +340,90 @@ msd_status msd_coriolis_matrix(const msd_model *model, const msd_state *state, d
     return MSD_OK;
 }
 
+
+/* ---- dM/dtheta_l u for every joint at once (the second-order form, section 13) ----
+ * With the body velocities v_i = sum of S_a u_a over the columns on i's path, the subtree
+ * momenta H_m = sum over subtree(m) of B_i v_i and (M u)_a = S_a . H_b(a): joint l turns the
+ * bodies of its subtree, dS_a = s_l x S_a (b(a) below l), dv_i = s_l x (v_i - v_p) (p the
+ * parent of l), so dH_m = (s_l x*) H_m - Ic_m (s_l x v_p) for m in subtree(l) and dH_l for
+ * m above l. Below l the turning of S_a and of H_b(a) cancel, (s_l x S_a) . H + S_a .
+ * (s_l x* H) = 0, which leaves
+ *     d(M u)_a = -(Ic_b(a) S_a) . (s_l x v_p)            b(a) in subtree(l),
+ *     d(M u)_a = S_a . ((s_l x*) H_l - Ic_l (s_l x v_p))  b(a) above l,
+ * and 0 elsewhere: O(n dof) per vector instead of O(n dof^2) for the matrices. */
+static void derivative_products(const spatial_model *sm, const double *u,
+                                double (*out)[MSD_MAX_DOF])
+{
+    const msd_model *model = sm->model;
+    const int n = sm->n, dof = sm->dof;
+    double v[MSD_MAX_LINKS + 1][6], H[MSD_MAX_LINKS + 1][6], F[MSD_MAX_DOF][6];
+    double below[MSD_MAX_LINKS + 1][6]; /* sum of F_j u_j over the joints j below body m */
+    for (int i = 0; i < 6; ++i) {
+        double s = 0.0;
+        for (int a = 0; a < 6; ++a) {
+            s += sm->S[a][i] * u[a];
+        }
+        v[0][i] = s;
+    }
+    for (int k = 1; k <= n; ++k) {
+        const int p = model->parent[k];
+        for (int i = 0; i < 6; ++i) {
+            v[k][i] = v[p][i] + sm->S[5 + k][i] * u[5 + k];
+        }
+    }
+    for (int a = 0; a < dof; ++a) {
+        sp_mul_v(F[a], &sm->Ic[column_body(a)], sm->S[a]);
+    }
+    memset(below, 0, sizeof(below));
+    for (int k = n; k >= 1; --k) { /* children after their parents: leaves first */
+        const int p = model->parent[k];
+        for (int i = 0; i < 6; ++i) {
+            below[p][i] += below[k][i] + F[5 + k][i] * u[5 + k];
+        }
+    }
+    for (int m = 0; m <= n; ++m) {
+        sp_mul_v(H[m], &sm->Ic[m], v[m]);
+        for (int i = 0; i < 6; ++i) {
+            H[m][i] += below[m][i];
+        }
+    }
+    for (int l = 1; l <= n; ++l) {
+        msd_mat6 X;
+        spatial_crm(sm->S[5 + l], &X);
+        double w[6], g[6];
+        sp_mul_v(w, &X, v[model->parent[l]]);
+        sp_mul_v(g, &sm->Ic[l], w);
+        for (int i = 0; i < 6; ++i) { /* g = (s_l x*) H_l - Ic_l w, s x* = -(s x)^T */
+            double s = 0.0;
+            for (int j = 0; j < 6; ++j) {
+                s -= X.m[j][i] * H[l][j];
+            }
+            g[i] = s - g[i];
+        }
+        for (int a = 0; a < dof; ++a) {
+            const int b = column_body(a);
+            if (on_path(model, l, b)) {
+                out[l - 1][a] = -sp_dot(F[a], w);
+            } else if (on_path(model, b, l)) {
+                out[l - 1][a] = sp_dot(sm->S[a], g);
+            } else {
+                out[l - 1][a] = 0.0;
+            }
+        }
+    }
+}
+
+msd_status msd_mass_derivative_products(const msd_model *model, const double *theta, int count,
+                                        const double (*u)[MSD_MAX_DOF],
+                                        double (*out)[MSD_MAX_LINKS][MSD_MAX_DOF])
+{
+    spatial_model sm;
+    const msd_status st = spatial_setup(model, theta, &sm);
+    if (st != MSD_OK) {
+        return st;
+    }
+    for (int c = 0; c < count; ++c) {
+        derivative_products(&sm, u[c], out[c]);
+    }
+    return MSD_OK;
+}

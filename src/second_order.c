@@ -1,8 +1,9 @@
 /* second_order.c - the second-order form M y'' + (D + G) y' + (K + N) y = h of the motion
  * about a steady motion (NEWEUL Eqs. 6 and 19; msd_second_order.h Eq. 4; docs/equations.md
  * section 13): the generalised accelerations y'' = F(y, y', u) of the rotational and internal
- * motion, with the translation separated, differenced at (0, 0, 0) and premultiplied by the
- * reduced mass matrix (NEWEUL Eq. 16), then split into symmetric and skew parts. */
+ * motion, with the translation separated, differentiated at (0, 0, 0) through msd_linearize's
+ * A and B at the reference state (a load callback's part alone differenced), premultiplied by
+ * the reduced mass matrix (NEWEUL Eq. 16), then split into symmetric and skew parts. */
 #include "analysis.h"
 
 #include <string.h>
@@ -92,137 +93,349 @@ static msd_status so_state(const so_reference *ref, const double *y, const doubl
     return st;
 }
 
-/* y'' = F(y, y', u) of the separated rotational and internal motion (f = 3 + n): the state of
- * (y, y'), its momentum derivative p' under the loads changed by du (msd_linearize's inputs,
- * n + 6), Vdot = M^-1 (p' - Mdot V), and phi'' = dw_0/dt - Omega x phi'. */
-static msd_status so_accel(const so_reference *ref, const double *y, const double *yd,
-                           const double *du, double *ydd)
+/* The reference state x0 = x(0, 0), A, B and f of msd_linearize at it (msd_linearize_at with
+ * MSD_LINEARIZE_AUTO: in closed form without a load callback), and what the tangents need:
+ * V and Vdot = M^-1 p' of the reference (M is constant along it: thetadot = 0) and
+ * DP[0][l] = M_,l V, DP[1][l] = M_,l Vdot. */
+typedef struct so_linear {
+    int nx, nu;
+    msd_work w; /* M factored at theta0 */
+    msd_state s;
+    msd_loads loads; /* the loads at x0: the callback's additions frozen in them */
+    msd_mat3 R0;     /* the attitude of the reference at t */
+    double V[MSD_MAX_DOF], Vd[MSD_MAX_DOF];
+    double DP[2][MSD_MAX_LINKS][MSD_MAX_DOF];
+    double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    double fx[MSD_LIN_MAX_X];
+    double W[MSD_MAX_DOF + MSD_MAX_WHEELS][MSD_MAX_DOF]; /* the rows used of A's p columns, times M */
+} so_linear;
+
+/* Row r of the rows the form uses: the momenta (r < dof), then the wheel momenta. */
+static int so_row(const msd_model *m, int r)
+{
+    const int dof = 6 + m->n;
+    return r < dof ? r : 13 + 2 * m->n + (r - dof);
+}
+
+static msd_status so_linearise(const so_reference *ref, so_linear *L)
 {
     const msd_model *m = ref->m;
-    const int n = m->n, dof = 6 + n;
-    msd_work w;
-    msd_state s;
-    double V[MSD_MAX_DOF] = {0.0};
-    msd_status st = so_state(ref, y, yd, &w, V, &s);
-    if (st != MSD_OK) {
-        return st;
-    }
-    msd_loads l = *ref->loads;
-    for (int k = 0; k < n; ++k) {
-        l.u[k] += du[k];
-    }
-    for (int i = 0; i < 3; ++i) {
-        l.force[0][i] += du[n + i];
-        l.moment[0][i] += du[n + 3 + i];
-    }
+    const int n = m->n, dof = 6 + n, rows = dof + m->n_wheels;
+    const double zero[MSD_SO_MAX] = {0.0};
+    L->nx = 13 + 2 * n + m->n_wheels;
+    msd_quat_to_matrix_any(ref->q0, &L->R0);
+    L->nu = 6 + n + m->n_wheels;
+    memset(L->V, 0, sizeof(L->V));
+    msd_status st = so_state(ref, zero, zero, &L->w, L->V, &L->s);
     msd_work we;
-    msd_state d;
-    memset(&d, 0, sizeof(d));
-    st = msd_eval(m, &s, &l, &we, &d);
+    /* a load callback: the closed form at the loads it applies at x0, its part apart */
+    L->loads = *ref->loads;
+    if (st == MSD_OK && ref->loads->callback != NULL) {
+        msd_state d;
+        st = msd_eval(m, &L->s, ref->loads, &we, &d);
+        if (st == MSD_OK) {
+            st = msd_work_loads(m, &we, &L->loads);
+        }
+    }
+    if (st == MSD_OK) {
+        st = msd_linearize_at(m, &L->s, &L->loads, MSD_LINEARIZE_AUTO, &we, L->A, L->B, L->fx);
+    }
     for (int i = 0; i < m->n_wheels && st == MSD_OK; ++i) {
-        if (d.hw[i] != 0.0) {
+        if (L->fx[so_row(m, dof + i)] != 0.0) {
             st = MSD_ERR_UNSUPPORTED; /* wheel friction or torque: h_i is no constant */
         }
     }
     if (st != MSD_OK) {
         return st;
     }
-    double b[MSD_MAX_DOF], Vd[MSD_MAX_DOF];
-    for (int i = 0; i < 3; ++i) {
-        b[i] = d.P0[i];
-        b[3 + i] = d.H0[i];
-    }
-    for (int k = 0; k < n; ++k) {
-        b[6 + k] = d.Ha[k];
-    }
-    /* b = p' - Mdot V, Mdot = sum_k dM/dtheta_k thetadot_k over the joints that move (in most
-     * columns none, in the joint-rate ones one) */
-    for (int k = 0; k < n && st == MSD_OK; ++k) {
-        if (V[6 + k] == 0.0) {
-            continue;
-        }
-        double dM[MSD_MAX_DOF * MSD_MAX_DOF];
-        st = msd_mass_matrix_derivative(m, &s, k + 1, dM);
-        for (int i = 0; i < dof && st == MSD_OK; ++i) {
+    double pd[MSD_MAX_DOF];
+    memcpy(pd, L->fx, sizeof(double) * (size_t)dof);
+    memset(L->Vd, 0, sizeof(L->Vd));
+    msd_stage_solve(m, &L->w, pd, L->Vd);
+    double u[2][MSD_MAX_DOF];
+    memcpy(u[0], L->V, sizeof(L->V));
+    memcpy(u[1], L->Vd, sizeof(L->Vd));
+    st = msd_mass_derivative_products(m, ref->theta0, 2, (const double(*)[MSD_MAX_DOF])u, L->DP);
+    for (int r = 0; r < rows; ++r) {
+        const double *a = &L->A[so_row(m, r) * L->nx];
+        for (int c = 0; c < dof; ++c) {
             double x = 0.0;
-            for (int j = 0; j < dof; ++j) {
-                x += dM[i * dof + j] * V[j];
+            for (int k = 0; k < dof; ++k) {
+                x += a[k] * L->w.M[k][c];
             }
-            b[i] -= V[6 + k] * x;
+            L->W[r][c] = x;
         }
+    }
+    return st;
+}
+
+/* One column of z = [y; y'; du]: the change of the generalised velocity dV, of the momenta
+ * beyond M dV (dp: M_,l V for an angle), of r_inertial and q_base (moves), the angle moved (theta,
+ * -1 for none) and the input (in, -1 for none). */
+typedef struct so_tangent {
+    double dV[MSD_MAX_DOF];
+    const double *dp;
+    double dr[3], dq[4];
+    int moves; /* dr or dq not zero */
+    int theta, in;
+} so_tangent;
+
+/* The rows used of dx'/dz_j = A dx + B du (momenta, then wheel momenta) for one column. */
+static void so_rates(const msd_model *m, const so_linear *L, const so_tangent *t, double *out)
+{
+    const int n = m->n, dof = 6 + n, rows = dof + m->n_wheels;
+    int nz[MSD_MAX_DOF], count = 0; /* dV has at most 6 entries that are not zero */
+    for (int c = 0; c < dof; ++c) {
+        if (t->dV[c] != 0.0) {
+            nz[count++] = c;
+        }
+    }
+    for (int r = 0; r < rows; ++r) {
+        const double *a = &L->A[so_row(m, r) * L->nx];
+        double x = 0.0;
+        for (int i = 0; i < count; ++i) {
+            x += L->W[r][nz[i]] * t->dV[nz[i]];
+        }
+        if (t->dp != NULL) {
+            for (int c = 0; c < dof; ++c) {
+                x += a[c] * t->dp[c];
+            }
+        }
+        if (t->moves) { /* only the attitude and angle columns move r_inertial and q_base */
+            for (int i = 0; i < 3; ++i) {
+                x += a[dof + i] * t->dr[i];
+            }
+            for (int i = 0; i < 4; ++i) {
+                x += a[dof + 3 + i] * t->dq[i];
+            }
+        }
+        if (t->theta >= 0) {
+            x += a[13 + n + t->theta];
+        }
+        if (t->in >= 0) {
+            x += L->B[so_row(m, r) * L->nu + t->in];
+        }
+        out[r] = x;
+    }
+}
+
+/* The tangent of column j of z = [phi (3); dtheta (n); phi' (3); dtheta' (n); du (n + 6)]
+ * (docs/equations.md section 13): x(z) of so_state with the reference's inertial linear
+ * momentum, centre of mass and wheel momenta, so
+ *     dq = q0 (x) [0; dphi / 2],  dV_w = Omega x dphi + dphi',  dV_theta = dtheta',
+ *     m dV_v = -dphi x P_0 - M_vw dV_w - M_vtheta dV_theta - (M_,l V)_v dtheta_l,
+ *     m dr = -R_0 (dphi x C_0 + M_v,theta_l dtheta_l),
+ * and the momenta change by M dV + M_,l V dtheta_l. */
+static void so_column_tangent(const so_reference *ref, const so_linear *L, int j,
+                              so_tangent *t)
+{
+    const msd_model *m = ref->m;
+    const int f = 3 + m->n;
+    const double mass = m->mass_composite[0];
+    const msd_work *w = &L->w;
+    memset(t, 0, sizeof(*t));
+    t->theta = -1;
+    t->in = -1;
+    if (j >= 2 * f) {
+        t->in = j - 2 * f;
+        return;
+    }
+    const msd_mat3 *R0 = &L->R0;
+    t->moves = 1;
+    if (j < 3) { /* phi_j */
+        const double e[3] = {j == 0 ? 1.0 : 0.0, j == 1 ? 1.0 : 0.0, j == 2 ? 1.0 : 0.0};
+        const double half[3] = {0.5 * e[0], 0.5 * e[1], 0.5 * e[2]};
+        double ow[3], eP[3], eC[3];
+        v3_cross(ow, ref->omega, e);
+        v3_cross(eP, e, L->s.P0);
+        v3_cross(eC, e, w->C[0]);
+        for (int i = 0; i < 3; ++i) {
+            t->dV[3 + i] = ow[i];
+        }
+        for (int i = 0; i < 3; ++i) {
+            double x = -eP[i];
+            for (int a = 0; a < 3; ++a) {
+                x -= w->M[i][3 + a] * ow[a];
+            }
+            t->dV[i] = x / mass;
+        }
+        q4_mul_pure(t->dq, ref->q0, half);
+        m3_mul_v(t->dr, R0, eC);
+        for (int i = 0; i < 3; ++i) {
+            t->dr[i] = -t->dr[i] / mass;
+        }
+        return;
+    }
+    if (j < f) { /* dtheta_l */
+        const int l = j - 3;
+        const double *dp = L->DP[0][l];
+        double dC[3];
+        for (int i = 0; i < 3; ++i) {
+            t->dV[i] = -dp[i] / mass;
+            dC[i] = w->M[i][6 + l];
+        }
+        t->dp = dp;
+        t->theta = l;
+        m3_mul_v(t->dr, R0, dC);
+        for (int i = 0; i < 3; ++i) {
+            t->dr[i] = -t->dr[i] / mass;
+        }
+        return;
+    }
+    t->moves = 0;
+    const int c = 3 + (j - f); /* phi'_i (column 3 + i of V) or dtheta'_k (column 6 + k) */
+    t->dV[c] = 1.0;
+    for (int i = 0; i < 3; ++i) {
+        t->dV[i] = -w->M[i][c] / mass;
+    }
+}
+
+/* A load callback's part of the momentum rates (and wheel momenta) at z = offset e_j: its
+ * loads at x(z), given the inputs u + du, with du taken out again, applied at the reference
+ * state x0. The rates are affine in the loads, so its derivative is the callback's part of
+ * dx'/dz_j: the rest is the closed form's at the loads frozen at x0. */
+typedef struct so_callback_fn {
+    const so_reference *ref;
+    const so_linear *L;
+    int j;
+} so_callback_fn;
+
+static void so_add_inputs(int n, const double *du, double sign, msd_loads *l)
+{
+    for (int k = 0; k < n; ++k) {
+        l->u[k] += sign * du[k];
+    }
+    for (int i = 0; i < 3; ++i) {
+        l->force[0][i] += sign * du[n + i];
+        l->moment[0][i] += sign * du[n + 3 + i];
+    }
+}
+
+static msd_status so_callback_eval(void *ctx, double offset, double *out)
+{
+    const so_callback_fn *c = ctx;
+    const so_reference *ref = c->ref;
+    const msd_model *m = ref->m;
+    const int n = m->n, f = 3 + n;
+    double z[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS] = {0.0};
+    z[c->j] = offset;
+    msd_work w;
+    msd_state s, d;
+    double V[MSD_MAX_DOF] = {0.0};
+    msd_status st = so_state(ref, z, z + f, &w, V, &s);
+    msd_loads l = *ref->loads, applied;
+    so_add_inputs(n, z + 2 * f, 1.0, &l);
+    if (st == MSD_OK) {
+        st = msd_eval(m, &s, &l, &w, &d);
+    }
+    if (st == MSD_OK) {
+        st = msd_work_loads(m, &w, &applied);
+    }
+    if (st == MSD_OK) {
+        so_add_inputs(n, z + 2 * f, -1.0, &applied);
+        st = msd_eval(m, &c->L->s, &applied, &w, &d);
     }
     if (st != MSD_OK) {
         return st;
     }
-    msd_stage_solve(m, &w, b, Vd);
-    double oxd[3];
-    v3_cross(oxd, ref->omega, yd);
-    for (int i = 0; i < 3; ++i) {
-        ydd[i] = Vd[3 + i] - oxd[i];
-    }
-    for (int k = 0; k < n; ++k) {
-        ydd[3 + k] = Vd[6 + k];
-    }
+    memcpy(out, d.P0, sizeof(d.P0));
+    memcpy(out + 3, d.H0, sizeof(d.H0));
+    memcpy(out + 6, d.Ha, sizeof(double) * (size_t)n);
+    memcpy(out + 6 + n, d.hw, sizeof(double) * (size_t)m->n_wheels);
     return MSD_OK;
 }
 
-/* F at z = offset e_j (z = [y; y'; du]): the function of one column */
-typedef struct so_column_fn {
-    const so_reference *ref;
-    int f, j;
-    double z[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS];
-} so_column_fn;
-
-static msd_status so_column_eval(void *ctx, double offset, double *F)
-{
-    so_column_fn *c = ctx;
-    const double *zd = c->z + c->f, *zu = zd + c->f; /* y' and du within z */
-    c->z[c->j] = offset;
-    return so_accel(c->ref, c->z, zd, zu, F);
-}
-
-/* d F / d z_j at z = 0 for one of the 2 f + nu scalars z = [y; y'; du] (src/difference.c). */
-static msd_status so_column(const so_reference *ref, int f, int j, double h, double *col)
-{
-    so_column_fn c;
-    memset(&c, 0, sizeof(c));
-    c.ref = ref;
-    c.f = f;
-    c.j = j;
-    return msd_difference_column(so_column_eval, &c, h, f, col);
-}
-
-/* F0 = F(0) and the columns J[j] = dF/dz_j of F_y, F_y' and F_u (z = [y; y'; du]). Steps:
- * 1e-3 rad for y and 3e-3 (1 + |Omega|) rad/s for y' (where fourth-order truncation and
- * round-off balance, measured against the independent oracle of
- * tests/system/test_second_order_oracle.c), 1 + |u0| for the inputs (the accelerations are affine in
- * them: no truncation error at any step). */
-static msd_status so_jacobian(const so_reference *ref,
-                              double J[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS][MSD_SO_MAX],
-                              double F0[MSD_SO_MAX])
+/* The callback's part of column j by fourth-order differences (src/difference.c), steps
+ * 1e-3 rad for y and 3e-3 (1 + |Omega|) rad/s for y' (where truncation and round-off of the
+ * part balance, measured against tests/system/test_second_order_oracle.c), 1 + |u0| for the
+ * inputs. */
+static msd_status so_callback_column(const so_reference *ref, const so_linear *L, int j,
+                                     double *col)
 {
     const msd_loads *l = ref->loads;
-    static const double STEP = 1e-3;
-    const int n = ref->m->n, f = 3 + n, nu = 6 + n;
-    const double wn = sqrt(v3_dot(ref->omega, ref->omega));
-    const double z0[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS] = {0.0};
-    const double *zd = z0 + f, *zu = zd + f;
-    memset(J, 0, sizeof(double) * (size_t)(2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS) * MSD_SO_MAX);
-    msd_status st = so_accel(ref, z0, zd, zu, F0);
-    for (int j = 0; j < 2 * f + nu && st == MSD_OK; ++j) {
-        double h = STEP;
-        if (j >= f && j < 2 * f) {
-            h = 3.0 * STEP * (1.0 + wn);
-        } else if (j >= 2 * f) {
-            const int i = j - 2 * f;
-            const double u0 = i < n       ? l->u[i]
-                              : i < n + 3 ? l->force[0][i - n]
-                                          : l->moment[0][i - n - 3];
-            h = 1.0 + fabs(u0);
-        }
-        st = so_column(ref, f, j, h, J[j]);
+    const int n = ref->m->n, f = 3 + n;
+    double h = 1e-3;
+    if (j >= f && j < 2 * f) {
+        h = 3e-3 * (1.0 + sqrt(v3_dot(ref->omega, ref->omega)));
+    } else if (j >= 2 * f) {
+        const int i = j - 2 * f;
+        const double u0 = i < n       ? l->u[i]
+                          : i < n + 3 ? l->force[0][i - n]
+                                      : l->moment[0][i - n - 3];
+        h = 1.0 + fabs(u0);
     }
-    return st;
+    const so_callback_fn c = {ref, L, j};
+    return msd_difference_column(so_callback_eval, (void *)&c, h, 6 + n + ref->m->n_wheels,
+                                 col);
+}
+
+/* The columns MF[j] = M_r dF/dz_j of F(y, y', u) = y'' (z = [y; y'; du]; M_r the reduced mass
+ * matrix) and h0 = M_r F(0), from A and B at the reference state (docs/equations.md section
+ * 13): with b = dp' - M_,l Vdot dtheta_l - M_,k V dtheta'_k (the change of p' - Mdot V), the
+ * rows of M^-1 b below the translation times M_r are b_r - M_rv b_v / m, and phi'' = dw_0/dt -
+ * Omega x phi' adds -M_r[:, phi] (Omega x dphi'). MSD_ERR_UNSUPPORTED when a wheel momentum
+ * would change. */
+static msd_status so_form_columns(const so_reference *ref, const so_linear *L,
+                                  const double (*Mr)[MSD_SO_MAX],
+                                  double (*MF)[MSD_SO_MAX], double *h0)
+{
+    const msd_model *m = ref->m;
+    const int n = m->n, dof = 6 + n, f = 3 + n, nu = 6 + n;
+    const double mass = m->mass_composite[0];
+    const msd_work *w = &L->w;
+    const double pm[3] = {L->fx[0] / mass, L->fx[1] / mass, L->fx[2] / mass};
+    for (int i = 0; i < f; ++i) {
+        double x = L->fx[3 + i];
+        for (int a = 0; a < 3; ++a) {
+            x -= w->M[3 + i][a] * pm[a];
+        }
+        h0[i] = x;
+    }
+    for (int j = 0; j < 2 * f + nu; ++j) {
+        so_tangent t;
+        so_column_tangent(ref, L, j, &t);
+        double b[MSD_MAX_DOF + MSD_MAX_WHEELS];
+        so_rates(m, L, &t, b);
+        if (ref->loads->callback != NULL) {
+            double g[MSD_DIFF_MAX];
+            const msd_status st = so_callback_column(ref, L, j, g);
+            if (st != MSD_OK) {
+                return st;
+            }
+            for (int r = 0; r < dof + m->n_wheels; ++r) {
+                b[r] += g[r];
+            }
+        }
+        for (int i = 0; i < m->n_wheels; ++i) {
+            if (b[dof + i] != 0.0) {
+                return MSD_ERR_UNSUPPORTED; /* a wheel momentum that the motion would change */
+            }
+        }
+        if (j >= 3 && j < f) {
+            for (int a = 0; a < dof; ++a) {
+                b[a] -= L->DP[1][j - 3][a];
+            }
+        } else if (j >= f + 3 && j < 2 * f) {
+            for (int a = 0; a < dof; ++a) {
+                b[a] -= L->DP[0][j - f - 3][a];
+            }
+        }
+        double ow[3] = {0.0, 0.0, 0.0};
+        if (j >= f && j < f + 3) {
+            const double e[3] = {j == f ? 1.0 : 0.0, j == f + 1 ? 1.0 : 0.0,
+                                 j == f + 2 ? 1.0 : 0.0};
+            v3_cross(ow, ref->omega, e);
+        }
+        const double bm[3] = {b[0] / mass, b[1] / mass, b[2] / mass};
+        for (int i = 0; i < f; ++i) {
+            double x = b[3 + i];
+            for (int a = 0; a < 3; ++a) {
+                x -= w->M[3 + i][a] * bm[a] + Mr[i][a] * ow[a];
+            }
+            MF[j][i] = x;
+        }
+    }
+    return MSD_OK;
 }
 
 /* Every entry of the form finite. */
@@ -290,60 +503,48 @@ static msd_status so_setup(const msd_model *model, const msd_state *state,
     return MSD_OK;
 }
 
-/* The form from the mass matrix at the reference (w) and F's columns: the reduced M, then
- * C = -M F_y', K = -M F_y, H = M F_u, h0 = M F0 split into symmetric and skew parts. */
-static void so_assemble(const msd_model *model, const msd_work *w,
-                        const double (*J)[MSD_SO_MAX], const double *F0, msd_second_order *out)
+/* The reduced mass matrix (NEWEUL Eq. 16): the Schur complement of the translational block
+ * m 1 of M at the reference. */
+static void so_reduced_mass(const msd_model *model, const msd_work *w,
+                            double (*Mr)[MSD_SO_MAX])
 {
-    const int n = model->n, f = 3 + n, nu = 6 + n;
-    msd_second_order so;
-    memset(&so, 0, sizeof(so));
-    so.f = f;
-    so.nu = nu;
-    /* reduced mass matrix (NEWEUL Eq. 16): the Schur complement of the translational block m 1 */
+    const int f = 3 + model->n;
     const double mass = model->mass_composite[0];
+    double Mm[3][MSD_SO_MAX]; /* the translational rows over the mass */
+    for (int a = 0; a < 3; ++a) {
+        for (int j = 0; j < f; ++j) {
+            Mm[a][j] = w->M[a][3 + j] / mass;
+        }
+    }
     for (int i = 0; i < f; ++i) {
         for (int j = 0; j < f; ++j) {
             double s = w->M[3 + i][3 + j];
             for (int a = 0; a < 3; ++a) {
-                s -= w->M[3 + i][a] * w->M[a][3 + j] / mass;
+                s -= w->M[3 + i][a] * Mm[a][j];
             }
-            so.M[i][j] = s;
+            Mr[i][j] = s;
         }
     }
-    /* M y'' = M (F0 + F_y y + F_y' y' + F_u u): C = -M F_y', K = -M F_y, H = M F_u, h0 = M F0 */
-    double C[MSD_SO_MAX][MSD_SO_MAX], K[MSD_SO_MAX][MSD_SO_MAX];
+}
+
+/* The form from M_r F's columns (so_form_columns): K = -M_r F_y, C = -M_r F_y', H = M_r F_u,
+ * D, G and K, N the symmetric and skew parts of C and K (NEWEUL Eq. 6). */
+static void so_assemble(int n, const double (*MF)[MSD_SO_MAX], msd_second_order *so)
+{
+    const int f = 3 + n, nu = 6 + n;
     for (int i = 0; i < f; ++i) {
-        double h0 = 0.0;
-        for (int j = 0; j < f; ++j) {
-            double c = 0.0, k = 0.0;
-            for (int a = 0; a < f; ++a) {
-                k -= so.M[i][a] * J[j][a];
-                c -= so.M[i][a] * J[f + j][a];
-            }
-            C[i][j] = c;
-            K[i][j] = k;
-            h0 += so.M[i][j] * F0[j];
-        }
-        so.h0[i] = h0;
         for (int j = 0; j < nu; ++j) {
-            double s = 0.0;
-            for (int a = 0; a < f; ++a) {
-                s += so.M[i][a] * J[2 * f + j][a];
-            }
-            so.H[i][j] = s;
+            so->H[i][j] = MF[2 * f + j][i];
         }
-    }
-    /* symmetric and skew parts (NEWEUL Eq. 6) */
-    for (int i = 0; i < f; ++i) {
         for (int j = 0; j < f; ++j) {
-            so.D[i][j] = 0.5 * (C[i][j] + C[j][i]);
-            so.G[i][j] = 0.5 * (C[i][j] - C[j][i]);
-            so.K[i][j] = 0.5 * (K[i][j] + K[j][i]);
-            so.N[i][j] = 0.5 * (K[i][j] - K[j][i]);
+            const double cij = -MF[f + j][i], cji = -MF[f + i][j];
+            const double kij = -MF[j][i], kji = -MF[i][j];
+            so->D[i][j] = 0.5 * (cij + cji);
+            so->G[i][j] = 0.5 * (cij - cji);
+            so->K[i][j] = 0.5 * (kij + kji);
+            so->N[i][j] = 0.5 * (kij - kji);
         }
     }
-    *out = so;
 }
 
 msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
@@ -366,22 +567,25 @@ msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
     if (st == MSD_OK) {
         st = so_setup(model, state, &l, &ref);
     }
-    if (st != MSD_OK) {
-        return st;
-    }
-    double J[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS][MSD_SO_MAX];
-    double F0[MSD_SO_MAX] = {0.0};
-    st = so_jacobian(&ref, J, F0);
-    msd_work w;
+    so_linear L;
     if (st == MSD_OK) {
-        st = msd_factor_mass_matrix(model, ref.theta0, &w);
+        st = so_linearise(&ref, &L);
     }
     if (st != MSD_OK) {
         return st;
     }
     msd_second_order so;
-    so_assemble(model, &w, (const double(*)[MSD_SO_MAX])J, F0, &so);
+    memset(&so, 0, sizeof(so));
+    so.f = 3 + model->n;
+    so.nu = 6 + model->n;
     v3_copy(so.omega, ref.omega);
+    so_reduced_mass(model, &L.w, so.M);
+    double MF[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS][MSD_SO_MAX];
+    st = so_form_columns(&ref, &L, (const double(*)[MSD_SO_MAX])so.M, MF, so.h0);
+    if (st != MSD_OK) {
+        return st;
+    }
+    so_assemble(model->n, (const double(*)[MSD_SO_MAX])MF, &so);
     if (!so_finite(&so)) {
         return MSD_ERR_NONFINITE;
     }

@@ -27,12 +27,14 @@
 
 #include <stdlib.h>
 
-/* msd's D, G, K, N, H come from fourth-order central differences (documented: about 1e-10);
- * its M is documented as the Schur complement of its mass matrix and h0 as exact to round-off */
-static double TOL = 1e-8;
+/* msd's D, G, K, N, H come from the closed-form A and B of msd_linearize and the tangents of
+ * the reference (documented: round-off, 1e-11 for n <= 5), a load callback's part from
+ * fourth-order differences of that part alone; its M is documented as the Schur complement of
+ * its mass matrix and h0 as exact to round-off */
+static double TOL = 1e-10;
 #define TOL_M 1e-12
 #define TOL_H0 1e-11
-/* chain lengths and tolerance of a pass: N <= 5 to 1e-8, then (long_chains) N <= 16 to 1e-7 */
+/* chain lengths and tolerance of a pass: N <= 5 to 1e-10, then (long_chains) N <= 16 to 1e-8 */
 static int NMAX_TEST = MSD_MAX_LINKS < 5 ? MSD_MAX_LINKS : 5;
 
 /* ---- small helpers ---- */
@@ -1162,12 +1164,13 @@ static void test_orbit_form_and_drift(void)
     CHECK(paper_vs_orbit <= TOL);
 }
 
-/* The same cases on chains up to 16 links: the differences' round-off grows with N (measured
- * at N = 16: D 1e-9, N 5e-8 of their scales), so the tolerance is 1e-7 here. */
+/* The same cases on chains up to 16 links: round-off grows with N (measured at N = 16: 2.9e-9
+ * of N's scale in the drifting ORBIT case, 1.4e-10 with the PD callback, 2e-12 elsewhere), so
+ * the tolerance is 1e-8 here. */
 static void test_long_chains(void)
 {
     NMAX_TEST = MSD_MAX_LINKS < 16 ? MSD_MAX_LINKS : 16;
-    TOL = 1e-7;
+    TOL = 1e-8;
     printf("  (N up to %d, tolerance %.0e)\n", NMAX_TEST, TOL);
     test_steady_spin_springs();
     test_dampers_and_pd_callback();
@@ -1175,7 +1178,7 @@ static void test_long_chains(void)
     test_structure();
     test_orbit_form_and_drift();
     NMAX_TEST = MSD_MAX_LINKS < 5 ? MSD_MAX_LINKS : 5;
-    TOL = 1e-8;
+    TOL = 1e-10;
 }
 
 int main(void)

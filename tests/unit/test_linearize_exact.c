@@ -436,10 +436,59 @@ static void unsupported_cases_are_refused(void)
     CHECK(A[0] == 7.0);
 }
 
+/* The second-order form's dM/dtheta_l u for every joint at once (src/coriolis.c, the subtree
+ * momenta) against the matrices of msd_mass_matrix_derivative (the spatial recursion, one
+ * joint at a time) times u, for chains and trees with slides. */
+static void mass_derivative_products_match_the_matrices(void)
+{
+    tu_rng r = {1606};
+    double worst = 0.0;
+    for (int trial = 0; trial < 60; ++trial) {
+        const int n = 1 + trial % 16, tree = (trial / 16) % 2;
+        static msd_model m;
+        static msd_state s;
+        msd_loads ld;
+        if (!random_case(&r, n, tree, &m, &s, &ld)) {
+            CHECK_MSG(0, "trial %d: model", trial);
+            continue;
+        }
+        const int dof = 6 + n;
+        double u[2][MSD_MAX_DOF];
+        for (int c = 0; c < 2; ++c) {
+            for (int a = 0; a < dof; ++a) {
+                u[c][a] = tu_uniform(&r, -3.0, 3.0);
+            }
+        }
+        static double out[2][MSD_MAX_LINKS][MSD_MAX_DOF];
+        CHECK_STATUS(msd_mass_derivative_products(&m, s.theta, 2,
+                                                  (const double(*)[MSD_MAX_DOF])u, out),
+                     MSD_OK);
+        for (int l = 1; l <= n; ++l) {
+            double dM[MSD_MAX_DOF * MSD_MAX_DOF];
+            CHECK_STATUS(msd_mass_matrix_derivative(&m, &s, l, dM), MSD_OK);
+            for (int c = 0; c < 2; ++c) {
+                double scale = 0.0, e = 0.0;
+                for (int a = 0; a < dof; ++a) {
+                    double x = 0.0;
+                    for (int b = 0; b < dof; ++b) {
+                        x += dM[a * dof + b] * u[c][b];
+                        scale = fmax(scale, fabs(dM[a * dof + b] * u[c][b]));
+                    }
+                    e = fmax(e, fabs(out[c][l - 1][a] - x));
+                }
+                worst = fmax(worst, scale > 0.0 ? e / scale : e);
+            }
+        }
+    }
+    printf("  dM/dtheta_l u against the matrices: %.2e of the largest term\n", worst);
+    CHECK(worst < 1e-13);
+}
+
 int main(void)
 {
     RUN(exact_matches_differences_for_chains_and_trees);
     RUN(rate_methods_give_the_same_matrices);
     RUN(unsupported_cases_are_refused);
+    RUN(mass_derivative_products_match_the_matrices);
     return tu_result();
 }
