@@ -56,18 +56,21 @@ typedef struct msd_second_order {
 
 /* The second-order form (4) about the state. The joint rates of the state must be zero (a
  * steady motion has none): |thetadot_k| > 1e-9 (1 + |Omega|) gives MSD_ERR_NOT_STEADY.
- * Formed from msd_linearize's A and B at the reference state (in closed form) and the tangents
- * of the reference (docs/equations.md section 13): exact to round-off, against an
- * independent NEWEUL-method oracle on random chains within 3.5e-12 of each matrix's largest
- * entry for n <= 5 and 2.9e-9 at n = 16 (tests/system/test_second_order_oracle.c, tested to
- * 1e-10 and 1e-8); M to 5e-15. A load callback is not in the closed form: A and B are taken at
- * the loads it applies at the reference, and its own part is differenced (fourth-order
- * differences of the callback's loads at perturbed states, applied at the reference: steps
- * 1e-3 rad, 3e-3 (1 + |Omega|) rad/s and 1 + |u_0|; the PD callback of the oracle test: within
- * 1.4e-10). Cost: 3.7 us at n = 1 and 41 us at n = 16 (2.6 closed-form linearisations;
- * bench/RESULTS.md, msd_design), about 8 more evaluations per coordinate with a callback; it
- * needs up to 150 KB of stack (gcc 12 -O3 -fstack-usage, the deepest path, default
- * capacities). out is written only on success. */
+ * Formed in closed form (docs/equations.md section 13): the momentum rows of msd_linearize's
+ * closed form in the rates' coordinates and the tangents of the reference, exact to
+ * round-off: against an independent NEWEUL-method oracle on random chains within 3e-12 of
+ * each matrix's largest entry for n <= 5 and 9.2e-10 at n = 16
+ * (tests/system/test_second_order_oracle.c, tested to 1e-10 and 1e-8); M to 5e-15, and M,
+ * D, K exactly symmetric, G, N exactly skew. A load callback is not in the closed form: the
+ * form is taken at the loads it applies at the reference, and its own part is differenced
+ * (fourth-order differences of the callback's loads at perturbed states, applied at the
+ * reference: steps 1e-3 rad, 3e-3 (1 + |Omega|) rad/s and 1 + |u_0|; the PD callback of the
+ * oracle test: within 1.5e-10). Cost without a callback: 2.4 us at n = 1 and 19.2-19.6 us at
+ * n = 16 (1.2 to 2 closed-form linearisations; bench/RESULTS.md, msd_design); a callback adds 8
+ * evaluations and 4 mass-matrix factorisations per coordinate, rate and input (3 n + 12 in
+ * all). It needs about 150 KB of stack
+ * (gcc 12 -O3 -fstack-usage, the deepest path, default capacities). out is written only on
+ * success. */
 msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
                                  const msd_loads *loads, msd_second_order *out);
 

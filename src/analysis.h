@@ -90,4 +90,21 @@ msd_status msd_linearize_exact_at(const msd_model *model, const msd_state *state
                                   const msd_loads *loads, msd_work *work, double *A, double *B,
                                   msd_state *deriv);
 
+/* The momentum rows (P_0, H_0, Ha) of the closed form in the rates' coordinates, with the
+ * momenta p = M V following the rates (the second-order form, docs/equations.md section 13):
+ * Gv[c] = d p'/d V_c at fixed angles, Gth[j] = d p'/d theta_j at fixed V, Gq[i] = d p'/d q_i
+ * (the uniform field's; else zero), DP[j] = M_,j V; dof entries each. */
+typedef struct msd_rate_partials {
+    double Gv[MSD_MAX_DOF][MSD_MAX_DOF];
+    double Gth[MSD_MAX_LINKS][MSD_MAX_DOF];
+    double Gq[4][MSD_MAX_DOF];
+    double DP[MSD_MAX_LINKS][MSD_MAX_DOF];
+} msd_rate_partials;
+/* The partials at a PAPER state (MSD_ERR_UNSUPPORTED for ORBIT or a load callback), M the
+ * mass matrix at its angles; work holds the evaluation afterwards and *deriv its state
+ * derivative. Model and state unchecked; out and *deriv written only on success. */
+msd_status msd_linearize_exact_rates(const msd_model *model, const msd_state *state,
+                                     const msd_loads *loads, const double (*M)[MSD_MAX_DOF],
+                                     msd_work *work, msd_rate_partials *out, msd_state *deriv);
+
 #endif /* MSD_ANALYSIS_H */

@@ -726,6 +726,52 @@ msd_status msd_linearize_exact(const msd_model *model, const msd_state *state,
     return msd_linearize_exact_at(model, state, loads, work, A, B, &d);
 }
 
+/* What both entry points form after the evaluation: the attitude, the field in the base frame
+ * (PAPER: the uniform field, as msd_form_loads forms it; ORBIT: -a_cm), whether any load is
+ * to be turned, and the primal products. q.att points into *p. */
+typedef struct lin_setup {
+    msd_attitude att;
+    lin_primal q;
+    int plain, uniform, loaded;
+} lin_setup;
+
+static void lin_prepare(const msd_model *m, const msd_state *state, const msd_loads *loads,
+                        const msd_work *work, lin_setup *p)
+{
+    const int n = m->n;
+    p->plain = model_plain(m);
+    msd_quat_to_matrix_homogeneous(state->q_base, &p->att.Rh, &p->att.inv);
+    const int orbit = state->form == MSD_FORM_ORBIT;
+    const double *au = loads != NULL ? loads->accel_inertial : NULL;
+    p->uniform = !orbit && au != NULL && (au[0] != 0.0 || au[1] != 0.0 || au[2] != 0.0);
+    double a_base[3] = {0.0, 0.0, 0.0};
+    lin_primal *q = &p->q;
+    q->orbit = orbit;
+    q->field = orbit || p->uniform;
+    q->att = &p->att;
+    if (p->uniform) {
+        m3t_mul_v(a_base, &p->att.Rh, au);
+        for (int i = 0; i < 3; ++i) {
+            a_base[i] *= p->att.inv;
+        }
+    }
+    int loaded = p->uniform;
+    if (orbit) { /* the field of the centre-of-mass frame, -a_cm */
+        orbit_forces(m, loads, work, p->plain, q);
+        for (int i = 0; i < 3; ++i) {
+            a_base[i] = -q->Fu[0][i] / m->mass_composite[0];
+        }
+        for (int k = 0; k <= n; ++k) {
+            loaded |= v3_dot(q->Fu[k], q->Fu[k]) != 0.0;
+        }
+    }
+    for (int k = 0; k <= n; ++k) {
+        loaded |= v3_dot(work->F[k], work->F[k]) != 0.0 || v3_dot(work->G[k], work->G[k]) != 0.0;
+    }
+    p->loaded = loaded;
+    primal_products(m, work, p->plain, loaded, a_base, q);
+}
+
 msd_status msd_linearize_exact_at(const msd_model *model, const msd_state *state,
                                   const msd_loads *loads, msd_work *work, double *A, double *B,
                                   msd_state *deriv)
@@ -743,52 +789,23 @@ msd_status msd_linearize_exact_at(const msd_model *model, const msd_state *state
         return st;
     }
     const msd_model *m = model;
-    const int plain = model_plain(m);
     const int n = m->n, nx = 13 + 2 * n + m->n_wheels, nu = 6 + n + m->n_wheels;
-    msd_attitude att;
-    msd_quat_to_matrix_homogeneous(state->q_base, &att.Rh, &att.inv);
-    /* the uniform field in the base frame, as msd_form_loads forms it */
+    lin_setup p;
+    lin_prepare(m, state, loads, work, &p);
     const int orbit = state->form == MSD_FORM_ORBIT;
-    const double *au = loads != NULL ? loads->accel_inertial : NULL;
-    const int uniform =
-        !orbit && au != NULL && (au[0] != 0.0 || au[1] != 0.0 || au[2] != 0.0);
-    double a_base[3] = {0.0, 0.0, 0.0};
-    lin_primal q;
-    q.orbit = orbit;
-    q.field = orbit || uniform;
-    q.att = &att;
-    if (uniform) {
-        m3t_mul_v(a_base, &att.Rh, au);
-        for (int i = 0; i < 3; ++i) {
-            a_base[i] *= att.inv;
-        }
-    }
-    int loaded = uniform;
-    if (orbit) { /* the field of the centre-of-mass frame, -a_cm */
-        orbit_forces(m, loads, work, plain, &q);
-        for (int i = 0; i < 3; ++i) {
-            a_base[i] = -q.Fu[0][i] / m->mass_composite[0];
-        }
-        for (int k = 0; k <= n; ++k) {
-            loaded |= v3_dot(q.Fu[k], q.Fu[k]) != 0.0;
-        }
-    }
-    for (int k = 0; k <= n; ++k) {
-        loaded |= v3_dot(work->F[k], work->F[k]) != 0.0 || v3_dot(work->G[k], work->G[k]) != 0.0;
-    }
     /* A is assembled in local storage and written only when every entry is finite */
     double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X];
     memset(Al, 0, sizeof(double) * (size_t)(nx * nx));
-    primal_products(m, work, plain, loaded, a_base, &q);
-    state_columns(m, state, &att, work, plain, loaded, &q, nx, Al);
+    state_columns(m, state, &p.att, work, p.plain, p.loaded, &p.q, nx, Al);
     wheel_columns(m, nx, Al);
     if (orbit) {
-        orbit_columns(m, state, &att, work, &q, nx, Al);
+        orbit_columns(m, state, &p.att, work, &p.q, nx, Al);
     } else {
-        direct_terms(m, state, &att, work, nx, Al);
+        direct_terms(m, state, &p.att, work, nx, Al);
     }
-    if (uniform) {
-        field_attitude_terms(m, state, &att, au, work, plain, &q, nx, Al);
+    if (p.uniform) {
+        field_attitude_terms(m, state, &p.att, loads->accel_inertial, work, p.plain, &p.q, nx,
+                             Al);
     }
     if (!msd_all_finite(Al, nx * nx)) {
         return MSD_ERR_NONFINITE;
@@ -796,7 +813,77 @@ msd_status msd_linearize_exact_at(const msd_model *model, const msd_state *state
     memcpy(A, Al, sizeof(double) * (size_t)(nx * nx));
     input_matrix(m, nx, nu, B);
     if (orbit) {
-        orbit_inputs(m, work, plain, &q, nx, nu, B);
+        orbit_inputs(m, work, p.plain, &p.q, nx, nu, B);
+    }
+    *deriv = d;
+    return MSD_OK;
+}
+
+/* The momentum rows in the rates' coordinates (the second-order form, docs/equations.md
+ * section 13): with p = M V following the rates, A's momentum rows times dx/d(V, theta) are
+ *   d p'/d V_c     = rates part of (dV = e_c, dMV = (M e_c)_v) - w_0 x (M e_c) in the base
+ *                    rows, (M_,k V)_c - d_k [c = 6 + k] in joint row k,
+ *   d p'/d theta_j = the angle tangent at fixed V and fixed momenta (dyn) - w_0 x (M_,j V)
+ *                    in the base rows
+ * (the rates parts of -M^-1 M_,j V and of M^-1 M_,j V cancel, and so do the joint rows'
+ * S_kj), and d p'/d q_i the uniform field's. PAPER form only. */
+msd_status msd_linearize_exact_rates(const msd_model *model, const msd_state *state,
+                                     const msd_loads *loads, const double (*M)[MSD_MAX_DOF],
+                                     msd_work *work, msd_rate_partials *out, msd_state *deriv)
+{
+    msd_status st = supported(loads);
+    if (st == MSD_OK && state->form != MSD_FORM_PAPER) {
+        st = MSD_ERR_UNSUPPORTED;
+    }
+    msd_state d;
+    memset(&d, 0, sizeof(d));
+    if (st == MSD_OK) {
+        st = msd_eval(model, state, loads, work, &d);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    const msd_model *m = model;
+    const int n = m->n, dof = 6 + n, nx = 13 + 2 * n + m->n_wheels;
+    lin_setup p;
+    lin_prepare(m, state, loads, work, &p);
+    if (p.plain) {
+        angle_tangents(m, state, work, 1, p.loaded, &p.q, out->DP, out->Gth);
+    } else {
+        angle_tangents(m, state, work, 0, p.loaded, &p.q, out->DP, out->Gth);
+    }
+    const double *w0 = work->rates.w_base;
+    for (int j = 0; j < n; ++j) {
+        v3_sub_cross(&out->Gth[j][0], w0, &out->DP[j][0]);
+        v3_sub_cross(&out->Gth[j][3], w0, &out->DP[j][3]);
+    }
+    for (int c = 0; c < dof; ++c) {
+        double dV[MSD_MAX_DOF] = {0.0}, col[MSD_LIN_MAX_X];
+        dV[c] = 1.0;
+        const double dMV[3] = {M[0][c], M[1][c], M[2][c]};
+        double *g = out->Gv[c];
+        base_rates_rows(m, state, work, dV, dMV, col);
+        for (int i = 0; i < 6; ++i) {
+            g[i] = col[i];
+        }
+        const double dH[3] = {M[3][c], M[4][c], M[5][c]};
+        v3_sub_cross(&g[0], w0, dMV);
+        v3_sub_cross(&g[3], w0, dH);
+        for (int k = 0; k < n; ++k) {
+            g[6 + k] = out->DP[k][c] - (c == 6 + k ? m->link[k].damper_c : 0.0);
+        }
+    }
+    memset(out->Gq, 0, sizeof(out->Gq));
+    if (p.uniform) {
+        double Al[MSD_MAX_DOF * MSD_LIN_MAX_X];
+        memset(Al, 0, sizeof(double) * (size_t)(dof * nx));
+        field_attitude_terms(m, state, &p.att, loads->accel_inertial, work, p.plain, &p.q, nx,
+                             Al);
+        for (int i = 0; i < 4; ++i) {
+            for (int r = 0; r < dof; ++r) {
+                out->Gq[i][r] = Al[r * nx + 9 + n + i];
+            }
+        }
     }
     *deriv = d;
     return MSD_OK;

@@ -6,6 +6,7 @@
  * the reduced mass matrix (NEWEUL Eq. 16), then split into symmetric and skew parts. */
 #include "analysis.h"
 
+#include <float.h>
 #include <string.h>
 
 /* The reference motion (msd_second_order.h Eq. 4): attitude, joint angles, Omega, and the
@@ -35,9 +36,9 @@ static void quat_times_exp(const double q0[4], const double phi[3], double q[4])
 /* The PAPER state of (y, y') (the kinematics of msd_second_order.h Eq. 4: w_0 = Omega + Omega x
  * phi + phi') with the reference's total linear momentum (v_0 from P_0 = R^T P_I, the first
  * rows of M V), centre of mass and wheel momenta; w holds the factorised mass matrix at its
- * joint angles and V its generalised velocity. */
+ * joint angles (factored: already there, y = 0) and V its generalised velocity. */
 static msd_status so_state(const so_reference *ref, const double *y, const double *yd,
-                           msd_work *w, double *V, msd_state *s)
+                           int factored, msd_work *w, double *V, msd_state *s)
 {
     const msd_model *m = ref->m;
     const int n = m->n, dof = 6 + n;
@@ -46,7 +47,7 @@ static msd_status so_state(const so_reference *ref, const double *y, const doubl
     for (int k = 0; k < n; ++k) {
         theta[k] = ref->theta0[k] + y[3 + k];
     }
-    msd_status st = msd_factor_mass_matrix(m, theta, w);
+    msd_status st = factored ? MSD_OK : msd_factor_mass_matrix(m, theta, w);
     if (st != MSD_OK) {
         return st;
     }
@@ -69,153 +70,123 @@ static msd_status so_state(const so_reference *ref, const double *y, const doubl
         }
         V[i] = sum / mass;
     }
-    msd_rates rates;
-    memset(&rates, 0, sizeof(rates));
-    memcpy(rates.v_base, &V[0], sizeof(rates.v_base));
-    memcpy(rates.w_base, &V[3], sizeof(rates.w_base));
-    for (int k = 0; k < n; ++k) {
-        rates.thetadot[k] = V[6 + k];
-    }
-    /* the wheels keep their axial momenta: Omega_i = h_i / J_i - a_i . w_0 */
-    for (int i = 0; i < m->n_wheels; ++i) {
-        rates.wheel_rate[i] = ref->hw[i] / m->wheel_inertia[i] - v3_dot(m->wheel_axis[i], &V[3]);
-    }
     /* O_0 such that the centre of mass is the reference's: r_0 = r_cm - R C_0 / m */
     double r0[3];
     m3_mul_v(r0, &R, w->C[0]);
     for (int i = 0; i < 3; ++i) {
         r0[i] = ref->r_cm[i] - r0[i] / mass;
     }
-    st = msd_state_set(m, r0, q, theta, &rates, ref->t, s);
-    if (st == MSD_OK) {
-        st = msd_state_convert(m, s, MSD_FORM_PAPER);
+    /* the PAPER state (msd_state_set's, with M already factored): p = M V, the wheels keeping
+     * their axial momenta h_i in H_0 */
+    msd_state x;
+    memset(&x, 0, sizeof(x));
+    x.t = ref->t;
+    x.form = MSD_FORM_PAPER;
+    v3_copy(x.r_inertial, r0);
+    q4_normalise(x.q_base, q);
+    memcpy(x.theta, theta, sizeof(double) * (size_t)n);
+    double hsum[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < m->n_wheels; ++i) {
+        x.hw[i] = ref->hw[i];
+        v3_add_scaled(hsum, x.hw[i], m->wheel_axis[i]);
     }
-    return st;
+    msd_form_state_momenta(m, w, V, hsum, &x);
+    if (!msd_all_finite(x.P0, 3) || !msd_all_finite(x.H0, 3) || !msd_all_finite(x.Ha, n) ||
+        !msd_all_finite(x.r_inertial, 3)) {
+        return MSD_ERR_NONFINITE;
+    }
+    *s = x;
+    return MSD_OK;
 }
 
-/* The reference state x0 = x(0, 0), A, B and f of msd_linearize at it (msd_linearize_at with
- * MSD_LINEARIZE_AUTO: in closed form without a load callback), and what the tangents need:
- * V and Vdot = M^-1 p' of the reference (M is constant along it: thetadot = 0) and
- * DP[0][l] = M_,l V, DP[1][l] = M_,l Vdot. */
+/* The reference state x0 = x(0, 0) and what the columns need at it: the closed form's
+ * momentum rows in the rates' coordinates (msd_linearize_exact_rates, at the loads the
+ * callback applies at x0 when there is one), the derivative f0, V and Vdot = M^-1 p' of the
+ * reference (M is constant along it: thetadot = 0) and DPd[l] = M_,l Vdot. */
 typedef struct so_linear {
-    int nx, nu;
-    msd_work w; /* M factored at theta0 */
-    msd_state s;
-    msd_loads loads; /* the loads at x0: the callback's additions frozen in them */
-    msd_mat3 R0;     /* the attitude of the reference at t */
+    msd_work w; /* M factored at theta0 (so_setup) */
+    msd_state s, deriv;
+    msd_loads loads; /* the loads at x0: a callback's additions frozen in them */
     double V[MSD_MAX_DOF], Vd[MSD_MAX_DOF];
-    double DP[2][MSD_MAX_LINKS][MSD_MAX_DOF];
-    double A[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
-    double fx[MSD_LIN_MAX_X];
-    double W[MSD_MAX_DOF + MSD_MAX_WHEELS][MSD_MAX_DOF]; /* the rows used of A's p columns, times M */
+    double pd[MSD_MAX_DOF]; /* p' = [P_0'; H_0'; Ha'] (the wheels' h_i' are zero) */
+    double DPd[1][MSD_MAX_LINKS][MSD_MAX_DOF];
+    msd_rate_partials R;
 } so_linear;
-
-/* Row r of the rows the form uses: the momenta (r < dof), then the wheel momenta. */
-static int so_row(const msd_model *m, int r)
-{
-    const int dof = 6 + m->n;
-    return r < dof ? r : 13 + 2 * m->n + (r - dof);
-}
 
 static msd_status so_linearise(const so_reference *ref, so_linear *L)
 {
     const msd_model *m = ref->m;
-    const int n = m->n, dof = 6 + n, rows = dof + m->n_wheels;
+    const int n = m->n;
     const double zero[MSD_SO_MAX] = {0.0};
-    L->nx = 13 + 2 * n + m->n_wheels;
-    msd_quat_to_matrix_any(ref->q0, &L->R0);
-    L->nu = 6 + n + m->n_wheels;
     memset(L->V, 0, sizeof(L->V));
-    msd_status st = so_state(ref, zero, zero, &L->w, L->V, &L->s);
+    msd_status st = so_state(ref, zero, zero, 1, &L->w, L->V, &L->s);
     msd_work we;
-    /* a load callback: the closed form at the loads it applies at x0, its part apart */
     L->loads = *ref->loads;
     if (st == MSD_OK && ref->loads->callback != NULL) {
-        msd_state d;
-        st = msd_eval(m, &L->s, ref->loads, &we, &d);
+        st = msd_eval(m, &L->s, ref->loads, &we, &L->deriv);
         if (st == MSD_OK) {
             st = msd_work_loads(m, &we, &L->loads);
         }
     }
     if (st == MSD_OK) {
-        st = msd_linearize_at(m, &L->s, &L->loads, MSD_LINEARIZE_AUTO, &we, L->A, L->B, L->fx);
+        st = msd_linearize_exact_rates(m, &L->s, &L->loads, (const double(*)[MSD_MAX_DOF])L->w.M,
+                                       &we, &L->R, &L->deriv);
     }
     for (int i = 0; i < m->n_wheels && st == MSD_OK; ++i) {
-        if (L->fx[so_row(m, dof + i)] != 0.0) {
+        if (L->deriv.hw[i] != 0.0 || m->wheel_friction[i] != 0.0) {
             st = MSD_ERR_UNSUPPORTED; /* wheel friction or torque: h_i is no constant */
         }
     }
     if (st != MSD_OK) {
         return st;
     }
-    double pd[MSD_MAX_DOF];
-    memcpy(pd, L->fx, sizeof(double) * (size_t)dof);
+    double *pd = L->pd;
+    memcpy(pd, L->deriv.P0, sizeof(L->deriv.P0));
+    memcpy(pd + 3, L->deriv.H0, sizeof(L->deriv.H0));
+    memcpy(pd + 6, L->deriv.Ha, sizeof(double) * (size_t)n);
     memset(L->Vd, 0, sizeof(L->Vd));
     msd_stage_solve(m, &L->w, pd, L->Vd);
-    double u[2][MSD_MAX_DOF];
-    memcpy(u[0], L->V, sizeof(L->V));
-    memcpy(u[1], L->Vd, sizeof(L->Vd));
-    st = msd_mass_derivative_products(m, ref->theta0, 2, (const double(*)[MSD_MAX_DOF])u, L->DP);
-    for (int r = 0; r < rows; ++r) {
-        const double *a = &L->A[so_row(m, r) * L->nx];
-        for (int c = 0; c < dof; ++c) {
-            double x = 0.0;
-            for (int k = 0; k < dof; ++k) {
-                x += a[k] * L->w.M[k][c];
-            }
-            L->W[r][c] = x;
-        }
-    }
-    return st;
+    return msd_mass_derivative_products(m, ref->theta0, 1,
+                                        (const double(*)[MSD_MAX_DOF])L->Vd, L->DPd);
 }
 
-/* One column of z = [y; y'; du]: the change of the generalised velocity dV, of the momenta
- * beyond M dV (dp: M_,l V for an angle), of r_inertial and q_base (moves), the angle moved (theta,
- * -1 for none) and the input (in, -1 for none). */
+/* One column of z = [y; y'; du]: the change of the generalised velocity dV and of q_base
+ * (attitude columns only: turns), the angle moved (theta, -1 for none) and the input (in, -1
+ * for none). r_inertial's change does not enter: without a callback the momentum rates do not
+ * depend on it (PAPER form). */
 typedef struct so_tangent {
     double dV[MSD_MAX_DOF];
-    const double *dp;
-    double dr[3], dq[4];
-    int moves; /* dr or dq not zero */
+    int nz[6], count; /* the entries of dV that may not be zero (at most 6) */
+    double dq[4];
+    int turns; /* dq is not zero */
     int theta, in;
 } so_tangent;
 
-/* The rows used of dx'/dz_j = A dx + B du (momenta, then wheel momenta) for one column. */
+/* The momentum rows of dx'/dz_j for one column: Gv dV + Gth_l + Gq dq + the input's unit. */
 static void so_rates(const msd_model *m, const so_linear *L, const so_tangent *t, double *out)
 {
-    const int n = m->n, dof = 6 + n, rows = dof + m->n_wheels;
-    int nz[MSD_MAX_DOF], count = 0; /* dV has at most 6 entries that are not zero */
-    for (int c = 0; c < dof; ++c) {
-        if (t->dV[c] != 0.0) {
-            nz[count++] = c;
-        }
-    }
-    for (int r = 0; r < rows; ++r) {
-        const double *a = &L->A[so_row(m, r) * L->nx];
+    const int n = m->n, dof = 6 + n;
+    const msd_rate_partials *R = &L->R;
+    /* u_k in row 6 + k, F_0 in the P_0 rows, G_0 in the H_0 rows */
+    const int in_row = t->in < 0 ? -1 : (t->in < n ? 6 + t->in : t->in - n);
+    for (int r = 0; r < dof; ++r) {
         double x = 0.0;
-        for (int i = 0; i < count; ++i) {
-            x += L->W[r][nz[i]] * t->dV[nz[i]];
-        }
-        if (t->dp != NULL) {
-            for (int c = 0; c < dof; ++c) {
-                x += a[c] * t->dp[c];
-            }
-        }
-        if (t->moves) { /* only the attitude and angle columns move r_inertial and q_base */
-            for (int i = 0; i < 3; ++i) {
-                x += a[dof + i] * t->dr[i];
-            }
-            for (int i = 0; i < 4; ++i) {
-                x += a[dof + 3 + i] * t->dq[i];
-            }
+        for (int i = 0; i < t->count; ++i) {
+            x += R->Gv[t->nz[i]][r] * t->dV[t->nz[i]];
         }
         if (t->theta >= 0) {
-            x += a[13 + n + t->theta];
+            x += R->Gth[t->theta][r];
         }
-        if (t->in >= 0) {
-            x += L->B[so_row(m, r) * L->nu + t->in];
+        for (int i = 0; t->turns && i < 4; ++i) {
+            x += R->Gq[i][r] * t->dq[i];
         }
         out[r] = x;
+    }
+    if (in_row >= 0) {
+        out[in_row] += 1.0;
+    }
+    for (int i = 0; i < m->n_wheels; ++i) { /* h_i' stays zero (so_linearise) */
+        out[dof + i] = 0.0;
     }
 }
 
@@ -224,8 +195,7 @@ static void so_rates(const msd_model *m, const so_linear *L, const so_tangent *t
  * momentum, centre of mass and wheel momenta, so
  *     dq = q0 (x) [0; dphi / 2],  dV_w = Omega x dphi + dphi',  dV_theta = dtheta',
  *     m dV_v = -dphi x P_0 - M_vw dV_w - M_vtheta dV_theta - (M_,l V)_v dtheta_l,
- *     m dr = -R_0 (dphi x C_0 + M_v,theta_l dtheta_l),
- * and the momenta change by M dV + M_,l V dtheta_l. */
+ * and the momenta change by M dV + M_,l V dtheta_l (in msd_linearize_exact_rates' Gv, Gth). */
 static void so_column_tangent(const so_reference *ref, const so_linear *L, int j,
                               so_tangent *t)
 {
@@ -240,15 +210,16 @@ static void so_column_tangent(const so_reference *ref, const so_linear *L, int j
         t->in = j - 2 * f;
         return;
     }
-    const msd_mat3 *R0 = &L->R0;
-    t->moves = 1;
+    static const int base[6] = {0, 1, 2, 3, 4, 5};
+    memcpy(t->nz, base, sizeof(base));
+    t->count = 3; /* dV_v; and dV_w (phi), or the one rate (phi', dtheta') */
     if (j < 3) { /* phi_j */
+        t->count = 6;
         const double e[3] = {j == 0 ? 1.0 : 0.0, j == 1 ? 1.0 : 0.0, j == 2 ? 1.0 : 0.0};
         const double half[3] = {0.5 * e[0], 0.5 * e[1], 0.5 * e[2]};
-        double ow[3], eP[3], eC[3];
+        double ow[3], eP[3];
         v3_cross(ow, ref->omega, e);
         v3_cross(eP, e, L->s.P0);
-        v3_cross(eC, e, w->C[0]);
         for (int i = 0; i < 3; ++i) {
             t->dV[3 + i] = ow[i];
         }
@@ -260,31 +231,20 @@ static void so_column_tangent(const so_reference *ref, const so_linear *L, int j
             t->dV[i] = x / mass;
         }
         q4_mul_pure(t->dq, ref->q0, half);
-        m3_mul_v(t->dr, R0, eC);
-        for (int i = 0; i < 3; ++i) {
-            t->dr[i] = -t->dr[i] / mass;
-        }
+        t->turns = 1;
         return;
     }
     if (j < f) { /* dtheta_l */
         const int l = j - 3;
-        const double *dp = L->DP[0][l];
-        double dC[3];
         for (int i = 0; i < 3; ++i) {
-            t->dV[i] = -dp[i] / mass;
-            dC[i] = w->M[i][6 + l];
+            t->dV[i] = -L->R.DP[l][i] / mass;
         }
-        t->dp = dp;
         t->theta = l;
-        m3_mul_v(t->dr, R0, dC);
-        for (int i = 0; i < 3; ++i) {
-            t->dr[i] = -t->dr[i] / mass;
-        }
         return;
     }
-    t->moves = 0;
     const int c = 3 + (j - f); /* phi'_i (column 3 + i of V) or dtheta'_k (column 6 + k) */
     t->dV[c] = 1.0;
+    t->nz[t->count++] = c;
     for (int i = 0; i < 3; ++i) {
         t->dV[i] = -w->M[i][c] / mass;
     }
@@ -322,9 +282,10 @@ static msd_status so_callback_eval(void *ctx, double offset, double *out)
     msd_work w;
     msd_state s, d;
     double V[MSD_MAX_DOF] = {0.0};
-    msd_status st = so_state(ref, z, z + f, &w, V, &s);
+    const int zu = 2 * f; /* du within z */
+    msd_status st = so_state(ref, z, &z[f], 0, &w, V, &s);
     msd_loads l = *ref->loads, applied;
-    so_add_inputs(n, z + 2 * f, 1.0, &l);
+    so_add_inputs(n, &z[zu], 1.0, &l);
     if (st == MSD_OK) {
         st = msd_eval(m, &s, &l, &w, &d);
     }
@@ -332,7 +293,7 @@ static msd_status so_callback_eval(void *ctx, double offset, double *out)
         st = msd_work_loads(m, &w, &applied);
     }
     if (st == MSD_OK) {
-        so_add_inputs(n, z + 2 * f, -1.0, &applied);
+        so_add_inputs(n, &z[zu], -1.0, &applied);
         st = msd_eval(m, &c->L->s, &applied, &w, &d);
     }
     if (st != MSD_OK) {
@@ -369,9 +330,42 @@ static msd_status so_callback_column(const so_reference *ref, const so_linear *L
                                  col);
 }
 
+/* b of column j (dof entries, then the wheels'): dp' (the closed form's, and a callback's
+ * part), less the change of Mdot V; MSD_ERR_UNSUPPORTED when a wheel momentum would change. */
+static inline __attribute__((always_inline)) msd_status so_column_b(const so_reference *ref, const so_linear *L, int j, double *b)
+{
+    const msd_model *m = ref->m;
+    const int n = m->n, dof = 6 + n, f = 3 + n;
+    so_tangent t;
+    so_column_tangent(ref, L, j, &t);
+    so_rates(m, L, &t, b);
+    if (ref->loads->callback != NULL) {
+        double g[MSD_DIFF_MAX];
+        const msd_status st = so_callback_column(ref, L, j, g);
+        if (st != MSD_OK) {
+            return st;
+        }
+        for (int r = 0; r < dof + m->n_wheels; ++r) {
+            b[r] += g[r];
+        }
+    }
+    for (int i = 0; i < m->n_wheels; ++i) {
+        if (b[dof + i] != 0.0) {
+            return MSD_ERR_UNSUPPORTED; /* a wheel momentum that the motion would change */
+        }
+    }
+    const double *dMV = j >= 3 && j < f           ? L->DPd[0][j - 3]   /* M_,l Vdot */
+                        : j >= f + 3 && j < 2 * f ? L->R.DP[j - f - 3] /* M_,k V */
+                                                  : NULL;
+    for (int a = 0; dMV != NULL && a < dof; ++a) {
+        b[a] -= dMV[a];
+    }
+    return MSD_OK;
+}
+
 /* The columns MF[j] = M_r dF/dz_j of F(y, y', u) = y'' (z = [y; y'; du]; M_r the reduced mass
- * matrix) and h0 = M_r F(0), from A and B at the reference state (docs/equations.md section
- * 13): with b = dp' - M_,l Vdot dtheta_l - M_,k V dtheta'_k (the change of p' - Mdot V), the
+ * matrix) and h0 = M_r F(0), from the closed form's partials at the reference state
+ * (docs/equations.md section 13): with b = dp' - M_,l Vdot dtheta_l - M_,k V dtheta'_k (the change of p' - Mdot V), the
  * rows of M^-1 b below the translation times M_r are b_r - M_rv b_v / m, and phi'' = dw_0/dt -
  * Omega x phi' adds -M_r[:, phi] (Omega x dphi'). MSD_ERR_UNSUPPORTED when a wheel momentum
  * would change. */
@@ -380,101 +374,72 @@ static msd_status so_form_columns(const so_reference *ref, const so_linear *L,
                                   double (*MF)[MSD_SO_MAX], double *h0)
 {
     const msd_model *m = ref->m;
-    const int n = m->n, dof = 6 + n, f = 3 + n, nu = 6 + n;
+    const int n = m->n, f = 3 + n, nu = 6 + n;
     const double mass = m->mass_composite[0];
     const msd_work *w = &L->w;
-    const double pm[3] = {L->fx[0] / mass, L->fx[1] / mass, L->fx[2] / mass};
+    const double pm[3] = {L->pd[0] / mass, L->pd[1] / mass, L->pd[2] / mass};
     for (int i = 0; i < f; ++i) {
-        double x = L->fx[3 + i];
+        double x = L->pd[3 + i];
         for (int a = 0; a < 3; ++a) {
             x -= w->M[3 + i][a] * pm[a];
         }
         h0[i] = x;
     }
     for (int j = 0; j < 2 * f + nu; ++j) {
-        so_tangent t;
-        so_column_tangent(ref, L, j, &t);
         double b[MSD_MAX_DOF + MSD_MAX_WHEELS];
-        so_rates(m, L, &t, b);
-        if (ref->loads->callback != NULL) {
-            double g[MSD_DIFF_MAX];
-            const msd_status st = so_callback_column(ref, L, j, g);
-            if (st != MSD_OK) {
-                return st;
-            }
-            for (int r = 0; r < dof + m->n_wheels; ++r) {
-                b[r] += g[r];
-            }
-        }
-        for (int i = 0; i < m->n_wheels; ++i) {
-            if (b[dof + i] != 0.0) {
-                return MSD_ERR_UNSUPPORTED; /* a wheel momentum that the motion would change */
-            }
-        }
-        if (j >= 3 && j < f) {
-            for (int a = 0; a < dof; ++a) {
-                b[a] -= L->DP[1][j - 3][a];
-            }
-        } else if (j >= f + 3 && j < 2 * f) {
-            for (int a = 0; a < dof; ++a) {
-                b[a] -= L->DP[0][j - f - 3][a];
-            }
-        }
-        double ow[3] = {0.0, 0.0, 0.0};
-        if (j >= f && j < f + 3) {
-            const double e[3] = {j == f ? 1.0 : 0.0, j == f + 1 ? 1.0 : 0.0,
-                                 j == f + 2 ? 1.0 : 0.0};
-            v3_cross(ow, ref->omega, e);
+        const msd_status st = so_column_b(ref, L, j, b); /* sets dof + wheels entries */
+        if (st != MSD_OK) {
+            return st;
         }
         const double bm[3] = {b[0] / mass, b[1] / mass, b[2] / mass};
         for (int i = 0; i < f; ++i) {
-            double x = b[3 + i];
-            for (int a = 0; a < 3; ++a) {
-                x -= w->M[3 + i][a] * bm[a] + Mr[i][a] * ow[a];
+            MF[j][i] = b[3 + i] - (w->M[3 + i][0] * bm[0] + w->M[3 + i][1] * bm[1] +
+                                   w->M[3 + i][2] * bm[2]);
+        }
+        if (j >= f && j < f + 3) { /* phi' */
+            const double e[3] = {j == f ? 1.0 : 0.0, j == f + 1 ? 1.0 : 0.0,
+                                 j == f + 2 ? 1.0 : 0.0};
+            double ow[3];
+            v3_cross(ow, ref->omega, e);
+            for (int i = 0; i < f; ++i) {
+                MF[j][i] -= Mr[i][0] * ow[0] + Mr[i][1] * ow[1] + Mr[i][2] * ow[2];
             }
-            MF[j][i] = x;
         }
     }
     return MSD_OK;
 }
 
-/* Every entry of the form finite. */
-static int so_finite(const msd_second_order *so)
+/* Every number the form is made of finite: M_r, the columns M_r F_z and h0 (the form's
+ * entries are then finite too: 0.5 a + 0.5 b cannot overflow). */
+static int so_finite(int n, const double (*Mr)[MSD_SO_MAX], const double (*MF)[MSD_SO_MAX],
+                     const double *h0)
 {
-    for (int i = 0; i < so->f; ++i) {
-        if (!isfinite(so->h0[i])) {
-            return 0;
-        }
-        for (int j = 0; j < so->f; ++j) {
-            if (!isfinite(so->M[i][j]) || !isfinite(so->D[i][j]) || !isfinite(so->G[i][j]) ||
-                !isfinite(so->K[i][j]) || !isfinite(so->N[i][j])) {
-                return 0;
-            }
-        }
-        for (int j = 0; j < so->nu; ++j) {
-            if (!isfinite(so->H[i][j])) {
-                return 0;
-            }
-        }
+    const int f = 3 + n, cols = 2 * f + 6 + n;
+    int ok = msd_all_finite(h0, f);
+    for (int i = 0; i < f && ok; ++i) {
+        ok = msd_all_finite(Mr[i], f);
     }
-    return 1;
+    for (int j = 0; j < cols && ok; ++j) {
+        ok = msd_all_finite(MF[j], f);
+    }
+    return ok;
 }
 
-/* The reference motion of a state; MSD_ERR_NOT_STEADY when its joints move. */
+/* The reference motion of a state, and in w the mass matrix factored at its angles;
+ * MSD_ERR_NOT_STEADY when its joints move. */
 static msd_status so_setup(const msd_model *model, const msd_state *state,
-                           const msd_loads *loads, so_reference *ref)
+                           const msd_loads *loads, so_reference *ref, msd_work *wf)
 {
     msd_state paper = *state;
     msd_status st = msd_state_convert(model, &paper, MSD_FORM_PAPER);
     msd_rates rates;
-    msd_work w;
-    if (st == MSD_OK) {
-        st = msd_rates_get(model, &paper, &w, &rates);
+    msd_work *w = wf;
+    if (st == MSD_OK) { /* Omega: the bits of msd_rates_get */
+        st = msd_rates_get(model, &paper, w, &rates);
     }
-    /* the composite first moment C_0 below: formed by the factorisation (the articulated rate
-     * path of msd_rates_get does not form it) */
-    if (st == MSD_OK) {
-        st = msd_factor_mass_matrix(model, paper.theta, &w);
+    /* M factored for the tangents and C_0 below: the Cholesky rate path leaves it so */
+    if (st == MSD_OK && model->rates_method == MSD_RATES_ARTICULATED) {
+        st = msd_factor_mass_matrix(model, paper.theta, w);
     }
     if (st != MSD_OK) {
         return st;
@@ -496,7 +461,7 @@ static msd_status so_setup(const msd_model *model, const msd_state *state,
     msd_mat3 R;
     msd_quat_to_matrix_any(paper.q_base, &R);
     m3_mul_v(ref->P_inertial, &R, paper.P0);
-    m3_mul_v(ref->r_cm, &R, w.C[0]);
+    m3_mul_v(ref->r_cm, &R, w->C[0]);
     for (int i = 0; i < 3; ++i) {
         ref->r_cm[i] = paper.r_inertial[i] + ref->r_cm[i] / model->mass_composite[0];
     }
@@ -504,31 +469,37 @@ static msd_status so_setup(const msd_model *model, const msd_state *state,
 }
 
 /* The reduced mass matrix (NEWEUL Eq. 16): the Schur complement of the translational block
- * m 1 of M at the reference. */
+ * m 1 of M at the reference, symmetric bit for bit. */
 static void so_reduced_mass(const msd_model *model, const msd_work *w,
                             double (*Mr)[MSD_SO_MAX])
 {
     const int f = 3 + model->n;
     const double mass = model->mass_composite[0];
     double Mm[3][MSD_SO_MAX]; /* the translational rows over the mass */
+    int normal = 1;           /* no quotient underflowed (else the product is divided) */
     for (int a = 0; a < 3; ++a) {
         for (int j = 0; j < f; ++j) {
-            Mm[a][j] = w->M[a][3 + j] / mass;
+            const double x = w->M[a][3 + j];
+            Mm[a][j] = x / mass;
+            normal &= x == 0.0 || fabs(Mm[a][j]) >= DBL_MIN;
         }
     }
-    for (int i = 0; i < f; ++i) {
-        for (int j = 0; j < f; ++j) {
+    for (int i = 0; i < f; ++i) { /* the upper triangle, mirrored: exactly symmetric */
+        for (int j = i; j < f; ++j) {
             double s = w->M[3 + i][3 + j];
             for (int a = 0; a < 3; ++a) {
-                s -= w->M[3 + i][a] * Mm[a][j];
+                s -= normal ? w->M[3 + i][a] * Mm[a][j]
+                            : w->M[3 + i][a] * w->M[a][3 + j] / mass;
             }
             Mr[i][j] = s;
+            Mr[j][i] = s;
         }
     }
 }
 
 /* The form from M_r F's columns (so_form_columns): K = -M_r F_y, C = -M_r F_y', H = M_r F_u,
- * D, G and K, N the symmetric and skew parts of C and K (NEWEUL Eq. 6). */
+ * D, G and K, N the symmetric and skew parts of C and K (NEWEUL Eq. 6), exactly symmetric
+ * and skew (0.5 a + 0.5 b: a sum in either order is the same double). */
 static void so_assemble(int n, const double (*MF)[MSD_SO_MAX], msd_second_order *so)
 {
     const int f = 3 + n, nu = 6 + n;
@@ -539,10 +510,10 @@ static void so_assemble(int n, const double (*MF)[MSD_SO_MAX], msd_second_order 
         for (int j = 0; j < f; ++j) {
             const double cij = -MF[f + j][i], cji = -MF[f + i][j];
             const double kij = -MF[j][i], kji = -MF[i][j];
-            so->D[i][j] = 0.5 * (cij + cji);
-            so->G[i][j] = 0.5 * (cij - cji);
-            so->K[i][j] = 0.5 * (kij + kji);
-            so->N[i][j] = 0.5 * (kij - kji);
+            so->D[i][j] = 0.5 * cij + 0.5 * cji;
+            so->G[i][j] = 0.5 * cij - 0.5 * cji;
+            so->K[i][j] = 0.5 * kij + 0.5 * kji;
+            so->N[i][j] = 0.5 * kij - 0.5 * kji;
         }
     }
 }
@@ -564,32 +535,37 @@ msd_status msd_second_order_form(const msd_model *model, const msd_state *state,
         msd_loads_zero(&l);
     }
     so_reference ref;
-    if (st == MSD_OK) {
-        st = so_setup(model, state, &l, &ref);
-    }
     so_linear L;
+    if (st == MSD_OK) {
+        st = so_setup(model, state, &l, &ref, &L.w);
+    }
     if (st == MSD_OK) {
         st = so_linearise(&ref, &L);
     }
     if (st != MSD_OK) {
         return st;
     }
-    msd_second_order so;
-    memset(&so, 0, sizeof(so));
-    so.f = 3 + model->n;
-    so.nu = 6 + model->n;
-    v3_copy(so.omega, ref.omega);
-    so_reduced_mass(model, &L.w, so.M);
+    const int n = model->n, f = 3 + n;
+    double Mr[MSD_SO_MAX][MSD_SO_MAX] = {{0.0}}, h0[MSD_SO_MAX];
     double MF[2 * MSD_SO_MAX + 6 + MSD_MAX_LINKS][MSD_SO_MAX];
-    st = so_form_columns(&ref, &L, (const double(*)[MSD_SO_MAX])so.M, MF, so.h0);
+    so_reduced_mass(model, &L.w, Mr);
+    st = so_form_columns(&ref, &L, (const double(*)[MSD_SO_MAX])Mr, MF, h0);
+    if (st == MSD_OK && !so_finite(n, (const double(*)[MSD_SO_MAX])Mr,
+                                   (const double(*)[MSD_SO_MAX])MF, h0)) {
+        st = MSD_ERR_NONFINITE;
+    }
     if (st != MSD_OK) {
         return st;
     }
-    so_assemble(model->n, (const double(*)[MSD_SO_MAX])MF, &so);
-    if (!so_finite(&so)) {
-        return MSD_ERR_NONFINITE;
+    memset(out, 0, sizeof(*out)); /* nothing fails from here: out written on success only */
+    out->f = f;
+    out->nu = 6 + n;
+    v3_copy(out->omega, ref.omega);
+    for (int i = 0; i < f; ++i) {
+        memcpy(out->M[i], Mr[i], sizeof(double) * (size_t)f);
     }
-    *out = so;
+    memcpy(out->h0, h0, sizeof(double) * (size_t)f);
+    so_assemble(n, (const double(*)[MSD_SO_MAX])MF, out);
     return MSD_OK;
 }
 

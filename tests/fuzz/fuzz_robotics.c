@@ -1643,14 +1643,17 @@ static void check_second_order(fz_reader *r, const msd_loads *ld, fz_cb *cb)
             FZ_REQUIRE(so_out.K[i][j] == so_out.K[j][i]);
             FZ_REQUIRE(so_out.G[i][j] == -so_out.G[j][i]);
             FZ_REQUIRE(so_out.N[i][j] == -so_out.N[j][i]);
-            /* the Schur complement of the translational block of M */
-            double x = cx.M[(3 + i) * dof + 3 + j], mag = fabs(x);
+            /* the Schur complement of the translational block of M, its products in long
+             * double (x87: their exponent range holds m_ia m_aj, which underflows in double
+             * for a tiny mass, where the library divides first) */
+            long double x = cx.M[(3 + i) * dof + 3 + j], mag = fabsl(x);
             for (int a = 0; a < 3; ++a) {
-                const double t = cx.M[(3 + i) * dof + a] * cx.M[a * dof + 3 + j] / mass;
+                const long double t =
+                    (long double)cx.M[(3 + i) * dof + a] * cx.M[a * dof + 3 + j] / mass;
                 x -= t;
-                mag += fabs(t);
+                mag += fabsl(t);
             }
-            FZ_NEAR(so_out.M[i][j], x, 2.0 * gam(6) * mag + 1e-300);
+            FZ_NEAR(so_out.M[i][j], (double)x, 2.0 * gam(6) * (double)mag + 1e-300);
         }
     }
     check_so_eigenvalues(&so_out);

@@ -27,8 +27,8 @@
 
 #include <stdlib.h>
 
-/* msd's D, G, K, N, H come from the closed-form A and B of msd_linearize and the tangents of
- * the reference (documented: round-off, 1e-11 for n <= 5), a load callback's part from
+/* msd's D, G, K, N, H come from the closed form of msd_linearize and the tangents of
+ * the reference (documented: 3e-12 for n <= 5), a load callback's part from
  * fourth-order differences of that part alone; its M is documented as the Schur complement of
  * its mass matrix and h0 as exact to round-off */
 static double TOL = 1e-10;
@@ -1164,9 +1164,9 @@ static void test_orbit_form_and_drift(void)
     CHECK(paper_vs_orbit <= TOL);
 }
 
-/* The same cases on chains up to 16 links: round-off grows with N (measured at N = 16: 2.9e-9
- * of N's scale in the drifting ORBIT case, 1.4e-10 with the PD callback, 2e-12 elsewhere), so
- * the tolerance is 1e-8 here. */
+/* The same cases on chains up to 16 links: round-off grows with N (measured at N = 16: 9.2e-10
+ * of N's scale in the drifting ORBIT case, 1.5e-10 with the PD callback, 3.3e-12 elsewhere),
+ * so the tolerance is 1e-8 here. */
 static void test_long_chains(void)
 {
     NMAX_TEST = MSD_MAX_LINKS < 16 ? MSD_MAX_LINKS : 16;
