@@ -3,12 +3,14 @@
  * msd_step_jacobians (RK4, fixed-step RK45, dt 0.01 s) with the closed-form stage Jacobians,
  * on random chains (random axes) moving at random rates with joint torques and a base force.
  * Medians of 21 samples; an evaluation is timed as the mean of 200 calls per sample.
- * Usage: msd_derivative_cost [--trees | --controller] (random trees with prismatic joints
- * instead; or the joint controller as the load callback: msd_linearize's closed form with the
- * controller's part differenced against the differences of the whole f). */
+ * Usage: msd_derivative_cost [--trees | --controller | --gravity] (random trees with prismatic
+ * joints instead; or a load callback, the joint controller or Earth's gravity (point mass and
+ * J2, the chain 7000 km from the centre): msd_linearize (AUTO) with the callback's part alone
+ * differenced against the differences of the whole f). */
 #define _POSIX_C_SOURCE 199309L
 #include "bench_util.h"
 #include "msd_control.h"
+#include "msd_gravity.h"
 #include "msd_linearize.h"
 #include "test_models.h"
 
@@ -53,7 +55,13 @@ int main(int argc, char **argv)
 {
     const int tree = argc > 1 && strcmp(argv[1], "--trees") == 0;
     const int controlled = argc > 1 && strcmp(argv[1], "--controller") == 0;
+    const int gravity = argc > 1 && strcmp(argv[1], "--gravity") == 0;
     static msd_control ctrl;
+    static msd_gravity earth;
+    if (gravity && msd_gravity_earth(&earth) != MSD_OK) {
+        fprintf(stderr, "msd_gravity_earth failed\n");
+        return 1;
+    }
     static msd_model m;
     static msd_state s;
     static msd_work w;
@@ -62,7 +70,10 @@ int main(int argc, char **argv)
     msd_step_options rk45 = rk4;
     rk45.method = MSD_RK45;
     printf("%s, median microseconds; ratios in the same run\n",
-           tree ? "trees" : (controlled ? "chains under the joint controller" : "chains"));
+           tree         ? "trees"
+           : controlled ? "chains under the joint controller"
+           : gravity    ? "chains in Earth's gravity (callback)"
+                        : "chains");
     printf("N,derivatives_us,exact_AB_us,exact_over_derivatives,difference_AB_us,"
            "difference_over_derivatives,step_rk4_us,rk4_over_exact,step_rk45_us,"
            "rk45_over_exact\n");
@@ -91,6 +102,11 @@ int main(int argc, char **argv)
             ld.callback = msd_control_load_callback;
             ld.user = &ctrl;
         }
+        if (gravity) {
+            s.r_inertial[0] += 7.0e6;
+            ld.callback = msd_gravity_load_callback;
+            ld.user = &earth;
+        }
         double t[T_COUNT][REPS];
         msd_status st = MSD_OK;
         for (int rep = 0; rep < REPS && st == MSD_OK; ++rep) {
@@ -102,7 +118,8 @@ int main(int argc, char **argv)
             double t1 = now_ns();
             t[T_EVAL][rep] = (t1 - t0) * 1e-3 / BATCH;
             const msd_linearize_method how[2] = {
-                controlled ? MSD_LINEARIZE_AUTO : MSD_LINEARIZE_EXACT, MSD_LINEARIZE_DIFFERENCE};
+                controlled || gravity ? MSD_LINEARIZE_AUTO : MSD_LINEARIZE_EXACT,
+                MSD_LINEARIZE_DIFFERENCE};
             for (int k = 0; k < 2 && st == MSD_OK; ++k) {
                 t0 = now_ns();
                 st = msd_linearize_by(&m, &s, &ld, how[k], A, B, NULL);

@@ -23,10 +23,9 @@ msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu);
 
 /* How A and B are formed. */
 typedef enum msd_linearize_method {
-    MSD_LINEARIZE_AUTO = 0,      /* in closed form when the loads have no callback; with the
-                                    joint controller as the only callback, the closed form
-                                    with the controller's part alone differenced; by
-                                    differences with any other callback (the default) */
+    MSD_LINEARIZE_AUTO = 0,      /* in closed form, with a load callback's part alone
+                                    differenced: the joint controller's torque law, or any
+                                    other callback's loads (the default) */
     MSD_LINEARIZE_EXACT = 1,     /* in closed form only: MSD_ERR_UNSUPPORTED with a callback */
     MSD_LINEARIZE_DIFFERENCE = 2 /* by differences always (the test oracle of the closed form) */
 } msd_linearize_method;
@@ -51,8 +50,16 @@ typedef enum msd_linearize_method {
  * loads the evaluation used (its torques frozen in them), dtau/dx = tau_theta + tau_thetadot
  * dthetadot/dx, the partials by fourth-order differences of msd_control_torques alone and
  * dthetadot/dx from A_c's theta rows (tests/unit/test_linearize.c: within 8.2e-10 of the
- * differences of the whole f, limits included). Any other callback (gravity, a user's, a chain):
- * MSD_LINEARIZE_AUTO differences the whole f; the closed form does not reach into it.
+ * differences of the whole f, limits included). ANY OTHER CALLBACK (gravity, a user's, a
+ * chain): MSD_LINEARIZE_AUTO takes A_c, B_c in closed form at the loads the evaluation applied
+ * (the callback's additions at this state frozen in them) and adds the callback's own part:
+ * for every column of x and u the derivative dL of its additions alone (all the loads it adds,
+ * on every body, fourth-order differences with steps 1e-4 (1 + |x_j|)), mapped through f, which
+ * is affine in the loads, by one evaluation, f(x, L + dL) - f(x, L) (none where dL = 0).
+ * Springs and dampers applied by a callback give the closed form of the same springs and
+ * dampers in the model to 2.2e-12, where the differences of the whole f are 4.1e-10 off
+ * (tests/unit/test_linearize.c); cost 1.1 to 1.4 times the differences' (4 evaluations per
+ * column for the loads, bench/RESULTS.md "Derivatives", `--gravity`).
  * A method out of range is MSD_ERR_OPTION; outputs are written only on success. Stack: about
  * 115 KB in closed form, 70 KB by differences (gcc 12 -O3 -fstack-usage, the frames down the
  * deepest path, default capacities). */

@@ -51,8 +51,12 @@ void msd_chol6_solve(const msd_mat6 *F, double x[6]);
 
 /* ---- difference.c ---- */
 
-/* Largest column of a difference: msd_linearize's state (the second-order form's f is less). */
-#define MSD_DIFF_MAX MSD_LIN_MAX_X
+/* The loads as a vector (linearize.c): force[k], moment[k] (k = 0..n), accel_inertial, u,
+ * u_wheel. */
+#define MSD_LOAD_VECTOR_MAX (6 * (MSD_MAX_LINKS + 1) + 3 + MSD_MAX_LINKS + MSD_MAX_WHEELS)
+/* Largest column of a difference: msd_linearize's state or a load vector (the second-order
+ * form's f is less). */
+#define MSD_DIFF_MAX (MSD_LIN_MAX_X > MSD_LOAD_VECTOR_MAX ? MSD_LIN_MAX_X : MSD_LOAD_VECTOR_MAX)
 /* The function differenced: its count values at the point moved by offset along one variable. */
 typedef msd_status (*msd_diff_fn)(void *ctx, double offset, double *out);
 /* col (count <= MSD_DIFF_MAX entries) = d fn / d offset at 0, fourth order (Richardson):

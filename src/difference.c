@@ -1,6 +1,6 @@
 /* difference.c - the fourth-order central-difference column of the analysis (Richardson
- * extrapolation of two central differences), used by linearize.c (A, B) and second_order.c
- * (the columns of F_y, F_y', F_u). */
+ * extrapolation of two central differences), used by linearize.c (A, B, a load callback's
+ * loads) and second_order.c (a load callback's part of the momentum rates). */
 #include "analysis.h"
 
 _Static_assert(MSD_SO_MAX <= MSD_DIFF_MAX, "a second-order column fits a difference column");

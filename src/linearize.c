@@ -1,8 +1,7 @@
 /* linearize.c - the state-space matrices A = df/dx and B = df/du of the momentum-state
- * dynamics about a state and input: in closed form (linearize_exact.c) or by fourth-order
- * central differences of the derivative evaluation (Richardson extrapolation of two central
- * differences), the test oracle and the fallback where the closed form does not reach (a load
- * callback). The evaluation used is the unchecked one of the integrator's stages: perturbed
+ * dynamics about a state and input: in closed form (linearize_exact.c), with a load callback's
+ * part alone differenced, or by fourth-order central differences of the derivative evaluation
+ * (Richardson extrapolation of two central differences), the test oracle. The evaluation used is the unchecked one of the integrator's stages: perturbed
  * attitude quaternions are slightly off unit norm, which the public checks would refuse. */
 #include "analysis.h"
 #include "msd_control.h"
@@ -277,6 +276,126 @@ static msd_status linearize_with_controller(const msd_model *model, const msd_st
     return st;
 }
 
+/* ---- any other load callback: its part alone differenced ---- */
+
+/* Pointers to the entries of the load vector (MSD_LOAD_VECTOR_MAX) within loads. */
+static int load_entries(const msd_model *m, msd_loads *l, double **e)
+{
+    int k = 0;
+    for (int b = 0; b <= m->n; ++b) {
+        for (int i = 0; i < 3; ++i) {
+            e[k++] = &l->force[b][i];
+            e[k++] = &l->moment[b][i];
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        e[k++] = &l->accel_inertial[i];
+    }
+    for (int i = 0; i < m->n; ++i) {
+        e[k++] = &l->u[i];
+    }
+    for (int i = 0; i < m->n_wheels; ++i) {
+        e[k++] = &l->u_wheel[i];
+    }
+    return k;
+}
+
+/* The callback's additions (the loads an evaluation applied less the loads it was given) with
+ * the scalar *p of the state or of the given loads at x0 + offset: the function of one
+ * column. */
+typedef struct cb_column {
+    const msd_model *m;
+    msd_state *s;
+    msd_loads *l;
+    msd_work *w;
+    double *p;
+    double x0;
+} cb_column;
+
+static msd_status cb_eval(void *ctx, double offset, double *add)
+{
+    cb_column *c = ctx;
+    *c->p = c->x0 + offset;
+    msd_state d;
+    msd_loads applied;
+    msd_status st = msd_eval(c->m, c->s, c->l, c->w, &d);
+    if (st == MSD_OK) {
+        st = msd_work_loads(c->m, c->w, &applied);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    double *ea[MSD_LOAD_VECTOR_MAX], *eg[MSD_LOAD_VECTOR_MAX];
+    const int count = load_entries(c->m, &applied, ea);
+    (void)load_entries(c->m, c->l, eg);
+    for (int i = 0; i < count; ++i) {
+        add[i] = *ea[i] - *eg[i];
+    }
+    return MSD_OK;
+}
+
+/* AUTO with any other callback (msd_linearize.h): A_c, B_c in closed form at the loads the
+ * evaluation applied (the callback's additions of this state frozen in them), then for every
+ * column of x and u the derivative of the additions alone, dL, by fourth-order differences
+ * (steps as the differences', 1e-4 (1 + |x_j|)) and its share of f, which is affine in the
+ * loads: f(x, L0 + dL) - f(x, L0), one evaluation, none where dL = 0. */
+static msd_status linearize_with_callback(const msd_model *model, const msd_state *state,
+                                          const msd_loads *loads, msd_work *w, double *A,
+                                          double *B, double *f)
+{
+    msd_state d;
+    memset(&d, 0, sizeof(d));
+    msd_loads frozen;
+    msd_status st = msd_eval(model, state, loads, w, &d);
+    if (st == MSD_OK) {
+        st = msd_work_loads(model, w, &frozen);
+    }
+    if (st == MSD_OK) {
+        st = msd_linearize_exact_at(model, state, &frozen, w, A, B, &d);
+    }
+    if (st != MSD_OK) {
+        return st;
+    }
+    derivative_vector(model, &d, f);
+    msd_state s = *state;
+    msd_loads l = *loads;
+    double *xe[MSD_LIN_MAX_X], *ue[MSD_LIN_MAX_U];
+    const int nx = state_entries(model, &s, xe);
+    const int nu = input_entries(model, &l, ue);
+    static const double REL_STEP = 1e-4;
+    for (int j = 0; j < nx + nu && st == MSD_OK; ++j) {
+        double dL[MSD_LOAD_VECTOR_MAX] = {0.0}, fm[MSD_LIN_MAX_X] = {0.0};
+        cb_column c = {model, &s, &l, w, j < nx ? xe[j] : ue[j - nx], 0.0};
+        c.x0 = *c.p;
+        st = msd_difference_column(cb_eval, &c, REL_STEP * (1.0 + fabs(c.x0)),
+                                   MSD_LOAD_VECTOR_MAX, dL);
+        *c.p = c.x0;
+        msd_loads moved = frozen;
+        double *em[MSD_LOAD_VECTOR_MAX];
+        const int count = load_entries(model, &moved, em);
+        int zero = 1;
+        for (int i = 0; i < count; ++i) {
+            zero &= dL[i] == 0.0;
+            *em[i] += dL[i];
+        }
+        if (st != MSD_OK || zero) {
+            continue;
+        }
+        st = eval_vector(model, state, &moved, w, fm);
+        for (int i = 0; i < nx && st == MSD_OK; ++i) {
+            if (j < nx) {
+                A[i * nx + j] += fm[i] - f[i];
+            } else {
+                B[i * nu + (j - nx)] += fm[i] - f[i];
+            }
+        }
+    }
+    if (st == MSD_OK && (!msd_all_finite(A, nx * nx) || !msd_all_finite(B, nx * nu))) {
+        st = MSD_ERR_NONFINITE;
+    }
+    return st;
+}
+
 msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
                             const msd_loads *loads, msd_linearize_method method, msd_work *w,
                             double *A, double *B, double *f)
@@ -284,6 +403,9 @@ msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
     const msd_control *ctl = controller_alone(loads);
     if (method == MSD_LINEARIZE_AUTO && ctl != NULL) {
         return linearize_with_controller(model, state, loads, ctl, w, A, B, f);
+    }
+    if (method == MSD_LINEARIZE_AUTO && loads != NULL && loads->callback != NULL) {
+        return linearize_with_callback(model, state, loads, w, A, B, f);
     }
     if (method != MSD_LINEARIZE_DIFFERENCE) {
         msd_state d;

@@ -241,11 +241,11 @@ static void bad_input_is_rejected(void)
         CHECK_MSG(clean, "output %d written on error", b);
     }
     CHECK(((unsigned char *)A)[0] == before);
-    /* with a callback AUTO differences; without, it is the closed form, bit for bit */
+    /* with a callback that adds nothing AUTO is the closed form (its part is zero), and so is
+     * it without a callback, bit for bit */
     static double A2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
     CHECK_STATUS(msd_linearize_by(&m, &s, &with_cb, MSD_LINEARIZE_AUTO, A, B, NULL), MSD_OK);
-    CHECK_STATUS(msd_linearize_by(&m, &s, &with_cb, MSD_LINEARIZE_DIFFERENCE, A2, B2, NULL),
-                 MSD_OK);
+    CHECK_STATUS(msd_linearize_by(&m, &s, NULL, MSD_LINEARIZE_EXACT, A2, B2, NULL), MSD_OK);
     CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
     CHECK(memcmp(B, B2, sizeof(double) * (size_t)(nx * nu)) == 0);
     CHECK_STATUS(msd_linearize(&m, &s, NULL, A, B, NULL), MSD_OK);
@@ -256,8 +256,8 @@ static void bad_input_is_rejected(void)
 
 /* The joint controller as the only callback: MSD_LINEARIZE_AUTO takes the closed form with the
  * controller's part alone differenced (msd_linearize.h); against the differences of the whole
- * f, both forms, with torque and rate limits; with a chained callback it differences the whole
- * f, bit for bit the differences. */
+ * f, both forms, with torque and rate limits; with a chained callback the general path (the
+ * callbacks' loads differenced), against the same differences. */
 static int chained(const msd_model *model, const msd_state *state, const msd_rates *rates,
                    const double *Ja, msd_loads *loads, void *user)
 {
@@ -310,15 +310,139 @@ static void controller_part_alone_differenced(void)
         }
         CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) != 0); /* not the differences */
         worst = fmax(worst, fmax(ea / sa, eb / sb));
-        /* a chained callback: the differences of the whole f */
+        /* a chained callback: the closed form with the callbacks' part differenced (the
+         * general path), again within the differences' round-off */
         CHECK_STATUS(msd_control_set_chain(&c, chained, NULL), MSD_OK);
         CHECK_STATUS(msd_linearize(&m, &s, &l, A, B, NULL), MSD_OK);
         CHECK_STATUS(msd_linearize_by(&m, &s, &l, MSD_LINEARIZE_DIFFERENCE, A2, B2, NULL), MSD_OK);
-        CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
+        CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) != 0);
+        for (int i = 0; i < nx * nx; ++i) {
+            worst = fmax(worst, fabs(A[i] - A2[i]) / sa);
+        }
     }
     printf("  controller: closed form with its part differenced, %.2e from the differences\n",
            worst);
     CHECK_MSG(worst < 1e-8, "%.3e from the differences", worst);
+}
+
+/* ---- any other callback: its part alone differenced ---- */
+
+/* Joint springs and dampers through the callback, u_k += -k_k (theta_k - theta0_k) - c_k
+ * thetadot_k, and (scale != 0) u_1 += scale u_1: the callback reads the torque it is given. */
+typedef struct spring_cb {
+    int n;
+    double k[MSD_MAX_LINKS], theta0[MSD_MAX_LINKS], c[MSD_MAX_LINKS];
+    double scale;
+} spring_cb;
+
+static int springs_by_callback(const msd_model *model, const msd_state *state,
+                               const msd_rates *rates, const double *Ja, msd_loads *loads,
+                               void *user)
+{
+    (void)model, (void)Ja;
+    const spring_cb *sc = user;
+    const double u1 = loads->u[0];
+    for (int k = 0; k < sc->n; ++k) {
+        loads->u[k] -= sc->k[k] * (state->theta[k] - sc->theta0[k]) + sc->c[k] * rates->thetadot[k];
+    }
+    loads->u[0] += sc->scale * u1;
+    return 0;
+}
+
+static double rel_apart(const double *X, const double *Y, int count)
+{
+    double e = 0.0, s = 0.0;
+    for (int i = 0; i < count; ++i) {
+        e = fmax(e, fabs(X[i] - Y[i]));
+        s = fmax(s, fabs(Y[i]));
+    }
+    return s > 0.0 ? e / s : e;
+}
+
+/* The same springs and dampers in the model (closed form, no callback) and through a callback
+ * (MSD_LINEARIZE_AUTO: the closed form without them, their loads differenced) give the same A,
+ * B to round-off, where the differences of the whole f are 100 times less accurate; a
+ * callback that scales the torque it is given scales B's column; both forms. */
+static void callback_part_alone_differenced(void)
+{
+    tu_rng r = {5151};
+    static double A2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    static double A3[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B3[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    double worst_auto = 0.0, worst_diff = 0.0, worst_scale = 0.0;
+    for (int trial = 0; trial < 10; ++trial) {
+        const int n = 1 + (trial * 5) % 16;
+        msd_body base;
+        msd_link links[MSD_MAX_LINKS], bare[MSD_MAX_LINKS];
+        tu_random_model(&r, n, trial % 4, &base, links);
+        spring_cb sc = {n, {0.0}, {0.0}, {0.0}, 0.0};
+        for (int k = 0; k < n; ++k) {
+            links[k].spring_k = sc.k[k] = tu_uniform(&r, 0.0, 80.0);
+            links[k].spring_theta0 = sc.theta0[k] = tu_uniform(&r, -0.5, 0.5);
+            links[k].damper_c = sc.c[k] = tu_uniform(&r, 0.0, 6.0);
+            bare[k] = links[k];
+            bare[k].spring_k = 0.0;
+            bare[k].spring_theta0 = 0.0;
+            bare[k].damper_c = 0.0;
+        }
+        static msd_model ms, m0;
+        static msd_state ss, s0;
+        CHECK_STATUS(msd_model_build(&ms, &base, links, n), MSD_OK);
+        CHECK_STATUS(msd_model_build(&m0, &base, bare, n), MSD_OK);
+        double pos[3], q[4], theta[MSD_MAX_LINKS];
+        for (int i = 0; i < 3; ++i) {
+            pos[i] = tu_uniform(&r, -10.0, 10.0);
+        }
+        tu_random_quat(&r, q);
+        for (int k = 0; k < n; ++k) {
+            theta[k] = tu_uniform(&r, -3.0, 3.0);
+        }
+        msd_rates v;
+        tu_random_rates(&r, n, 0.4, &v);
+        CHECK_STATUS(msd_state_set(&ms, pos, q, theta, &v, 0.0, &ss), MSD_OK);
+        CHECK_STATUS(msd_state_set(&m0, pos, q, theta, &v, 0.0, &s0), MSD_OK);
+        if (trial % 2 == 1) {
+            CHECK_STATUS(msd_state_convert(&ms, &ss, MSD_FORM_ORBIT), MSD_OK);
+            CHECK_STATUS(msd_state_convert(&m0, &s0, MSD_FORM_ORBIT), MSD_OK);
+        }
+        msd_loads constant, cb;
+        msd_loads_zero(&constant);
+        for (int i = 0; i < 3; ++i) {
+            constant.force[n][i] = tu_uniform(&r, -5.0, 5.0);
+            constant.moment[0][i] = tu_uniform(&r, -5.0, 5.0);
+        }
+        constant.u[0] = tu_uniform(&r, -3.0, 3.0);
+        cb = constant;
+        cb.callback = springs_by_callback;
+        cb.user = &sc;
+        int nx, nu;
+        CHECK_STATUS(msd_linear_sizes(&m0, &nx, &nu), MSD_OK);
+        CHECK_STATUS(msd_linearize_by(&ms, &ss, &constant, MSD_LINEARIZE_EXACT, A, B, NULL),
+                     MSD_OK);
+        CHECK_STATUS(msd_linearize(&m0, &s0, &cb, A2, B2, NULL), MSD_OK);
+        CHECK_STATUS(msd_linearize_by(&m0, &s0, &cb, MSD_LINEARIZE_DIFFERENCE, A3, B3, NULL),
+                     MSD_OK);
+        const double ea = fmax(rel_apart(A2, A, nx * nx), rel_apart(B2, B, nx * nu));
+        const double ed = fmax(rel_apart(A3, A, nx * nx), rel_apart(B3, B, nx * nu));
+        worst_auto = fmax(worst_auto, ea);
+        worst_diff = fmax(worst_diff, ed);
+        /* the callback scales the torque it is given: B's first column by 1 + scale */
+        sc.scale = 0.5;
+        CHECK_STATUS(msd_linearize(&m0, &s0, &cb, A2, B2, NULL), MSD_OK);
+        double e = 0.0, scale = 0.0;
+        for (int i = 0; i < nx; ++i) {
+            e = fmax(e, fabs(B2[i * nu] - 1.5 * B[i * nu]));
+            scale = fmax(scale, fabs(B[i * nu]));
+        }
+        worst_scale = fmax(worst_scale, e / scale);
+    }
+    printf("  springs and dampers by a callback against the model's (closed form): AUTO %.2e,\n"
+           "  differences of the whole f %.2e; a callback scaling its torque: B %.2e\n",
+           worst_auto, worst_diff, worst_scale);
+    CHECK_MSG(worst_auto < 1e-11, "AUTO %.3e from the closed form", worst_auto);
+    CHECK(worst_auto < 1e-2 * worst_diff);
+    /* the callback's torque, 240 N m of springs beside the 1e-4 step, rounds to 5e-14 N m: the
+     * quotient is good to about 1e-10 */
+    CHECK_MSG(worst_scale < 1e-9, "scaled torque %.3e", worst_scale);
 }
 
 int main(void)
@@ -326,5 +450,6 @@ int main(void)
     RUN(linearisation_matches_structure_and_differences);
     RUN(bad_input_is_rejected);
     RUN(controller_part_alone_differenced);
+    RUN(callback_part_alone_differenced);
     return TU_RESULT();
 }
