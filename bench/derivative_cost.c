@@ -3,9 +3,10 @@
  * msd_step_jacobians (RK4, fixed-step RK45, dt 0.01 s) with the closed-form stage Jacobians,
  * on random chains (random axes) moving at random rates with joint torques and a base force.
  * Medians of 21 samples; an evaluation is timed as the mean of 200 calls per sample.
- * Usage: msd_derivative_cost [--trees | --controller | --gravity] (random trees with prismatic
- * joints instead; or a load callback, the joint controller or Earth's gravity (point mass and
- * J2, the chain 7000 km from the centre): msd_linearize (AUTO) with the callback's part alone
+ * Usage: msd_derivative_cost [--trees | --controller | --gravity | --gravity-tangent] (random
+ * trees with prismatic joints instead; or a load callback, the joint controller or Earth's
+ * gravity (point mass and J2, the chain 7000 km from the centre; with its tangent,
+ * msd_gravity_load_tangent, or not): msd_linearize (AUTO) with the callback's part alone
  * differenced against the differences of the whole f). */
 #define _POSIX_C_SOURCE 199309L
 #include "bench_util.h"
@@ -55,7 +56,8 @@ int main(int argc, char **argv)
 {
     const int tree = argc > 1 && strcmp(argv[1], "--trees") == 0;
     const int controlled = argc > 1 && strcmp(argv[1], "--controller") == 0;
-    const int gravity = argc > 1 && strcmp(argv[1], "--gravity") == 0;
+    const int tangent = argc > 1 && strcmp(argv[1], "--gravity-tangent") == 0;
+    const int gravity = tangent || (argc > 1 && strcmp(argv[1], "--gravity") == 0);
     static msd_control ctrl;
     static msd_gravity earth;
     if (gravity && msd_gravity_earth(&earth) != MSD_OK) {
@@ -72,6 +74,7 @@ int main(int argc, char **argv)
     printf("%s, median microseconds; ratios in the same run\n",
            tree         ? "trees"
            : controlled ? "chains under the joint controller"
+           : tangent    ? "chains in Earth's gravity (callback and its tangent)"
            : gravity    ? "chains in Earth's gravity (callback)"
                         : "chains");
     printf("N,derivatives_us,exact_AB_us,exact_over_derivatives,difference_AB_us,"
@@ -106,6 +109,7 @@ int main(int argc, char **argv)
             s.r_inertial[0] += 7.0e6;
             ld.callback = msd_gravity_load_callback;
             ld.user = &earth;
+            ld.tangent = tangent ? msd_gravity_load_tangent : NULL;
         }
         double t[T_COUNT][REPS];
         msd_status st = MSD_OK;

@@ -345,6 +345,16 @@ typedef int (*msd_load_fn)(const msd_model *model, const msd_state *state,
                            const msd_rates *rates, const double *Ja, struct msd_loads *loads,
                            void *user);
 
+/* The derivative of a load callback's additions, for msd_linearize and msd_step_jacobians
+ * (optional; msd_linearize.h, "A CALLBACK'S DERIVATIVES"): into *dloads (zeroed by the caller)
+ * the derivative of what the callback adds with respect to one entry, column, of msd_linearize's
+ * state x (0..nx-1) or input u (nx..nx+nu-1), at the state and rates the callback saw. Return 0
+ * when given, 1 when not (that column is then differenced), any other value for an error
+ * (MSD_ERR_CALLBACK). msd_step and msd_derivatives never call it. */
+typedef int (*msd_load_tangent_fn)(const msd_model *model, const msd_state *state,
+                                   const msd_rates *rates, int column,
+                                   struct msd_loads *dloads, void *user);
+
 /* Loads on the system. Zero them with msd_loads_zero, then add to them. All external loads
  * are kept per body as a force and a moment about the body origin (paper G_k^ext), so any
  * number of forces at any points may be accumulated with msd_loads_add_force. */
@@ -363,7 +373,8 @@ typedef struct msd_loads {
                                             by its parent (which feels the reaction), N m
                                             (prismatic: a force along axis_k, N) (index k-1) */
     msd_load_fn callback;                /* optional, may be NULL */
-    void *user;                          /* passed to callback */
+    void *user;                          /* passed to callback (and to tangent) */
+    msd_load_tangent_fn tangent;         /* optional, may be NULL: the callback's derivatives */
 } msd_loads;
 
 /* The storage layouts of msd_model and msd_work (STORAGE, NOT API: allocate, do not read). */
@@ -660,9 +671,9 @@ msd_status msd_work_body_velocity(const msd_model *model, const msd_work *work, 
                                   double w_link[3], double v_link[3]);
 
 /* The loads the evaluation applied: the constant loads it was given plus what the callback
- * added, with callback and user set to NULL (given back as constant loads at the same state,
- * they reproduce the evaluation without calling the callback); all zero when it was given no
- * loads. Joint springs and dampers are not loads (msd_link). */
+ * added, with callback, user and tangent set to NULL (given back as constant loads at the
+ * same state, they reproduce the evaluation without calling the callback); all zero when it
+ * was given no loads. Joint springs and dampers are not loads (msd_link). */
 msd_status msd_work_loads(const msd_model *model, const msd_work *work, msd_loads *loads);
 
 #ifdef __cplusplus

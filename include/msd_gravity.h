@@ -59,6 +59,7 @@
  *     msd_gravity_earth(&g);                     point-mass Earth; g.use_j2 = 1 adds J2
  *     msd_loads_zero(&loads);
  *     loads.callback = msd_gravity_load_callback; loads.user = &g;
+ *     loads.tangent = msd_gravity_load_tangent;  (optional: faster msd_linearize)
  *     msd_step(&model, &state, &loads, dt, &opts, &work, NULL);
  * A callback that adds other loads as well calls msd_gravity_loads(&g, model, state, loads)
  * itself (it ADDS to the loads). In orbit use the ORBIT form (msd_model_set_form): the PAPER
@@ -114,6 +115,17 @@ msd_status msd_gravity_loads(const msd_gravity *g, const msd_model *model,
 int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
                               const msd_rates *rates, const double *Ja, msd_loads *loads,
                               void *user);
+
+/* Its derivatives for msd_linearize and msd_step_jacobians (msd_load_tangent_fn; set
+ * loads.tangent = msd_gravity_load_tangent beside the callback): gravity sees neither the
+ * momenta, the wheel momenta nor the inputs, so along those columns its loads' derivative is
+ * zero (returns 0, dloads untouched); along r_inertial, q_base and theta it gives none
+ * (returns 1: differenced). The same A, bit for bit, as without it, and B to round-off
+ * (without it the base force and moment columns difference gravity's own load on the base
+ * against the input's step), in less time (bench/RESULTS.md "Derivatives",
+ * msd_derivative_cost --gravity). */
+int msd_gravity_load_tangent(const msd_model *model, const msd_state *state,
+                             const msd_rates *rates, int column, msd_loads *dloads, void *user);
 
 /* Diagnostics: the gravity-gradient torque on the whole system about its centre of mass, base
  * frame (N m): sum_k rho_k x m_k (dg_k + a_J2(r_k) - a_J2(R)) + sum_k (couples), with the

@@ -60,6 +60,17 @@ typedef enum msd_linearize_method {
  * dampers in the model to 2.2e-12, where the differences of the whole f are 4.1e-10 off
  * (tests/unit/test_linearize.c); cost 1.1 to 1.4 times the differences' (4 evaluations per
  * column for the loads, bench/RESULTS.md "Derivatives", `--gravity`).
+ * A CALLBACK'S DERIVATIVES: a callback may give the derivative of its additions itself, column
+ * by column, through loads->tangent (msd_load_tangent_fn, msd.h), called with the state (its
+ * quaternion normalised) and rates the callback saw at the point of linearisation: the
+ * derivative with respect to x_column (column < nx) at fixed other entries of x, or u_(column
+ * - nx). Mind the coordinates: x holds the momenta, not the rates, so a load that depends on
+ * the rates changes along the momenta and the angles (the rates are M(theta)^-1 p); return 1
+ * for the columns it does not give, which are then differenced, 0 with dloads filled for the
+ * others (dloads starts zeroed: a zero derivative costs nothing), anything else for an error
+ * (MSD_ERR_CALLBACK). A given column costs one evaluation when its derivative is not zero, and
+ * none when it is, against 4 or 5 differenced. msd_gravity_load_tangent (msd_gravity.h) gives
+ * gravity's zeros (momenta, wheels, inputs): 2.3 to 2.6 times faster (`--gravity-tangent`).
  * A method out of range is MSD_ERR_OPTION; outputs are written only on success. Stack: about
  * 115 KB in closed form, 70 KB by differences (gcc 12 -O3 -fstack-usage, the frames down the
  * deepest path, default capacities). */

@@ -432,6 +432,18 @@ int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
     return (int)st;
 }
 
+int msd_gravity_load_tangent(const msd_model *model, const msd_state *state,
+                             const msd_rates *rates, int column, msd_loads *dloads, void *user)
+{
+    (void)state;
+    (void)rates;
+    (void)dloads;
+    (void)user;
+    /* x = [P0; H0; Ha; r_inertial; q_base; theta; hw] (msd_linearize.h), then u */
+    const int first = 6 + model->n, last = 13 + 2 * model->n;
+    return column >= first && column < last ? 1 : 0;
+}
+
 msd_status msd_gravity_torque_about_com(const msd_gravity *g, const msd_model *model,
                                         const msd_state *state, double torque_base[3],
                                         double r_cm_inertial[3])

@@ -19,6 +19,7 @@ static msd_status loads_at_state(const msd_model *model, const msd_state *state,
     *out = *ext;
     if (ext->callback != NULL) {
         out->callback = NULL;
+        out->tangent = NULL;
         if (ext->callback(model, state, V, NULL, out, ext->user) != 0) {
             return MSD_ERR_CALLBACK;
         }

@@ -1,8 +1,9 @@
 /* linearize.c - the state-space matrices A = df/dx and B = df/du of the momentum-state
  * dynamics about a state and input: in closed form (linearize_exact.c), with a load callback's
  * part alone differenced, or by fourth-order central differences of the derivative evaluation
- * (Richardson extrapolation of two central differences), the test oracle. The evaluation used is the unchecked one of the integrator's stages: perturbed
- * attitude quaternions are slightly off unit norm, which the public checks would refuse. */
+ * (Richardson extrapolation of two central differences), the test oracle. The evaluation used
+ * is the unchecked one of the integrator's stages: perturbed attitude quaternions are slightly
+ * off unit norm, which the public checks would refuse. */
 #include "analysis.h"
 #include "msd_control.h"
 
@@ -334,11 +335,38 @@ static msd_status cb_eval(void *ctx, double offset, double *add)
     return MSD_OK;
 }
 
+/* The callback's own derivative of column j (loads->tangent, msd.h) as a load vector;
+ * MSD_ERR_UNSUPPORTED when it gives none (no tangent, or it returned 1). */
+static msd_status callback_tangent(const msd_model *m, const msd_state *seen,
+                                   const msd_rates *rates, const msd_loads *loads, int j,
+                                   double *dL)
+{
+    if (loads->tangent == NULL) {
+        return MSD_ERR_UNSUPPORTED;
+    }
+    msd_loads dl;
+    msd_loads_zero(&dl);
+    const int rc = loads->tangent(m, seen, rates, j, &dl, loads->user);
+    if (rc == 1) {
+        return MSD_ERR_UNSUPPORTED;
+    }
+    if (rc != 0) {
+        return MSD_ERR_CALLBACK;
+    }
+    double *e[MSD_LOAD_VECTOR_MAX];
+    const int count = load_entries(m, &dl, e);
+    for (int i = 0; i < count; ++i) {
+        dL[i] = *e[i];
+    }
+    return MSD_OK;
+}
+
 /* AUTO with any other callback (msd_linearize.h): A_c, B_c in closed form at the loads the
  * evaluation applied (the callback's additions of this state frozen in them), then for every
- * column of x and u the derivative of the additions alone, dL, by fourth-order differences
- * (steps as the differences', 1e-4 (1 + |x_j|)) and its share of f, which is affine in the
- * loads: f(x, L0 + dL) - f(x, L0), one evaluation, none where dL = 0. */
+ * column of x and u the derivative of the additions alone, dL, from the callback's tangent
+ * where it gives one, else by fourth-order differences (steps as the differences', 1e-4 (1 +
+ * |x_j|)), and its share of f, which is affine in the loads: f(x, L0 + dL) - f(x, L0), one
+ * evaluation, none where dL = 0. */
 static msd_status linearize_with_callback(const msd_model *model, const msd_state *state,
                                           const msd_loads *loads, msd_work *w, double *A,
                                           double *B, double *f)
@@ -346,9 +374,11 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
     msd_state d;
     memset(&d, 0, sizeof(d));
     msd_loads frozen;
+    msd_rates rates;
     msd_status st = msd_eval(model, state, loads, w, &d);
     if (st == MSD_OK) {
         st = msd_work_loads(model, w, &frozen);
+        rates = w->rates;
     }
     if (st == MSD_OK) {
         st = msd_linearize_exact_at(model, state, &frozen, w, A, B, &d);
@@ -357,6 +387,9 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
         return st;
     }
     derivative_vector(model, &d, f);
+    /* what the callback saw, for its tangent: the rates, the quaternion normalised */
+    msd_state seen = *state;
+    q4_normalise(seen.q_base, seen.q_base);
     msd_state s = *state;
     msd_loads l = *loads;
     double *xe[MSD_LIN_MAX_X], *ue[MSD_LIN_MAX_U];
@@ -365,11 +398,14 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
     static const double REL_STEP = 1e-4;
     for (int j = 0; j < nx + nu && st == MSD_OK; ++j) {
         double dL[MSD_LOAD_VECTOR_MAX] = {0.0}, fm[MSD_LIN_MAX_X] = {0.0};
-        cb_column c = {model, &s, &l, w, j < nx ? xe[j] : ue[j - nx], 0.0};
-        c.x0 = *c.p;
-        st = msd_difference_column(cb_eval, &c, REL_STEP * (1.0 + fabs(c.x0)),
-                                   MSD_LOAD_VECTOR_MAX, dL);
-        *c.p = c.x0;
+        st = callback_tangent(model, &seen, &rates, loads, j, dL);
+        if (st == MSD_ERR_UNSUPPORTED) { /* not given: differenced */
+            cb_column c = {model, &s, &l, w, j < nx ? xe[j] : ue[j - nx], 0.0};
+            c.x0 = *c.p;
+            st = msd_difference_column(cb_eval, &c, REL_STEP * (1.0 + fabs(c.x0)),
+                                       MSD_LOAD_VECTOR_MAX, dL);
+            *c.p = c.x0;
+        }
         msd_loads moved = frozen;
         double *em[MSD_LOAD_VECTOR_MAX];
         const int count = load_entries(model, &moved, em);

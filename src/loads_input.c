@@ -13,6 +13,7 @@ msd_status msd_loads_zero(msd_loads *loads)
     memset(loads, 0, sizeof(*loads));
     loads->callback = NULL;
     loads->user = NULL;
+    loads->tangent = NULL;
     return MSD_OK;
 }
 

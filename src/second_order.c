@@ -10,7 +10,11 @@
 #include <string.h>
 
 /* The reference motion (msd_second_order.h Eq. 4): attitude, joint angles, Omega, and the
- * inertial total linear momentum and centre of mass that the separated translation keeps. */
+ * inertial total linear momentum and centre of mass that the separated translation keeps.
+ * The form does not depend on that momentum (Galilei: constant loads and the uniform field do
+ * not see velocities), so the closed form is taken about the reference with none, where no
+ * rate is recovered beside an orbital momentum (10^6 N s would cost 3 to 4 digits of K and N);
+ * a load callback, which may see velocities, is evaluated at the true states. */
 typedef struct so_reference {
     const msd_model *m;
     const msd_loads *loads;
@@ -18,7 +22,7 @@ typedef struct so_reference {
     double q0[4];
     double theta0[MSD_MAX_LINKS];
     double omega[3];
-    double P_inertial[3];
+    double P_inertial[3]; /* the state's: what a load callback sees */
     double r_cm[3];
     double hw[MSD_MAX_WHEELS];
 } so_reference;
@@ -38,7 +42,8 @@ static void quat_times_exp(const double q0[4], const double phi[3], double q[4])
  * rows of M V), centre of mass and wheel momenta; w holds the factorised mass matrix at its
  * joint angles (factored: already there, y = 0) and V its generalised velocity. */
 static msd_status so_state(const so_reference *ref, const double *y, const double *yd,
-                           int factored, msd_work *w, double *V, msd_state *s)
+                           const double P_I[3], int factored, msd_work *w, double *V,
+                           msd_state *s)
 {
     const msd_model *m = ref->m;
     const int n = m->n, dof = 6 + n;
@@ -62,7 +67,7 @@ static msd_status so_state(const so_reference *ref, const double *y, const doubl
     msd_quat_to_matrix_any(q, &R);
     const double mass = m->mass_composite[0];
     double P0[3];
-    m3t_mul_v(P0, &R, ref->P_inertial);
+    m3t_mul_v(P0, &R, P_I);
     for (int i = 0; i < 3; ++i) {
         double sum = P0[i];
         for (int j = 3; j < dof; ++j) {
@@ -119,11 +124,17 @@ static msd_status so_linearise(const so_reference *ref, so_linear *L)
     const int n = m->n;
     const double zero[MSD_SO_MAX] = {0.0};
     memset(L->V, 0, sizeof(L->V));
-    msd_status st = so_state(ref, zero, zero, 1, &L->w, L->V, &L->s);
+    const double none[3] = {0.0, 0.0, 0.0};
+    msd_status st = so_state(ref, zero, zero, none, 1, &L->w, L->V, &L->s);
     msd_work we;
     L->loads = *ref->loads;
-    if (st == MSD_OK && ref->loads->callback != NULL) {
-        st = msd_eval(m, &L->s, ref->loads, &we, &L->deriv);
+    if (st == MSD_OK && ref->loads->callback != NULL) { /* its loads at the true reference */
+        double Vt[MSD_MAX_DOF] = {0.0};
+        msd_state truth;
+        st = so_state(ref, zero, zero, ref->P_inertial, 1, &L->w, Vt, &truth);
+        if (st == MSD_OK) {
+            st = msd_eval(m, &truth, ref->loads, &we, &L->deriv);
+        }
         if (st == MSD_OK) {
             st = msd_work_loads(m, &we, &L->loads);
         }
@@ -251,9 +262,10 @@ static void so_column_tangent(const so_reference *ref, const so_linear *L, int j
 }
 
 /* A load callback's part of the momentum rates (and wheel momenta) at z = offset e_j: its
- * loads at x(z), given the inputs u + du, with du taken out again, applied at the reference
- * state x0. The rates are affine in the loads, so its derivative is the callback's part of
- * dx'/dz_j: the rest is the closed form's at the loads frozen at x0. */
+ * loads at x(z) (the true states, with the state's linear momentum), given the inputs u + du,
+ * with du taken out again, applied at the reference state x0 (without it: the rates are
+ * affine in the loads, with coefficients of the configuration alone). So its derivative is the
+ * callback's part of dx'/dz_j: the rest is the closed form's at the loads frozen at x0. */
 typedef struct so_callback_fn {
     const so_reference *ref;
     const so_linear *L;
@@ -283,7 +295,7 @@ static msd_status so_callback_eval(void *ctx, double offset, double *out)
     msd_state s, d;
     double V[MSD_MAX_DOF] = {0.0};
     const int zu = 2 * f; /* du within z */
-    msd_status st = so_state(ref, z, &z[f], 0, &w, V, &s);
+    msd_status st = so_state(ref, z, &z[f], ref->P_inertial, 0, &w, V, &s);
     msd_loads l = *ref->loads, applied;
     so_add_inputs(n, &z[zu], 1.0, &l);
     if (st == MSD_OK) {
@@ -332,7 +344,7 @@ static msd_status so_callback_column(const so_reference *ref, const so_linear *L
 
 /* b of column j (dof entries, then the wheels'): dp' (the closed form's, and a callback's
  * part), less the change of Mdot V; MSD_ERR_UNSUPPORTED when a wheel momentum would change. */
-static inline __attribute__((always_inline)) msd_status so_column_b(const so_reference *ref, const so_linear *L, int j, double *b)
+MSD_KERNEL msd_status so_column_b(const so_reference *ref, const so_linear *L, int j, double *b)
 {
     const msd_model *m = ref->m;
     const int n = m->n, dof = 6 + n, f = 3 + n;
@@ -365,10 +377,10 @@ static inline __attribute__((always_inline)) msd_status so_column_b(const so_ref
 
 /* The columns MF[j] = M_r dF/dz_j of F(y, y', u) = y'' (z = [y; y'; du]; M_r the reduced mass
  * matrix) and h0 = M_r F(0), from the closed form's partials at the reference state
- * (docs/equations.md section 13): with b = dp' - M_,l Vdot dtheta_l - M_,k V dtheta'_k (the change of p' - Mdot V), the
- * rows of M^-1 b below the translation times M_r are b_r - M_rv b_v / m, and phi'' = dw_0/dt -
- * Omega x phi' adds -M_r[:, phi] (Omega x dphi'). MSD_ERR_UNSUPPORTED when a wheel momentum
- * would change. */
+ * (docs/equations.md section 13): with b = dp' - M_,l Vdot dtheta_l - M_,k V dtheta'_k (the
+ * change of p' - Mdot V), the rows of M^-1 b below the translation times M_r are b_r - M_rv
+ * b_v / m, and phi'' = dw_0/dt - Omega x phi' adds -M_r[:, phi] (Omega x dphi').
+ * MSD_ERR_UNSUPPORTED when a wheel momentum would change. */
 static msd_status so_form_columns(const so_reference *ref, const so_linear *L,
                                   const double (*Mr)[MSD_SO_MAX],
                                   double (*MF)[MSD_SO_MAX], double *h0)

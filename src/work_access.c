@@ -165,6 +165,7 @@ msd_status msd_work_loads(const msd_model *model, const msd_work *work, msd_load
     memset(&l, 0, sizeof(l));
     l.callback = NULL;
     l.user = NULL;
+    l.tangent = NULL;
     if (work->eval_loads) {
         const msd_loads *k = &work->loads;
         const size_t bodies = (size_t)model->n + 1u;

@@ -918,6 +918,8 @@ static void sync_callback(SimObject *s)
         s->loads.callback = NULL;
         s->loads.user = NULL;
     }
+    /* gravity alone: its derivatives' zeros for linearize (the controller's are its own) */
+    s->loads.tangent = !s->control_on && s->gravity_on ? msd_gravity_load_tangent : NULL;
 }
 
 static void Sim_dealloc(SimObject *self)

@@ -857,8 +857,10 @@ typedef struct fz_cb {
     double wheel_u;    /* u_wheel[0] += wheel_u (second-order form: MSD_ERR_UNSUPPORTED) */
     int fail_at;       /* return nonzero on this call (1-based), 0 = never */
     int nan_at;        /* add a NaN force on this call, 0 = never */
+    int tangent;       /* its tangent: 0 none, 1 gives none, 2 zeros below column 9, 3 fails
+                          at column 9 (from the force's bits: the input format is unchanged) */
     int calls;
-    int failed;        /* the failing call happened */
+    int failed;        /* the failing call happened (the callback's or the tangent's) */
 } fz_cb;
 
 static inline int fz_callback(const msd_model *model, const msd_state *state,
@@ -888,6 +890,21 @@ static inline int fz_callback(const msd_model *model, const msd_state *state,
         loads->force[0][0] = NAN;
     }
     return 0;
+}
+
+/* The callback's tangent (msd_load_tangent_fn), as cb->tangent says. */
+static inline int fz_tangent(const msd_model *model, const msd_state *state,
+                             const msd_rates *rates, int column, msd_loads *dloads, void *user)
+{
+    fz_cb *c = (fz_cb *)user;
+    FZ_REQUIRE(model != NULL && state != NULL && rates != NULL && dloads != NULL);
+    FZ_REQUIRE(column >= 0 && column < 13 + 2 * model->n + model->n_wheels + 6 + model->n +
+                                           model->n_wheels);
+    if (c->tangent == 3 && column == 9) {
+        c->failed = 1;
+        return 9;
+    }
+    return c->tangent == 2 && column < 9 ? 0 : 1;
 }
 
 static inline void fz_cb_reset(fz_cb *cb)
@@ -955,6 +972,10 @@ static inline void fz_read_loads(fz_reader *r, const fz_style *st, const msd_mod
         cb->wheel_u = st->wheel_u && (fl & 0x20) ? fz_real(r, -1.0, 1.0) : 0.0;
         ld->callback = fz_callback;
         ld->user = cb;
+        uint64_t bits;
+        memcpy(&bits, &cb->f[0], sizeof(bits));
+        cb->tangent = (int)((bits >> 7) & 3u);
+        ld->tangent = cb->tangent != 0 ? fz_tangent : NULL;
     }
 }
 

@@ -2,6 +2,7 @@
  * structure the loads enter with (unit coefficients), the kinematic block of A is the inverse
  * mass matrix (dtheta_dot/dp = M^-1), and A predicts independent directional differences. */
 #include "msd_control.h"
+#include "msd_gravity.h"
 #include "msd_robotics.h"
 #include "test_util.h"
 
@@ -445,11 +446,121 @@ static void callback_part_alone_differenced(void)
     CHECK_MSG(worst_scale < 1e-9, "scaled torque %.3e", worst_scale);
 }
 
+/* The callback's own derivatives (msd_loads.tangent): the springs' d u_k / d theta_k = -k_k
+ * given, every other column not (1: differenced); a tangent that gives zero everywhere is
+ * used as given (AUTO is then the closed form at the frozen loads, bit for bit); one that fails
+ * is MSD_ERR_CALLBACK with the outputs untouched; gravity's (zero along the momenta, wheels
+ * and inputs) gives the same A bit for bit as without it, and B to round-off. */
+static int springs_tangent(const msd_model *model, const msd_state *state,
+                           const msd_rates *rates, int column, msd_loads *dloads, void *user)
+{
+    (void)model, (void)state, (void)rates;
+    const spring_cb *sc = user;
+    const int th = 13 + sc->n; /* x's theta entries (no wheels here) */
+    if (column >= th && column < th + sc->n) {
+        dloads->u[column - th] = -sc->k[column - th];
+        return 0;
+    }
+    return 1;
+}
+
+static int zero_tangent(const msd_model *model, const msd_state *state, const msd_rates *rates,
+                        int column, msd_loads *dloads, void *user)
+{
+    (void)model, (void)state, (void)rates, (void)column, (void)dloads, (void)user;
+    return 0;
+}
+
+static int failing_tangent(const msd_model *model, const msd_state *state,
+                           const msd_rates *rates, int column, msd_loads *dloads, void *user)
+{
+    (void)model, (void)state, (void)rates, (void)dloads, (void)user;
+    return column == 5 ? 9 : 1;
+}
+
+static void callback_tangents(void)
+{
+    tu_rng r = {6161};
+    static double A2[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B2[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+    double worst = 0.0;
+    for (int trial = 0; trial < 6; ++trial) {
+        const int n = 1 + 3 * trial;
+        msd_model m;
+        msd_state s;
+        CHECK(tu_random_system(&r, n, trial % 4, 0.4, &m, &s));
+        spring_cb sc = {n, {0.0}, {0.0}, {0.0}, 0.0};
+        for (int k = 0; k < n; ++k) { /* springs alone: a damper's thetadot moves with theta */
+            sc.k[k] = tu_uniform(&r, 0.0, 80.0);
+            sc.theta0[k] = tu_uniform(&r, -0.5, 0.5);
+        }
+        msd_loads l;
+        msd_loads_zero(&l);
+        l.callback = springs_by_callback;
+        l.user = &sc;
+        int nx, nu;
+        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A, B, NULL), MSD_OK);
+        l.tangent = springs_tangent;
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A2, B2, NULL), MSD_OK);
+        worst = fmax(worst, fmax(rel_apart(A2, A, nx * nx), rel_apart(B2, B, nx * nu)));
+        CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) != 0); /* the tangent is used */
+        /* zero everywhere: the closed form at the frozen loads */
+        l.tangent = zero_tangent;
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A2, B2, NULL), MSD_OK);
+        static msd_work w;
+        msd_state d;
+        msd_loads frozen;
+        CHECK_STATUS(msd_derivatives(&m, &s, &l, &w, &d), MSD_OK);
+        CHECK_STATUS(msd_work_loads(&m, &w, &frozen), MSD_OK);
+        CHECK_STATUS(msd_linearize_by(&m, &s, &frozen, MSD_LINEARIZE_EXACT, A, B, NULL), MSD_OK);
+        CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
+        CHECK(memcmp(B, B2, sizeof(double) * (size_t)(nx * nu)) == 0);
+        /* a failing tangent */
+        l.tangent = failing_tangent;
+        memset(A2, 0x5a, sizeof(A2));
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A2, B2, NULL), MSD_ERR_CALLBACK);
+        CHECK(((const unsigned char *)A2)[0] == 0x5a && ((const unsigned char *)A2)[8] == 0x5a);
+    }
+    printf("  the springs' tangent given against differenced: %.2e\n", worst);
+    CHECK_MSG(worst < 1e-10, "%.3e", worst);
+    /* gravity: the tangent changes nothing but the time */
+    msd_gravity g;
+    CHECK_STATUS(msd_gravity_earth(&g), MSD_OK);
+    g.use_j2 = 1;
+    double gworst = 0.0;
+    for (int trial = 0; trial < 4; ++trial) {
+        msd_model m;
+        msd_state s;
+        CHECK(tu_random_system(&r, 1 + 4 * trial, TU_AXES_RANDOM, 0.3, &m, &s));
+        s.r_inertial[0] += 7.0e6;
+        s.r_inertial[2] += 1.0e6;
+        if (trial % 2 == 1) {
+            CHECK_STATUS(msd_state_convert(&m, &s, MSD_FORM_ORBIT), MSD_OK);
+        }
+        msd_loads l;
+        msd_loads_zero(&l);
+        l.callback = msd_gravity_load_callback;
+        l.user = &g;
+        int nx, nu;
+        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A, B, NULL), MSD_OK);
+        l.tangent = msd_gravity_load_tangent;
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A2, B2, NULL), MSD_OK);
+        CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
+        /* B: without the tangent the base force and moment columns difference gravity's own
+         * load on the base against the input's step, (g + h) - h, which rounds */
+        gworst = fmax(gworst, rel_apart(B2, B, nx * nu));
+    }
+    printf("  gravity with its tangent: A bit for bit, B %.1e apart\n", gworst);
+    CHECK(gworst < 1e-12);
+}
+
 int main(void)
 {
     RUN(linearisation_matches_structure_and_differences);
     RUN(bad_input_is_rejected);
     RUN(controller_part_alone_differenced);
     RUN(callback_part_alone_differenced);
+    RUN(callback_tangents);
     return TU_RESULT();
 }

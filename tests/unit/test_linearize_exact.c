@@ -484,11 +484,84 @@ static void mass_derivative_products_match_the_matrices(void)
     CHECK(worst < 1e-13);
 }
 
+/* The second-order form's partials in the rates' coordinates (msd_linearize_exact_rates)
+ * against A of the closed form: with p = M V following the rates, Gv[c] = A_pp M e_c,
+ * Gth[j] = A_p,theta_j + A_pp M_,j V, Gq[i] = A_p,q_i (the uniform field's), rows P_0, H_0, Ha;
+ * PAPER form, chains and trees with slides, wheels, loads and fields. */
+static void rate_partials_match_the_closed_form(void)
+{
+    tu_rng r = {1607};
+    static msd_rate_partials R;
+    static msd_work wm;
+    static msd_work w;
+    double worst[3] = {0.0, 0.0, 0.0};
+    int fields = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        const int n = trial % 17, tree = (trial / 17) % 2;
+        static msd_model m;
+        static msd_state s;
+        msd_loads ld;
+        if (!random_case(&r, n, tree, &m, &s, &ld)) {
+            CHECK_MSG(0, "trial %d: model", trial);
+            continue;
+        }
+        fields += ld.accel_inertial[0] != 0.0;
+        const int dof = 6 + n, nx = 13 + 2 * n + m.n_wheels;
+        static double M[MSD_MAX_DOF * MSD_MAX_DOF];
+        CHECK_STATUS(msd_mass_matrix(&m, &s, &wm, M), MSD_OK);
+        double Mr[MSD_MAX_DOF][MSD_MAX_DOF];
+        for (int i = 0; i < dof; ++i) {
+            for (int j = 0; j < dof; ++j) {
+                Mr[i][j] = M[i * dof + j];
+            }
+        }
+        CHECK_STATUS(msd_linearize_exact(&m, &s, &ld, &w, A, B), MSD_OK);
+        msd_state d;
+        CHECK_STATUS(msd_linearize_exact_rates(&m, &s, &ld, (const double(*)[MSD_MAX_DOF])Mr, &w,
+                                               &R, &d),
+                     MSD_OK);
+        /* each against the largest term of its own sums */
+        double e[3] = {0.0, 0.0, 0.0}, sc[3] = {1e-300, 1e-300, 1e-300};
+        for (int row = 0; row < dof; ++row) {
+            const double *a = &A[row * nx];
+            for (int c = 0; c < dof; ++c) { /* Gv */
+                double x = 0.0;
+                for (int k = 0; k < dof; ++k) {
+                    x += a[k] * Mr[k][c];
+                    sc[0] = fmax(sc[0], fabs(a[k] * Mr[k][c]));
+                }
+                e[0] = fmax(e[0], fabs(R.Gv[c][row] - x));
+            }
+            for (int j = 0; j < n; ++j) { /* Gth */
+                double x = a[13 + n + j];
+                sc[1] = fmax(sc[1], fabs(x));
+                for (int k = 0; k < dof; ++k) {
+                    x += a[k] * R.DP[j][k];
+                    sc[1] = fmax(sc[1], fabs(a[k] * R.DP[j][k]));
+                }
+                e[1] = fmax(e[1], fabs(R.Gth[j][row] - x));
+            }
+            for (int i = 0; i < 4; ++i) { /* Gq */
+                sc[2] = fmax(sc[2], fabs(a[9 + n + i]));
+                e[2] = fmax(e[2], fabs(R.Gq[i][row] - a[9 + n + i]));
+            }
+        }
+        for (int k = 0; k < 3; ++k) {
+            worst[k] = fmax(worst[k], e[k] / sc[k]);
+        }
+    }
+    printf("  rate partials against A (%d cases with a field): Gv %.1e, Gth %.1e, Gq %.1e\n",
+           fields, worst[0], worst[1], worst[2]);
+    CHECK(fields > 3);
+    CHECK(worst[0] < 1e-13 && worst[1] < 1e-13 && worst[2] < 1e-13);
+}
+
 int main(void)
 {
     RUN(exact_matches_differences_for_chains_and_trees);
     RUN(rate_methods_give_the_same_matrices);
     RUN(unsupported_cases_are_refused);
     RUN(mass_derivative_products_match_the_matrices);
+    RUN(rate_partials_match_the_closed_form);
     return tu_result();
 }

@@ -801,6 +801,83 @@ static void second_order_form_is_the_same_with_either_rate_method(void)
     CHECK(e < 1e-9);
 }
 
+/* The internal motion does not depend on a uniform velocity of the whole system (Galilei: the
+ * loads, gravity included, depend on the positions only), so the form at a state in a 7000 km
+ * circular orbit must equal the form at the same positions, attitude and angular rates with
+ * the total linear momentum taken out. A chain without springs: K, N and h0 are the gravity
+ * gradient's and the orbit-rate terms (about 1e-4), so round-off that scales with the orbital
+ * momentum (P_0 about 1e6 N s in the PAPER form) would show in them. (Reviewer's test.) */
+static void second_order_form_is_galilean_invariant_in_orbit(void)
+{
+    tu_rng r = {2412};
+    const double R = 7000e3, n = sqrt(MSD_EARTH_MU / (R * R * R));
+    msd_gravity g;
+    CHECK_STATUS(msd_gravity_earth(&g), MSD_OK);
+    double worst = 0.0;
+    for (int trial = 0; trial < 4; ++trial) {
+        msd_body base;
+        msd_link links[MSD_MAX_LINKS];
+        const int nl = 1 + trial;
+        tu_random_model(&r, nl, TU_AXES_RANDOM, &base, links);
+        msd_model m;
+        CHECK_STATUS(msd_model_build(&m, &base, links, nl), MSD_OK);
+        CHECK_STATUS(msd_model_set_form(&m, trial % 2 ? MSD_FORM_ORBIT : MSD_FORM_PAPER), MSD_OK);
+        double q[4], theta[MSD_MAX_LINKS], Rq[3][3];
+        tu_random_quat(&r, q);
+        tu_quat_matrix(q, Rq);
+        for (int k = 0; k < nl; ++k) {
+            theta[k] = tu_uniform(&r, -3.0, 3.0);
+        }
+        msd_rates v;
+        memset(&v, 0, sizeof(v));
+        for (int i = 0; i < 3; ++i) { /* the orbit rate about inertial z, along-track speed */
+            v.w_base[i] = Rq[2][i] * n;
+            v.v_base[i] = Rq[1][i] * n * R;
+        }
+        const double r0[3] = {R, 0.0, 0.0};
+        msd_state orbit, rest, paper;
+        CHECK_STATUS(msd_state_set(&m, r0, q, theta, &v, 0.0, &orbit), MSD_OK);
+        paper = orbit;
+        CHECK_STATUS(msd_state_convert(&m, &paper, MSD_FORM_PAPER), MSD_OK);
+        for (int i = 0; i < 3; ++i) { /* P_0 = 0: the centre of mass at rest */
+            v.v_base[i] -= paper.P0[i] / msd_model_mass(&m);
+        }
+        CHECK_STATUS(msd_state_set(&m, r0, q, theta, &v, 0.0, &rest), MSD_OK);
+        msd_loads l;
+        CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
+        l.callback = msd_gravity_load_callback;
+        l.user = &g;
+        static msd_second_order a, b;
+        CHECK_STATUS(msd_second_order_form(&m, &orbit, &l, &a), MSD_OK);
+        CHECK_STATUS(msd_second_order_form(&m, &rest, &l, &b), MSD_OK);
+        double scale = 0.0, e = 0.0;
+        for (int i = 0; i < b.f; ++i) {
+            for (int j = 0; j < b.f; ++j) {
+                scale = fmax(scale, fmax(fabs(b.K[i][j]), fabs(b.N[i][j])));
+            }
+        }
+        for (int i = 0; i < b.f; ++i) {
+            for (int j = 0; j < b.f; ++j) {
+                e = fmax(e, fabs(a.K[i][j] - b.K[i][j]) / scale);
+                e = fmax(e, fabs(a.N[i][j] - b.N[i][j]) / scale);
+            }
+            e = fmax(e, fabs(a.h0[i] - b.h0[i]) / scale);
+        }
+        double dw = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            dw = fmax(dw, fabs(a.omega[i] - b.omega[i]));
+        }
+        printf("  %d links in orbit (%s): K, N, h0 at orbital speed vs at rest %.2e of max |K|, "
+               "|N| (%.2e); the states' Omega %.1e of n apart\n",
+               nl, trial % 2 ? "ORBIT" : "PAPER", e, scale, dw / n);
+        worst = fmax(worst, e);
+    }
+    /* what is left is the states' own: a PAPER state's P_0 of 1e6 N s holds w_0 to about
+     * 1e-11 rad/s, 1e-8 of the orbit rate (printed); before the form was taken about the
+     * reference without that momentum, 1.3e-4 to 1.4e-3 */
+    CHECK(worst < 1e-7);
+}
+
 /* ---- hostile input ---- */
 
 static void second_order_form_rejects_bad_input(void)
@@ -866,6 +943,7 @@ int main(void)
     RUN(nutation_damper_destabilises_a_minor_axis_spinner);
     RUN(gravity_gradient_in_the_local_vertical_frame);
     RUN(second_order_form_is_the_same_with_either_rate_method);
+    RUN(second_order_form_is_galilean_invariant_in_orbit);
     RUN(second_order_form_rejects_bad_input);
     return TU_RESULT();
 }
