@@ -72,8 +72,8 @@ typedef enum msd_linearize_method {
  * none when it is, against 4 or 5 differenced. msd_gravity_load_tangent (msd_gravity.h) gives
  * gravity's zeros (momenta, wheels, inputs): 2.3 to 2.6 times faster (`--gravity-tangent`).
  * A method out of range is MSD_ERR_OPTION; outputs are written only on success. Stack: about
- * 115 KB in closed form, 70 KB by differences (gcc 12 -O3 -fstack-usage, the frames down the
- * deepest path, default capacities). */
+ * 115 KB in closed form (120 KB with a callback's part), 70 KB by differences (gcc 12 -O3
+ * -fstack-usage, the frames down the deepest path, default capacities). */
 msd_status msd_linearize_by(const msd_model *model, const msd_state *state,
                             const msd_loads *loads, msd_linearize_method method, double *A,
                             double *B, double *f);
