@@ -65,7 +65,10 @@ typedef struct msd_second_order {
  * form is taken at the loads it applies at the reference, and its own part is differenced
  * (fourth-order differences of the callback's loads at perturbed states, applied at the
  * reference: steps 1e-3 rad, 3e-3 (1 + |Omega|) rad/s and 1 + |u_0|; the PD callback of the
- * oracle test: within 1.5e-10). Cost without a callback: 2.4 us at n = 1 and 19.2-19.6 us at
+ * oracle test: within 1.5e-10); the joint controller alone (msd_control_load_callback, none
+ * chained) by the partials of its torque law instead (msd_control_torques differenced in each
+ * angle and rate: 3.5 us at n = 1, 109 us at n = 16; within 5.6e-12 of the general path,
+ * tests/unit/test_second_order.c). Cost without a callback: 2.4 us at n = 1 and 19.2-19.6 us at
  * n = 16 (1.2 to 2 closed-form linearisations; bench/RESULTS.md, msd_design); a callback adds 8
  * evaluations and 4 mass-matrix factorisations per coordinate, rate and input (3 n + 12 in
  * all). It needs about 150 KB of stack

@@ -78,6 +78,16 @@ static inline int msd_linearize_method_valid(msd_linearize_method method)
            method == MSD_LINEARIZE_DIFFERENCE;
 }
 
+/* The joint controller when it is the loads' only callback (msd_control_load_callback, none
+ * chained), else NULL. */
+const struct msd_control *msd_controller_alone(const msd_loads *loads);
+/* Its torques' partials at a state and its rates: Tth[i][k] = d tau_i / d theta_k and Trt[i][k]
+ * = d tau_i / d thetadot_k, by fourth-order differences of msd_control_torques (steps 1e-4
+ * (1 + |.|); the quaternion normalised, as a callback sees it). */
+msd_status msd_controller_partials(const msd_model *m, const struct msd_control *ctl,
+                                   const msd_state *state, const msd_rates *rates,
+                                   double (*Tth)[MSD_MAX_LINKS], double (*Trt)[MSD_MAX_LINKS]);
+
 /* ---- linearize_exact.c ---- */
 
 /* A = df/dx (nx x nx) and B = df/du (nx x nu), row-major in msd_linearize's orders, in closed

@@ -167,7 +167,7 @@ static msd_status linearize_difference(const msd_model *model, const msd_state *
 /* The joint controller as the only load callback (none chained): its torques are a function of
  * the state's t and theta and the rates' thetadot alone (msd_control.h, msd_control_torques),
  * added to the joint torques u. */
-static const msd_control *controller_alone(const msd_loads *loads)
+const msd_control *msd_controller_alone(const msd_loads *loads)
 {
     if (loads == NULL || loads->callback != msd_control_load_callback || loads->user == NULL) {
         return NULL;
@@ -193,16 +193,11 @@ static msd_status ctl_eval(void *ctx, double offset, double *tau)
     return msd_control_torques(c->c, c->m, &c->s, &c->r, tau);
 }
 
-/* A += B_u dtau/dx, dtau/dx = tau_theta E_theta + tau_thetadot dthetadot/dx: the partials of
- * the controller's torques by fourth-order differences of msd_control_torques alone, the rates'
- * derivative dthetadot/dx from A's own theta rows (exact), B_u the joint-torque columns of B. */
-static msd_status add_controller(const msd_model *m, const msd_control *ctl,
-                                 const msd_state *state, const msd_rates *rates, double *A,
-                                 const double *B)
+msd_status msd_controller_partials(const msd_model *m, const msd_control *ctl,
+                                   const msd_state *state, const msd_rates *rates,
+                                   double (*Tth)[MSD_MAX_LINKS], double (*Trt)[MSD_MAX_LINKS])
 {
-    const int n = m->n, nx = 13 + 2 * n + m->n_wheels, nu = 6 + n + m->n_wheels;
-    const int it = 13 + n; /* the theta rows and columns of x */
-    double Tth[MSD_MAX_LINKS][MSD_MAX_LINKS], Trt[MSD_MAX_LINKS][MSD_MAX_LINKS];
+    const int n = m->n;
     double col[MSD_DIFF_MAX] = {0.0};
     ctl_column c;
     c.c = ctl;
@@ -228,6 +223,20 @@ static msd_status add_controller(const msd_model *m, const msd_control *ctl,
             }
         }
     }
+    return st;
+}
+
+/* A += B_u dtau/dx, dtau/dx = tau_theta E_theta + tau_thetadot dthetadot/dx: the partials of
+ * the controller's torques by fourth-order differences of msd_control_torques alone, the rates'
+ * derivative dthetadot/dx from A's own theta rows (exact), B_u the joint-torque columns of B. */
+static msd_status add_controller(const msd_model *m, const msd_control *ctl,
+                                 const msd_state *state, const msd_rates *rates, double *A,
+                                 const double *B)
+{
+    const int n = m->n, nx = 13 + 2 * n + m->n_wheels, nu = 6 + n + m->n_wheels;
+    const int it = 13 + n; /* the theta rows and columns of x */
+    double Tth[MSD_MAX_LINKS][MSD_MAX_LINKS], Trt[MSD_MAX_LINKS][MSD_MAX_LINKS];
+    const msd_status st = msd_controller_partials(m, ctl, state, rates, Tth, Trt);
     if (st != MSD_OK) {
         return st;
     }
@@ -436,7 +445,7 @@ msd_status msd_linearize_at(const msd_model *model, const msd_state *state,
                             const msd_loads *loads, msd_linearize_method method, msd_work *w,
                             double *A, double *B, double *f)
 {
-    const msd_control *ctl = controller_alone(loads);
+    const msd_control *ctl = msd_controller_alone(loads);
     if (method == MSD_LINEARIZE_AUTO && ctl != NULL) {
         return linearize_with_controller(model, state, loads, ctl, w, A, B, f);
     }

@@ -116,6 +116,10 @@ typedef struct so_linear {
     double pd[MSD_MAX_DOF]; /* p' = [P_0'; H_0'; Ha'] (the wheels' h_i' are zero) */
     double DPd[1][MSD_MAX_LINKS][MSD_MAX_DOF];
     msd_rate_partials R;
+    /* the joint controller as the only callback: its torques' partials at the true reference
+     * (its part is B_u (tau_theta dtheta + tau_thetadot dthetadot), no evaluation per column) */
+    const struct msd_control *ctl;
+    double Tth[MSD_MAX_LINKS][MSD_MAX_LINKS], Trt[MSD_MAX_LINKS][MSD_MAX_LINKS];
 } so_linear;
 
 static msd_status so_linearise(const so_reference *ref, so_linear *L)
@@ -124,6 +128,7 @@ static msd_status so_linearise(const so_reference *ref, so_linear *L)
     const int n = m->n;
     const double zero[MSD_SO_MAX] = {0.0};
     memset(L->V, 0, sizeof(L->V));
+    L->ctl = NULL;
     const double none[3] = {0.0, 0.0, 0.0};
     msd_status st = so_state(ref, zero, zero, none, 1, &L->w, L->V, &L->s);
     msd_work we;
@@ -137,6 +142,11 @@ static msd_status so_linearise(const so_reference *ref, so_linear *L)
         }
         if (st == MSD_OK) {
             st = msd_work_loads(m, &we, &L->loads);
+        }
+        L->ctl = msd_controller_alone(ref->loads);
+        if (st == MSD_OK && L->ctl != NULL) {
+            const msd_rates rates = we.rates;
+            st = msd_controller_partials(m, L->ctl, &truth, &rates, L->Tth, L->Trt);
         }
     }
     if (st == MSD_OK) {
@@ -351,7 +361,15 @@ MSD_KERNEL msd_status so_column_b(const so_reference *ref, const so_linear *L, i
     so_tangent t;
     so_column_tangent(ref, L, j, &t);
     so_rates(m, L, &t, b);
-    if (ref->loads->callback != NULL) {
+    if (L->ctl != NULL) { /* the joint torques' rows: tau_theta dtheta + tau_thetadot dV_theta */
+        for (int i = 0; i < n; ++i) {
+            double x = t.theta >= 0 ? L->Tth[i][t.theta] : 0.0;
+            for (int k = 0; k < n; ++k) {
+                x += L->Trt[i][k] * t.dV[6 + k];
+            }
+            b[6 + i] += x;
+        }
+    } else if (ref->loads->callback != NULL) {
         double g[MSD_DIFF_MAX];
         const msd_status st = so_callback_column(ref, L, j, g);
         if (st != MSD_OK) {

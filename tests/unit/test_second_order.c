@@ -4,6 +4,7 @@
  * Eq. 16), the NEWEUL note's nutation-damper listing (seed 002, Fig. 3), its eigenvalues
  * against a fit (Prony) of the nonlinear simulation, and hostile input. The independent
  * Lagrangian (NEWEUL-method) comparison on random chains is test_second_order_oracle.c. */
+#include "msd_control.h"
 #include "msd_gravity.h"
 #include "msd_robotics.h"
 #include "nutation_damper_model.h"
@@ -878,6 +879,85 @@ static void second_order_form_is_galilean_invariant_in_orbit(void)
     CHECK(worst < 1e-7);
 }
 
+/* The joint controller as the only callback: its part is B_u (tau_theta dtheta + tau_thetadot
+ * dthetadot) from the partials of its torque law; the same controller behind a chained
+ * callback that adds nothing takes the general path (its loads differenced at perturbed
+ * states); the two agree, and the gains show: D and K move when they do. */
+static int adds_nothing(const msd_model *model, const msd_state *state, const msd_rates *rates,
+                        const double *Ja, msd_loads *loads, void *user)
+{
+    (void)model, (void)state, (void)rates, (void)Ja, (void)loads, (void)user;
+    return 0;
+}
+
+static double form_apart(const msd_second_order *a, const msd_second_order *b)
+{
+    double e = 0.0, sc = 0.0;
+    for (int i = 0; i < b->f; ++i) {
+        for (int j = 0; j < b->f; ++j) {
+            const double x[5] = {b->D[i][j], b->G[i][j], b->K[i][j], b->N[i][j], b->M[i][j]};
+            const double y[5] = {a->D[i][j], a->G[i][j], a->K[i][j], a->N[i][j], a->M[i][j]};
+            for (int k = 0; k < 5; ++k) {
+                e = fmax(e, fabs(x[k] - y[k]));
+                sc = fmax(sc, fabs(x[k]));
+            }
+        }
+        for (int j = 0; j < b->nu; ++j) {
+            e = fmax(e, fabs(a->H[i][j] - b->H[i][j]));
+        }
+    }
+    return e / sc;
+}
+
+static void second_order_form_under_the_joint_controller(void)
+{
+    tu_rng r = {2512};
+    double worst = 0.0, moved = 1.0;
+    for (int trial = 0; trial < 8; ++trial) {
+        const int n = 1 + trial;
+        msd_body base;
+        msd_link links[MSD_MAX_LINKS];
+        tu_random_model(&r, n, trial % 4, &base, links);
+        msd_model m;
+        CHECK_STATUS(msd_model_build(&m, &base, links, n), MSD_OK);
+        double q[4], theta[MSD_MAX_LINKS];
+        tu_random_quat(&r, q);
+        for (int k = 0; k < n; ++k) {
+            theta[k] = tu_uniform(&r, -2.0, 2.0);
+        }
+        msd_rates v;
+        memset(&v, 0, sizeof(v));
+        for (int i = 0; i < 3; ++i) {
+            v.w_base[i] = tu_uniform(&r, -0.3, 0.3);
+        }
+        const double r0[3] = {1.0, 2.0, -3.0};
+        msd_state s;
+        CHECK_STATUS(msd_state_set(&m, r0, q, theta, &v, 0.0, &s), MSD_OK);
+        static msd_control c;
+        CHECK_STATUS(msd_control_init(&c, &m, &s), MSD_OK);
+        CHECK_STATUS(msd_control_set_natural(&c, MSD_CONTROL_ALL, 0.6, 0.7), MSD_OK);
+        CHECK_STATUS(msd_control_set_points(&c, theta, 0.0, MSD_CONTROL_STEP), MSD_OK);
+        msd_loads l;
+        CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
+        l.callback = msd_control_load_callback;
+        l.user = &c;
+        static msd_second_order fast, general, stiffer;
+        CHECK_STATUS(msd_second_order_form(&m, &s, &l, &fast), MSD_OK);
+        CHECK_STATUS(msd_control_set_chain(&c, adds_nothing, NULL), MSD_OK);
+        CHECK_STATUS(msd_second_order_form(&m, &s, &l, &general), MSD_OK);
+        worst = fmax(worst, form_apart(&fast, &general));
+        CHECK_STATUS(msd_control_set_chain(&c, NULL, NULL), MSD_OK);
+        CHECK_STATUS(msd_control_set_natural(&c, MSD_CONTROL_ALL, 1.2, 0.7), MSD_OK);
+        CHECK_STATUS(msd_second_order_form(&m, &s, &l, &stiffer), MSD_OK);
+        moved = fmin(moved, form_apart(&stiffer, &fast));
+    }
+    printf("  joint controller alone against its general path: %.2e; doubled wn moves the form "
+           "by at least %.2e\n",
+           worst, moved);
+    CHECK_MSG(worst < 1e-8, "%.3e", worst);
+    CHECK(moved > 1e-2);
+}
+
 /* ---- hostile input ---- */
 
 static void second_order_form_rejects_bad_input(void)
@@ -944,6 +1024,7 @@ int main(void)
     RUN(gravity_gradient_in_the_local_vertical_frame);
     RUN(second_order_form_is_the_same_with_either_rate_method);
     RUN(second_order_form_is_galilean_invariant_in_orbit);
+    RUN(second_order_form_under_the_joint_controller);
     RUN(second_order_form_rejects_bad_input);
     return TU_RESULT();
 }
