@@ -311,20 +311,11 @@ static int load_entries(const msd_model *m, msd_loads *l, double **e)
 }
 
 /* The callback's additions (the loads an evaluation applied less the loads it was given) with
- * the scalar *p of the state or of the given loads at x0 + offset: the function of one
- * column. */
-typedef struct cb_column {
-    const msd_model *m;
-    msd_state *s;
-    msd_loads *l;
-    msd_work *w;
-    double *p;
-    double x0;
-} cb_column;
-
+ * the scalar *p of the state or of the given loads at x0 + offset: the function of one column
+ * (its context a lin_column, as lin_eval's). */
 static msd_status cb_eval(void *ctx, double offset, double *add)
 {
-    cb_column *c = ctx;
+    lin_column *c = ctx;
     *c->p = c->x0 + offset;
     msd_state d;
     msd_loads applied;
@@ -409,7 +400,7 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
         double dL[MSD_LOAD_VECTOR_MAX] = {0.0}, fm[MSD_LIN_MAX_X] = {0.0};
         st = callback_tangent(model, &seen, &rates, loads, j, dL);
         if (st == MSD_ERR_UNSUPPORTED) { /* not given: differenced */
-            cb_column c = {model, &s, &l, w, j < nx ? xe[j] : ue[j - nx], 0.0};
+            lin_column c = {model, &s, &l, w, j < nx ? xe[j] : ue[j - nx], 0.0};
             c.x0 = *c.p;
             st = msd_difference_column(cb_eval, &c, REL_STEP * (1.0 + fabs(c.x0)),
                                        MSD_LOAD_VECTOR_MAX, dL);
