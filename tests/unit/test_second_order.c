@@ -882,7 +882,7 @@ static void second_order_form_is_galilean_invariant_in_orbit(void)
 /* The joint controller as the only callback: its part is B_u (tau_theta dtheta + tau_thetadot
  * dthetadot) from the partials of its torque law; the same controller behind a chained
  * callback that adds nothing takes the general path (its loads differenced at perturbed
- * states); the two agree, and the gains show: D and K move when they do. */
+ * states); the two agree, in either form, and the gains show: D and K move when they do. */
 static int adds_nothing(const msd_model *model, const msd_state *state, const msd_rates *rates,
                         const double *Ja, msd_loads *loads, void *user)
 {
@@ -920,6 +920,7 @@ static void second_order_form_under_the_joint_controller(void)
         tu_random_model(&r, n, trial % 4, &base, links);
         msd_model m;
         CHECK_STATUS(msd_model_build(&m, &base, links, n), MSD_OK);
+        CHECK_STATUS(msd_model_set_form(&m, trial % 2 ? MSD_FORM_ORBIT : MSD_FORM_PAPER), MSD_OK);
         double q[4], theta[MSD_MAX_LINKS];
         tu_random_quat(&r, q);
         for (int k = 0; k < n; ++k) {
