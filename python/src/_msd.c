@@ -2361,8 +2361,9 @@ static PyMethodDef Sim_methods[] = {
     M_KW(linearize, "linearize(loads=True, method='auto') -> (A (nx, nx), B (nx, nu), f (nx)):\n"
                     "df/dx, df/du of the state derivative (x: state_vector's order; u = [joint\n"
                     "torques (n); F_0 (3); G_0 (3); wheel torques]); the controller's feedback is\n"
-                    "part of A. method: 'auto' (closed form, or differences with a load callback\n"
-                    "such as the controller or gravity), 'exact' (closed form only), 'difference'."),
+                    "part of A. method: 'auto' (closed form, with a load callback's part such as\n"
+                    "the controller's or gravity's differenced), 'exact' (closed form only, no\n"
+                    "callback), 'difference'."),
     M_KW(step_jacobians,
          "step_jacobians(dt, loads=True, method='auto') -> (Phi (nx, nx), Gamma (nx, nu),\n"
          "x_next (nx)): the derivatives of one step of dt with the sim's options (RK4 or\n"
