@@ -260,28 +260,40 @@ static msd_status add_controller(const msd_model *m, const msd_control *ctl,
     return msd_all_finite(A, nx * nx) ? MSD_OK : MSD_ERR_NONFINITE;
 }
 
-/* AUTO with the controller alone: the closed form at the loads the evaluation used (the
- * controller's torques of this state frozen in them), then the controller's part. */
-static msd_status linearize_with_controller(const msd_model *model, const msd_state *state,
-                                            const msd_loads *loads, const msd_control *ctl,
-                                            msd_work *w, double *A, double *B, double *f)
+/* What both callback paths start from: one evaluation with the callback, then A_c, B_c in
+ * closed form at the loads it applied (the callback's additions of this state frozen in them,
+ * msd_work_loads) and f; the rates the callback saw in *rates. */
+static msd_status linearize_frozen(const msd_model *model, const msd_state *state,
+                                   const msd_loads *loads, msd_work *w, double *A, double *B,
+                                   double *f, msd_loads *frozen, msd_rates *rates)
 {
     msd_state d;
     memset(&d, 0, sizeof(d));
     msd_status st = msd_eval(model, state, loads, w, &d);
-    if (st != MSD_OK) {
-        return st;
-    }
-    msd_loads frozen = w->loads; /* the constant loads and the controller's torques */
-    frozen.callback = NULL;
-    frozen.user = NULL;
-    const msd_rates rates = w->rates;
-    st = msd_linearize_exact_at(model, state, &frozen, w, A, B, &d);
     if (st == MSD_OK) {
-        st = add_controller(model, ctl, state, &rates, A, B);
+        st = msd_work_loads(model, w, frozen);
+        *rates = w->rates;
+    }
+    if (st == MSD_OK) {
+        st = msd_linearize_exact_at(model, state, frozen, w, A, B, &d);
     }
     if (st == MSD_OK) {
         derivative_vector(model, &d, f);
+    }
+    return st;
+}
+
+/* AUTO with the controller alone: the closed form at the frozen loads, then the controller's
+ * part. */
+static msd_status linearize_with_controller(const msd_model *model, const msd_state *state,
+                                            const msd_loads *loads, const msd_control *ctl,
+                                            msd_work *w, double *A, double *B, double *f)
+{
+    msd_loads frozen;
+    msd_rates rates;
+    msd_status st = linearize_frozen(model, state, loads, w, A, B, f, &frozen, &rates);
+    if (st == MSD_OK) {
+        st = add_controller(model, ctl, state, &rates, A, B);
     }
     return st;
 }
@@ -371,22 +383,12 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
                                           const msd_loads *loads, msd_work *w, double *A,
                                           double *B, double *f)
 {
-    msd_state d;
-    memset(&d, 0, sizeof(d));
     msd_loads frozen;
     msd_rates rates;
-    msd_status st = msd_eval(model, state, loads, w, &d);
-    if (st == MSD_OK) {
-        st = msd_work_loads(model, w, &frozen);
-        rates = w->rates;
-    }
-    if (st == MSD_OK) {
-        st = msd_linearize_exact_at(model, state, &frozen, w, A, B, &d);
-    }
+    msd_status st = linearize_frozen(model, state, loads, w, A, B, f, &frozen, &rates);
     if (st != MSD_OK) {
         return st;
     }
-    derivative_vector(model, &d, f);
     /* what the callback saw, for its tangent: the rates, the quaternion normalised */
     msd_state seen = *state;
     q4_normalise(seen.q_base, seen.q_base);
@@ -406,16 +408,18 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
                                        MSD_LOAD_VECTOR_MAX, dL);
             *c.p = c.x0;
         }
-        msd_loads moved = frozen;
-        double *em[MSD_LOAD_VECTOR_MAX];
-        const int count = load_entries(model, &moved, em);
         int zero = 1;
-        for (int i = 0; i < count; ++i) {
+        for (int i = 0; i < MSD_LOAD_VECTOR_MAX; ++i) {
             zero &= dL[i] == 0.0;
-            *em[i] += dL[i];
         }
         if (st != MSD_OK || zero) {
             continue;
+        }
+        msd_loads moved = frozen;
+        double *em[MSD_LOAD_VECTOR_MAX];
+        const int count = load_entries(model, &moved, em);
+        for (int i = 0; i < count; ++i) {
+            *em[i] += dL[i];
         }
         st = eval_vector(model, state, &moved, w, fm);
         for (int i = 0; i < nx && st == MSD_OK; ++i) {
