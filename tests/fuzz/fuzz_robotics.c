@@ -785,7 +785,9 @@ static void check_eigenvalues(fz_reader *r, int n, int ld)
         int used[MSD_EIG_MAX] = {0}, all = 1;
         for (int i = 0; i < n; ++i) {
             const double d = eig_A[(size_t)i * (size_t)ld + (size_t)i];
-            normal_diag &= d == 0.0 || fabs(ldexp(d, -e)) >= DBL_MIN;
+            /* compared unscaled: ldexp(d, -e) itself rounds, and 2 - 2^-52 scaled by
+             * 2^-1023 rounds up to DBL_MIN although the library's scaled value is subnormal */
+            normal_diag &= d == 0.0 || fabs(d) >= ldexp(DBL_MIN, e);
         }
         for (int i = 0; i < n && normal_diag; ++i) {
             all &= im[i] == 0.0;
