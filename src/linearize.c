@@ -401,6 +401,13 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
     for (int j = 0; j < nx + nu && st == MSD_OK; ++j) {
         double dL[MSD_LOAD_VECTOR_MAX] = {0.0}, fm[MSD_LIN_MAX_X] = {0.0};
         st = callback_tangent(model, &seen, &rates, loads, j, dL);
+        if (st == MSD_OK && j >= 9 + model->n && j < 13 + model->n) {
+            /* the callback sees q / |q|: its derivative at the unit quaternion, times 1 / |q| */
+            const double inv = 1.0 / q4_norm(state->q_base);
+            for (int i = 0; i < MSD_LOAD_VECTOR_MAX; ++i) {
+                dL[i] *= inv;
+            }
+        }
         if (st == MSD_ERR_UNSUPPORTED) { /* not given: differenced */
             lin_column c = {model, &s, &l, w, j < nx ? xe[j] : ue[j - nx], 0.0};
             c.x0 = *c.p;

@@ -523,7 +523,9 @@ static void callback_tangents(void)
     }
     printf("  the springs' tangent given against differenced: %.2e\n", worst);
     CHECK_MSG(worst < 1e-10, "%.3e", worst);
-    /* gravity: the tangent changes nothing but the time */
+    /* gravity's tangent (analytic: tests/unit/test_gravity_tangent.c holds it against a
+     * complex-step oracle) against its loads differenced: every column within the differences'
+     * own error, and used (A moves) */
     msd_gravity g;
     CHECK_STATUS(msd_gravity_earth(&g), MSD_OK);
     g.use_j2 = 1;
@@ -533,6 +535,7 @@ static void callback_tangents(void)
         msd_state s;
         CHECK(tu_random_system(&r, 1 + 4 * trial, TU_AXES_RANDOM, 0.3, &m, &s));
         s.r_inertial[0] += 7.0e6;
+        s.r_inertial[1] += 2.0e6; /* no coordinate near 0: its difference step would be 1e-4 m */
         s.r_inertial[2] += 1.0e6;
         if (trial % 2 == 1) {
             CHECK_STATUS(msd_state_convert(&m, &s, MSD_FORM_ORBIT), MSD_OK);
@@ -546,13 +549,21 @@ static void callback_tangents(void)
         CHECK_STATUS(msd_linearize(&m, &s, &l, A, B, NULL), MSD_OK);
         l.tangent = msd_gravity_load_tangent;
         CHECK_STATUS(msd_linearize(&m, &s, &l, A2, B2, NULL), MSD_OK);
-        CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
+        CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) != 0);
+        for (int c = 0; c < nx; ++c) {
+            double big = 0.0, off = 0.0;
+            for (int i = 0; i < nx; ++i) {
+                big = fmax(big, fabs(A[i * nx + c]));
+                off = fmax(off, fabs(A2[i * nx + c] - A[i * nx + c]));
+            }
+            gworst = fmax(gworst, big > 0.0 ? off / big : off);
+        }
         /* B: without the tangent the base force and moment columns difference gravity's own
          * load on the base against the input's step, (g + h) - h, which rounds */
         gworst = fmax(gworst, rel_apart(B2, B, nx * nu));
     }
-    printf("  gravity with its tangent: A bit for bit, B %.1e apart\n", gworst);
-    CHECK(gworst < 1e-12);
+    printf("  gravity with its tangent against its loads differenced: %.1e of a column\n", gworst);
+    CHECK_MSG(gworst < 1e-8, "%.3e", gworst);
 }
 
 int main(void)
