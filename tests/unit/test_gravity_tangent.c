@@ -13,9 +13,14 @@
  * attitude q / sqrt(q.q) (q.q without conjugation, so the complex step goes through it),
  * R0 = R(q) base -> inertial; R_I = r_inertial + R0 r_cm (PAPER) or r_inertial (ORBIT);
  * R_b = R0^T R_I, pole e_b = R0^T e_z. The loads added: accel_inertial += a(R_I); on every
- * body the tidal force m_k (a(R_b + rho_k) - a(R_b)) (naive difference: long double is
- * enough) in its frame at its centre of mass, and the gradient couple (point mass + J2) of
+ * body the tidal force m_k (a(R_b + rho_k) - a(R_b)) (the naive difference, in long double)
+ * in its frame at its centre of mass, and the gradient couple (point mass + J2) of
  * its inertia less its isotropic part (the base's with its wheels' axial inertias).
+ *
+ * A precise variant forms the tidal difference (and R_b + rho_k) in the widest float of
+ * test_gravity.h (__float128 where there is one), complex too: the naive long double
+ * difference's cancellation limits it to about 2e-11 of the largest force (values) and 3e-11
+ * of a column's largest entry (r and q derivatives), the precise one to round-off.
  *
  * Checked: (1) the oracle's real part against msd_gravity_loads; (2) its complex-step
  * derivatives against central differences of msd_gravity_loads (doubles) - together the
@@ -31,6 +36,19 @@
 #include <complex.h>
 
 typedef long double _Complex cx;
+
+#ifndef CMPLXL /* (glibc defines it for gcc only; exact for the finite parts used here) */
+#define CMPLXL(x, y) ((cx)(long double)(x) + (cx)_Complex_I * (long double)(y))
+#endif
+
+/* complex in test_gravity.h's widest float hp (__float128 where the compiler has it) */
+#if defined(__SIZEOF_FLOAT128__)
+__extension__ typedef _Complex float __attribute__((mode(TC))) hpc;
+#define HP_IS_WIDER 1
+#else
+typedef long double _Complex hpc;
+#define HP_IS_WIDER 0
+#endif
 
 /* ---- the model as given (public build inputs), kept here ---- */
 
@@ -189,6 +207,48 @@ static void o_couple(const msd_gravity *g, cx J[3][3], const cx x[3], const cx e
     }
 }
 
+/* the same field in hpc, for the tidal difference of the precise oracle. Its square root
+ * is that of a complex step, x + i y with |y| infinitesimal: sqrt(x) + i y / (2 sqrt(x)) (the
+ * next terms are of order y^2). */
+static hpc h_sqrt(hpc z)
+{
+    __extension__ const hp x = __real__ z, y = __imag__ z;
+    const hp s = hp_sqrt(x);
+    return s + y / (2 * s) * (hpc)I;
+}
+
+static void h_accel(const msd_gravity *g, const hpc r[3], const hpc e[3], hpc a[3])
+{
+    const hpc r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2], rn = h_sqrt(r2);
+    const hp mu = (hp)g->mu;
+    for (int i = 0; i < 3; ++i) {
+        a[i] = -mu * r[i] / (r2 * rn);
+    }
+    if (g->use_j2) {
+        const hp Re = (hp)g->radius, J2 = (hp)g->j2;
+        hpc u[3];
+        for (int i = 0; i < 3; ++i) {
+            u[i] = r[i] / rn;
+        }
+        const hpc s = u[0] * e[0] + u[1] * e[1] + u[2] * e[2];
+        const hpc k = -(hp)1.5 * mu * J2 * Re * Re / (r2 * r2);
+        for (int i = 0; i < 3; ++i) {
+            a[i] += k * ((1 - 5 * s * s) * u[i] + 2 * s * e[i]);
+        }
+    }
+}
+
+static hpc to_hpc(cx z)
+{
+    return (hp)creall(z) + (hp)cimagl(z) * (hpc)I;
+}
+
+static cx of_hpc(hpc z)
+{
+    __extension__ const hp x = __real__ z, y = __imag__ z;
+    return CMPLXL((long double)x, (long double)y);
+}
+
 /* ---- the oracle ---- */
 
 static const msd_body *o_body(const omodel *om, int k)
@@ -197,10 +257,10 @@ static const msd_body *o_body(const omodel *om, int k)
 }
 
 /* the loads msd_gravity_loads adds to zeroed loads, at the positions st. With precise != 0
- * (real states only: the check of the values) the tidal difference a(R_b + rho_k) - a(R_b) is
- * formed in the widest float (test_gravity.h's ref_accel, from the long double R_b and rho_k):
- * in long double alone its cancellation costs about eps_ld m_k |g|, 2e-11 of the largest
- * tidal force of these models (measured). */
+ * the tidal difference a(R_b + rho_k) - a(R_b) is formed in hpc (R_b + rho_k too, from the
+ * long double R_b and rho_k): in long double alone its cancellation costs about
+ * eps_ld m_k |g|, 2e-11 of the largest tidal force of these models (measured), and about as
+ * much of its derivatives along r and q. */
 static void oracle_loads_by(const msd_gravity *g, const omodel *om, const ostate *st,
                             int precise, oloads *out)
 {
@@ -300,16 +360,16 @@ static void oracle_loads_by(const msd_gravity *g, const omodel *om, const ostate
             f[i] = m * (ak[i] - aR[i]);
         }
         if (precise) {
-            hp Rh[3], rh[3], eh[3], a1[3], a0[3];
+            hpc Rh[3], rh[3], eh[3], a1[3], a0[3];
             for (int i = 0; i < 3; ++i) {
-                Rh[i] = (hp)creall(Rb[i]);
-                rh[i] = Rh[i] + (hp)creall(c[k][i] - rcm[i]);
-                eh[i] = (hp)creall(eb[i]);
+                Rh[i] = to_hpc(Rb[i]);
+                rh[i] = Rh[i] + to_hpc(c[k][i] - rcm[i]);
+                eh[i] = to_hpc(eb[i]);
             }
-            ref_accel(g, rh, eh, a1);
-            ref_accel(g, Rh, eh, a0);
+            h_accel(g, rh, eh, a1);
+            h_accel(g, Rh, eh, a0);
             for (int i = 0; i < 3; ++i) {
-                f[i] = (long double)((hp)m * (a1[i] - a0[i]));
+                f[i] = of_hpc((hp)m * (a1[i] - a0[i]));
             }
         }
         c_tmul(C[k], f, F);
@@ -352,11 +412,6 @@ static void oracle_loads_by(const msd_gravity *g, const omodel *om, const ostate
     }
 }
 
-static void oracle_loads(const msd_gravity *g, const omodel *om, const ostate *st, oloads *out)
-{
-    oracle_loads_by(g, om, st, 0, out);
-}
-
 /* ---- msd_linearize's columns ---- */
 
 enum { COL_R = 0, COL_Q = 1, COL_THETA = 2 };
@@ -396,13 +451,13 @@ typedef struct dl {
 
 static const long double H_CS = 1e-30L;
 
-static void oracle_column(const msd_gravity *g, const omodel *om, const msd_state *s,
-                          int column, dl *d)
+static void oracle_column_by(const msd_gravity *g, const omodel *om, const msd_state *s,
+                             int column, int precise, dl *d)
 {
     ostate o;
     oloads L;
     ostate_at(s, om->n, column, H_CS, &o);
-    oracle_loads(g, om, &o, &L);
+    oracle_loads_by(g, om, &o, precise, &L);
     memset(d, 0, sizeof(*d));
     for (int k = 0; k <= om->n; ++k) {
         for (int i = 0; i < 3; ++i) {
@@ -413,6 +468,12 @@ static void oracle_column(const msd_gravity *g, const omodel *om, const msd_stat
     for (int i = 0; i < 3; ++i) {
         d->accel[i] = (double)(cimagl(L.accel[i]) / H_CS);
     }
+}
+
+static void oracle_column(const msd_gravity *g, const omodel *om, const msd_state *s,
+                          int column, dl *d)
+{
+    oracle_column_by(g, om, s, column, 0, d);
 }
 
 static void dl_of_loads(const msd_loads *l, dl *d)
@@ -753,7 +814,7 @@ static void oracle_derivatives_match_central_differences(void)
 
 static void tangent_matches_oracle_along_positions_attitude_angles(void)
 {
-    double worst[3] = {0.0, 0.0, 0.0};
+    double worst[2][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}; /* [precise][r, q, theta] */
     int columns = 0, not_given = 0, errors = 0;
     for (int ci = 0; ci < CASE_COUNT; ++ci) {
         msd_gravity g;
@@ -780,10 +841,16 @@ static void tangent_matches_oracle_along_positions_attitude_angles(void)
                 }
                 dl t, o;
                 dl_of_loads(&dloads, &t);
-                oracle_column(&g, &gc.om, &gc.s, col, &o);
-                const double rel = dl_rel_error(&t, &o, n, 1e-30);
-                worst[kind] = fmax(worst[kind], rel);
-                CHECK_MSG(rel <= 1e-10, "%s, column %d: %.3e", name, col, rel);
+                for (int precise = 0; precise < 2; ++precise) {
+                    oracle_column_by(&g, &gc.om, &gc.s, col, precise, &o);
+                    const double rel = dl_rel_error(&t, &o, n, 1e-30);
+                    worst[precise][kind] = fmax(worst[precise][kind], rel);
+                    /* the brief's 1e-10 for the naive oracle (its own limit: 3e-11), 1e-12
+                     * for the precise one (the tangent was within 1.5e-14 of it) */
+                    const double tol = precise && HP_IS_WIDER ? 1e-12 : 1e-10;
+                    CHECK_MSG(rel <= tol, "%s, column %d (%s oracle): %.3e", name, col,
+                              precise ? "precise" : "naive", rel);
+                }
                 int rest_zero = 1;
                 for (int k = 0; k < MSD_MAX_WHEELS; ++k) {
                     rest_zero &= dloads.u_wheel[k] == 0.0;
@@ -798,9 +865,13 @@ static void tangent_matches_oracle_along_positions_attitude_angles(void)
             }
         }
     }
-    printf("  tangent vs oracle over %d cases, %d columns (%d not given, %d errors): worst "
-           "r %.2e, q %.2e, theta %.2e of the column's group largest entry\n",
-           CASE_COUNT, columns, not_given, errors, worst[0], worst[1], worst[2]);
+    printf("  tangent vs oracle over %d cases, %d columns (%d not given, %d errors), worst of "
+           "the column's group largest entry:\n", CASE_COUNT, columns, not_given, errors);
+    for (int precise = 0; precise < 2; ++precise) {
+        printf("    tidal difference in %-11s r %.2e, q %.2e, theta %.2e\n",
+               precise ? HP_NAME ":" : "long double:", worst[precise][0], worst[precise][1],
+               worst[precise][2]);
+    }
 }
 
 /* ---- 4. the columns gravity does not see ---- */
