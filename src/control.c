@@ -495,6 +495,10 @@ msd_status msd_control_end_time(const msd_control *ctrl, int joint, double *t_en
 
 typedef struct law_out {
     double u, thetadot_d, rate_cmd;
+    /* u = J^a acc while live (enabled is the caller's; not saturated), and the slopes of acc
+     * with the joint's angle and rate on the branch taken */
+    double acc, d_theta, d_rate;
+    int live;
     int flags;
 } law_out;
 
@@ -514,18 +518,24 @@ static law_out joint_law(const msd_control_joint *j, double Ja, double theta, do
     }
     const double e = theta - theta_d;
     double acc = thetaddot_d - j->k_theta * e - j->k_w * (thetadot - o.thetadot_d);
+    o.d_theta = -j->k_theta;
+    o.d_rate = -j->k_w;
     o.rate_cmd = o.thetadot_d;
     if (j->k_w > 0.0) {
         o.rate_cmd = o.thetadot_d - (j->k_theta / j->k_w) * e;
         if (fabs(o.rate_cmd) > j->rate_max) {
             o.rate_cmd = copysign(j->rate_max, o.rate_cmd);
             acc = thetaddot_d + j->k_w * (o.rate_cmd - thetadot);
+            o.d_theta = 0.0;
             o.flags |= MSD_CONTROL_RATE_LIMITED;
         }
     }
+    o.acc = acc;
+    o.live = 1;
     o.u = Ja * acc;
     if (fabs(o.u) > j->u_max) {
         o.u = copysign(j->u_max, o.u);
+        o.live = 0;
         o.flags |= MSD_CONTROL_TORQUE_SATURATED;
     }
     return o;
@@ -540,6 +550,7 @@ typedef struct law_eval {
     double rate_cmd[MSD_MAX_LINKS];   /* commanded rate after the clip */
     double Ja[MSD_MAX_LINKS];         /* composite axial inertias used */
     int flags[MSD_MAX_LINKS];
+    msd_control_slopes slopes;        /* the law's slopes (msd_control_law_slopes) */
 } law_eval;
 
 /* The law at a state, with J^a given (Ja_given, n entries) or computed here in *work (work
@@ -593,6 +604,11 @@ static msd_status evaluate(const msd_control *ctrl, const msd_model *model,
         e->thetaddot_d[k] = a;
         e->rate_cmd[k] = o.rate_cmd;
         e->flags[k] = j->enabled ? o.flags : 0;
+        const int live = j->enabled && o.live;
+        e->slopes.live[k] = live;
+        e->slopes.acc[k] = live ? o.acc : 0.0;
+        e->slopes.d_theta[k] = live ? e->Ja[k] * o.d_theta : 0.0;
+        e->slopes.d_rate[k] = live ? e->Ja[k] * o.d_rate : 0.0;
         if (!isfinite(e->u[k])) {
             return MSD_ERR_NONFINITE;
         }
@@ -610,6 +626,18 @@ msd_status msd_control_torques(const msd_control *ctrl, const msd_model *model,
     }
     memcpy(u_out, e.u, sizeof(double) * (size_t)model->n);
     return MSD_OK;
+}
+
+msd_status msd_control_law_slopes(const msd_control *ctrl, const msd_model *model,
+                                  const msd_state *state, const msd_rates *rates,
+                                  msd_control_slopes *out)
+{
+    law_eval e;
+    const msd_status st = evaluate(ctrl, model, state, rates, NULL, NULL, 0, &e);
+    if (st == MSD_OK) {
+        *out = e.slopes;
+    }
+    return st;
 }
 
 /* ---- the load callback ---- */

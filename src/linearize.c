@@ -176,52 +176,38 @@ const msd_control *msd_controller_alone(const msd_loads *loads)
     return c->chain == NULL ? c : NULL;
 }
 
-/* tau of the controller with one angle or one rate moved (the function of one column) */
-typedef struct ctl_column {
-    const msd_control *c;
-    const msd_model *m;
-    msd_state s;
-    msd_rates r;
-    double *p; /* &s.theta[k] or &r.thetadot[k] */
-    double x0;
-} ctl_column;
-
-static msd_status ctl_eval(void *ctx, double offset, double *tau)
-{
-    ctl_column *c = ctx;
-    *c->p = c->x0 + offset;
-    return msd_control_torques(c->c, c->m, &c->s, &c->r, tau);
-}
-
 msd_status msd_controller_partials(const msd_model *m, const msd_control *ctl,
                                    const msd_state *state, const msd_rates *rates,
                                    double (*Tth)[MSD_MAX_LINKS], double (*Trt)[MSD_MAX_LINKS])
 {
     const int n = m->n;
-    double col[MSD_DIFF_MAX] = {0.0};
-    ctl_column c;
-    c.c = ctl;
-    c.m = m;
-    c.s = *state;
-    c.r = *rates;
     /* the controller sees the state as a callback does: its quaternion normalised (a stage
      * state's is off unit norm, which msd_control_torques's checks would refuse) */
-    q4_normalise(c.s.q_base, c.s.q_base);
-    msd_status st = MSD_OK;
-    for (int k = 0; k < n && st == MSD_OK; ++k) {
-        for (int which = 0; which < 2 && st == MSD_OK; ++which) {
-            c.p = which == 0 ? &c.s.theta[k] : &c.r.thetadot[k];
-            c.x0 = *c.p;
-            st = msd_difference_column(ctl_eval, &c, 1e-4 * (1.0 + fabs(c.x0)), n, col);
-            *c.p = c.x0;
-            for (int i = 0; i < n; ++i) {
-                if (which == 0) {
-                    Tth[i][k] = col[i];
-                } else {
-                    Trt[i][k] = col[i];
-                }
+    msd_state s = *state;
+    q4_normalise(s.q_base, s.q_base);
+    msd_control_slopes sl;
+    msd_status st = msd_control_law_slopes(ctl, m, &s, rates, &sl);
+    /* tau_i = J^a_i acc_i: d tau_i / d theta_l = (dJ^a_i / d theta_l) acc_i [+ J^a_i d acc_i /
+     * d theta_i], J^a_i = M_ii (the composite axial inertia), its derivative the diagonal of
+     * dM/dtheta_l e_i; d tau_i / d thetadot_i = J^a_i d acc_i / d thetadot_i */
+    for (int i = 0; i < n && st == MSD_OK; ++i) {
+        for (int l = 0; l < n; ++l) {
+            Tth[i][l] = 0.0;
+            Trt[i][l] = 0.0;
+        }
+        if (!sl.live[i]) {
+            continue;
+        }
+        if (sl.acc[i] != 0.0 && !joint_slides(m, 0, i + 1)) {
+            double e[1][MSD_MAX_DOF] = {{0.0}}, dM[1][MSD_MAX_LINKS][MSD_MAX_DOF];
+            e[0][6 + i] = 1.0;
+            st = msd_mass_derivative_products(m, s.theta, 1, (const double(*)[MSD_MAX_DOF])e, dM);
+            for (int l = 0; l < n && st == MSD_OK; ++l) {
+                Tth[i][l] = dM[0][l][6 + i] * sl.acc[i];
             }
         }
+        Tth[i][i] += sl.d_theta[i];
+        Trt[i][i] = sl.d_rate[i];
     }
     return st;
 }
@@ -241,20 +227,23 @@ static msd_status add_controller(const msd_model *m, const msd_control *ctl,
         return st;
     }
     for (int j = 0; j < nx; ++j) {
-        double d[MSD_MAX_LINKS]; /* column j of dtau/dx */
+        double d[MSD_MAX_LINKS]; /* column j of dtau/dx (Trt is diagonal) */
         for (int i = 0; i < n; ++i) {
-            double acc = j >= it && j < it + n ? Tth[i][j - it] : 0.0;
-            for (int k = 0; k < n; ++k) {
-                acc += Trt[i][k] * A[(it + k) * nx + j];
-            }
-            d[i] = acc;
+            const double th = j >= it && j < it + n ? Tth[i][j - it] : 0.0;
+            d[i] = th + Trt[i][i] * A[(it + i) * nx + j];
         }
         for (int r = 0; r < nx; ++r) {
             double acc = 0.0;
+            int any = 0;
             for (int i = 0; i < n; ++i) {
-                acc += B[r * nu + i] * d[i];
+                if (B[r * nu + i] != 0.0) { /* the joint torques enter the joint rows alone */
+                    acc += B[r * nu + i] * d[i];
+                    any = 1;
+                }
             }
-            A[r * nx + j] += acc;
+            if (any) {
+                A[r * nx + j] += acc;
+            }
         }
     }
     return msd_all_finite(A, nx * nx) ? MSD_OK : MSD_ERR_NONFINITE;

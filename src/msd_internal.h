@@ -30,6 +30,26 @@ msd_status msd_chain_pose(const msd_model *m, const double *theta, int last,
                           const msd_mat3 *R_root, const double r_root[3], msd_mat3 *R,
                           double (*r)[3]);
 
+/* ---- the joint controller's law (src/control.c) ---- */
+
+/* What the law's torques tau_k = J^a_k(theta) acc_k(theta_k, thetadot_k) do near a state, per
+ * joint (index k-1), on the branch each law takes there (msd_control.h): live (enabled and not
+ * saturated: tau_k moves with the state; otherwise it is constant and the rest is zero), acc_k,
+ * and J^a_k times acc_k's slopes with theta_k (-K_theta, or 0 while the commanded rate is
+ * clipped) and with thetadot_k (-K_w). At a branch's edge, the branch msd_control_torques takes. */
+typedef struct msd_control_slopes {
+    int live[MSD_MAX_LINKS];
+    double acc[MSD_MAX_LINKS];
+    double d_theta[MSD_MAX_LINKS]; /* J^a_k d acc_k / d theta_k */
+    double d_rate[MSD_MAX_LINKS];  /* J^a_k d acc_k / d thetadot_k */
+} msd_control_slopes;
+struct msd_control;
+/* The slopes at a state (its quaternion of unit norm) and rates, with the checks of
+ * msd_control_torques. */
+msd_status msd_control_law_slopes(const struct msd_control *ctrl, const msd_model *model,
+                                  const msd_state *state, const msd_rates *rates,
+                                  msd_control_slopes *out);
+
 /* ---- the integrator (src/integrate.c) ---- */
 
 /* msd_step with its stage states kept in trace (7 states; NULL: msd_step itself): for RK4 and

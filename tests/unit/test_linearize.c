@@ -283,8 +283,9 @@ static void controller_part_alone_differenced(void)
         static msd_control c;
         CHECK_STATUS(msd_control_init(&c, &m, &s), MSD_OK);
         CHECK_STATUS(msd_control_set_natural(&c, MSD_CONTROL_ALL, 0.5, 0.7), MSD_OK);
-        if (trial % 3 == 2) {
-            CHECK_STATUS(msd_control_set_limits(&c, MSD_CONTROL_ALL, 50.0, 0.5, INFINITY),
+        if (trial % 3 == 2) { /* trial 5: some torques saturate */
+            CHECK_STATUS(msd_control_set_limits(&c, MSD_CONTROL_ALL, trial == 2 ? 50.0 : 20.0,
+                                                0.5, INFINITY),
                          MSD_OK);
         }
         double target[MSD_MAX_LINKS];
@@ -292,6 +293,10 @@ static void controller_part_alone_differenced(void)
             target[k] = s.theta[k] + tu_uniform(&r, -0.3, 0.3);
         }
         CHECK_STATUS(msd_control_set_points(&c, target, s.t, MSD_CONTROL_MOVE), MSD_OK);
+        /* 0.3 s into the moves: at their start the commanded rate sits exactly on its limit
+         * (e = 0, the reference at rate_max), a kink, where the differences average the two
+         * sides and the closed form takes msd_control_torques's branch */
+        s.t += 0.3;
         msd_loads l;
         msd_loads_zero(&l);
         l.callback = msd_control_load_callback;
@@ -299,6 +304,16 @@ static void controller_part_alone_differenced(void)
         int nx, nu;
         CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
         CHECK_STATUS(msd_linearize(&m, &s, &l, A, B, NULL), MSD_OK);
+        if (trial % 3 == 2) { /* the branches: rate limited (both), saturated (trial 5) */
+            int limited = 0, saturated = 0;
+            for (int k = 0; k < n; ++k) {
+                limited += (c.flags_last[k] & MSD_CONTROL_RATE_LIMITED) != 0;
+                saturated += (c.flags_last[k] & MSD_CONTROL_TORQUE_SATURATED) != 0;
+            }
+            printf("  trial %d: %d of %d joints rate limited, %d saturated\n", trial, limited, n,
+                   saturated);
+            CHECK(limited > 0 && (trial == 2 || saturated > 0));
+        }
         CHECK_STATUS(msd_linearize_by(&m, &s, &l, MSD_LINEARIZE_DIFFERENCE, A2, B2, NULL), MSD_OK);
         double ea = 0.0, sa = 0.0, eb = 0.0, sb = 0.0;
         for (int i = 0; i < nx * nx; ++i) {
