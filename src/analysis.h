@@ -41,6 +41,13 @@ msd_status msd_mass_derivative_products(const msd_model *model, const double *th
                                         const double (*u)[MSD_MAX_DOF],
                                         double (*out)[MSD_MAX_LINKS][MSD_MAX_DOF]);
 
+/* dJ[i - 1][l - 1] = d J^a_i / d theta_l, the composite axial inertias' derivatives (J^a_i =
+ * M_ii, msd_axial_inertias), i, l = 1..n, at the joint angles theta, in O(n^2) (section 13's
+ * subtree momenta with u = e_i). Model and angles unchecked; MSD_ERR_NONFINITE only from the
+ * kinematics. */
+msd_status msd_axial_inertia_derivatives(const msd_model *model, const double *theta,
+                                         double (*dJ)[MSD_MAX_LINKS]);
+
 /* ---- linalg.c ---- */
 
 /* Cholesky of a symmetric positive definite 6 x 6 matrix in place (lower triangle: L, with

@@ -427,3 +427,37 @@ msd_status msd_mass_derivative_products(const msd_model *model, const double *th
     }
     return MSD_OK;
 }
+
+/* dJ[i - 1][l - 1] = d J^a_i / d theta_l of every joint's composite axial inertia J^a_i = M_ii
+ * (msd_axial_inertias), i, l = 1..n, from derivative_products with u = e_i: the bodies of
+ * subtree(i) move with V = S_i, the rest are at rest, so for l strictly below i, H_l = Ic_l S_i
+ * and v_p(l) = S_i give d(M e_i)_i = S_i . ((s_l x*) Ic_l S_i - Ic_l (s_l x S_i))
+ *     = -2 (s_l x S_i) . (Ic_l S_i)   (Ic_l symmetric, (s x*) = -(s x)^T),
+ * and 0 for every other l (above i or beside it v_p(l) = 0 and nothing below l moves; l = i:
+ * s_i x S_i = 0); a slide's J^a is its subtree's mass: 0. O(n^2) products of 6-vectors. */
+msd_status msd_axial_inertia_derivatives(const msd_model *model, const double *theta,
+                                         double (*dJ)[MSD_MAX_LINKS])
+{
+    spatial_model sm;
+    const msd_status st = spatial_setup(model, theta, &sm);
+    if (st != MSD_OK) {
+        return st;
+    }
+    const int n = sm.n;
+    for (int i = 1; i <= n; ++i) {
+        const double *Si = sm.S[5 + i];
+        for (int l = 1; l <= n; ++l) {
+            dJ[i - 1][l - 1] = 0.0;
+            if (l == i || !on_path(model, i, l) || model->type[i] == MSD_JOINT_PRISMATIC) {
+                continue; /* a slide's J^a is its subtree's mass */
+            }
+            msd_mat6 X;
+            spatial_crm(sm.S[5 + l], &X);
+            double w[6], g[6];
+            sp_mul_v(w, &X, Si);
+            sp_mul_v(g, &sm.Ic[l], Si);
+            dJ[i - 1][l - 1] = -2.0 * sp_dot(w, g);
+        }
+    }
+    return MSD_OK;
+}

@@ -188,24 +188,21 @@ msd_status msd_controller_partials(const msd_model *m, const msd_control *ctl,
     msd_control_slopes sl;
     msd_status st = msd_control_law_slopes(ctl, m, &s, rates, &sl);
     /* tau_i = J^a_i acc_i: d tau_i / d theta_l = (dJ^a_i / d theta_l) acc_i [+ J^a_i d acc_i /
-     * d theta_i], J^a_i = M_ii (the composite axial inertia), its derivative the diagonal of
-     * dM/dtheta_l e_i; d tau_i / d thetadot_i = J^a_i d acc_i / d thetadot_i */
+     * d theta_i], J^a_i = M_ii (the composite axial inertia, msd_axial_inertia_derivatives);
+     * d tau_i / d thetadot_i = J^a_i d acc_i / d thetadot_i */
+    double dJ[MSD_MAX_LINKS][MSD_MAX_LINKS];
+    if (st == MSD_OK) {
+        st = msd_axial_inertia_derivatives(m, s.theta, dJ);
+    }
     for (int i = 0; i < n && st == MSD_OK; ++i) {
+        /* a slide's J^a is its subtree's mass, constant */
+        const double acc = sl.live[i] && !joint_slides(m, 0, i + 1) ? sl.acc[i] : 0.0;
         for (int l = 0; l < n; ++l) {
-            Tth[i][l] = 0.0;
+            Tth[i][l] = dJ[i][l] * acc;
             Trt[i][l] = 0.0;
         }
-        if (!sl.live[i]) {
-            continue;
-        }
-        if (sl.acc[i] != 0.0 && !joint_slides(m, 0, i + 1)) {
-            double e[1][MSD_MAX_DOF] = {{0.0}}, dM[1][MSD_MAX_LINKS][MSD_MAX_DOF];
-            e[0][6 + i] = 1.0;
-            st = msd_mass_derivative_products(m, s.theta, 1, (const double(*)[MSD_MAX_DOF])e, dM);
-            for (int l = 0; l < n && st == MSD_OK; ++l) {
-                Tth[i][l] = dM[0][l][6 + i] * sl.acc[i];
-            }
-        }
+    }
+    for (int i = 0; i < n && st == MSD_OK; ++i) {
         Tth[i][i] += sl.d_theta[i];
         Trt[i][i] = sl.d_rate[i];
     }
@@ -226,24 +223,35 @@ static msd_status add_controller(const msd_model *m, const msd_control *ctl,
     if (st != MSD_OK) {
         return st;
     }
+    /* B_u's non-zero entries (the joint torques enter the joint rows alone), row by row */
+    int rows[MSD_LIN_MAX_X], first[MSD_LIN_MAX_X + 1], cols[MSD_LIN_MAX_X * MSD_MAX_LINKS];
+    int nr = 0, nz = 0;
+    for (int r = 0; r < nx; ++r) {
+        const int start = nz;
+        for (int i = 0; i < n; ++i) {
+            if (B[r * nu + i] != 0.0) {
+                cols[nz++] = i;
+            }
+        }
+        if (nz > start) {
+            rows[nr] = r;
+            first[nr++] = start;
+        }
+    }
+    first[nr] = nz;
     for (int j = 0; j < nx; ++j) {
         double d[MSD_MAX_LINKS]; /* column j of dtau/dx (Trt is diagonal) */
         for (int i = 0; i < n; ++i) {
             const double th = j >= it && j < it + n ? Tth[i][j - it] : 0.0;
             d[i] = th + Trt[i][i] * A[(it + i) * nx + j];
         }
-        for (int r = 0; r < nx; ++r) {
+        for (int q = 0; q < nr; ++q) {
+            const int r = rows[q];
             double acc = 0.0;
-            int any = 0;
-            for (int i = 0; i < n; ++i) {
-                if (B[r * nu + i] != 0.0) { /* the joint torques enter the joint rows alone */
-                    acc += B[r * nu + i] * d[i];
-                    any = 1;
-                }
+            for (int z = first[q]; z < first[q + 1]; ++z) {
+                acc += B[r * nu + cols[z]] * d[cols[z]];
             }
-            if (any) {
-                A[r * nx + j] += acc;
-            }
+            A[r * nx + j] += acc;
         }
     }
     return msd_all_finite(A, nx * nx) ? MSD_OK : MSD_ERR_NONFINITE;

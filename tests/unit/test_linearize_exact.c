@@ -4,6 +4,7 @@
  * with an independent sixth-order central difference of msd_derivatives written here; a load
  * callback, which the closed form does not cover, is refused with MSD_ERR_UNSUPPORTED. */
 #include "analysis.h"
+#include "msd_control.h"
 #include "msd_robotics.h"
 #include "test_util.h"
 
@@ -484,6 +485,132 @@ static void mass_derivative_products_match_the_matrices(void)
     CHECK(worst < 1e-13);
 }
 
+/* The composite axial inertias' derivatives (msd_axial_inertia_derivatives, the joint
+ * controller's partials) against the diagonal of msd_mass_matrix_derivative (revolute joints;
+ * a slide's J^a is its subtree's mass) and against fourth-order differences of
+ * msd_axial_inertias; chains and trees with slides. */
+static void axial_inertia_derivatives_match(void)
+{
+    tu_rng r = {1607};
+    double worst = 0.0, worst_d = 0.0;
+    for (int trial = 0; trial < 40; ++trial) {
+        const int n = 1 + trial % 16, tree = (trial / 16) % 2;
+        static msd_model m;
+        static msd_state s;
+        msd_loads ld;
+        if (!random_case(&r, n, tree, &m, &s, &ld)) {
+            CHECK_MSG(0, "trial %d: model", trial);
+            continue;
+        }
+        const int dof = 6 + n;
+        double dJ[MSD_MAX_LINKS][MSD_MAX_LINKS];
+        CHECK_STATUS(msd_axial_inertia_derivatives(&m, s.theta, dJ), MSD_OK);
+        double Ja0[MSD_MAX_LINKS], scale = 0.0;
+        CHECK_STATUS(msd_axial_inertias(&m, &s, &work, Ja0), MSD_OK);
+        for (int i = 0; i < n; ++i) {
+            scale = fmax(scale, Ja0[i]);
+        }
+        for (int l = 1; l <= n; ++l) {
+            double dM[MSD_MAX_DOF * MSD_MAX_DOF], Jd[4][MSD_MAX_LINKS];
+            CHECK_STATUS(msd_mass_matrix_derivative(&m, &s, l, dM), MSD_OK);
+            const double x0 = s.theta[l - 1], h = 1e-3, hs[4] = {-2.0 * h, -h, h, 2.0 * h};
+            for (int e = 0; e < 4; ++e) {
+                s.theta[l - 1] = x0 + hs[e];
+                CHECK_STATUS(msd_axial_inertias(&m, &s, &work, Jd[e]), MSD_OK);
+            }
+            s.theta[l - 1] = x0;
+            for (int i = 0; i < n; ++i) {
+                const int slides = m.type[i + 1] == MSD_JOINT_PRISMATIC;
+                const double diag = slides ? 0.0 : dM[(6 + i) * dof + 6 + i];
+                const double fd = (Jd[0][i] - 8.0 * Jd[1][i] + 8.0 * Jd[2][i] - Jd[3][i]) / (12 * h);
+                worst = fmax(worst, fabs(dJ[i][l - 1] - diag) / scale);
+                worst_d = fmax(worst_d, fabs(dJ[i][l - 1] - fd) / scale);
+            }
+        }
+    }
+    printf("  dJ^a/dtheta against dM/dtheta's diagonal: %.2e, against differences of J^a: %.2e "
+           "(of the largest J^a)\n", worst, worst_d);
+    CHECK(worst < 1e-13);
+    CHECK(worst_d < 1e-9);
+}
+
+/* The joint controller's partials (msd_controller_partials, in closed form) against
+ * fourth-order differences of msd_control_torques, written here: chains and trees with slides,
+ * 0.4 s into moves under rate and torque limits (every branch of the law: free, rate limited,
+ * saturated, and disabled joints). */
+static void controller_partials_match_differences(void)
+{
+    tu_rng r = {1608};
+    double worst = 0.0;
+    int branches[3] = {0, 0, 0};
+    for (int trial = 0; trial < 24; ++trial) {
+        const int n = 1 + (trial * 5) % 16, tree = trial % 2;
+        static msd_model m;
+        static msd_state s;
+        msd_loads ld;
+        if (!random_case(&r, n, tree, &m, &s, &ld)) {
+            CHECK_MSG(0, "trial %d: model", trial);
+            continue;
+        }
+        static msd_control c;
+        CHECK_STATUS(msd_control_init(&c, &m, &s), MSD_OK);
+        CHECK_STATUS(msd_control_set_natural(&c, MSD_CONTROL_ALL, 0.8, 0.7), MSD_OK);
+        CHECK_STATUS(msd_control_set_limits(&c, MSD_CONTROL_ALL, trial % 3 == 0 ? INFINITY : 5.0,
+                                            0.4, 2.0),
+                     MSD_OK);
+        if (n > 2) {
+            CHECK_STATUS(msd_control_enable(&c, 2, 0), MSD_OK);
+        }
+        double target[MSD_MAX_LINKS];
+        for (int k = 0; k < n; ++k) {
+            target[k] = s.theta[k] + tu_uniform(&r, -0.6, 0.6);
+        }
+        CHECK_STATUS(msd_control_set_points(&c, target, s.t, MSD_CONTROL_MOVE), MSD_OK);
+        s.t += 0.4;
+        msd_rates v;
+        CHECK_STATUS(msd_rates_get(&m, &s, &work, &v), MSD_OK);
+        double Tth[MSD_MAX_LINKS][MSD_MAX_LINKS], Trt[MSD_MAX_LINKS][MSD_MAX_LINKS];
+        CHECK_STATUS(msd_controller_partials(&m, &c, &s, &v, Tth, Trt), MSD_OK);
+        double u0[MSD_MAX_LINKS], scale = 0.0;
+        CHECK_STATUS(msd_control_torques(&c, &m, &s, &v, u0), MSD_OK);
+        for (int which = 0; which < 2; ++which) {
+            for (int l = 0; l < n; ++l) {
+                double *p = which == 0 ? &s.theta[l] : &v.thetadot[l];
+                const double x0 = *p, h = 1e-5, hs[4] = {-2.0 * h, -h, h, 2.0 * h};
+                double ud[4][MSD_MAX_LINKS];
+                for (int e = 0; e < 4; ++e) {
+                    *p = x0 + hs[e];
+                    CHECK_STATUS(msd_control_torques(&c, &m, &s, &v, ud[e]), MSD_OK);
+                }
+                *p = x0;
+                for (int i = 0; i < n; ++i) {
+                    const double fd = (ud[0][i] - 8.0 * ud[1][i] + 8.0 * ud[2][i] - ud[3][i]) /
+                                      (12.0 * h);
+                    const double an = which == 0 ? Tth[i][l] : Trt[i][l];
+                    scale = fmax(scale, fabs(fd));
+                    worst = fmax(worst, fabs(an - fd) / (1.0 + fabs(fd)));
+                }
+            }
+        }
+        /* the branches the law took here (the callback records them) */
+        msd_loads l0;
+        msd_loads_zero(&l0);
+        CHECK(msd_control_load_callback(&m, &s, &v, NULL, &l0, &c) == 0);
+        for (int k = 0; k < n; ++k) {
+            const int f = c.flags_last[k];
+            branches[0] += f == 0 && c.joint[k].enabled;
+            branches[1] += (f & MSD_CONTROL_RATE_LIMITED) != 0;
+            branches[2] += (f & MSD_CONTROL_TORQUE_SATURATED) != 0;
+        }
+        (void)scale;
+    }
+    printf("  the controller's partials against differences of its torques: %.2e (joints free "
+           "%d, rate limited %d, saturated %d)\n",
+           worst, branches[0], branches[1], branches[2]);
+    CHECK(worst < 1e-7);
+    CHECK(branches[0] > 0 && branches[1] > 0 && branches[2] > 0);
+}
+
 /* The second-order form's partials in the rates' coordinates (msd_linearize_exact_rates)
  * against A of the closed form: with p = M V following the rates, Gv[c] = A_pp M e_c,
  * Gth[j] = A_p,theta_j + A_pp M_,j V, Gq[i] = A_p,q_i (the uniform field's), rows P_0, H_0, Ha;
@@ -563,5 +690,7 @@ int main(void)
     RUN(unsupported_cases_are_refused);
     RUN(mass_derivative_products_match_the_matrices);
     RUN(rate_partials_match_the_closed_form);
+    RUN(axial_inertia_derivatives_match);
+    RUN(controller_partials_match_differences);
     return tu_result();
 }
