@@ -422,15 +422,29 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
         msd_loads moved = frozen;
         double *em[MSD_LOAD_VECTOR_MAX];
         const int count = load_entries(model, &moved, em);
+        /* f is affine in the loads: f(L0 + lambda dL) - f(L0) = lambda T dL for any lambda. A
+         * power of two that brings dL up to the size of L0 (at most 2^60) leaves the
+         * difference's rounding, eps |f|, lambda times smaller against T dL */
+        double big = 0.0, dbig = 0.0;
         for (int i = 0; i < count; ++i) {
-            *em[i] += dL[i];
+            big = fmax(big, fabs(*em[i]));
+            dbig = fmax(dbig, fabs(dL[i]));
+        }
+        int e = 0;
+        if (big > dbig) {
+            (void)frexp(big / dbig, &e);
+            e = e - 1 > 60 ? 60 : e - 1;
+        }
+        for (int i = 0; i < count; ++i) {
+            *em[i] += ldexp(dL[i], e);
         }
         st = eval_vector(model, state, &moved, w, fm);
         for (int i = 0; i < nx && st == MSD_OK; ++i) {
+            const double df = ldexp(fm[i] - f[i], -e);
             if (j < nx) {
-                A[i * nx + j] += fm[i] - f[i];
+                A[i * nx + j] += df;
             } else {
-                B[i * nu + (j - nx)] += fm[i] - f[i];
+                B[i * nu + (j - nx)] += df;
             }
         }
     }
@@ -484,8 +498,10 @@ msd_status msd_linearize_by(const msd_model *model, const msd_state *state,
     const int nx = 13 + 2 * model->n + model->n_wheels, nu = 6 + model->n + model->n_wheels;
     msd_work w;
     /* A and B are assembled locally and written only when every column succeeded */
-    double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X] = {0.0}, Bl[MSD_LIN_MAX_X * MSD_LIN_MAX_U] = {0.0};
+    double Al[MSD_LIN_MAX_X * MSD_LIN_MAX_X], Bl[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
     double f0[MSD_LIN_MAX_X] = {0.0};
+    memset(Al, 0, sizeof(double) * (size_t)(nx * nx)); /* the model's share, not the capacity */
+    memset(Bl, 0, sizeof(double) * (size_t)(nx * nu));
     st = msd_linearize_at(model, state, loads, method, &w, Al, Bl, f0);
     if (st != MSD_OK) {
         return st;
