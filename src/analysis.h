@@ -85,6 +85,24 @@ static inline int msd_linearize_method_valid(msd_linearize_method method)
            method == MSD_LINEARIZE_DIFFERENCE;
 }
 
+/* Pointers to the entries of msd_linearize's x within s ([P0; H0; Ha; r_inertial; q_base;
+ * theta; hw]); returns nx. */
+int msd_linear_state_entries(const msd_model *m, msd_state *s, double **e);
+/* Pointers to the entries of the load vector (MSD_LOAD_VECTOR_MAX) within l: force and moment
+ * of every body (interleaved per axis), accel_inertial, u, u_wheel; returns their count. */
+int msd_load_vector(const msd_model *m, msd_loads *l, double **e);
+/* The callback's own derivative of column j (loads->tangent, msd.h) at the state and rates it
+ * saw, as a load vector; MSD_ERR_UNSUPPORTED when it gives none (no tangent, or it returned 1),
+ * MSD_ERR_CALLBACK for any other non-zero return. */
+msd_status msd_callback_tangent(const msd_model *m, const msd_state *seen,
+                                const msd_rates *rates, const msd_loads *loads, int j,
+                                double *dL);
+/* df = T dL, the share of the state derivative (x order, nx entries) of a change dL of the
+ * loads at state s, with f0 = f(s, frozen) (frozen: no callback): f is affine in the loads, so
+ * f(s, frozen + 2^e dL) - f0 scaled by 2^-e, 2^e bringing dL up to frozen's size (the
+ * difference's rounding 2^e times smaller). One evaluation. */
+msd_status msd_loads_response(const msd_model *m, const msd_state *s, const msd_loads *frozen,
+                              const double *dL, const double *f0, msd_work *w, double *df);
 /* The joint controller when it is the loads' only callback (msd_control_load_callback, none
  * chained), else NULL. */
 const struct msd_control *msd_controller_alone(const msd_loads *loads);

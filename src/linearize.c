@@ -10,7 +10,7 @@
 #include <string.h>
 
 /* Pointers to the scalar entries of x within a state, in the documented order. */
-static int state_entries(const msd_model *m, msd_state *s, double **e)
+int msd_linear_state_entries(const msd_model *m, msd_state *s, double **e)
 {
     int k = 0;
     for (int i = 0; i < 3; ++i) {
@@ -73,7 +73,7 @@ msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu)
 static void derivative_vector(const msd_model *m, msd_state *d, double *f)
 {
     double *e[MSD_LIN_MAX_X];
-    const int nx = state_entries(m, d, e);
+    const int nx = msd_linear_state_entries(m, d, e);
     for (int i = 0; i < nx; ++i) {
         f[i] = *e[i];
     }
@@ -132,7 +132,7 @@ static msd_status linearize_difference(const msd_model *model, const msd_state *
         msd_loads_zero(&l);
     }
     double *xe[MSD_LIN_MAX_X], *ue[MSD_LIN_MAX_U];
-    const int nx = state_entries(model, &s, xe);
+    const int nx = msd_linear_state_entries(model, &s, xe);
     const int nu = input_entries(model, &l, ue);
     double col[MSD_LIN_MAX_X] = {0.0};
     static const double REL_STEP = 1e-4;
@@ -297,8 +297,7 @@ static msd_status linearize_with_controller(const msd_model *model, const msd_st
 
 /* ---- any other load callback: its part alone differenced ---- */
 
-/* Pointers to the entries of the load vector (MSD_LOAD_VECTOR_MAX) within loads. */
-static int load_entries(const msd_model *m, msd_loads *l, double **e)
+int msd_load_vector(const msd_model *m, msd_loads *l, double **e)
 {
     int k = 0;
     for (int b = 0; b <= m->n; ++b) {
@@ -336,17 +335,46 @@ static msd_status cb_eval(void *ctx, double offset, double *add)
         return st;
     }
     double *ea[MSD_LOAD_VECTOR_MAX], *eg[MSD_LOAD_VECTOR_MAX];
-    const int count = load_entries(c->m, &applied, ea);
-    (void)load_entries(c->m, c->l, eg);
+    const int count = msd_load_vector(c->m, &applied, ea);
+    (void)msd_load_vector(c->m, c->l, eg);
     for (int i = 0; i < count; ++i) {
         add[i] = *ea[i] - *eg[i];
     }
     return MSD_OK;
 }
 
-/* The callback's own derivative of column j (loads->tangent, msd.h) as a load vector;
- * MSD_ERR_UNSUPPORTED when it gives none (no tangent, or it returned 1). */
-static msd_status callback_tangent(const msd_model *m, const msd_state *seen,
+msd_status msd_loads_response(const msd_model *m, const msd_state *s, const msd_loads *frozen,
+                              const double *dL, const double *f0, msd_work *w, double *df)
+{
+    msd_loads moved = *frozen;
+    double *em[MSD_LOAD_VECTOR_MAX];
+    const int count = msd_load_vector(m, &moved, em);
+    /* f is affine in the loads: f(L0 + lambda dL) - f(L0) = lambda T dL for any lambda. A
+     * power of two that brings dL up to the size of L0 (at most 2^60) leaves the difference's
+     * rounding, eps |f|, lambda times smaller against T dL */
+    double big = 0.0, dbig = 0.0;
+    for (int i = 0; i < count; ++i) {
+        big = fmax(big, fabs(*em[i]));
+        dbig = fmax(dbig, fabs(dL[i]));
+    }
+    int e = 0;
+    if (big > dbig) {
+        (void)frexp(big / dbig, &e);
+        e = e - 1 > 60 ? 60 : e - 1;
+    }
+    for (int i = 0; i < count; ++i) {
+        *em[i] += ldexp(dL[i], e);
+    }
+    double fm[MSD_LIN_MAX_X];
+    const msd_status st = eval_vector(m, s, &moved, w, fm);
+    const int nx = 13 + 2 * m->n + m->n_wheels;
+    for (int i = 0; i < nx && st == MSD_OK; ++i) {
+        df[i] = ldexp(fm[i] - f0[i], -e);
+    }
+    return st;
+}
+
+msd_status msd_callback_tangent(const msd_model *m, const msd_state *seen,
                                    const msd_rates *rates, const msd_loads *loads, int j,
                                    double *dL)
 {
@@ -363,7 +391,7 @@ static msd_status callback_tangent(const msd_model *m, const msd_state *seen,
         return MSD_ERR_CALLBACK;
     }
     double *e[MSD_LOAD_VECTOR_MAX];
-    const int count = load_entries(m, &dl, e);
+    const int count = msd_load_vector(m, &dl, e);
     for (int i = 0; i < count; ++i) {
         dL[i] = *e[i];
     }
@@ -392,12 +420,12 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
     msd_state s = *state;
     msd_loads l = *loads;
     double *xe[MSD_LIN_MAX_X], *ue[MSD_LIN_MAX_U];
-    const int nx = state_entries(model, &s, xe);
+    const int nx = msd_linear_state_entries(model, &s, xe);
     const int nu = input_entries(model, &l, ue);
     static const double REL_STEP = 1e-4;
     for (int j = 0; j < nx + nu && st == MSD_OK; ++j) {
         double dL[MSD_LOAD_VECTOR_MAX] = {0.0}, fm[MSD_LIN_MAX_X] = {0.0};
-        st = callback_tangent(model, &seen, &rates, loads, j, dL);
+        st = msd_callback_tangent(model, &seen, &rates, loads, j, dL);
         if (st == MSD_OK && j >= 9 + model->n && j < 13 + model->n) {
             /* the callback sees q / |q|: its derivative at the unit quaternion, times 1 / |q| */
             const double inv = 1.0 / q4_norm(state->q_base);
@@ -419,32 +447,12 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
         if (st != MSD_OK || zero) {
             continue;
         }
-        msd_loads moved = frozen;
-        double *em[MSD_LOAD_VECTOR_MAX];
-        const int count = load_entries(model, &moved, em);
-        /* f is affine in the loads: f(L0 + lambda dL) - f(L0) = lambda T dL for any lambda. A
-         * power of two that brings dL up to the size of L0 (at most 2^60) leaves the
-         * difference's rounding, eps |f|, lambda times smaller against T dL */
-        double big = 0.0, dbig = 0.0;
-        for (int i = 0; i < count; ++i) {
-            big = fmax(big, fabs(*em[i]));
-            dbig = fmax(dbig, fabs(dL[i]));
-        }
-        int e = 0;
-        if (big > dbig) {
-            (void)frexp(big / dbig, &e);
-            e = e - 1 > 60 ? 60 : e - 1;
-        }
-        for (int i = 0; i < count; ++i) {
-            *em[i] += ldexp(dL[i], e);
-        }
-        st = eval_vector(model, state, &moved, w, fm);
+        st = msd_loads_response(model, state, &frozen, dL, f, w, fm);
         for (int i = 0; i < nx && st == MSD_OK; ++i) {
-            const double df = ldexp(fm[i] - f[i], -e);
             if (j < nx) {
-                A[i * nx + j] += df;
+                A[i * nx + j] += fm[i];
             } else {
-                B[i * nu + (j - nx)] += df;
+                B[i * nu + (j - nx)] += fm[i];
             }
         }
     }

@@ -120,7 +120,63 @@ typedef struct so_linear {
      * (its part is B_u (tau_theta dtheta + tau_thetadot dthetadot), no evaluation per column) */
     const struct msd_control *ctl;
     double Tth[MSD_MAX_LINKS][MSD_MAX_LINKS], Trt[MSD_MAX_LINKS][MSD_MAX_LINKS];
+    /* any other callback with its tangent (loads->tangent): the response of the momentum and
+     * wheel rates at x0 to its loads' derivative along each column c of msd_linearize's x and u
+     * at the true reference (Gx[c], x order; given[c] = 0 where the tangent gives none), and
+     * what the true state adds to the tangent of x(z): its base momentum P0 = R^T P_I and
+     * DPP[l] = M_,l [P0 / m; 0] */
+    int tangents;
+    int given[MSD_LIN_MAX_X + MSD_LIN_MAX_U];
+    double Gx[MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_LIN_MAX_X];
+    double P0[3];
+    double DPP[1][MSD_MAX_LINKS][MSD_MAX_DOF];
 } so_linear;
+
+/* The callback's tangents at the true reference (truth, its rates), each mapped through the
+ * momentum rates at x0 with the frozen loads (msd_loads_response); zero derivatives cost
+ * nothing. */
+static msd_status so_tangents(const so_reference *ref, const msd_state *truth,
+                              const msd_rates *rates, so_linear *L)
+{
+    const msd_model *m = ref->m;
+    const int n = m->n, nx = 13 + 2 * n + m->n_wheels, nu = 6 + n + m->n_wheels;
+    double f0[MSD_LIN_MAX_X];
+    double *e[MSD_LIN_MAX_X];
+    msd_state d0 = L->deriv;
+    const int count = msd_linear_state_entries(m, &d0, e);
+    for (int i = 0; i < count; ++i) {
+        f0[i] = *e[i];
+    }
+    msd_status st = MSD_OK;
+    for (int c = 0; c < nx + nu && st == MSD_OK; ++c) {
+        double dL[MSD_LOAD_VECTOR_MAX] = {0.0};
+        memset(L->Gx[c], 0, sizeof(L->Gx[c]));
+        st = msd_callback_tangent(m, truth, rates, ref->loads, c, dL);
+        L->given[c] = st == MSD_OK;
+        if (st == MSD_ERR_UNSUPPORTED) {
+            st = MSD_OK;
+            continue;
+        }
+        int zero = 1;
+        for (int i = 0; i < MSD_LOAD_VECTOR_MAX; ++i) {
+            zero &= dL[i] == 0.0;
+        }
+        if (st == MSD_OK && !zero) {
+            msd_work w;
+            st = msd_loads_response(m, &L->s, &L->loads, dL, f0, &w, L->Gx[c]);
+        }
+    }
+    v3_copy(L->P0, truth->P0);
+    double uP[1][MSD_MAX_DOF] = {{0.0}};
+    for (int i = 0; i < 3; ++i) {
+        uP[0][i] = truth->P0[i] / m->mass_composite[0];
+    }
+    if (st == MSD_OK) {
+        st = msd_mass_derivative_products(m, ref->theta0, 1, (const double(*)[MSD_MAX_DOF])uP,
+                                          L->DPP);
+    }
+    return st;
+}
 
 static msd_status so_linearise(const so_reference *ref, so_linear *L)
 {
@@ -133,9 +189,11 @@ static msd_status so_linearise(const so_reference *ref, so_linear *L)
     msd_status st = so_state(ref, zero, zero, none, 1, &L->w, L->V, &L->s);
     msd_work we;
     L->loads = *ref->loads;
+    msd_state truth = L->s;
+    msd_rates rates;
+    memset(&rates, 0, sizeof(rates));
     if (st == MSD_OK && ref->loads->callback != NULL) { /* its loads at the true reference */
         double Vt[MSD_MAX_DOF] = {0.0};
-        msd_state truth;
         st = so_state(ref, zero, zero, ref->P_inertial, 1, &L->w, Vt, &truth);
         if (st == MSD_OK) {
             st = msd_eval(m, &truth, ref->loads, &we, &L->deriv);
@@ -144,14 +202,19 @@ static msd_status so_linearise(const so_reference *ref, so_linear *L)
             st = msd_work_loads(m, &we, &L->loads);
         }
         L->ctl = msd_controller_alone(ref->loads);
+        rates = we.rates;
         if (st == MSD_OK && L->ctl != NULL) {
-            const msd_rates rates = we.rates;
             st = msd_controller_partials(m, L->ctl, &truth, &rates, L->Tth, L->Trt);
         }
     }
     if (st == MSD_OK) {
         st = msd_linearize_exact_rates(m, &L->s, &L->loads, (const double(*)[MSD_MAX_DOF])L->w.M,
                                        &we, &L->R, &L->deriv);
+    }
+    L->tangents = st == MSD_OK && L->ctl == NULL && ref->loads->callback != NULL &&
+                  ref->loads->tangent != NULL;
+    if (L->tangents) {
+        st = so_tangents(ref, &truth, &rates, L);
     }
     for (int i = 0; i < m->n_wheels && st == MSD_OK; ++i) {
         if (L->deriv.hw[i] != 0.0 || m->wheel_friction[i] != 0.0) {
@@ -352,6 +415,79 @@ static msd_status so_callback_column(const so_reference *ref, const so_linear *L
                                  col);
 }
 
+/* The callback's part of column j from its tangents (so_tangents): with dx the tangent of the
+ * true state x(z) along z_j (so_state with the state's P_I: the reference's dV and dq, and
+ *     dp = M dV + (M_,l V + DPP_l) dtheta_l + M[:, v] dP_0 / m,  dP_0 = -dphi x P_0,
+ *     dr = -R (dphi x C_0 + M_v,theta_l dtheta_l) / m   (O_0 keeping the centre of mass),
+ * dtheta = e_l), g = sum_c Gx[c] dx_c (+ the input's own column). MSD_ERR_UNSUPPORTED when a
+ * column with dx_c != 0 has no tangent (then the whole column is differenced). */
+static msd_status so_tangent_column(const so_reference *ref, const so_linear *L, int j,
+                                    const so_tangent *t, double *g)
+{
+    const msd_model *m = ref->m;
+    const int n = m->n, dof = 6 + n, nx = 13 + 2 * n + m->n_wheels, f = 3 + n;
+    const double mass = m->mass_composite[0];
+    const msd_work *w = &L->w;
+    double dx[MSD_LIN_MAX_X + MSD_LIN_MAX_U] = {0.0};
+    double dP0[3] = {0.0, 0.0, 0.0}, dC[3] = {0.0, 0.0, 0.0};
+    if (j < 3) { /* phi_j */
+        const double e3[3] = {j == 0 ? 1.0 : 0.0, j == 1 ? 1.0 : 0.0, j == 2 ? 1.0 : 0.0};
+        v3_cross(dP0, L->P0, e3); /* -e x P_0 */
+        v3_cross(dC, e3, w->C[0]);
+    }
+    for (int r = 0; r < dof && j < 2 * f; ++r) { /* dp */
+        double x = 0.0;
+        for (int i = 0; i < t->count; ++i) {
+            x += w->M[r][t->nz[i]] * t->dV[t->nz[i]];
+        }
+        for (int i = 0; i < 3; ++i) {
+            x += w->M[r][i] * dP0[i] / mass;
+        }
+        if (t->theta >= 0) {
+            x += L->R.DP[t->theta][r] + L->DPP[0][t->theta][r];
+        }
+        dx[r] = x;
+    }
+    if (t->theta >= 0) {
+        for (int i = 0; i < 3; ++i) {
+            dC[i] = w->M[i][6 + t->theta];
+        }
+        dx[13 + n + t->theta] = 1.0;
+    }
+    double Rq[3];
+    msd_mat3 R;
+    msd_quat_to_matrix_any(ref->q0, &R);
+    m3_mul_v(Rq, &R, dC);
+    for (int i = 0; i < 3; ++i) {
+        dx[6 + n + i] = -Rq[i] / mass;
+    }
+    for (int i = 0; t->turns && i < 4; ++i) {
+        dx[9 + n + i] = t->dq[i];
+    }
+    if (t->in >= 0) {
+        dx[nx + t->in] = 1.0;
+    }
+    for (int r = 0; r < dof + m->n_wheels; ++r) {
+        g[r] = 0.0;
+    }
+    for (int c = 0; c < nx + 6 + n + m->n_wheels; ++c) {
+        if (dx[c] == 0.0) {
+            continue;
+        }
+        if (!L->given[c]) {
+            return MSD_ERR_UNSUPPORTED;
+        }
+        const double *G = L->Gx[c];
+        for (int r = 0; r < dof; ++r) { /* P_0, H_0, Ha: x rows 0..5 + n */
+            g[r] += G[r] * dx[c];
+        }
+        for (int i = 0; i < m->n_wheels; ++i) {
+            g[dof + i] += G[13 + 2 * n + i] * dx[c];
+        }
+    }
+    return MSD_OK;
+}
+
 /* b of column j (dof entries, then the wheels'): dp' (the closed form's, and a callback's
  * part), less the change of Mdot V; MSD_ERR_UNSUPPORTED when a wheel momentum would change. */
 MSD_KERNEL msd_status so_column_b(const so_reference *ref, const so_linear *L, int j, double *b)
@@ -371,7 +507,10 @@ MSD_KERNEL msd_status so_column_b(const so_reference *ref, const so_linear *L, i
         }
     } else if (ref->loads->callback != NULL) {
         double g[MSD_DIFF_MAX];
-        const msd_status st = so_callback_column(ref, L, j, g);
+        msd_status st = L->tangents ? so_tangent_column(ref, L, j, &t, g) : MSD_ERR_UNSUPPORTED;
+        if (st == MSD_ERR_UNSUPPORTED) {
+            st = so_callback_column(ref, L, j, g);
+        }
         if (st != MSD_OK) {
             return st;
         }

@@ -740,6 +740,8 @@ static void gravity_gradient_in_the_local_vertical_frame(void)
         CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
         l.callback = msd_gravity_load_callback;
         l.user = &g;
+        for (int tangent = 0; tangent < 2; ++tangent) {
+        l.tangent = tangent ? msd_gravity_load_tangent : NULL;
         CHECK_STATUS(msd_second_order_form(&m, &s, &l, &so), MSD_OK);
         const double scale = fmax(Kx[1], n * (Ix + Iy - Iz));
         double e = 0.0;
@@ -752,10 +754,11 @@ static void gravity_gradient_in_the_local_vertical_frame(void)
             e = fmax(e, fabs(so.h0[i]) / scale);
         }
         e = fmax(e, fabs(so.G[0][1] + n * (Ix + Iy - Iz)) / scale);
-        printf("  %s form, local-vertical frame, gravity gradient: K, G vs the classical form %.1e "
-               "(of max |K|, n |G|)\n",
-               form == 0 ? "PAPER" : "ORBIT", e);
-        CHECK(e < 1e-8);
+        printf("  %s form, local-vertical frame, gravity gradient%s: K, G vs the classical "
+               "form %.1e (of max |K|, n |G|)\n",
+               form == 0 ? "PAPER" : "ORBIT", tangent ? " (its tangent)" : "", e);
+        CHECK(e < (tangent ? 1e-10 : 1e-8));
+        }
     }
 }
 
@@ -959,6 +962,98 @@ static void second_order_form_under_the_joint_controller(void)
     CHECK(moved > 1e-2);
 }
 
+/* A callback's own derivatives (loads->tangent) against its part differenced: a load linear
+ * in every entry of the state the tangent sees (the base momenta and position, the attitude,
+ * the joint momenta and angles) and in the joint torque input, so every term of the true
+ * state's tangent along z shows, at a state moving at 7.5 km/s (P_I large: the true state's
+ * base momentum turns with phi), in either form; and gravity with msd_gravity_load_tangent
+ * against the classical form in the local-vertical frame (gravity_gradient_..., above). */
+static const double lin_coef[6] = {0.3, 0.2, 0.7, 0.05, 0.9, 4.0};
+
+static int linear_load(const msd_model *model, const msd_state *state, const msd_rates *rates,
+                       const double *Ja, msd_loads *loads, void *user)
+{
+    (void)rates, (void)Ja, (void)user;
+    const double *c = lin_coef;
+    for (int i = 0; i < 3; ++i) {
+        loads->force[0][i] += -c[0] * state->P0[i] * 1e-4 + c[1] * state->r_inertial[i];
+        loads->moment[0][i] += -c[2] * state->H0[i] + c[3] * state->q_base[1 + i];
+    }
+    for (int k = 0; k < model->n; ++k) {
+        loads->u[k] += -c[4] * state->Ha[k] + c[5] * state->theta[k] - 0.1 * loads->u[k];
+    }
+    return 0;
+}
+
+static int linear_load_tangent(const msd_model *model, const msd_state *state,
+                               const msd_rates *rates, int column, msd_loads *d, void *user)
+{
+    (void)state, (void)rates, (void)user;
+    const int n = model->n, nx = 13 + 2 * n + model->n_wheels;
+    const double *c = lin_coef;
+    if (column < 3) {
+        d->force[0][column] = -c[0] * 1e-4;
+    } else if (column < 6) {
+        d->moment[0][column - 3] = -c[2];
+    } else if (column < 6 + n) {
+        d->u[column - 6] = -c[4];
+    } else if (column < 9 + n) {
+        d->force[0][column - 6 - n] = c[1];
+    } else if (column < 13 + n) {
+        if (column > 9 + n) {
+            d->moment[0][column - 10 - n] = c[3];
+        }
+    } else if (column < 13 + 2 * n) {
+        d->u[column - 13 - n] = c[5];
+    } else if (column >= nx && column < nx + n) {
+        d->u[column - nx] = -0.1;
+    }
+    return 0;
+}
+
+static void second_order_form_with_a_callbacks_tangent(void)
+{
+    tu_rng r = {2612};
+    double worst = 0.0;
+    for (int trial = 0; trial < 6; ++trial) {
+        const int n = 1 + 2 * trial;
+        msd_body base;
+        msd_link links[MSD_MAX_LINKS];
+        tu_random_model(&r, n, trial % 4, &base, links);
+        msd_model m;
+        CHECK_STATUS(msd_model_build(&m, &base, links, n), MSD_OK);
+        CHECK_STATUS(msd_model_set_form(&m, trial % 2 ? MSD_FORM_ORBIT : MSD_FORM_PAPER), MSD_OK);
+        double q[4], theta[MSD_MAX_LINKS];
+        tu_random_quat(&r, q);
+        for (int k = 0; k < n; ++k) {
+            theta[k] = tu_uniform(&r, -2.0, 2.0);
+        }
+        msd_rates v;
+        memset(&v, 0, sizeof(v));
+        for (int i = 0; i < 3; ++i) {
+            v.w_base[i] = tu_uniform(&r, -0.3, 0.3);
+        }
+        v.v_base[1] = 7.5e3;
+        const double r0[3] = {7.0e6, 2.0, -3.0};
+        msd_state s;
+        CHECK_STATUS(msd_state_set(&m, r0, q, theta, &v, 0.0, &s), MSD_OK);
+        msd_loads l;
+        CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
+        l.callback = linear_load;
+        static msd_second_order given, differenced;
+        CHECK_STATUS(msd_second_order_form(&m, &s, &l, &differenced), MSD_OK);
+        l.tangent = linear_load_tangent;
+        CHECK_STATUS(msd_second_order_form(&m, &s, &l, &given), MSD_OK);
+        const double e = form_apart(&given, &differenced);
+        CHECK(e > 0.0); /* the tangent is used */
+        worst = fmax(worst, e);
+    }
+    printf("  a callback's tangent against its part differenced: %.2e of the form's largest "
+           "entry\n",
+           worst);
+    CHECK_MSG(worst < 1e-10, "%.3e", worst); /* without the tangent's dr: 1.1e-7 */
+}
+
 /* ---- hostile input ---- */
 
 static void second_order_form_rejects_bad_input(void)
@@ -1026,6 +1121,7 @@ int main(void)
     RUN(second_order_form_is_the_same_with_either_rate_method);
     RUN(second_order_form_is_galilean_invariant_in_orbit);
     RUN(second_order_form_under_the_joint_controller);
+    RUN(second_order_form_with_a_callbacks_tangent);
     RUN(second_order_form_rejects_bad_input);
     return TU_RESULT();
 }
