@@ -357,10 +357,11 @@ msd_status msd_loads_response(const msd_model *m, const msd_state *s, const msd_
         big = fmax(big, fabs(*em[i]));
         dbig = fmax(dbig, fabs(dL[i]));
     }
-    int e = 0;
-    if (big > dbig) {
-        (void)frexp(big / dbig, &e);
-        e = e - 1 > 60 ? 60 : e - 1;
+    int e = 0, eb = 0, ed = 0;
+    if (big > dbig) { /* the exponents apart (big / dbig could overflow) */
+        (void)frexp(big, &eb);
+        (void)frexp(dbig, &ed);
+        e = eb - ed - 1 > 60 ? 60 : (eb - ed - 1 < 0 ? 0 : eb - ed - 1);
     }
     for (int i = 0; i < count; ++i) {
         *em[i] += ldexp(dL[i], e);

@@ -84,6 +84,7 @@
  * model, state, raw matrix and the status of each call). */
 #include "fuzz_common.h"
 #include "fuzz_targets.h"
+#include "msd_gravity.h"
 #include "msd_robotics.h"
 
 #include <limits.h>
@@ -1525,8 +1526,56 @@ static void check_step_jacobians(fz_reader *r, const msd_loads *ld, fz_cb *cb)
     FZ_REQUIRE(fz_finite(lin_A, nx * nx) && fz_finite(lin_B, nx * nu));
 }
 
+/* msd_gravity_load_tangent at the fuzzed (possibly hostile) state, one column and the J2 flag
+ * taken from bits of the state already read (the input format is unchanged): 0 with finite
+ * derivatives and nothing past body n, or a status (never 1, "not given") with dloads as
+ * given; the columns gravity does not see give 0 and leave dloads as given; where the loads
+ * themselves fail, so does the tangent. */
+static void check_gravity_tangent(void)
+{
+    const msd_model *m = cx.m;
+    const msd_state *s = cx.s;
+    const int n = m->n, nx = 13 + 2 * n + m->n_wheels, nu = 6 + n + m->n_wheels;
+    uint64_t bits;
+    memcpy(&bits, &s->r_inertial[0], sizeof(bits));
+    const int column = (int)((bits >> 3) % (uint64_t)(nx + nu));
+    msd_gravity g;
+    FZ_REQUIRE(msd_gravity_earth(&g) == MSD_OK);
+    g.use_j2 = (int)((bits >> 11) & 1u);
+    msd_state seen = *s; /* the tangent sees the state as a callback does */
+    const double qq = seen.q_base[0] * seen.q_base[0] + seen.q_base[1] * seen.q_base[1] +
+                      seen.q_base[2] * seen.q_base[2] + seen.q_base[3] * seen.q_base[3];
+    if (qq > 0.0 && isfinite(qq)) {
+        for (int i = 0; i < 4; ++i) {
+            seen.q_base[i] /= sqrt(qq);
+        }
+    }
+    msd_loads dl, given, loads;
+    FZ_REQUIRE(msd_loads_zero(&dl) == MSD_OK);
+    given = dl;
+    msd_rates none;
+    memset(&none, 0, sizeof(none));
+    const int rc = msd_gravity_load_tangent(m, &seen, &none, column, &dl, &g);
+    FZ_REQUIRE(rc != 1);
+    const int sees = column >= 6 + n && column < 13 + 2 * n;
+    if (!sees || rc != 0) {
+        FZ_REQUIRE(rc == 0 || sees);
+        FZ_SAME(&dl, &given, sizeof(dl));
+        return;
+    }
+    FZ_REQUIRE(fz_finite(dl.accel_inertial, 3));
+    for (int k = 0; k <= MSD_MAX_LINKS; ++k) {
+        FZ_REQUIRE(k <= n ? fz_finite(dl.force[k], 3) && fz_finite(dl.moment[k], 3)
+                          : memcmp(dl.force[k], given.force[k], sizeof(dl.force[k])) == 0 &&
+                                memcmp(dl.moment[k], given.moment[k], sizeof(dl.moment[k])) == 0);
+    }
+    FZ_REQUIRE(msd_loads_zero(&loads) == MSD_OK);
+    FZ_REQUIRE(FZ_STATUS(msd_gravity_loads(&g, m, &seen, &loads)) == MSD_OK);
+}
+
 static void check_linearize(fz_reader *r, const msd_loads *ld, fz_cb *cb)
 {
+    check_gravity_tangent();
     const msd_model *m = cx.m;
     const msd_state *s = cx.s;
     const int n = m->n;

@@ -464,8 +464,9 @@ static void callback_part_alone_differenced(void)
 /* The callback's own derivatives (msd_loads.tangent): the springs' d u_k / d theta_k = -k_k
  * given, every other column not (1: differenced); a tangent that gives zero everywhere is
  * used as given (AUTO is then the closed form at the frozen loads, bit for bit); one that fails
- * is MSD_ERR_CALLBACK with the outputs untouched; gravity's (zero along the momenta, wheels
- * and inputs) gives the same A bit for bit as without it, and B to round-off. */
+ * is MSD_ERR_CALLBACK with the outputs untouched; gravity's (analytic) agrees with its loads
+ * differenced; an attitude-dependent couple's tangent, given at the unit quaternion the
+ * callback sees, is scaled by 1 / |q| at a state whose |q| is 1 + 9e-7. */
 static int springs_tangent(const msd_model *model, const msd_state *state,
                            const msd_rates *rates, int column, msd_loads *dloads, void *user)
 {
@@ -491,6 +492,38 @@ static int failing_tangent(const msd_model *model, const msd_state *state,
 {
     (void)model, (void)state, (void)rates, (void)dloads, (void)user;
     return column == 5 ? 9 : 1;
+}
+
+/* A couple on the base of C times the vector part of the attitude the callback sees (q / |q|),
+ * and its tangent at that unit quaternion: d(q/|q|)/dq_i = e_i - q_i q there. */
+static const double couple_c = 500.0;
+
+static int attitude_couple(const msd_model *model, const msd_state *state,
+                           const msd_rates *rates, const double *Ja, msd_loads *loads,
+                           void *user)
+{
+    (void)model, (void)rates, (void)Ja, (void)user;
+    for (int i = 0; i < 3; ++i) {
+        loads->moment[0][i] += couple_c * state->q_base[1 + i];
+    }
+    return 0;
+}
+
+static int attitude_couple_tangent(const msd_model *model, const msd_state *state,
+                                   const msd_rates *rates, int column, msd_loads *dloads,
+                                   void *user)
+{
+    (void)rates, (void)user;
+    const int q0 = 9 + model->n;
+    if (column < q0 || column >= q0 + 4) {
+        return 0;
+    }
+    const int i = column - q0;
+    for (int k = 0; k < 3; ++k) {
+        dloads->moment[0][k] = couple_c * ((i == 1 + k ? 1.0 : 0.0) - state->q_base[i] *
+                                                                          state->q_base[1 + k]);
+    }
+    return 0;
 }
 
 static void callback_tangents(void)
@@ -578,7 +611,38 @@ static void callback_tangents(void)
         gworst = fmax(gworst, rel_apart(B2, B, nx * nu));
     }
     printf("  gravity with its tangent against its loads differenced: %.1e of a column\n", gworst);
-    CHECK_MSG(gworst < 1e-8, "%.3e", gworst);
+    /* the attitude columns at |q| = 1 + 9e-7 (msd_check_state allows 1e-6) */
+    double qworst = 0.0;
+    for (int trial = 0; trial < 3; ++trial) {
+        msd_model m;
+        msd_state s;
+        CHECK(tu_random_system(&r, 1 + 3 * trial, TU_AXES_RANDOM, 0.3, &m, &s));
+        for (int i = 0; i < 4; ++i) {
+            s.q_base[i] *= 1.0 + 9e-7;
+        }
+        msd_loads l;
+        msd_loads_zero(&l);
+        l.callback = attitude_couple;
+        int nx, nu;
+        CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A, B, NULL), MSD_OK);
+        l.tangent = attitude_couple_tangent;
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A2, B2, NULL), MSD_OK);
+        for (int c = 9 + m.n; c < 13 + m.n; ++c) {
+            double big = 0.0, off = 0.0;
+            for (int i = 0; i < nx; ++i) {
+                big = fmax(big, fabs(A[i * nx + c]));
+                off = fmax(off, fabs(A2[i * nx + c] - A[i * nx + c]));
+            }
+            qworst = fmax(qworst, off / big);
+        }
+    }
+    printf("  an attitude couple's tangent at |q| = 1 + 9e-7 against differenced: %.1e of a "
+           "column\n",
+           qworst);
+    CHECK_MSG(qworst < 1e-8, "%.3e", qworst); /* without the 1 / |q|: about 9e-7 */
+    /* the callback's part mapped as f(L0 + 2^e dL) - f(L0): unscaled (e = 0), 1.1e-9 */
+    CHECK_MSG(gworst < 1e-10, "%.3e", gworst);
 }
 
 int main(void)
