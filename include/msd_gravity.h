@@ -30,17 +30,19 @@
  * large accelerations without cancellation: dg_k has full relative precision.
  * R is O_0 + R(q0) r_cm in the PAPER form, r_inertial itself in the ORBIT form.
  *
- * PRECISION, AND WHAT SURVIVES IT (measured in tests/unit/test_gravity_*.c on a 1e4 kg base with a
- * 10 m, 300 kg arm at 7000 km, gradient torque 0.02 N m, against a __float128 reference):
- *  - msd_gravity_torque_about_com, built from the dg_k and the couples: 1e-17 N m (the naive
+ * WHERE THE LOADS GO. msd_gravity_loads adds the field at the system centre of mass, g(R) (with
+ * J2, a_J2(R)), to loads->accel_inertial, the uniform field the library applies analytically,
+ * and only each body's tidal part m_k (dg_k [+ a_J2(r_k) - a_J2(R)]) to force[k] at its centre
+ * of mass (with its moment about O_k), beside the couple in moment[k]: so nothing large
+ * cancels in the composite moments.
+ *
+ * PRECISION, AND WHAT SURVIVES IT (measured in tests/unit/test_gravity_torque.c on a 1e4 kg base
+ * with a 10 m, 300 kg arm at 7000 km, gradient torque 0.02 N m, worst of 100 states, against a
+ * __float128 reference):
+ *  - msd_gravity_torque_about_com, built from the dg_k and the couples: 9e-18 N m (the naive
  *    -mu r_k/|r_k|^3 form: 8e-12 N m);
- *  - the loads hold the TOTAL force m_k (g + dg_k) of each body in doubles, and its moment
- *    about O_k: their rounding (half an ulp of m_k |g|, 1e-11 N for the base) limits the
- *    torque the loads imply to 3e-12 N m (naive forces: 5e-12 N m), and the library's own
- *    composite moments (about O_k, holding the uniform part c_k x m_k g) to about 1e-11 N m
- *    (ORBIT form dL/dt), relative 4e-10. That floor belongs to the loads interface, not to
- *    the gravity: it would go only if the uniform part g(R) could be passed to the dynamics
- *    apart from the tidal forces.
+ *  - the torque the stored loads imply: 9e-18 N m (naive forces: 5e-12 N m), and as the
+ *    dynamics sees it (ORBIT form dL/dt from these loads): 1.3e-17 N m.
  *
  * J2 (use_j2 != 0). The zonal acceleration (pole e = inertial z)
  *     a_J2(r) = -3/2 mu J2 Re^2 / |r|^4 [ (1 - 5 s^2) u + 2 s e ],  u = r/|r|, s = u.e,
@@ -116,14 +118,23 @@ int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
                               const msd_rates *rates, const double *Ja, msd_loads *loads,
                               void *user);
 
-/* Its derivatives for msd_linearize and msd_step_jacobians (msd_load_tangent_fn; set
- * loads.tangent = msd_gravity_load_tangent beside the callback): gravity sees neither the
- * momenta, the wheel momenta nor the inputs, so along those columns its loads' derivative is
- * zero (returns 0, dloads untouched); along r_inertial, q_base and theta it gives none
- * (returns 1: differenced). The same A, bit for bit, as without it, and B to round-off
- * (without it the base force and moment columns difference gravity's own load on the base
- * against the input's step), in less time (bench/RESULTS.md "Derivatives",
- * msd_derivative_cost --gravity). */
+/* Its derivatives for msd_linearize, msd_step_jacobians and msd_second_order_form
+ * (msd_load_tangent_fn; set loads.tangent = msd_gravity_load_tangent beside the callback), in
+ * closed form: the derivative of what msd_gravity_loads adds along one column of msd_linearize's
+ * x, at the state given (its quaternion of unit norm; along q_base the derivative with respect
+ * to the raw component through the normalisation, e_i - q_i q). Along r_inertial, q_base and
+ * theta: the tangent of the geometry (every body's turn and the move of its centre of mass
+ * about the system's, of the system centre of mass and of the pole in the base frame), then of
+ * g(R_I) in accel_inertial (the gravity gradient, with J2's), of Battin's tidal form and its J2
+ * part (no difference of large terms) and of every couple (docs/equations.md section 16);
+ * against an independent complex-step oracle in __float128 (tests/unit/test_gravity_tangent.c)
+ * within 6e-15 (r), 4e-15 (q) and 2e-14 (theta) of a column's largest entry. Along the momenta,
+ * the wheel momenta and the inputs, which gravity does not see: 0 with dloads untouched. Returns
+ * 0, or the failing msd_status (never 1; MSD_ERR_CALLBACK for a NULL argument) with dloads
+ * untouched. Cost: one geometry per column; with it msd_linearize takes 12 us at N = 1 and 180 us
+ * at N = 16, 5.9 to 7.5 times less than without it, and msd_second_order_form 18 and 247 us,
+ * 4.2 to 9.1 times less (bench/RESULTS.md "Derivatives": msd_derivative_cost
+ * `--gravity-tangent`, msd_design). */
 int msd_gravity_load_tangent(const msd_model *model, const msd_state *state,
                              const msd_rates *rates, int column, msd_loads *dloads, void *user);
 

@@ -23,9 +23,9 @@ msd_status msd_linear_sizes(const msd_model *model, int *nx, int *nu);
 
 /* How A and B are formed. */
 typedef enum msd_linearize_method {
-    MSD_LINEARIZE_AUTO = 0,      /* in closed form, with a load callback's part alone
-                                    differenced: the joint controller's torque law, or any
-                                    other callback's loads (the default) */
+    MSD_LINEARIZE_AUTO = 0,      /* in closed form, with a load callback's part alone: the
+                                    joint controller's in closed form, any other callback's
+                                    from its tangent or differenced (the default) */
     MSD_LINEARIZE_EXACT = 1,     /* in closed form only: MSD_ERR_UNSUPPORTED with a callback */
     MSD_LINEARIZE_DIFFERENCE = 2 /* by differences always (the test oracle of the closed form) */
 } msd_linearize_method;
@@ -38,8 +38,8 @@ typedef enum msd_linearize_method {
  * springs, dampers, wheels, the loads given and the uniform field. Against eighth-order
  * differences of the extended-precision reference of tests/oracle_xp/ (which shares no code
  * with src/): within 2e-14 of A's largest entry, B exact (tests/system/test_linearize_xp.c,
- * tested to 1e-12). Cost: 5.3 to 10.2 evaluations for N = 1..16 (bench/derivative_cost.c,
- * bench/RESULTS.md "Derivatives"), against 93 to 270 by differences.
+ * tested to 1e-12). Cost: 4.3 to 9.4 evaluations for N = 1..16 (bench/derivative_cost.c,
+ * bench/RESULTS.md "Derivatives"), against 92 to 275 by differences.
  * BY DIFFERENCES: fourth-order (Richardson) central differences of the evaluation with steps
  * 1e-4 (1 + |x_i|): truncation O(1e-16), round-off about 1e-16 |f| / 1e-4: against the same
  * reference up to 3.2e-11 of A's largest entry and 1.1e-9 of B's (its unit entries,
@@ -48,29 +48,42 @@ typedef enum msd_linearize_method {
  * (msd_control_load_callback with nothing chained): its torques depend on t, theta and thetadot
  * only, so MSD_LINEARIZE_AUTO forms A = A_c + B_u dtau/dx with A_c, B_u the closed form at the
  * loads the evaluation used (its torques frozen in them), dtau/dx = tau_theta + tau_thetadot
- * dthetadot/dx, the partials by fourth-order differences of msd_control_torques alone and
- * dthetadot/dx from A_c's theta rows (tests/unit/test_linearize.c: within 8.2e-10 of the
- * differences of the whole f, limits included). ANY OTHER CALLBACK (gravity, a user's, a
- * chain): MSD_LINEARIZE_AUTO takes A_c, B_c in closed form at the loads the evaluation applied
- * (the callback's additions at this state frozen in them) and adds the callback's own part:
- * for every column of x and u the derivative dL of its additions alone (all the loads it adds,
- * on every body, fourth-order differences with steps 1e-4 (1 + |x_j|)), mapped through f, which
- * is affine in the loads, by one evaluation, f(x, L + dL) - f(x, L) (none where dL = 0).
- * Springs and dampers applied by a callback give the closed form of the same springs and
- * dampers in the model to 2.2e-12, where the differences of the whole f are 4.1e-10 off
- * (tests/unit/test_linearize.c); cost 1.1 to 1.4 times the differences' (4 evaluations per
- * column for the loads, bench/RESULTS.md "Derivatives", `--gravity`).
+ * dthetadot/dx, dthetadot/dx from A_c's theta rows, and the partials of its law in closed form
+ * (tau_i = J^a_i(theta) acc_i, docs/equations.md section 15: on the branch the law takes; at a
+ * kink, such as the commanded rate exactly on its limit at the start of a move, the derivative
+ * of the branch msd_control_torques takes, where differences would average the two sides):
+ * within 8.2e-10 of the differences of the whole f away from kinks, every branch of the law
+ * (tests/unit/test_linearize.c; the partials alone 5.7e-9 from differences of
+ * msd_control_torques, tests/unit/test_linearize_exact.c); cost 6.5 to 10.8 evaluations (N = 1..16),
+ * against 87 to 271 by differences. ANY OTHER CALLBACK (gravity, a user's, a chain):
+ * MSD_LINEARIZE_AUTO takes A_c, B_c in closed form at the loads the evaluation applied (the
+ * callback's additions at this state frozen in them) and adds the callback's own part: for
+ * every column of x and u the derivative dL of its additions alone (all the loads it adds, on
+ * every body), from its tangent (below) or by fourth-order differences with steps 1e-4 (1 +
+ * |x_j|), mapped through f, which is affine in the loads, by one evaluation, f(x, L + 2^e dL) -
+ * f(x, L) scaled by 2^-e (2^e <= 2^60 bringing dL up to the size of L: the difference's rounding
+ * 2^e times smaller; none where dL = 0). Springs and dampers applied by a callback give the
+ * closed form of the same springs and dampers in the model to 2.2e-12, where the differences of
+ * the whole f are 4.1e-10 off (tests/unit/test_linearize.c); cost without a tangent 1.1 to 1.4
+ * times the differences' (4 evaluations per column for the loads, bench/RESULTS.md
+ * "Derivatives", `--gravity`).
  * A CALLBACK'S DERIVATIVES: a callback may give the derivative of its additions itself, column
  * by column, through loads->tangent (msd_load_tangent_fn, msd.h), called with the state (its
  * quaternion normalised) and rates the callback saw at the point of linearisation: the
  * derivative with respect to x_column (column < nx) at fixed other entries of x, or u_(column
  * - nx). Mind the coordinates: x holds the momenta, not the rates, so a load that depends on
- * the rates changes along the momenta and the angles (the rates are M(theta)^-1 p); return 1
- * for the columns it does not give, which are then differenced, 0 with dloads filled for the
- * others (dloads starts zeroed: a zero derivative costs nothing), anything else for an error
+ * the rates changes along the momenta and the angles (the rates are M(theta)^-1 p); and the
+ * attitude columns are derivatives with respect to the raw quaternion components of a unit
+ * quaternion, through the normalisation the callback sees (d(q/|q|)/dq_i = e_i - q_i q at
+ * |q| = 1; msd_linearize multiplies them by 1 / |q| of the state). Return 1 for the columns it
+ * does not give, which are then differenced, 0 with dloads filled for the others (dloads
+ * starts zeroed: a zero derivative costs nothing), anything else for an error
  * (MSD_ERR_CALLBACK). A given column costs one evaluation when its derivative is not zero, and
  * none when it is, against 4 or 5 differenced. msd_gravity_load_tangent (msd_gravity.h) gives
- * gravity's zeros (momenta, wheels, inputs): 2.3 to 2.6 times faster (`--gravity-tangent`).
+ * gravity's in closed form: 5.9 to 7.5 times faster than without it (N = 1..16,
+ * `--gravity-tangent`), within 2.0e-11 of a column of its loads differenced
+ * (tests/unit/test_linearize.c) and 2e-14 of a complex-step oracle
+ * (tests/unit/test_gravity_tangent.c). msd_second_order_form uses a callback's tangent too.
  * A method out of range is MSD_ERR_OPTION; outputs are written only on success. Stack: about
  * 115 KB in closed form (120 KB with a callback's part), 70 KB by differences (gcc 12 -O3
  * -fstack-usage, the frames down the deepest path, default capacities). */

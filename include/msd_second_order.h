@@ -62,16 +62,22 @@ typedef struct msd_second_order {
  * each matrix's largest entry for n <= 5 and 9.2e-10 at n = 16
  * (tests/system/test_second_order_oracle.c, tested to 1e-10 and 1e-8); M to 5e-15, and M,
  * D, K exactly symmetric, G, N exactly skew. A load callback is not in the closed form: the
- * form is taken at the loads it applies at the reference, and its own part is differenced
+ * form is taken at the loads it applies at the reference, and its own part is added: from its
+ * tangent (loads->tangent, msd_linearize.h "A CALLBACK'S DERIVATIVES") where it gives one,
+ * each column's derivative mapped once through the momentum rates and combined along the
+ * tangent of the true state (docs/equations.md section 16; a callback linear in every state
+ * entry: within 7.1e-13 of its part differenced, tests/unit/test_second_order.c; gravity with
+ * msd_gravity_load_tangent: 18 us at n = 1, 247 us at n = 16); else differenced
  * (fourth-order differences of the callback's loads at perturbed states, applied at the
  * reference: steps 1e-3 rad, 3e-3 (1 + |Omega|) rad/s and 1 + |u_0|; the PD callback of the
  * oracle test: within 1.5e-10); the joint controller alone (msd_control_load_callback, none
- * chained) by the partials of its torque law instead (msd_control_torques differenced in each
- * angle and rate: 3.5 us at n = 1, 109 us at n = 16; within 5.6e-12 of the general path,
- * tests/unit/test_second_order.c). Cost without a callback: 2.4 us at n = 1 and 19.2-19.6 us at
- * n = 16 (1.2 to 2 closed-form linearisations; bench/RESULTS.md, msd_design); a callback adds 8
- * evaluations and 4 mass-matrix factorisations per coordinate, rate and input (3 n + 12 in
- * all). It needs about 150 KB of stack
+ * chained) by the partials of its torque law in closed form (3.3 us at n = 1, 32 us at
+ * n = 16; within 5.6e-12 of the general path, tests/unit/test_second_order.c). Cost without
+ * a callback: 2.4 us at n = 1 and 19.2-19.6 us at
+ * n = 16 (1.2 to 2 closed-form linearisations; bench/RESULTS.md, msd_design); a differenced
+ * callback adds 8 evaluations and 4 mass-matrix factorisations per coordinate, rate and input
+ * (3 n + 12 in all), a callback with its tangent one evaluation per column of x and u whose
+ * derivative is not zero. It needs about 170 KB of stack
  * (gcc 12 -O3 -fstack-usage, the deepest path, default capacities). out is written only on
  * success. */
 msd_status msd_second_order_form(const msd_model *model, const msd_state *state,

@@ -107,8 +107,9 @@ msd_status msd_loads_response(const msd_model *m, const msd_state *s, const msd_
  * chained), else NULL. */
 const struct msd_control *msd_controller_alone(const msd_loads *loads);
 /* Its torques' partials at a state and its rates: Tth[i][k] = d tau_i / d theta_k and Trt[i][k]
- * = d tau_i / d thetadot_k, by fourth-order differences of msd_control_torques (steps 1e-4
- * (1 + |.|); the quaternion normalised, as a callback sees it). */
+ * = d tau_i / d thetadot_k (diagonal), in closed form on the branch the law takes
+ * (msd_control_law_slopes, msd_axial_inertia_derivatives; docs/equations.md section 15); the
+ * quaternion normalised, as a callback sees it. */
 msd_status msd_controller_partials(const msd_model *m, const struct msd_control *ctl,
                                    const msd_state *state, const msd_rates *rates,
                                    double (*Tth)[MSD_MAX_LINKS], double (*Trt)[MSD_MAX_LINKS]);

@@ -210,8 +210,9 @@ msd_status msd_controller_partials(const msd_model *m, const msd_control *ctl,
 }
 
 /* A += B_u dtau/dx, dtau/dx = tau_theta E_theta + tau_thetadot dthetadot/dx: the partials of
- * the controller's torques by fourth-order differences of msd_control_torques alone, the rates'
- * derivative dthetadot/dx from A's own theta rows (exact), B_u the joint-torque columns of B. */
+ * the controller's torques in closed form (msd_controller_partials), the rates' derivative
+ * dthetadot/dx from A's own theta rows (exact), B_u the joint-torque columns of B (their
+ * non-zero entries only). */
 static msd_status add_controller(const msd_model *m, const msd_control *ctl,
                                  const msd_state *state, const msd_rates *rates, double *A,
                                  const double *B)

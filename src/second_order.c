@@ -127,7 +127,7 @@ typedef struct so_linear {
      * DPP[l] = M_,l [P0 / m; 0] */
     int tangents;
     int given[MSD_LIN_MAX_X + MSD_LIN_MAX_U];
-    double Gx[MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_LIN_MAX_X];
+    double Gx[MSD_LIN_MAX_X + MSD_LIN_MAX_U][MSD_MAX_DOF + MSD_MAX_WHEELS]; /* p', h' rows */
     double P0[3];
     double DPP[1][MSD_MAX_LINKS][MSD_MAX_DOF];
 } so_linear;
@@ -136,7 +136,7 @@ typedef struct so_linear {
  * momentum rates at x0 with the frozen loads (msd_loads_response); zero derivatives cost
  * nothing. */
 static msd_status so_tangents(const so_reference *ref, const msd_state *truth,
-                              const msd_rates *rates, so_linear *L)
+                              const msd_rates *rates, so_linear *L, msd_work *w)
 {
     const msd_model *m = ref->m;
     const int n = m->n, nx = 13 + 2 * n + m->n_wheels, nu = 6 + n + m->n_wheels;
@@ -162,8 +162,14 @@ static msd_status so_tangents(const so_reference *ref, const msd_state *truth,
             zero &= dL[i] == 0.0;
         }
         if (st == MSD_OK && !zero) {
-            msd_work w;
-            st = msd_loads_response(m, &L->s, &L->loads, dL, f0, &w, L->Gx[c]);
+            double df[MSD_LIN_MAX_X];
+            st = msd_loads_response(m, &L->s, &L->loads, dL, f0, w, df);
+            for (int r = 0; r < 6 + n && st == MSD_OK; ++r) { /* P_0, H_0, Ha */
+                L->Gx[c][r] = df[r];
+            }
+            for (int i = 0; i < m->n_wheels && st == MSD_OK; ++i) {
+                L->Gx[c][6 + n + i] = df[13 + 2 * n + i];
+            }
         }
     }
     v3_copy(L->P0, truth->P0);
@@ -214,7 +220,7 @@ static msd_status so_linearise(const so_reference *ref, so_linear *L)
     L->tangents = st == MSD_OK && L->ctl == NULL && ref->loads->callback != NULL &&
                   ref->loads->tangent != NULL;
     if (L->tangents) {
-        st = so_tangents(ref, &truth, &rates, L);
+        st = so_tangents(ref, &truth, &rates, L, &we); /* we: no longer needed */
     }
     for (int i = 0; i < m->n_wheels && st == MSD_OK; ++i) {
         if (L->deriv.hw[i] != 0.0 || m->wheel_friction[i] != 0.0) {
@@ -478,11 +484,8 @@ static msd_status so_tangent_column(const so_reference *ref, const so_linear *L,
             return MSD_ERR_UNSUPPORTED;
         }
         const double *G = L->Gx[c];
-        for (int r = 0; r < dof; ++r) { /* P_0, H_0, Ha: x rows 0..5 + n */
+        for (int r = 0; r < dof + m->n_wheels; ++r) { /* P_0, H_0, Ha, then h' */
             g[r] += G[r] * dx[c];
-        }
-        for (int i = 0; i < m->n_wheels; ++i) {
-            g[dof + i] += G[13 + 2 * n + i] * dx[c];
         }
     }
     return MSD_OK;

@@ -918,7 +918,8 @@ static void sync_callback(SimObject *s)
         s->loads.callback = NULL;
         s->loads.user = NULL;
     }
-    /* gravity alone: its derivatives' zeros for linearize (the controller's are its own) */
+    /* gravity alone: its derivatives in closed form for linearize and second_order (the
+     * controller's are its own; the two chained take the general path, differenced) */
     s->loads.tangent = !s->control_on && s->gravity_on ? msd_gravity_load_tangent : NULL;
 }
 
@@ -2361,9 +2362,9 @@ static PyMethodDef Sim_methods[] = {
     M_KW(linearize, "linearize(loads=True, method='auto') -> (A (nx, nx), B (nx, nu), f (nx)):\n"
                     "df/dx, df/du of the state derivative (x: state_vector's order; u = [joint\n"
                     "torques (n); F_0 (3); G_0 (3); wheel torques]); the controller's feedback is\n"
-                    "part of A. method: 'auto' (closed form, with a load callback's part such as\n"
-                    "the controller's or gravity's differenced), 'exact' (closed form only, no\n"
-                    "callback), 'difference'."),
+                    "part of A. method: 'auto' (closed form, with a load callback's part: the\n"
+                    "controller's and gravity's in closed form, both together differenced),\n"
+                    "'exact' (closed form only, no callback), 'difference'."),
     M_KW(step_jacobians,
          "step_jacobians(dt, loads=True, method='auto') -> (Phi (nx, nx), Gamma (nx, nu),\n"
          "x_next (nx)): the derivatives of one step of dt with the sim's options (RK4 or\n"
