@@ -927,6 +927,56 @@ static void tangent_is_zero_along_momenta_wheels_inputs(void)
     printf("  momentum, wheel and input columns: %d, each 0 with dloads left zero\n", columns);
 }
 
+/* Bad input: a NULL argument is MSD_ERR_CALLBACK (never 1, "not given"); a state with its centre
+ * of mass at the central body's centre, a non-finite angle, a zero quaternion and a non-positive
+ * mu give their statuses; every time dloads stays as given (here a pattern, not zeros). */
+static void tangent_rejects_bad_input(void)
+{
+    msd_gravity g;
+    int ci = 0; /* an ORBIT-form case: its r_inertial is the centre of mass */
+    while (ci < CASE_COUNT && !(case_at(ci, &g, &gc) && gc.s.form == MSD_FORM_ORBIT)) {
+        ++ci;
+    }
+    CHECK(ci < CASE_COUNT);
+    const int n = gc.om.n, col = 6 + n; /* r_inertial_x: a column gravity sees */
+    msd_loads given;
+    memset(&given, 0x5a, sizeof(given));
+    given.callback = NULL;
+    given.user = NULL;
+    given.tangent = NULL;
+    msd_loads d = given;
+    CHECK(msd_gravity_load_tangent(NULL, &gc.s, &gc.v, col, &d, &g) == (int)MSD_ERR_CALLBACK);
+    CHECK(msd_gravity_load_tangent(&gc.m, NULL, &gc.v, col, &d, &g) == (int)MSD_ERR_CALLBACK);
+    CHECK(msd_gravity_load_tangent(&gc.m, &gc.s, &gc.v, col, NULL, &g) == (int)MSD_ERR_CALLBACK);
+    CHECK(msd_gravity_load_tangent(&gc.m, &gc.s, &gc.v, col, &d, NULL) == (int)MSD_ERR_CALLBACK);
+    CHECK(memcmp(&d, &given, sizeof(d)) == 0);
+    msd_state s = gc.s;
+    msd_state at_centre = s;
+    at_centre.r_inertial[0] = at_centre.r_inertial[1] = at_centre.r_inertial[2] = 0.0;
+    int rc = msd_gravity_load_tangent(&gc.m, &at_centre, &gc.v, col, &d, &g);
+    CHECK_MSG(rc == (int)MSD_ERR_NONFINITE, "at the centre: %d", rc);
+    msd_state bad = s;
+    if (n > 0) {
+        bad.theta[0] = NAN;
+        rc = msd_gravity_load_tangent(&gc.m, &bad, &gc.v, col, &d, &g);
+        CHECK_MSG(rc == (int)MSD_ERR_NONFINITE, "NaN angle: %d", rc);
+    }
+    bad = s;
+    bad.q_base[0] = bad.q_base[1] = bad.q_base[2] = bad.q_base[3] = 0.0;
+    rc = msd_gravity_load_tangent(&gc.m, &bad, &gc.v, col, &d, &g);
+    CHECK_MSG(rc == (int)MSD_ERR_QUATERNION, "zero quaternion: %d", rc);
+    msd_gravity nog = g;
+    nog.mu = -1.0;
+    rc = msd_gravity_load_tangent(&gc.m, &s, &gc.v, col, &d, &nog);
+    CHECK_MSG(rc == (int)MSD_ERR_OPTION, "negative mu: %d", rc);
+    CHECK(memcmp(&d, &given, sizeof(d)) == 0);
+    /* and a column it does not see, at a bad state: 0, dloads as given */
+    CHECK(msd_gravity_load_tangent(&gc.m, &bad, &gc.v, 0, &d, &g) == 0);
+    CHECK(memcmp(&d, &given, sizeof(d)) == 0);
+    printf("  bad input: NULLs MSD_ERR_CALLBACK; centre, NaN, zero quaternion, mu < 0 their "
+           "statuses; dloads as given\n");
+}
+
 int main(void)
 {
     printf("test_gravity_tangent: complex-step oracle in long double (%d-bit mantissa)\n",
@@ -935,5 +985,6 @@ int main(void)
     RUN(oracle_derivatives_match_central_differences);
     RUN(tangent_is_zero_along_momenta_wheels_inputs);
     RUN(tangent_matches_oracle_along_positions_attitude_angles);
+    RUN(tangent_rejects_bad_input);
     return TU_RESULT();
 }
