@@ -97,6 +97,16 @@ int msd_load_vector(const msd_model *m, msd_loads *l, double **e);
 msd_status msd_callback_tangent(const msd_model *m, const msd_state *seen,
                                 const msd_rates *rates, const msd_loads *loads, int j,
                                 double *dL);
+/* Receives column c's derivative dL of a callback's additions (a load vector), given by its
+ * tangent (given = 1) or not (0: dL zero, to be differenced). */
+typedef msd_status (*msd_tangent_sink)(void *ctx, int column, const double *dL, int given);
+/* sink(ctx, c, dL, given) for the columns c = 0..count-1 of x and u in order, from
+ * msd_callback_tangent (gravity's own tangent: its geometry formed once,
+ * msd_gravity_tangent_columns, bit for bit the same); stops at the first status that is not
+ * MSD_OK (the tangent's failure is MSD_ERR_CALLBACK). */
+msd_status msd_callback_tangents(const msd_model *m, const msd_state *seen,
+                                 const msd_rates *rates, const msd_loads *loads, int count,
+                                 msd_tangent_sink sink, void *ctx);
 /* df = T dL, the share of the state derivative (x order, nx entries) of a change dL of the
  * loads at state s, with f0 = f(s, frozen) (frozen: no callback): f is affine in the loads, so
  * f(s, frozen + 2^e dL) - f0 scaled by 2^-e, 2^e bringing dL up to frozen's size (the

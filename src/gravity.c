@@ -748,6 +748,30 @@ int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
     return (int)st;
 }
 
+msd_status msd_gravity_tangent_columns(const void *gravity, const msd_model *model,
+                                       const msd_state *state, msd_gravity_column_fn fn,
+                                       void *ctx)
+{
+    const msd_gravity *g = gravity;
+    gravity_geometry geo;
+    gravity_loads gl;
+    msd_status st = gravity_evaluate(g, model, state, state, &geo, &gl);
+    for (int c = 6 + model->n; c < 13 + 2 * model->n && st == MSD_OK; ++c) {
+        gravity_direction d;
+        msd_loads dl;
+        msd_loads_zero(&dl);
+        gravity_direction_make(model, state, &geo, c, &d);
+        st = gravity_loads_tangent(g, model, &geo, &gl, &d, &dl);
+        if (st == MSD_OK && !v3_finite(dl.accel_inertial)) {
+            st = MSD_ERR_NONFINITE;
+        }
+        if (st == MSD_OK) {
+            st = fn(ctx, c, &dl);
+        }
+    }
+    return st;
+}
+
 int msd_gravity_load_tangent(const msd_model *model, const msd_state *state,
                              const msd_rates *rates, int column, msd_loads *dloads, void *user)
 {

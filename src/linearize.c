@@ -6,6 +6,7 @@
  * off unit norm, which the public checks would refuse. */
 #include "analysis.h"
 #include "msd_control.h"
+#include "msd_gravity.h"
 
 #include <string.h>
 
@@ -376,6 +377,59 @@ msd_status msd_loads_response(const msd_model *m, const msd_state *s, const msd_
     return st;
 }
 
+/* The gravity fast path's adapter: msd_loads -> load vector, to the sink, given. */
+typedef struct tangent_relay {
+    const msd_model *m;
+    msd_tangent_sink sink;
+    void *ctx;
+} tangent_relay;
+
+static msd_status relay_gravity(void *ctx, int column, const msd_loads *dloads)
+{
+    const tangent_relay *r = ctx;
+    msd_loads dl = *dloads;
+    double *e[MSD_LOAD_VECTOR_MAX], dL[MSD_LOAD_VECTOR_MAX] = {0.0};
+    const int count = msd_load_vector(r->m, &dl, e);
+    for (int i = 0; i < count; ++i) {
+        dL[i] = *e[i];
+    }
+    return r->sink(r->ctx, column, dL, 1);
+}
+
+msd_status msd_callback_tangents(const msd_model *m, const msd_state *seen,
+                                 const msd_rates *rates, const msd_loads *loads, int count,
+                                 msd_tangent_sink sink, void *ctx)
+{
+    static const double zero[MSD_LOAD_VECTOR_MAX] = {0.0};
+    msd_status st = MSD_OK;
+    if (loads->tangent == msd_gravity_load_tangent && loads->user != NULL) {
+        /* gravity's own: zero outside r_inertial, q_base, theta; there its geometry once */
+        const int first = 6 + m->n, last = 13 + 2 * m->n;
+        for (int c = 0; c < first && c < count && st == MSD_OK; ++c) {
+            st = sink(ctx, c, zero, 1);
+        }
+        if (st == MSD_OK && count > first) {
+            tangent_relay r = {m, sink, ctx};
+            st = msd_gravity_tangent_columns(loads->user, m, seen, relay_gravity, &r);
+            if (st != MSD_OK && st != MSD_ERR_NONFINITE) {
+                st = st == MSD_ERR_CALLBACK || st == MSD_ERR_NULL ? MSD_ERR_CALLBACK : st;
+            }
+        }
+        for (int c = last; c < count && st == MSD_OK; ++c) {
+            st = sink(ctx, c, zero, 1);
+        }
+        return st;
+    }
+    for (int c = 0; c < count && st == MSD_OK; ++c) {
+        double dL[MSD_LOAD_VECTOR_MAX] = {0.0};
+        st = msd_callback_tangent(m, seen, rates, loads, c, dL);
+        if (st == MSD_OK || st == MSD_ERR_UNSUPPORTED) {
+            st = sink(ctx, c, dL, st == MSD_OK);
+        }
+    }
+    return st;
+}
+
 msd_status msd_callback_tangent(const msd_model *m, const msd_state *seen,
                                    const msd_rates *rates, const msd_loads *loads, int j,
                                    double *dL)
@@ -400,11 +454,67 @@ msd_status msd_callback_tangent(const msd_model *m, const msd_state *seen,
     return MSD_OK;
 }
 
+/* What linearize_with_callback's columns share (callback_column). */
+typedef struct cb_columns {
+    const msd_model *m;
+    const msd_state *state; /* the point of linearisation */
+    msd_state s;            /* its copy, whose entries the differences move */
+    msd_loads l;
+    double *xe[MSD_LIN_MAX_X], *ue[MSD_LIN_MAX_U];
+    int nx, nu;
+    msd_work *w;
+    const msd_loads *frozen;
+    const double *f;
+    double *A, *B;
+} cb_columns;
+
+/* Column j of the callback's part: its derivative dL given (the attitude columns times 1 / |q|:
+ * the callback sees q / |q|) or differenced, then mapped through f (none where dL = 0). */
+static msd_status callback_column(void *ctx, int j, const double *given_dL, int given)
+{
+    cb_columns *c = ctx;
+    const msd_model *model = c->m;
+    const int nx = c->nx, nu = c->nu;
+    double dL[MSD_LOAD_VECTOR_MAX], fm[MSD_LIN_MAX_X] = {0.0};
+    msd_status st = MSD_OK;
+    if (given) {
+        const double inv = j >= 9 + model->n && j < 13 + model->n
+                               ? 1.0 / q4_norm(c->state->q_base)
+                               : 1.0;
+        for (int i = 0; i < MSD_LOAD_VECTOR_MAX; ++i) {
+            dL[i] = inv == 1.0 ? given_dL[i] : given_dL[i] * inv;
+        }
+    } else { /* not given: differenced */
+        static const double REL_STEP = 1e-4;
+        lin_column lc = {model, &c->s, &c->l, c->w, j < nx ? c->xe[j] : c->ue[j - nx], 0.0};
+        lc.x0 = *lc.p;
+        st = msd_difference_column(cb_eval, &lc, REL_STEP * (1.0 + fabs(lc.x0)),
+                                   MSD_LOAD_VECTOR_MAX, dL);
+        *lc.p = lc.x0;
+    }
+    int zero = 1;
+    for (int i = 0; i < MSD_LOAD_VECTOR_MAX; ++i) {
+        zero &= dL[i] == 0.0;
+    }
+    if (st != MSD_OK || zero) {
+        return st;
+    }
+    st = msd_loads_response(model, c->state, c->frozen, dL, c->f, c->w, fm);
+    for (int i = 0; i < nx && st == MSD_OK; ++i) {
+        if (j < nx) {
+            c->A[i * nx + j] += fm[i];
+        } else {
+            c->B[i * nu + (j - nx)] += fm[i];
+        }
+    }
+    return st;
+}
+
 /* AUTO with any other callback (msd_linearize.h): A_c, B_c in closed form at the loads the
  * evaluation applied (the callback's additions of this state frozen in them), then for every
  * column of x and u the derivative of the additions alone, dL, from the callback's tangent
  * where it gives one, else by fourth-order differences (steps as the differences', 1e-4 (1 +
- * |x_j|)), and its share of f, which is affine in the loads: f(x, L0 + dL) - f(x, L0), one
+ * |x_j|)), and its share of f, which is affine in the loads (msd_loads_response), one
  * evaluation, none where dL = 0. */
 static msd_status linearize_with_callback(const msd_model *model, const msd_state *state,
                                           const msd_loads *loads, msd_work *w, double *A,
@@ -419,45 +529,20 @@ static msd_status linearize_with_callback(const msd_model *model, const msd_stat
     /* what the callback saw, for its tangent: the rates, the quaternion normalised */
     msd_state seen = *state;
     q4_normalise(seen.q_base, seen.q_base);
-    msd_state s = *state;
-    msd_loads l = *loads;
-    double *xe[MSD_LIN_MAX_X], *ue[MSD_LIN_MAX_U];
-    const int nx = msd_linear_state_entries(model, &s, xe);
-    const int nu = input_entries(model, &l, ue);
-    static const double REL_STEP = 1e-4;
-    for (int j = 0; j < nx + nu && st == MSD_OK; ++j) {
-        double dL[MSD_LOAD_VECTOR_MAX] = {0.0}, fm[MSD_LIN_MAX_X] = {0.0};
-        st = msd_callback_tangent(model, &seen, &rates, loads, j, dL);
-        if (st == MSD_OK && j >= 9 + model->n && j < 13 + model->n) {
-            /* the callback sees q / |q|: its derivative at the unit quaternion, times 1 / |q| */
-            const double inv = 1.0 / q4_norm(state->q_base);
-            for (int i = 0; i < MSD_LOAD_VECTOR_MAX; ++i) {
-                dL[i] *= inv;
-            }
-        }
-        if (st == MSD_ERR_UNSUPPORTED) { /* not given: differenced */
-            lin_column c = {model, &s, &l, w, j < nx ? xe[j] : ue[j - nx], 0.0};
-            c.x0 = *c.p;
-            st = msd_difference_column(cb_eval, &c, REL_STEP * (1.0 + fabs(c.x0)),
-                                       MSD_LOAD_VECTOR_MAX, dL);
-            *c.p = c.x0;
-        }
-        int zero = 1;
-        for (int i = 0; i < MSD_LOAD_VECTOR_MAX; ++i) {
-            zero &= dL[i] == 0.0;
-        }
-        if (st != MSD_OK || zero) {
-            continue;
-        }
-        st = msd_loads_response(model, state, &frozen, dL, f, w, fm);
-        for (int i = 0; i < nx && st == MSD_OK; ++i) {
-            if (j < nx) {
-                A[i * nx + j] += fm[i];
-            } else {
-                B[i * nu + (j - nx)] += fm[i];
-            }
-        }
-    }
+    cb_columns c;
+    c.m = model;
+    c.state = state;
+    c.s = *state;
+    c.l = *loads;
+    c.nx = msd_linear_state_entries(model, &c.s, c.xe);
+    c.nu = input_entries(model, &c.l, c.ue);
+    c.w = w;
+    c.frozen = &frozen;
+    c.f = f;
+    c.A = A;
+    c.B = B;
+    st = msd_callback_tangents(model, &seen, &rates, loads, c.nx + c.nu, callback_column, &c);
+    const int nx = c.nx, nu = c.nu;
     if (st == MSD_OK && (!msd_all_finite(A, nx * nx) || !msd_all_finite(B, nx * nu))) {
         st = MSD_ERR_NONFINITE;
     }

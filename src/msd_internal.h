@@ -50,6 +50,18 @@ msd_status msd_control_law_slopes(const struct msd_control *ctrl, const msd_mode
                                   const msd_state *state, const msd_rates *rates,
                                   msd_control_slopes *out);
 
+/* ---- gravity's derivatives (src/gravity.c) ---- */
+
+/* Receives one column's derivative of the gravity loads (msd_gravity_tangent_columns). */
+typedef msd_status (*msd_gravity_column_fn)(void *ctx, int column, const msd_loads *dloads);
+/* msd_gravity_load_tangent's derivatives along every column gravity sees (r_inertial, q_base,
+ * theta: msd_linearize's columns 6 + n .. 12 + 2 n, in order), bit for bit, with the geometry
+ * formed once: fn(ctx, column, dloads) for each, dloads zeroed before. Stops at the first
+ * status that is not MSD_OK (gravity's or fn's). The state's quaternion of unit norm. */
+msd_status msd_gravity_tangent_columns(const void *gravity, const msd_model *model,
+                                       const msd_state *state, msd_gravity_column_fn fn,
+                                       void *ctx);
+
 /* ---- the integrator (src/integrate.c) ---- */
 
 /* msd_step with its stage states kept in trace (7 states; NULL: msd_step itself): for RK4 and

@@ -135,6 +135,41 @@ typedef struct so_linear {
 /* The callback's tangents at the true reference (truth, its rates), each mapped through the
  * momentum rates at x0 with the frozen loads (msd_loads_response); zero derivatives cost
  * nothing. */
+/* What so_tangent_sink needs: the linearisation, the derivative at x0 and a workspace. */
+typedef struct so_sink {
+    const msd_model *m;
+    so_linear *L;
+    const double *f0;
+    msd_work *w;
+} so_sink;
+
+/* Column c's derivative of the callback's loads (msd_callback_tangents), mapped once through
+ * the momentum and wheel rates at x0 (Gx[c]; zero where dL is). */
+static msd_status so_tangent_sink(void *ctx, int c, const double *dL, int given)
+{
+    so_sink *k = ctx;
+    const int n = k->m->n;
+    so_linear *L = k->L;
+    memset(L->Gx[c], 0, sizeof(L->Gx[c]));
+    L->given[c] = given;
+    int zero = 1;
+    for (int i = 0; i < MSD_LOAD_VECTOR_MAX; ++i) {
+        zero &= dL[i] == 0.0;
+    }
+    if (!given || zero) {
+        return MSD_OK;
+    }
+    double df[MSD_LIN_MAX_X];
+    const msd_status st = msd_loads_response(k->m, &L->s, &L->loads, dL, k->f0, k->w, df);
+    for (int r = 0; r < 6 + n && st == MSD_OK; ++r) { /* P_0, H_0, Ha */
+        L->Gx[c][r] = df[r];
+    }
+    for (int i = 0; i < k->m->n_wheels && st == MSD_OK; ++i) {
+        L->Gx[c][6 + n + i] = df[13 + 2 * n + i];
+    }
+    return st;
+}
+
 static msd_status so_tangents(const so_reference *ref, const msd_state *truth,
                               const msd_rates *rates, so_linear *L, msd_work *w)
 {
@@ -147,31 +182,9 @@ static msd_status so_tangents(const so_reference *ref, const msd_state *truth,
     for (int i = 0; i < count; ++i) {
         f0[i] = *e[i];
     }
-    msd_status st = MSD_OK;
-    for (int c = 0; c < nx + nu && st == MSD_OK; ++c) {
-        double dL[MSD_LOAD_VECTOR_MAX] = {0.0};
-        memset(L->Gx[c], 0, sizeof(L->Gx[c]));
-        st = msd_callback_tangent(m, truth, rates, ref->loads, c, dL);
-        L->given[c] = st == MSD_OK;
-        if (st == MSD_ERR_UNSUPPORTED) {
-            st = MSD_OK;
-            continue;
-        }
-        int zero = 1;
-        for (int i = 0; i < MSD_LOAD_VECTOR_MAX; ++i) {
-            zero &= dL[i] == 0.0;
-        }
-        if (st == MSD_OK && !zero) {
-            double df[MSD_LIN_MAX_X];
-            st = msd_loads_response(m, &L->s, &L->loads, dL, f0, w, df);
-            for (int r = 0; r < 6 + n && st == MSD_OK; ++r) { /* P_0, H_0, Ha */
-                L->Gx[c][r] = df[r];
-            }
-            for (int i = 0; i < m->n_wheels && st == MSD_OK; ++i) {
-                L->Gx[c][6 + n + i] = df[13 + 2 * n + i];
-            }
-        }
-    }
+    so_sink k = {m, L, f0, w};
+    msd_status st = msd_callback_tangents(m, truth, rates, ref->loads, nx + nu, so_tangent_sink,
+                                          &k);
     v3_copy(L->P0, truth->P0);
     double uP[1][MSD_MAX_DOF] = {{0.0}};
     for (int i = 0; i < 3; ++i) {
@@ -441,7 +454,8 @@ static msd_status so_tangent_column(const so_reference *ref, const so_linear *L,
         v3_cross(dP0, L->P0, e3); /* -e x P_0 */
         v3_cross(dC, e3, w->C[0]);
     }
-    for (int r = 0; r < dof && j < 2 * f; ++r) { /* dp */
+    v3_copy(dx, dP0); /* P_0 = R^T P_I exactly (so_state): its change, with no residue */
+    for (int r = 3; r < dof && j < 2 * f; ++r) { /* dH_0, dHa */
         double x = 0.0;
         for (int i = 0; i < t->count; ++i) {
             x += w->M[r][t->nz[i]] * t->dV[t->nz[i]];

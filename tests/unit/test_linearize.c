@@ -526,6 +526,15 @@ static int attitude_couple_tangent(const msd_model *model, const msd_state *stat
     return 0;
 }
 
+/* gravity's tangent behind another pointer: msd_linearize calls it column by column, where it
+ * forms gravity's geometry once for msd_gravity_load_tangent itself */
+static int gravity_tangent_wrapped(const msd_model *model, const msd_state *state,
+                                   const msd_rates *rates, int column, msd_loads *dloads,
+                                   void *user)
+{
+    return msd_gravity_load_tangent(model, state, rates, column, dloads, user);
+}
+
 static void callback_tangents(void)
 {
     tu_rng r = {6161};
@@ -595,8 +604,13 @@ static void callback_tangents(void)
         int nx, nu;
         CHECK_STATUS(msd_linear_sizes(&m, &nx, &nu), MSD_OK);
         CHECK_STATUS(msd_linearize(&m, &s, &l, A, B, NULL), MSD_OK);
-        l.tangent = msd_gravity_load_tangent;
+        l.tangent = gravity_tangent_wrapped; /* column by column */
         CHECK_STATUS(msd_linearize(&m, &s, &l, A2, B2, NULL), MSD_OK);
+        l.tangent = msd_gravity_load_tangent; /* the geometry once: the same bits */
+        static double A3[MSD_LIN_MAX_X * MSD_LIN_MAX_X], B3[MSD_LIN_MAX_X * MSD_LIN_MAX_U];
+        CHECK_STATUS(msd_linearize(&m, &s, &l, A3, B3, NULL), MSD_OK);
+        CHECK(memcmp(A3, A2, sizeof(double) * (size_t)(nx * nx)) == 0);
+        CHECK(memcmp(B3, B2, sizeof(double) * (size_t)(nx * nu)) == 0);
         CHECK(memcmp(A, A2, sizeof(double) * (size_t)(nx * nx)) != 0);
         for (int c = 0; c < nx; ++c) {
             double big = 0.0, off = 0.0;

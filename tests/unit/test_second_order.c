@@ -970,10 +970,13 @@ static void second_order_form_under_the_joint_controller(void)
  * against the classical form in the local-vertical frame (gravity_gradient_..., above). */
 static const double lin_coef[6] = {0.3, 0.2, 0.7, 0.05, 0.9, 4.0};
 
+static int linear_load_calls;
+
 static int linear_load(const msd_model *model, const msd_state *state, const msd_rates *rates,
                        const double *Ja, msd_loads *loads, void *user)
 {
     (void)rates, (void)Ja, (void)user;
+    ++linear_load_calls;
     const double *c = lin_coef;
     for (int i = 0; i < 3; ++i) {
         loads->force[0][i] += -c[0] * state->P0[i] * 1e-4 + c[1] * state->r_inertial[i];
@@ -1011,6 +1014,13 @@ static int linear_load_tangent(const msd_model *model, const msd_state *state,
     return 0;
 }
 
+static int gravity_tangent_wrapped(const msd_model *model, const msd_state *state,
+                                   const msd_rates *rates, int column, msd_loads *dloads,
+                                   void *user)
+{
+    return msd_gravity_load_tangent(model, state, rates, column, dloads, user);
+}
+
 static void second_order_form_with_a_callbacks_tangent(void)
 {
     tu_rng r = {2612};
@@ -1041,17 +1051,74 @@ static void second_order_form_with_a_callbacks_tangent(void)
         CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
         l.callback = linear_load;
         static msd_second_order given, differenced;
+        linear_load_calls = 0;
         CHECK_STATUS(msd_second_order_form(&m, &s, &l, &differenced), MSD_OK);
+        const int calls_differenced = linear_load_calls;
         l.tangent = linear_load_tangent;
+        linear_load_calls = 0;
         CHECK_STATUS(msd_second_order_form(&m, &s, &l, &given), MSD_OK);
+        /* every column from the tangent: the callback is called once, at the reference */
+        CHECK_MSG(linear_load_calls == 1, "%d calls (differenced: %d)", linear_load_calls,
+                  calls_differenced);
         const double e = form_apart(&given, &differenced);
-        CHECK(e > 0.0); /* the tangent is used */
+        CHECK(e > 0.0);
         worst = fmax(worst, e);
     }
     printf("  a callback's tangent against its part differenced: %.2e of the form's largest "
            "entry\n",
            worst);
     CHECK_MSG(worst < 1e-10, "%.3e", worst); /* without the tangent's dr: 1.1e-7 */
+    /* gravity (J2) on chains 7000 km out, centres of mass off the joints: its tangent against
+     * its part differenced, K and N of their own size; and the same bits through a wrapper
+     * (column by column) as through msd_gravity_load_tangent (its geometry once) */
+    msd_gravity g;
+    CHECK_STATUS(msd_gravity_earth(&g), MSD_OK);
+    g.use_j2 = 1;
+    double gworst = 0.0;
+    for (int trial = 0; trial < 6; ++trial) {
+        const int n = 1 + 3 * trial;
+        msd_model m;
+        msd_state s;
+        CHECK(tu_random_system(&r, n, TU_AXES_RANDOM, 0.0, &m, &s));
+        if (trial % 2) {
+            CHECK_STATUS(msd_model_set_form(&m, MSD_FORM_ORBIT), MSD_OK);
+            CHECK_STATUS(msd_state_convert(&m, &s, MSD_FORM_ORBIT), MSD_OK);
+        }
+        s.r_inertial[0] += 6.0e6;
+        s.r_inertial[1] += 3.0e6;
+        s.r_inertial[2] += 1.5e6;
+        msd_loads l;
+        CHECK_STATUS(msd_loads_zero(&l), MSD_OK);
+        l.callback = msd_gravity_load_callback;
+        l.user = &g;
+        static msd_second_order dif, tan, wrap;
+        CHECK_STATUS(msd_second_order_form(&m, &s, &l, &dif), MSD_OK);
+        l.tangent = msd_gravity_load_tangent;
+        CHECK_STATUS(msd_second_order_form(&m, &s, &l, &tan), MSD_OK);
+        l.tangent = gravity_tangent_wrapped;
+        CHECK_STATUS(msd_second_order_form(&m, &s, &l, &wrap), MSD_OK);
+        CHECK(memcmp(&tan, &wrap, sizeof(tan)) == 0);
+        double scale = 0.0, e = 0.0;
+        for (int i = 0; i < tan.f; ++i) {
+            for (int j = 0; j < tan.f; ++j) {
+                scale = fmax(scale, fmax(fabs(dif.K[i][j]), fabs(dif.N[i][j])));
+            }
+        }
+        for (int i = 0; i < tan.f; ++i) {
+            for (int j = 0; j < tan.f; ++j) {
+                e = fmax(e, fabs(tan.K[i][j] - dif.K[i][j]) / scale);
+                e = fmax(e, fabs(tan.N[i][j] - dif.N[i][j]) / scale);
+            }
+            e = fmax(e, fabs(tan.h0[i] - dif.h0[i]) / scale);
+        }
+        CHECK(e > 0.0);
+        gworst = fmax(gworst, e);
+    }
+    printf("  gravity's tangent against its part differenced: K, N, h0 %.2e of max |K|, |N|\n",
+           gworst);
+    /* the differenced part's own error: 4e-11 to 2e-9 absolute in K and N (1e-3 rad steps on
+     * loads that hold g(R), 8 m/s^2), against max |K| of 1e-4 to 8e-3 */
+    CHECK_MSG(gworst < 1e-6, "%.3e", gworst);
 }
 
 /* ---- hostile input ---- */
