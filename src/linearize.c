@@ -382,18 +382,20 @@ typedef struct tangent_relay {
     const msd_model *m;
     msd_tangent_sink sink;
     void *ctx;
+    msd_status sink_status; /* the sink's own failure, told apart from gravity's */
 } tangent_relay;
 
 static msd_status relay_gravity(void *ctx, int column, const msd_loads *dloads)
 {
-    const tangent_relay *r = ctx;
+    tangent_relay *r = ctx;
     msd_loads dl = *dloads;
     double *e[MSD_LOAD_VECTOR_MAX], dL[MSD_LOAD_VECTOR_MAX] = {0.0};
     const int count = msd_load_vector(r->m, &dl, e);
     for (int i = 0; i < count; ++i) {
         dL[i] = *e[i];
     }
-    return r->sink(r->ctx, column, dL, 1);
+    r->sink_status = r->sink(r->ctx, column, dL, 1);
+    return r->sink_status;
 }
 
 msd_status msd_callback_tangents(const msd_model *m, const msd_state *seen,
@@ -409,10 +411,10 @@ msd_status msd_callback_tangents(const msd_model *m, const msd_state *seen,
             st = sink(ctx, c, zero, 1);
         }
         if (st == MSD_OK && count > first) {
-            tangent_relay r = {m, sink, ctx};
+            tangent_relay r = {m, sink, ctx, MSD_OK};
             st = msd_gravity_tangent_columns(loads->user, m, seen, relay_gravity, &r);
-            if (st != MSD_OK && st != MSD_ERR_NONFINITE) {
-                st = st == MSD_ERR_CALLBACK || st == MSD_ERR_NULL ? MSD_ERR_CALLBACK : st;
+            if (st != MSD_OK && r.sink_status == MSD_OK) {
+                st = MSD_ERR_CALLBACK; /* gravity's failure: as from the tangent itself */
             }
         }
         for (int c = last; c < count && st == MSD_OK; ++c) {
