@@ -604,6 +604,14 @@ static void case_name(int i, char *buf, size_t len)
 
 /* ---- 1. the oracle's real part is msd_gravity_loads ---- */
 
+/* long double has 64 bits at run time (valgrind emulates the x87 in double precision: the naive
+ * long double oracle then holds only double's digits, and its checks only print) */
+static int extended_precision(void)
+{
+    volatile long double one = 1.0L, tiny = LDBL_EPSILON;
+    return LDBL_MANT_DIG >= 64 && one + tiny != one;
+}
+
 static void oracle_values_match_gravity_loads(void)
 {
     /* [precise][force, moment, accel] */
@@ -642,7 +650,8 @@ static void oracle_values_match_gravity_loads(void)
                 worst[precise][a] = fmax(worst[precise][a], rel == rel ? rel : INFINITY);
                 /* the naive long double difference: its own cancellation, about 2e-11 */
                 const double tol = precise ? 1e-12 : 1e-10;
-                CHECK_MSG(rel <= tol, "%s (%s tidal difference): %s %.3e of its largest entry "
+                CHECK_MSG(rel <= tol || (!precise && !extended_precision()),
+                          "%s (%s tidal difference): %s %.3e of its largest entry "
                           "%.3e", name, precise ? HP_NAME : "long double",
                           a == 0 ? "force" : a == 1 ? "moment" : "accel", rel, mx[a]);
             }
@@ -848,7 +857,8 @@ static void tangent_matches_oracle_along_positions_attitude_angles(void)
                     /* the brief's 1e-10 for the naive oracle (its own limit: 3e-11), 1e-12
                      * for the precise one (the tangent was within 1.5e-14 of it) */
                     const double tol = precise && HP_IS_WIDER ? 1e-12 : 1e-10;
-                    CHECK_MSG(rel <= tol, "%s, column %d (%s oracle): %.3e", name, col,
+                    CHECK_MSG(rel <= tol || (!precise && !extended_precision()),
+                              "%s, column %d (%s oracle): %.3e", name, col,
                               precise ? "precise" : "naive", rel);
                 }
                 int rest_zero = 1;
@@ -981,6 +991,10 @@ int main(void)
 {
     printf("test_gravity_tangent: complex-step oracle in long double (%d-bit mantissa)\n",
            LDBL_MANT_DIG);
+    if (!extended_precision()) {
+        printf("  long double has fewer than 64 bits at run time (valgrind?): the naive "
+               "oracle's checks print only; the %s one's hold\n", HP_NAME);
+    }
     RUN(oracle_values_match_gravity_loads);
     RUN(oracle_derivatives_match_central_differences);
     RUN(tangent_is_zero_along_momenta_wheels_inputs);
