@@ -131,10 +131,12 @@ int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
  * within 6e-15 (r), 4e-15 (q) and 2e-14 (theta) of a column's largest entry. Along the momenta,
  * the wheel momenta and the inputs, which gravity does not see: 0 with dloads untouched. Returns
  * 0, or the failing msd_status (never 1; MSD_ERR_CALLBACK for a NULL argument) with dloads
- * untouched. Cost: one geometry per column; with it msd_linearize takes 12 us at N = 1 and 180 us
- * at N = 16, 5.9 to 7.5 times less than without it, and msd_second_order_form 18 and 247 us,
- * 4.2 to 9.1 times less (bench/RESULTS.md "Derivatives": msd_derivative_cost
- * `--gravity-tangent`, msd_design). */
+ * untouched. Cost: one geometry per call; msd_linearize and msd_second_order_form, given this
+ * function itself as loads.tangent, form the geometry once for all its columns (the same bits
+ * as column by column). With it msd_linearize takes 11 us at N = 1 and 157 us at N = 16, 6.4
+ * to 8.6 times less than without it, and msd_second_order_form 14 and 206 us, 5.0 to 10.9
+ * times less (bench/RESULTS.md "Derivatives": msd_derivative_cost `--gravity-tangent`,
+ * msd_design). */
 int msd_gravity_load_tangent(const msd_model *model, const msd_state *state,
                              const msd_rates *rates, int column, msd_loads *dloads, void *user);
 

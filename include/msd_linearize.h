@@ -80,7 +80,7 @@ typedef enum msd_linearize_method {
  * starts zeroed: a zero derivative costs nothing), anything else for an error
  * (MSD_ERR_CALLBACK). A given column costs one evaluation when its derivative is not zero, and
  * none when it is, against 4 or 5 differenced. msd_gravity_load_tangent (msd_gravity.h) gives
- * gravity's in closed form: 5.9 to 7.5 times faster than without it (N = 1..16,
+ * gravity's in closed form: 6.4 to 8.6 times faster than without it (N = 1..16,
  * `--gravity-tangent`), within 2.0e-11 of a column of its loads differenced
  * (tests/unit/test_linearize.c) and 2e-14 of a complex-step oracle
  * (tests/unit/test_gravity_tangent.c). msd_second_order_form uses a callback's tangent too.

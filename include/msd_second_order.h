@@ -67,13 +67,13 @@ typedef struct msd_second_order {
  * each column's derivative mapped once through the momentum rates and combined along the
  * tangent of the true state (docs/equations.md section 16; a callback linear in every state
  * entry: within 7.1e-13 of its part differenced, tests/unit/test_second_order.c; gravity with
- * msd_gravity_load_tangent: 18 us at n = 1, 247 us at n = 16); else differenced
+ * msd_gravity_load_tangent: 14 us at n = 1, 206 us at n = 16); else differenced
  * (fourth-order differences of the callback's loads at perturbed states, applied at the
  * reference: steps 1e-3 rad, 3e-3 (1 + |Omega|) rad/s and 1 + |u_0|; the PD callback of the
  * oracle test: within 1.5e-10); the joint controller alone (msd_control_load_callback, none
  * chained) by the partials of its torque law in closed form (3.3 us at n = 1, 32 us at
  * n = 16; within 5.6e-12 of the general path, tests/unit/test_second_order.c). Cost without
- * a callback: 2.4 us at n = 1 and 19.2-19.6 us at
+ * a callback: 2.4 us at n = 1 and 19.2-19.7 us (one run of ten 20.0) at
  * n = 16 (1.2 to 2 closed-form linearisations; bench/RESULTS.md, msd_design); a differenced
  * callback adds 8 evaluations and 4 mass-matrix factorisations per coordinate, rate and input
  * (3 n + 12 in all), a callback with its tangent one evaluation per column of x and u whose
