@@ -242,7 +242,7 @@ static msd_status add_controller(const msd_model *m, const msd_control *ctl,
     }
     first[nr] = nz;
     for (int j = 0; j < nx; ++j) {
-        double d[MSD_MAX_LINKS]; /* column j of dtau/dx (Trt is diagonal) */
+        double d[MSD_MAX_LINKS] = {0.0}; /* column j of dtau/dx (Trt is diagonal) */
         for (int i = 0; i < n; ++i) {
             const double th = j >= it && j < it + n ? Tth[i][j - it] : 0.0;
             d[i] = th + Trt[i][i] * A[(it + i) * nx + j];

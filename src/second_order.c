@@ -219,9 +219,9 @@ static msd_status so_linearise(const so_reference *ref, so_linear *L)
         }
         if (st == MSD_OK) {
             st = msd_work_loads(m, &we, &L->loads);
+            rates = we.rates;
         }
         L->ctl = msd_controller_alone(ref->loads);
-        rates = we.rates;
         if (st == MSD_OK && L->ctl != NULL) {
             st = msd_controller_partials(m, L->ctl, &truth, &rates, L->Tth, L->Trt);
         }
