@@ -132,9 +132,6 @@ typedef struct so_linear {
     double DPP[1][MSD_MAX_LINKS][MSD_MAX_DOF];
 } so_linear;
 
-/* The callback's tangents at the true reference (truth, its rates), each mapped through the
- * momentum rates at x0 with the frozen loads (msd_loads_response); zero derivatives cost
- * nothing. */
 /* What so_tangent_sink needs: the linearisation, the derivative at x0 and a workspace. */
 typedef struct so_sink {
     const msd_model *m;
@@ -170,6 +167,9 @@ static msd_status so_tangent_sink(void *ctx, int c, const double *dL, int given)
     return st;
 }
 
+/* The callback's tangents at the true reference (truth, its rates), each mapped through the
+ * momentum rates at x0 with the frozen loads (so_tangent_sink; zero derivatives cost nothing),
+ * and the true state's base momentum and M_,l [P0 / m; 0] for so_tangent_column. */
 static msd_status so_tangents(const so_reference *ref, const msd_state *truth,
                               const msd_rates *rates, so_linear *L, msd_work *w)
 {
