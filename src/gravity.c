@@ -748,6 +748,21 @@ int msd_gravity_load_callback(const msd_model *model, const msd_state *state,
     return (int)st;
 }
 
+/* One column's derivative of the loads at the evaluated geometry, added to *dl (the tangent of
+ * the geometry along it, then of the loads); MSD_ERR_NONFINITE where it overflows. */
+static msd_status gravity_column(const msd_gravity *g, const msd_model *m, const msd_state *s,
+                                 const gravity_geometry *geo, const gravity_loads *gl,
+                                 int column, msd_loads *dl)
+{
+    gravity_direction d;
+    gravity_direction_make(m, s, geo, column, &d);
+    msd_status st = gravity_loads_tangent(g, m, geo, gl, &d, dl);
+    if (st == MSD_OK && !v3_finite(dl->accel_inertial)) {
+        st = MSD_ERR_NONFINITE;
+    }
+    return st;
+}
+
 msd_status msd_gravity_tangent_columns(const void *gravity, const msd_model *model,
                                        const msd_state *state, msd_gravity_column_fn fn,
                                        void *ctx)
@@ -757,14 +772,9 @@ msd_status msd_gravity_tangent_columns(const void *gravity, const msd_model *mod
     gravity_loads gl;
     msd_status st = gravity_evaluate(g, model, state, state, &geo, &gl);
     for (int c = 6 + model->n; c < 13 + 2 * model->n && st == MSD_OK; ++c) {
-        gravity_direction d;
         msd_loads dl;
         msd_loads_zero(&dl);
-        gravity_direction_make(model, state, &geo, c, &d);
-        st = gravity_loads_tangent(g, model, &geo, &gl, &d, &dl);
-        if (st == MSD_OK && !v3_finite(dl.accel_inertial)) {
-            st = MSD_ERR_NONFINITE;
-        }
+        st = gravity_column(g, model, state, &geo, &gl, c, &dl);
         if (st == MSD_OK) {
             st = fn(ctx, c, &dl);
         }
@@ -788,15 +798,10 @@ int msd_gravity_load_tangent(const msd_model *model, const msd_state *state,
     const msd_gravity *g = user;
     gravity_geometry geo;
     gravity_loads gl;
-    gravity_direction d;
     msd_loads sum = *dloads;
     msd_status st = gravity_evaluate(g, model, state, dloads, &geo, &gl);
     if (st == MSD_OK) {
-        gravity_direction_make(model, state, &geo, column, &d);
-        st = gravity_loads_tangent(g, model, &geo, &gl, &d, &sum);
-    }
-    if (st == MSD_OK && !v3_finite(sum.accel_inertial)) {
-        st = MSD_ERR_NONFINITE;
+        st = gravity_column(g, model, state, &geo, &gl, column, &sum);
     }
     if (st != MSD_OK) {
         return st == MSD_ERR_NULL ? (int)MSD_ERR_CALLBACK : (int)st; /* never 1: an error */

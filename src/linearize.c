@@ -385,15 +385,22 @@ typedef struct tangent_relay {
     msd_status sink_status; /* the sink's own failure, told apart from gravity's */
 } tangent_relay;
 
-static msd_status relay_gravity(void *ctx, int column, const msd_loads *dloads)
+/* dL = the load vector of l (msd_load_vector's entries; the rest of dL untouched) */
+static void load_vector_of(const msd_model *m, const msd_loads *l, double *dL)
 {
-    tangent_relay *r = ctx;
-    msd_loads dl = *dloads;
-    double *e[MSD_LOAD_VECTOR_MAX], dL[MSD_LOAD_VECTOR_MAX] = {0.0};
-    const int count = msd_load_vector(r->m, &dl, e);
+    msd_loads copy = *l;
+    double *e[MSD_LOAD_VECTOR_MAX];
+    const int count = msd_load_vector(m, &copy, e);
     for (int i = 0; i < count; ++i) {
         dL[i] = *e[i];
     }
+}
+
+static msd_status relay_gravity(void *ctx, int column, const msd_loads *dloads)
+{
+    tangent_relay *r = ctx;
+    double dL[MSD_LOAD_VECTOR_MAX] = {0.0};
+    load_vector_of(r->m, dloads, dL);
     r->sink_status = r->sink(r->ctx, column, dL, 1);
     return r->sink_status;
 }
@@ -433,8 +440,8 @@ msd_status msd_callback_tangents(const msd_model *m, const msd_state *seen,
 }
 
 msd_status msd_callback_tangent(const msd_model *m, const msd_state *seen,
-                                   const msd_rates *rates, const msd_loads *loads, int j,
-                                   double *dL)
+                                const msd_rates *rates, const msd_loads *loads, int j,
+                                double *dL)
 {
     if (loads->tangent == NULL) {
         return MSD_ERR_UNSUPPORTED;
@@ -448,11 +455,7 @@ msd_status msd_callback_tangent(const msd_model *m, const msd_state *seen,
     if (rc != 0) {
         return MSD_ERR_CALLBACK;
     }
-    double *e[MSD_LOAD_VECTOR_MAX];
-    const int count = msd_load_vector(m, &dl, e);
-    for (int i = 0; i < count; ++i) {
-        dL[i] = *e[i];
-    }
+    load_vector_of(m, &dl, dL);
     return MSD_OK;
 }
 
